@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package paraquad needs to build, test, benchmark and demo.
+# Non-interactive and idempotent: quiet (one line) when everything is already present.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config make git
+  # geometry and GIS
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
+  libgdal-dev gdal-bin libproj-dev proj-bin
+  # parallelism and partitioning (later stages)
+  libtbb-dev libmetis-dev libopenmpi-dev openmpi-bin liblbfgs-dev
+  coinor-libcbc-dev coinor-libcgl-dev coinor-libosi-dev coinor-libclp-dev coinor-libcoinutils-dev
+  # output, command line, formatting
+  libcairo2-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  gmsh python3 python3-numpy python3-meshio python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

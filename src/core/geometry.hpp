@@ -1,0 +1,39 @@
+// paraquad — basic geometric types shared by every stage.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace paraquad {
+
+/// A point (or vector) of the plane, in metric coordinates.
+struct Point {
+  double x = 0.0;
+  double y = 0.0;
+  friend bool operator==(const Point&, const Point&) = default;
+};
+
+inline Point operator-(Point a, Point b) { return {a.x - b.x, a.y - b.y}; }
+inline Point operator+(Point a, Point b) { return {a.x + b.x, a.y + b.y}; }
+inline Point operator*(double s, Point a) { return {s * a.x, s * a.y}; }
+inline double dot(Point a, Point b) { return a.x * b.x + a.y * b.y; }
+/// z-component of the cross product a × b (twice the signed area of (0, a, b)).
+inline double cross(Point a, Point b) { return a.x * b.y - a.y * b.x; }
+inline double norm(Point a) { return std::hypot(a.x, a.y); }
+inline double distance(Point a, Point b) { return norm(b - a); }
+
+/// Axis-aligned bounding box; empty when lo > hi.
+struct Box {
+  double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+  void add(Point p) {
+    xmin = std::fmin(xmin, p.x);
+    ymin = std::fmin(ymin, p.y);
+    xmax = std::fmax(xmax, p.x);
+    ymax = std::fmax(ymax, p.y);
+  }
+  bool empty() const { return xmin > xmax || ymin > ymax; }
+  double width() const { return xmax - xmin; }
+  double height() const { return ymax - ymin; }
+};
+
+}  // namespace paraquad

@@ -1,0 +1,51 @@
+// paraquad — mesh validity and quality figures, exactly as SPEC §2 defines them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadmesh/quad_mesh.hpp"
+#include "region/region.hpp"
+
+namespace paraquad {
+
+/// Scaled Jacobian of the quad (a, b, c, d), counter-clockwise: the minimum over its four
+/// corners of cross(next − v, prev − v) / (|next − v| |prev − v|). 1 for a rectangle,
+/// ≤ 0 for an inverted or non-convex quad; a corner with a zero-length edge gives −1.
+double scaled_jacobian(Point a, Point b, Point c, Point d);
+
+/// Scaled Jacobian of every quad of the mesh, in quad order.
+std::vector<double> scaled_jacobians(const QuadMesh& mesh);
+
+/// A vertex whose number of incident quads is not the regular one.
+struct SingularVertex {
+  std::int64_t vertex;
+  std::int32_t valence;   ///< incident quads
+  bool on_boundary;
+};
+
+/// Everything `paraquad quality` reports about a mesh (SPEC §2, §4 "mesh").
+struct MeshQuality {
+  std::int64_t n_vertices = 0, n_quads = 0, n_non_quads = 0, inverted = 0;
+  double sj_mean = 0, sj_std = 0, sj_min = 0;
+  std::int64_t singularities = 0, singularities_boundary = 0;
+  std::int64_t n_boundary_edges = 0, n_boundary_loops = 0;
+  double mesh_area = 0;
+  bool clockwise = false;  ///< the quads were clockwise: figures computed on the flipped mesh
+  // Against a region (only when one was given):
+  bool has_region = false;
+  double region_area = 0, area_rel_diff = 0;
+  std::int64_t boundary_vertices_off_region = 0;
+  bool valid = false;
+  std::vector<std::string> problems;  ///< why the mesh is not valid, one line each
+  std::vector<double> quad_sj;        ///< per quad, after any flip
+  std::vector<SingularVertex> singular_vertices;
+};
+
+/// Measures `mesh`. With `region` (non-null) also checks that the mesh boundary lies on the
+/// region's boundary (to 1e-7 of the region's diagonal), has one loop per region ring, and
+/// that the areas agree to `area_rtol` relative.
+MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double area_rtol = 1e-9);
+
+}  // namespace paraquad

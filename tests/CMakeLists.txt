@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Debian's python3 (with numpy, meshio, matplotlib), not whatever python3 is first on PATH.
+find_program(PARAQUAD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+find_program(GMSH_EXECUTABLE gmsh REQUIRED)
+
+# paraquad_add_gtest(NAME SOURCES... LIBS libs...): one GoogleTest binary, its tests
+# registered with ctest one by one. Tests find bundled data through PARAQUAD_DATA_DIR.
+function(paraquad_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    PARAQUAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    PARAQUAD_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    PARAQUAD_BINARY="$<TARGET_FILE:paraquad>"
+    PARAQUAD_PYTHON="${PARAQUAD_PYTHON}"
+    GMSH_EXECUTABLE="${GMSH_EXECUTABLE}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir core region quadmesh io render cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
