@@ -1,2 +1,66 @@
+// paraquad — command-line entry: parses the options table, runs one subcommand, and turns
+// every failure into a message and the exit status of SPEC §3 (0 ok, 2 bad usage or
+// input, 3 internal failure).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
-int main() { std::puts("paraquad (under construction)"); return 0; }
+#include <new>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace paraquad;
+  CLI::App app{"paraquad — parallel all-quadrilateral meshing of large 2D regions"};
+  app.set_version_flag("--version", std::string("paraquad ") + PARAQUAD_VERSION);
+  app.require_subcommand(0, 1);
+  bool options_markdown = false;
+  app.add_flag("--options-markdown", options_markdown,
+               "Print the options reference (docs/OPTIONS.md) and exit")
+      ->group("");  // hidden: for the docs
+
+  cli::Options options;
+  auto* info = app.add_subcommand("info", "Read, validate and describe a region");
+  cli::add_options(*info, "info", options);
+  auto* quality = app.add_subcommand("quality", "Validity and quality figures of a quad mesh");
+  cli::add_options(*quality, "quality", options);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  if (options_markdown) {
+    fmt::print("{}", cli::options_markdown());
+    return 0;
+  }
+  if (app.get_subcommands().empty()) {
+    std::fputs(app.help().c_str(), stderr);
+    return kExitBadInput;
+  }
+
+  try {
+    cli::Session session;
+    if (info->parsed()) return cli::run_info(options, session);
+    if (quality->parsed()) return cli::run_quality(options, session);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "paraquad: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "paraquad: out of memory\n");
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "paraquad: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,16 +1,116 @@
 #include "quadmesh/quality.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/box_intersection_d.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 #include <cmath>
+#include <numbers>
+#include <unordered_map>
 
 namespace paraquad {
 
 namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using KPoint = Kernel::Point_2;
+using KSegment = Kernel::Segment_2;
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+
+KPoint kp(Point p) { return {p.x, p.y}; }
 
 double corner_sj(Point prev, Point v, Point next) {
   const Point e1 = next - v, e2 = prev - v;
   const double l = norm(e1) * norm(e2);
   return l > 0 ? cross(e1, e2) / l : -1.0;
 }
+
+/// One directed quad edge, keyed by its unordered vertex pair.
+struct HalfEdge {
+  std::int64_t lo, hi;
+  bool forward;  ///< lo -> hi in the quad's orientation
+  bool operator<(const HalfEdge& o) const { return lo != o.lo ? lo < o.lo : hi < o.hi; }
+};
+
+/// Boundary edges that cross, touch or overlap each other: what a T-junction, a crack or
+/// overlapping quads leave behind. Two boundary edges may only share an endpoint.
+std::int64_t count_boundary_conflicts(const std::vector<Point>& xy,
+                                      const std::vector<std::array<std::int64_t, 2>>& edges) {
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t,
+                                                         CGAL::Box_intersection_d::ID_EXPLICIT>;
+  std::vector<Box> boxes;
+  boxes.reserve(edges.size());
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const Point a = xy[edges[e][0]], b = xy[edges[e][1]];
+    boxes.emplace_back(CGAL::Bbox_2(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x),
+                                    std::max(a.y, b.y)),
+                       e);
+  }
+  std::int64_t conflicts = 0;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& ba, const Box& bb) {
+    const auto& e = edges[ba.info()];
+    const auto& f = edges[bb.info()];
+    std::int64_t shared = -1, oe = -1, of = -1;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        if (e[i] == f[j]) shared = e[i], oe = e[1 - i], of = f[1 - j];
+    if (shared >= 0) {
+      if (oe == of) return;  // the same pair of vertices twice: counted as non-manifold
+      // Sharing one end is fine unless the two edges overlap along a line.
+      if (CGAL::orientation(kp(xy[shared]), kp(xy[oe]), kp(xy[of])) == CGAL::COLLINEAR &&
+          CGAL::angle(kp(xy[oe]), kp(xy[shared]), kp(xy[of])) == CGAL::ACUTE)
+        ++conflicts;
+      return;
+    }
+    if (CGAL::do_intersect(KSegment(kp(xy[e[0]]), kp(xy[e[1]])),
+                           KSegment(kp(xy[f[0]]), kp(xy[f[1]]))))
+      ++conflicts;
+  });
+  return conflicts;
+}
+
+/// Distances from points to the region's boundary, through an R-tree of its segments.
+class BoundaryDistance {
+ public:
+  explicit BoundaryDistance(const Region& region) : region_(region) {
+    std::vector<Value> values;
+    for (std::int64_t r = 0; r < region.n_rings(); ++r)
+      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
+        const Point a = region.points[i], b = region.points[region.next_in_ring(r, i)];
+        values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
+                                 BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
+                            std::pair{i, region.next_in_ring(r, i)});
+      }
+    tree_ = Tree(values.begin(), values.end());
+  }
+
+  /// True when p is within tol of some boundary segment.
+  bool within(Point p, double tol) const {
+    hits_.clear();
+    tree_.query(bgi::intersects(BBox(BPoint(p.x - tol, p.y - tol), BPoint(p.x + tol, p.y + tol))),
+                std::back_inserter(hits_));
+    for (const auto& [box, seg] : hits_) {
+      const Point a = region_.points[seg.first], d = region_.points[seg.second] - a;
+      const double l2 = dot(d, d);
+      const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+      if (distance(p, a + t * d) <= tol) return true;
+    }
+    return false;
+  }
+
+ private:
+  using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+  using BBox = bg::model::box<BPoint>;
+  using Value = std::pair<BBox, std::pair<std::int64_t, std::int64_t>>;
+  using Tree = bgi::rtree<Value, bgi::rstar<16>>;
+  const Region& region_;
+  Tree tree_;
+  mutable std::vector<Value> hits_;
+};
 
 }  // namespace
 
@@ -27,6 +127,181 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
                             mesh.coords[v[3]]);
   }
   return sj;
+}
+
+MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double area_rtol) {
+  MeshQuality out;
+  out.n_vertices = mesh.n_vertices();
+  out.n_quads = mesh.n_quads();
+  out.n_non_quads = mesh.n_non_quad_elements;
+  auto problem = [&](std::string s) { out.problems.push_back(std::move(s)); };
+  if (out.n_non_quads) problem(fmt::format("{} elements are not quads", out.n_non_quads));
+  if (mesh.quads.empty()) {
+    problem("the mesh has no quads");
+    return out;
+  }
+  for (const auto& q : mesh.quads)
+    for (auto v : q)
+      if (v < 0 || v >= out.n_vertices) {
+        problem(fmt::format("a quad uses vertex {}, which does not exist", v));
+        return out;
+      }
+
+  // Work relative to the centroid of the vertices: projected coordinates are ~10^6 m and
+  // the shoelace sums would otherwise lose digits.
+  Point origin{};
+  for (const auto& p : mesh.coords) origin = origin + p;
+  origin = (1.0 / static_cast<double>(std::max<std::int64_t>(1, out.n_vertices))) * origin;
+  std::vector<Point> xy(mesh.coords.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = mesh.coords[i] - origin;
+
+  // Orientation: quads are taken counter-clockwise; a mesh that is clockwise throughout
+  // (majority) is flipped for the figures, and the flip is reported.
+  auto quads = mesh.quads;
+  std::vector<double> area(quads.size());
+  std::int64_t negative = 0;
+  for (std::size_t q = 0; q < quads.size(); ++q) {
+    const auto& v = quads[q];
+    double twice = 0;
+    for (int i = 0; i < 4; ++i) twice += cross(xy[v[i]], xy[v[(i + 1) % 4]]);
+    area[q] = 0.5 * twice;
+    negative += area[q] < 0;
+  }
+  if (negative * 2 > out.n_quads) {
+    out.clockwise = true;
+    for (auto& v : quads) std::swap(v[1], v[3]);
+    for (auto& a : area) a = -a;
+  }
+  for (auto a : area) out.mesh_area += a;
+
+  out.quad_sj.resize(quads.size());
+  double sum = 0, sum2 = 0;
+  out.sj_min = INFINITY;
+  for (std::size_t q = 0; q < quads.size(); ++q) {
+    const auto& v = quads[q];
+    const double sj = scaled_jacobian(xy[v[0]], xy[v[1]], xy[v[2]], xy[v[3]]);
+    out.quad_sj[q] = sj;
+    sum += sj;
+    out.sj_min = std::fmin(out.sj_min, sj);
+    out.inverted += sj <= 0;
+  }
+  out.sj_mean = sum / static_cast<double>(quads.size());
+  for (auto sj : out.quad_sj) sum2 += (sj - out.sj_mean) * (sj - out.sj_mean);
+  out.sj_std = std::sqrt(sum2 / static_cast<double>(quads.size()));
+  if (out.inverted) problem(fmt::format("{} quads have SJ <= 0 (inverted or non-convex)", out.inverted));
+
+  // Edges: each interior edge in exactly two quads, traversed in opposite directions.
+  std::vector<HalfEdge> half;
+  half.reserve(quads.size() * 4);
+  for (const auto& v : quads)
+    for (int i = 0; i < 4; ++i) {
+      const auto a = v[i], b = v[(i + 1) % 4];
+      if (a == b) continue;
+      half.push_back({std::min(a, b), std::max(a, b), a < b});
+    }
+  std::sort(half.begin(), half.end());
+  std::int64_t over_shared = 0, bad_orientation = 0, degenerate = 0;
+  for (const auto& v : quads)
+    for (int i = 0; i < 4; ++i) degenerate += v[i] == v[(i + 1) % 4];
+  std::vector<std::array<std::int64_t, 2>> boundary;
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i;
+    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi) ++j;
+    const auto count = j - i;
+    if (count == 1)
+      boundary.push_back(half[i].forward ? std::array{half[i].lo, half[i].hi}
+                                         : std::array{half[i].hi, half[i].lo});
+    else if (count == 2 && half[i].forward == half[i + 1].forward)
+      ++bad_orientation;
+    else if (count > 2)
+      ++over_shared;
+    i = j;
+  }
+  if (degenerate) problem(fmt::format("{} quad edges join a vertex to itself", degenerate));
+  if (over_shared) problem(fmt::format("{} edges are shared by more than two quads", over_shared));
+  if (bad_orientation)
+    problem(fmt::format("{} interior edges with inconsistent orientation", bad_orientation));
+  out.n_boundary_edges = static_cast<std::int64_t>(boundary.size());
+
+  std::vector<std::int32_t> valence(xy.size(), 0);
+  for (const auto& v : quads)
+    for (auto x : v) ++valence[x];
+  std::int64_t unused = 0;
+  for (auto c : valence) unused += c == 0;
+  if (unused) problem(fmt::format("{} vertices are used by no quad", unused));
+
+  if (const auto conflicts = count_boundary_conflicts(xy, boundary))
+    problem(fmt::format("{} pairs of boundary edges cross, touch or overlap (non-conforming "
+                        "edges, a T-junction or overlapping quads)",
+                        conflicts));
+
+  // Boundary loops, followed along the boundary edges (domain on their left).
+  std::unordered_map<std::int64_t, std::int64_t> succ;
+  succ.reserve(boundary.size() * 2);
+  std::int64_t branching = 0;
+  for (const auto& e : boundary)
+    if (!succ.emplace(e[0], e[1]).second) ++branching;
+  if (branching)
+    problem(fmt::format("{} boundary vertices have several outgoing boundary edges", branching));
+  std::vector<std::uint8_t> on_boundary(xy.size(), 0);
+  for (const auto& e : boundary) on_boundary[e[0]] = on_boundary[e[1]] = 1;
+  std::vector<std::uint8_t> seen(xy.size(), 0);
+  std::vector<std::int64_t> loop;
+  for (const auto& e : boundary) {
+    if (seen[e[0]]) continue;
+    loop.clear();
+    for (auto x = e[0]; !seen[x];) {
+      seen[x] = 1;
+      loop.push_back(x);
+      const auto it = succ.find(x);
+      if (it == succ.end()) break;
+      x = it->second;
+    }
+    ++out.n_boundary_loops;
+    const auto n = loop.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point p0 = xy[loop[(i + n - 1) % n]], p1 = xy[loop[i]], p2 = xy[loop[(i + 1) % n]];
+      const Point d1 = p0 - p1, d2 = p2 - p1;
+      const double ang = std::atan2(cross(d1, d2), dot(d1, d2));
+      const double alpha = 2 * std::numbers::pi - (ang > 0 ? ang : ang + 2 * std::numbers::pi);
+      const int ideal = std::max(1, static_cast<int>(std::lround(alpha / (std::numbers::pi / 2))));
+      if (valence[loop[i]] != ideal) {
+        ++out.singularities_boundary;
+        out.singular_vertices.push_back({loop[i], valence[loop[i]], true});
+      }
+    }
+  }
+  for (std::size_t v = 0; v < xy.size(); ++v)
+    if (!on_boundary[v] && valence[v] != 0 && valence[v] != 4) {
+      ++out.singularities;
+      out.singular_vertices.push_back({static_cast<std::int64_t>(v), valence[v], false});
+    }
+  std::sort(out.singular_vertices.begin(), out.singular_vertices.end(),
+            [](const SingularVertex& a, const SingularVertex& b) { return a.vertex < b.vertex; });
+
+  if (region) {
+    out.has_region = true;
+    Region shifted = *region;
+    for (auto& p : shifted.points) p = p - origin;
+    out.region_area = region_area(shifted);
+    out.area_rel_diff = std::abs(out.mesh_area - out.region_area) / std::abs(out.region_area);
+    if (!(out.area_rel_diff <= area_rtol))
+      problem(fmt::format("the mesh area differs from the region area by {:.3g} (relative)",
+                          out.area_rel_diff));
+    if (out.n_boundary_loops != region->n_rings())
+      problem(fmt::format("{} boundary loops for {} region rings", out.n_boundary_loops,
+                          region->n_rings()));
+    const Box box = region_bounds(shifted);
+    const double tol = 1e-7 * std::hypot(box.width(), box.height());
+    BoundaryDistance distance_to(shifted);
+    for (std::size_t v = 0; v < xy.size(); ++v)
+      if (on_boundary[v] && !distance_to.within(xy[v], tol)) ++out.boundary_vertices_off_region;
+    if (out.boundary_vertices_off_region)
+      problem(fmt::format("{} boundary vertices are off the region boundary",
+                          out.boundary_vertices_off_region));
+  }
+  out.valid = out.problems.empty();
+  return out;
 }
 
 }  // namespace paraquad

@@ -30,8 +30,15 @@ struct Region {
   std::vector<std::int64_t> ring_start;    ///< n_rings + 1 offsets into points
   std::vector<std::uint8_t> ring_is_hole;  ///< 1 for a hole, 0 for an outer ring
   std::vector<RingSource> ring_source;     ///< per ring
+  /// Per ring, the innermost ring that contains it (-1 for none): a hole's parent is its
+  /// outer ring, an island in a lake has that lake (a hole) as parent. Set by validation.
+  std::vector<std::int64_t> ring_parent;
   std::string source;                      ///< the file name or builtin:NAME as given
   std::string crs;                         ///< e.g. "EPSG:6372", or "" for model units
+  /// True when the input did not say which rings are holes (Triangle .poly): validation
+  /// then assigns roles by nesting depth (even: outer, odd: hole).
+  bool ring_roles_from_nesting = false;
+  std::vector<Point> hole_points;          ///< Triangle .poly hole points (cross-checked)
 
   std::int64_t n_rings() const { return static_cast<std::int64_t>(ring_start.size()) - 1; }
   std::int64_t n_points() const { return static_cast<std::int64_t>(points.size()); }
@@ -57,6 +64,10 @@ double region_area(const Region& region);
 /// Total boundary length and the mean length of a boundary segment.
 double region_perimeter(const Region& region);
 double mean_segment_length(const Region& region);
+
+/// A point strictly inside hole ring `h` and outside every ring whose parent is h (a point
+/// for Triangle's hole list). Requires a validated region.
+Point point_inside_hole(const Region& region, std::int64_t h);
 
 /// Bounding box of every point.
 Box region_bounds(const Region& region);

@@ -1,0 +1,36 @@
+// paraquad CLI — the subcommands. Each returns the process exit status (SPEC §3) and
+// throws InputError / InternalError for main() to turn into a message and a status.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/context.hpp"
+#include "options.hpp"
+#include "progress.hpp"
+#include "quadmesh/quality.hpp"
+#include "region/region.hpp"
+
+namespace paraquad::cli {
+
+/// What every command shares: the stage context, the progress display, the notes the
+/// stages left (printed on stderr, and kept in the report).
+struct Session {
+  Context ctx;
+  ProgressDisplay progress;
+  std::vector<std::string> notes;
+  Session();
+};
+
+int run_info(const Options& options, Session& session);
+int run_quality(const Options& options, Session& session);
+
+/// The report's "input" block for a validated region.
+nlohmann::json input_json(const Region& region);
+/// The report's "mesh" block (SPEC §4 keys, then validity).
+nlohmann::json mesh_json(const MeshQuality& quality);
+/// Writes the report atomically (or to stdout for "-").
+void write_report(const std::string& path, const nlohmann::json& report);
+
+}  // namespace paraquad::cli

@@ -1,0 +1,107 @@
+#include "options.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace paraquad::cli {
+
+namespace {
+
+/// A table row bound to one field of Options.
+template <class T>
+OptionSpec row(T Options::*field, std::string flags, std::string value_name, std::string help,
+               std::string default_text, std::vector<std::string> commands,
+               std::string report_key = "", bool positional = false) {
+  OptionSpec spec{std::move(flags), std::move(value_name), std::move(help),
+                  std::move(default_text), std::move(commands), std::move(report_key),
+                  positional, nullptr, nullptr};
+  spec.add = [field](CLI::App& app, Options& o, const OptionSpec& s) -> CLI::Option* {
+    if constexpr (std::is_same_v<T, bool>) {
+      return app.add_flag(s.flags, o.*field, s.help);
+    } else {
+      auto* opt = app.add_option(s.flags, o.*field, s.help);
+      if (!s.value_name.empty()) opt->type_name(s.value_name);
+      return opt;
+    }
+  };
+  spec.value = [field](const Options& o) { return nlohmann::json(o.*field); };
+  return spec;
+}
+
+}  // namespace
+
+const std::vector<OptionSpec>& option_table() {
+  static const std::vector<OptionSpec> table = [] {
+    std::vector<OptionSpec> t;
+    t.push_back(row(&Options::input, "INPUT", "INPUT",
+                    "The region: a vector file GDAL reads (GeoJSON, Shapefile, GeoPackage, KML, "
+                    "...), a Triangle .poly, or builtin:key[:N] / builtin:pipe[:N].",
+                    "", {"info"}, "", true));
+    t.push_back(row(&Options::input, "MESH", "MESH",
+                    "A quad mesh: Gmsh MSH 4.1 or 2.2, ASCII or binary.", "", {"quality"}, "",
+                    true));
+    t.push_back(row(&Options::output, "-o,--output", "FILE",
+                    "Write the validated, normalised region (.geojson or .poly).", "", {"info"}));
+    t.push_back(row(&Options::region, "--region", "INPUT",
+                    "Check the mesh against this region (boundary on it, one loop per ring, "
+                    "same area).",
+                    "", {"quality"}, "region"));
+    t.push_back(row(&Options::layer, "--layer", "NAME",
+                    "The OGR layer to read (default: the first).", "", {"info", "quality"},
+                    "layer"));
+    t.push_back(row(&Options::crs, "--crs", "CRS",
+                    "Project the input to this CRS (e.g. EPSG:32615) instead of the automatic "
+                    "local equal-area one used for lon/lat input.",
+                    "", {"info", "quality"}, "crs"));
+    t.push_back(row(&Options::report, "--report", "R.json",
+                    "Write the JSON report (SPEC §4) instead of the summary on stdout.", "",
+                    {"info", "quality"}));
+    t.push_back(row(&Options::picture, "--picture", "FILE",
+                    "Draw a picture: .png, .svg or .pdf.", "", {"info", "quality"}));
+    t.push_back(row(&Options::picture_size, "--picture-size", "PX",
+                    "Long side of the picture in pixels.", "1600", {"info", "quality"}));
+    return t;
+  }();
+  return table;
+}
+
+void add_options(CLI::App& app, const std::string& command, Options& options) {
+  for (const auto& spec : option_table()) {
+    if (std::find(spec.commands.begin(), spec.commands.end(), command) == spec.commands.end())
+      continue;
+    auto* opt = spec.add(app, options, spec);
+    if (spec.positional) opt->required();
+  }
+}
+
+nlohmann::json params_json(const std::string& command, const Options& options) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& spec : option_table())
+    if (!spec.report_key.empty() &&
+        std::find(spec.commands.begin(), spec.commands.end(), command) != spec.commands.end())
+      params[spec.report_key] = spec.value(options);
+  return params;
+}
+
+std::string options_markdown() {
+  std::string out =
+      "# paraquad options\n\n"
+      "Generated from the options table (`app/options.cpp`) by `paraquad --options-markdown`;\n"
+      "a test keeps this file and the table in step.\n\n"
+      "| option | value | commands | default | report key | meaning |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const auto& s : option_table()) {
+    std::string commands;
+    for (const auto& c : s.commands) commands += (commands.empty() ? "" : ", ") + c;
+    std::string flags = s.flags;
+    std::replace(flags.begin(), flags.end(), ',', ' ');
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", flags,
+                       s.positional ? "" : s.value_name, commands,
+                       s.default_text.empty() ? "" : "`" + s.default_text + "`",
+                       s.report_key.empty() ? "" : "`" + s.report_key + "`", s.help);
+  }
+  return out;
+}
+
+}  // namespace paraquad::cli

@@ -1,0 +1,50 @@
+// paraquad CLI — the one options table. It registers every option with CLI11, fills the
+// report's "params" block, and prints the options reference (docs/OPTIONS.md).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace paraquad::cli {
+
+/// Every option's value, whatever the command.
+struct Options {
+  std::string input;
+  std::string output;
+  std::string report;
+  std::string picture;
+  int picture_size = 1600;
+  std::string layer;
+  std::string crs;
+  std::string region;
+};
+
+/// One row of the table.
+struct OptionSpec {
+  std::string flags;                  ///< CLI11 flag names, e.g. "-o,--output"
+  std::string value_name;             ///< "FILE", or "" for a flag
+  std::string help;                   ///< one sentence
+  std::string default_text;           ///< "" when there is no default
+  std::vector<std::string> commands;  ///< the subcommands that take it
+  std::string report_key;             ///< key in the report's params, or "" if not reported
+  bool positional = false;
+  std::function<CLI::Option*(CLI::App&, Options&, const OptionSpec&)> add;
+  std::function<nlohmann::json(const Options&)> value;
+};
+
+/// The table, in the order --help lists the options.
+const std::vector<OptionSpec>& option_table();
+
+/// Registers the table's options that `command` takes on `app`.
+void add_options(CLI::App& app, const std::string& command, Options& options);
+
+/// The report's "params" block for `command`: every reported option it takes.
+nlohmann::json params_json(const std::string& command, const Options& options);
+
+/// The options reference in Markdown (the content of docs/OPTIONS.md).
+std::string options_markdown();
+
+}  // namespace paraquad::cli

@@ -1,0 +1,178 @@
+#include "render/canvas.hpp"
+
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace paraquad::render_detail {
+
+Format format_for(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".png") return Format::png;
+  if (ext == ".svg") return Format::svg;
+  if (ext == ".pdf") return Format::pdf;
+  throw InputError(fmt::format("{}: unknown picture format '{}': use .png, .svg or .pdf",
+                               path.string(), ext));
+}
+
+Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_legend) {
+  const int L = options.long_side_px;
+  // 16384 keeps the whole picture (legend and margins included) inside Cairo's 32767
+  // pixel limit for image surfaces, and its buffer within a few gigabytes.
+  if (L < 16 || L > 16384)
+    throw InputError(fmt::format("picture size {} px: the long side must be between 16 and 16384", L));
+  Box b = bounds;
+  if (b.empty()) b = Box{0, 0, 1, 1};
+  if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) ||
+      !std::isfinite(b.ymax))
+    throw InputError("cannot draw: the coordinates are not all finite");
+  double w = b.width(), h = b.height();
+  if (w <= 0 && h <= 0) {  // a single point: show a unit square around it
+    b = Box{b.xmin - 0.5, b.ymin - 0.5, b.xmax + 0.5, b.ymax + 0.5};
+    w = h = 1;
+  }
+  Layout lay;
+  lay.scale = L / std::max(w, h);
+  lay.x0 = b.xmin;
+  lay.y1 = b.ymax;
+  lay.margin = std::max(4, static_cast<int>(std::lround(0.02 * L)));
+  lay.font = std::max(8.0, 0.0125 * L);
+  lay.draw_w = w >= h ? L : std::max(1, static_cast<int>(std::ceil(w * lay.scale - 1e-9)));
+  lay.draw_h = h >= w ? L : std::max(1, static_cast<int>(std::ceil(h * lay.scale - 1e-9)));
+  lay.legend_w = with_legend ? static_cast<int>(std::lround(8.5 * lay.font)) : 0;
+  lay.body_h = with_legend ? std::max(lay.draw_h, static_cast<int>(std::lround(16 * lay.font)))
+                           : lay.draw_h;
+  lay.caption_h = options.caption.empty() ? 0 : static_cast<int>(std::lround(2 * lay.font));
+  lay.width = 2 * lay.margin + lay.draw_w + lay.legend_w;
+  lay.height = 2 * lay.margin + lay.body_h + lay.caption_h;
+  return lay;
+}
+
+void check_cairo(cairo_status_t status, const std::filesystem::path& path, const char* what) {
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw InternalError(fmt::format("{}: cannot {}: cairo: {}", path.string(), what,
+                                    cairo_status_to_string(status)));
+}
+
+namespace {
+
+/// Owns a surface and its context, so that every exit path releases them.
+struct Surface {
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = nullptr;
+  Surface() = default;
+  Surface(const Surface&) = delete;
+  Surface& operator=(const Surface&) = delete;
+  ~Surface() {
+    if (cr) cairo_destroy(cr);
+    if (surface) cairo_surface_destroy(surface);
+  }
+};
+
+}  // namespace
+
+void render_to_file(const std::filesystem::path& path, const Layout& layout,
+                    const std::function<void(cairo_t*, Format)>& draw) {
+  const Format format = format_for(path);  // before anything touches the disk
+  write_path_atomically(path, [&](const std::filesystem::path& tmp) {
+    Surface s;
+    switch (format) {
+      case Format::png:
+        s.surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layout.width, layout.height);
+        break;
+      case Format::svg:
+        s.surface = cairo_svg_surface_create(tmp.c_str(), layout.width, layout.height);
+        break;
+      case Format::pdf:
+        s.surface = cairo_pdf_surface_create(tmp.c_str(), layout.width, layout.height);
+        break;
+    }
+    // Vector surfaces open their file here: a missing directory shows up now.
+    check_cairo(cairo_surface_status(s.surface), path, "create the picture");
+    s.cr = cairo_create(s.surface);
+    check_cairo(cairo_status(s.cr), path, "create the picture");
+    set_colour(s.cr, kBackground);
+    cairo_paint(s.cr);
+    draw(s.cr, format);
+    check_cairo(cairo_status(s.cr), path, "draw the picture");
+    cairo_destroy(s.cr);
+    s.cr = nullptr;
+    if (format == Format::png) {
+      check_cairo(cairo_surface_write_to_png(s.surface, tmp.c_str()), path, "write the PNG");
+    } else {
+      cairo_surface_finish(s.surface);  // flushes and closes the file
+      check_cairo(cairo_surface_status(s.surface), path, "write the picture");
+    }
+  });
+}
+
+void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption) {
+  if (caption.empty()) return;
+  cairo_save(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  double size = layout.font;
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, caption.c_str(), &ext);
+  const double room = layout.width - 2.0 * layout.margin;
+  if (ext.x_advance > room && ext.x_advance > 0) {
+    size *= room / ext.x_advance;
+    cairo_set_font_size(cr, size);
+  }
+  set_colour(cr, Rgb{0, 0, 0});
+  cairo_move_to(cr, layout.margin, layout.margin + layout.body_h + 1.4 * layout.font);
+  cairo_show_text(cr, caption.c_str());
+  cairo_restore(cr);
+}
+
+void PolylinePath::start(Point p) {
+  if (open_) end();
+  cairo_move_to(cr_, p.x, p.y);
+  last_out_ = last_in_ = p;
+  open_ = true;
+  pending_ = any_segment_ = false;
+}
+
+void PolylinePath::to(Point p, bool keep) {
+  last_in_ = p;
+  const double dx = p.x - last_out_.x, dy = p.y - last_out_.y;
+  if (keep || dx * dx + dy * dy >= min_step2_) {
+    cairo_line_to(cr_, p.x, p.y);
+    last_out_ = p;
+    pending_ = false;
+    any_segment_ = true;
+  } else {
+    pending_ = true;
+  }
+}
+
+void PolylinePath::close() {
+  if (!open_) return;
+  // The skipped tail lies within min_step of the last kept vertex: closing from there
+  // looks the same.
+  if (any_segment_) {
+    cairo_close_path(cr_);
+  } else {
+    // Left open on purpose: a closed zero-length path draws nothing, an open one is
+    // capped, and a round cap makes the collapsed ring a dot.
+    cairo_line_to(cr_, last_out_.x, last_out_.y);
+  }
+  open_ = false;
+}
+
+void PolylinePath::end() {
+  if (!open_) return;
+  if (pending_ || !any_segment_) cairo_line_to(cr_, last_in_.x, last_in_.y);
+  open_ = false;
+}
+
+}  // namespace paraquad::render_detail

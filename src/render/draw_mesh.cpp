@@ -1,0 +1,453 @@
+// draw_mesh: quads coloured by scaled Jacobian, fast enough for 10^7 quads.
+//
+// Cairo costs about a microsecond per filled path whatever its size, so 10^7 sub-pixel
+// quads through Cairo would take tens of seconds and draw nothing one could see. Quads are
+// therefore split by their size on screen (the longer side of their device bounding box):
+//   * below kRasterBelow (1.5 px) a quad is rasterised by hand into a per-pixel buffer of
+//     colour keys (render/colormap.hpp): it marks every pixel whose centre it contains, or,
+//     when it contains none (it is much smaller than a pixel), the pixel holding its
+//     centroid. A pixel shows the MINIMUM SJ of the quads that marked it — not the mean:
+//     one inverted quad among a hundred good ones in a pixel stays visible, which is what
+//     a quality picture is for. The buffer becomes one image drawn with
+//     cairo_set_source_surface, embedded as a single raster in SVG/PDF so that these stay
+//     small.
+//   * larger quads go through Cairo paths, one path per colour level (257 fills, not
+//     one per quad). Quads up to kEdgesAbove (6 px) are filled without antialiasing:
+//     antialiased neighbours would each leave a partial pixel on their shared edge and the
+//     white background would show through as seams. Larger quads are filled antialiased
+//     and outlined in dark grey, which covers those seams.
+// Then the boundary, the singular vertices, the colour bar and the caption.
+#include <cairo.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+#include <vector>
+
+#include "core/error.hpp"
+#include "render/canvas.hpp"
+#include "render/colormap.hpp"
+#include "render/render.hpp"
+
+namespace paraquad {
+
+using namespace render_detail;
+
+namespace {
+
+constexpr double kRasterBelow = 1.5;  ///< device px: smaller quads are rasterised by hand
+constexpr double kEdgesAbove = 6.0;   ///< device px: larger quads get their edges drawn
+constexpr std::uint16_t kNoQuad = std::numeric_limits<std::uint16_t>::max();
+
+/// A quad in drawing-area device coordinates (origin at the drawing's top-left corner).
+struct DeviceQuad {
+  std::array<Point, 4> p;
+  double xmin, xmax, ymin, ymax;
+  double size() const { return std::max(xmax - xmin, ymax - ymin); }
+};
+
+/// Pixel keys of the drawing area, each the minimum key of the quads that marked it.
+struct KeyRaster {
+  int w = 0, h = 0;
+  std::vector<std::uint16_t> keys;
+  bool used = false;
+
+  KeyRaster(int w_, int h_) : w(w_), h(h_), keys(static_cast<std::size_t>(w_) * h_, kNoQuad) {}
+
+  void mark(int ix, int iy, std::uint16_t key) {
+    auto& k = keys[static_cast<std::size_t>(iy) * w + ix];
+    if (key < k) k = key;
+  }
+
+  /// Marks the pixels whose centres lie inside q (crossing-number test: its half-open
+  /// rule gives a centre on a shared edge to exactly one of the two quads), or q's
+  /// centroid pixel when there are none.
+  void add(const DeviceQuad& q, std::uint16_t key) {
+    used = true;
+    const int ix0 = std::max(0, static_cast<int>(std::ceil(q.xmin - 0.5)));
+    const int ix1 = std::min(w - 1, static_cast<int>(std::floor(q.xmax - 0.5)));
+    const int iy0 = std::max(0, static_cast<int>(std::ceil(q.ymin - 0.5)));
+    const int iy1 = std::min(h - 1, static_cast<int>(std::floor(q.ymax - 0.5)));
+    bool hit = false;
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const double cy = iy + 0.5;
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const double cx = ix + 0.5;
+        bool in = false;
+        for (int i = 0, j = 3; i < 4; j = i++) {
+          const Point a = q.p[i], b = q.p[j];
+          if ((a.y > cy) != (b.y > cy) && cx < (b.x - a.x) * (cy - a.y) / (b.y - a.y) + a.x)
+            in = !in;
+        }
+        if (in) {
+          mark(ix, iy, key);
+          hit = true;
+        }
+      }
+    }
+    if (!hit) {
+      const double cx = 0.25 * (q.p[0].x + q.p[1].x + q.p[2].x + q.p[3].x);
+      const double cy = 0.25 * (q.p[0].y + q.p[1].y + q.p[2].y + q.p[3].y);
+      mark(std::clamp(static_cast<int>(std::floor(cx)), 0, w - 1),
+           std::clamp(static_cast<int>(std::floor(cy)), 0, h - 1), key);
+    }
+  }
+};
+
+/// The edges used by exactly one quad (the boundary, when the mesh does not list it),
+/// found by bucketing each edge under its smaller vertex: O(quads) time and 4 ids per quad
+/// of memory, with 32-bit ids when the vertex count allows, instead of a hash set of edges
+/// that would be several times slower and larger at 10^7 quads.
+template <class Id>
+std::vector<std::array<std::int64_t, 2>> single_use_edges_as(const QuadMesh& mesh) {
+  const std::size_t nv = mesh.coords.size();
+  std::vector<std::int64_t> start(nv + 1, 0);
+  for (const auto& q : mesh.quads)
+    for (int k = 0; k < 4; ++k) ++start[std::min(q[k], q[(k + 1) % 4]) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<Id> other(static_cast<std::size_t>(start[nv]));
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (const auto& q : mesh.quads)
+      for (int k = 0; k < 4; ++k) {
+        const auto a = q[k], b = q[(k + 1) % 4];
+        other[fill[std::min(a, b)]++] = static_cast<Id>(std::max(a, b));
+      }
+  }
+  std::vector<std::array<std::int64_t, 2>> edges;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto b = other.begin() + start[v], e = other.begin() + start[v + 1];
+    std::sort(b, e);
+    for (auto it = b; it != e;) {
+      auto next = it + 1;
+      while (next != e && *next == *it) ++next;
+      if (next - it == 1) edges.push_back({static_cast<std::int64_t>(v), static_cast<std::int64_t>(*it)});
+      it = next;
+    }
+  }
+  return edges;
+}
+
+std::vector<std::array<std::int64_t, 2>> single_use_edges(const QuadMesh& mesh) {
+  return mesh.coords.size() < (std::size_t{1} << 32) ? single_use_edges_as<std::uint32_t>(mesh)
+                                                     : single_use_edges_as<std::int64_t>(mesh);
+}
+
+enum class DotKind { fewer, more, other };
+
+struct Dot {
+  Point at;
+  DotKind kind;
+  bool boundary;
+};
+
+/// Classifies the singular vertices. Interior: valence < 4 is "fewer", > 4 "more". On the
+/// boundary the regular valence depends on the boundary angle (1 at a 90° corner, 2 on a
+/// straight side, 3 at a 270° corner), so it is max(1, round(angle / 90°)) with the angle
+/// summed over the vertex's quad corners; only the listed vertices are measured.
+std::vector<Dot> classify_singular(const QuadMesh& mesh, const MeshQuality& quality,
+                                   const Layout& lay) {
+  std::vector<Dot> dots;
+  std::unordered_map<std::int64_t, double> angle;  // boundary singular vertex → angle
+  for (const auto& s : quality.singular_vertices)
+    if (s.on_boundary && s.vertex >= 0 && s.vertex < mesh.n_vertices()) angle[s.vertex] = 0.0;
+  if (!angle.empty()) {
+    std::vector<std::uint8_t> wanted(mesh.coords.size(), 0);
+    for (const auto& [v, a] : angle) wanted[v] = 1;
+    for (const auto& q : mesh.quads)
+      for (int k = 0; k < 4; ++k) {
+        if (!wanted[q[k]]) continue;
+        const Point v = mesh.coords[q[k]];
+        const Point e1 = mesh.coords[q[(k + 1) % 4]] - v, e2 = mesh.coords[q[(k + 3) % 4]] - v;
+        // Unsigned, so that a clockwise mesh measures the same.
+        angle[q[k]] += std::atan2(std::fabs(cross(e1, e2)), dot(e1, e2));
+      }
+  }
+  for (const auto& s : quality.singular_vertices) {
+    if (s.vertex < 0 || s.vertex >= mesh.n_vertices()) continue;
+    int regular = 4;
+    if (s.on_boundary)
+      regular = std::max(1, static_cast<int>(std::lround(angle[s.vertex] / (std::numbers::pi / 2))));
+    const DotKind kind = s.valence < regular   ? DotKind::fewer
+                         : s.valence > regular ? DotKind::more
+                                               : DotKind::other;
+    dots.push_back({lay.to_device(mesh.coords[s.vertex]), kind, s.on_boundary});
+  }
+  return dots;
+}
+
+Rgb dot_colour(DotKind kind) {
+  switch (kind) {
+    case DotKind::fewer: return kFewerQuadsColour;
+    case DotKind::more: return kMoreQuadsColour;
+    case DotKind::other: break;
+  }
+  return Rgb{90, 90, 90};
+}
+
+/// Filled dots for interior singularities, rings for boundary ones; one path per colour
+/// and style, because 10^5 singular vertices are not rare in a large unstructured mesh.
+void draw_dots(cairo_t* cr, const std::vector<Dot>& dots, double radius) {
+  for (DotKind kind : {DotKind::fewer, DotKind::more, DotKind::other})
+    for (bool boundary : {false, true}) {
+      cairo_new_path(cr);
+      bool any = false;
+      for (const auto& d : dots)
+        if (d.kind == kind && d.boundary == boundary) {
+          cairo_new_sub_path(cr);
+          cairo_arc(cr, d.at.x, d.at.y, boundary ? radius * 0.8 : radius, 0, 2 * std::numbers::pi);
+          any = true;
+        }
+      if (!any) continue;
+      set_colour(cr, dot_colour(kind));
+      if (boundary) {
+        cairo_set_line_width(cr, radius * 0.45);
+        cairo_stroke(cr);
+      } else {
+        cairo_fill(cr);
+      }
+    }
+}
+
+/// The colour bar (ticks 0, 0.25, 0.5, 0.75, 1, titled "scaled Jacobian") and a key for
+/// the inverted colour and the dots, in the legend band.
+void draw_legend(cairo_t* cr, const Layout& lay, double dot_radius) {
+  const double f = lay.font;
+  const double bar_x = lay.legend_x() + f, bar_w = 1.2 * f;
+  const double bar_top = lay.margin + 0.6 * f;
+  const double bar_bot = lay.margin + lay.body_h - 7.0 * f;
+  const double bar_h = bar_bot - bar_top;
+  cairo_save(cr);
+  // A gradient through the 256 levels rather than 256 rectangles: no seams, and a vector
+  // gradient in SVG/PDF.
+  cairo_pattern_t* grad = cairo_pattern_create_linear(0, bar_bot, 0, bar_top);
+  for (int i = 0; i < 256; ++i) {
+    const Rgb c = kViridis[i];
+    cairo_pattern_add_color_stop_rgb(grad, i / 255.0, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+  }
+  cairo_rectangle(cr, bar_x, bar_top, bar_w, bar_h);
+  cairo_set_source(cr, grad);
+  cairo_fill_preserve(cr);
+  cairo_pattern_destroy(grad);
+  set_colour(cr, Rgb{0, 0, 0});
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 0.8 * f);
+  double label_w = 0;
+  const struct {
+    double value;
+    const char* label;
+  } ticks[] = {{0.0, "0"}, {0.25, "0.25"}, {0.5, "0.5"}, {0.75, "0.75"}, {1.0, "1"}};
+  for (const auto& [v, label] : ticks) {
+    const double y = bar_bot - v * bar_h;
+    cairo_move_to(cr, bar_x + bar_w, y);
+    cairo_line_to(cr, bar_x + bar_w + 0.4 * f, y);
+    cairo_stroke(cr);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, label, &ext);
+    label_w = std::max(label_w, ext.x_advance);
+    cairo_move_to(cr, bar_x + bar_w + 0.6 * f, y + 0.3 * f);
+    cairo_show_text(cr, label);
+  }
+  {
+    const char* title = "scaled Jacobian";
+    cairo_set_font_size(cr, 0.9 * f);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, title, &ext);
+    cairo_save(cr);
+    cairo_move_to(cr, bar_x + bar_w + 0.6 * f + label_w + 0.5 * f + 0.75 * 0.9 * f,
+                  bar_top + 0.5 * (bar_h + ext.x_advance));
+    cairo_rotate(cr, -std::numbers::pi / 2);
+    cairo_show_text(cr, title);
+    cairo_restore(cr);
+  }
+
+  // The key: inverted swatch, then the dots.
+  cairo_set_font_size(cr, 0.7 * f);
+  const double key_x = bar_x, text_x = bar_x + 1.4 * f;
+  double y = bar_bot + 1.5 * f;
+  cairo_rectangle(cr, key_x, y - 0.75 * f, 0.9 * f, 0.9 * f);
+  set_colour(cr, kInvertedColour);
+  cairo_fill(cr);
+  set_colour(cr, Rgb{0, 0, 0});
+  cairo_move_to(cr, text_x, y);
+  cairo_show_text(cr, "\u2264 0 inverted");
+  const struct {
+    DotKind kind;
+    bool boundary;
+    const char* text;
+  } items[] = {{DotKind::fewer, false, "valence < 4"},
+               {DotKind::more, false, "valence > 4"},
+               {DotKind::other, true, "on boundary"}};
+  for (const auto& item : items) {
+    y += 1.4 * f;
+    const std::vector<Dot> one{{Point{key_x + 0.45 * f, y - 0.3 * f}, item.kind, item.boundary}};
+    draw_dots(cr, one, dot_radius);
+    set_colour(cr, Rgb{0, 0, 0});
+    cairo_move_to(cr, text_x, y);
+    cairo_show_text(cr, item.text);
+  }
+  cairo_restore(cr);
+}
+
+}  // namespace
+
+void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
+               const std::filesystem::path& path, const PictureOptions& options) {
+  format_for(path);  // a bad extension fails before any work
+  if (quality.quad_sj.size() != mesh.quads.size())
+    throw InternalError(fmt::format("{}: the quality figures ({} quads) do not match the mesh ({} quads)",
+                                    path.string(), quality.quad_sj.size(), mesh.quads.size()));
+  const std::int64_t nv = mesh.n_vertices();
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+    for (auto v : mesh.quads[q])
+      if (v < 0 || v >= nv)
+        throw InputError(fmt::format("cannot draw {}: quad {} uses vertex {}, the mesh has {} vertices",
+                                     path.string(), q, v, nv));
+  Box bounds;
+  for (const auto& p : mesh.coords) bounds.add(p);
+  const Layout lay = make_layout(bounds, options, /*with_legend=*/true);
+
+  render_to_file(path, lay, [&](cairo_t* cr, Format) {
+    const double m = lay.margin;
+    auto device = [&](std::int64_t v) {
+      const Point p = mesh.coords[v];
+      return Point{(p.x - lay.x0) * lay.scale, (lay.y1 - p.y) * lay.scale};
+    };
+    auto device_quad = [&](const std::array<std::int64_t, 4>& q) {
+      DeviceQuad d;
+      for (int k = 0; k < 4; ++k) d.p[k] = device(q[k]);
+      d.xmin = std::min(std::min(d.p[0].x, d.p[1].x), std::min(d.p[2].x, d.p[3].x));
+      d.xmax = std::max(std::max(d.p[0].x, d.p[1].x), std::max(d.p[2].x, d.p[3].x));
+      d.ymin = std::min(std::min(d.p[0].y, d.p[1].y), std::min(d.p[2].y, d.p[3].y));
+      d.ymax = std::max(std::max(d.p[0].y, d.p[1].y), std::max(d.p[2].y, d.p[3].y));
+      return d;
+    };
+
+    // 1. Split the quads by size; rasterise the small ones.
+    KeyRaster raster(lay.draw_w, lay.draw_h);
+    std::array<std::vector<std::int64_t>, kSjKeys> crisp, smooth;  // per colour key
+    std::vector<std::int64_t> edged;
+    for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
+      const DeviceQuad d = device_quad(mesh.quads[q]);
+      const auto key = static_cast<std::uint16_t>(sj_key(quality.quad_sj[q]));
+      const double size = d.size();
+      if (size < kRasterBelow) {
+        raster.add(d, key);
+      } else if (size <= kEdgesAbove) {
+        crisp[key].push_back(static_cast<std::int64_t>(q));
+      } else {
+        smooth[key].push_back(static_cast<std::int64_t>(q));
+        edged.push_back(static_cast<std::int64_t>(q));
+      }
+    }
+
+    // 2. The raster, as one image.
+    if (raster.used) {
+      cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, lay.draw_w, lay.draw_h);
+      if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+        const auto st = cairo_surface_status(img);
+        cairo_surface_destroy(img);
+        check_cairo(st, path, "allocate the raster of small quads");
+      }
+      std::array<std::uint32_t, kSjKeys> argb;  // Cairo ARGB32: native-endian, premultiplied
+      for (int k = 0; k < kSjKeys; ++k) {
+        const Rgb c = key_colour(k);
+        argb[k] = 0xFF000000u | (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b;
+      }
+      cairo_surface_flush(img);
+      unsigned char* data = cairo_image_surface_get_data(img);
+      const int stride = cairo_image_surface_get_stride(img);
+      for (int iy = 0; iy < lay.draw_h; ++iy) {
+        auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(iy) * stride);
+        const std::uint16_t* keys = raster.keys.data() + static_cast<std::size_t>(iy) * lay.draw_w;
+        for (int ix = 0; ix < lay.draw_w; ++ix) row[ix] = keys[ix] == kNoQuad ? 0u : argb[keys[ix]];
+      }
+      cairo_surface_mark_dirty(img);
+      cairo_save(cr);
+      cairo_set_source_surface(cr, img, m, m);
+      // Nearest: a pixel stands for the worst quad in it; blurring would hide it again.
+      cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+      cairo_paint(cr);
+      cairo_restore(cr);
+      cairo_surface_destroy(img);  // the vector surfaces keep their own reference
+    }
+    raster.keys = {};
+
+    // 3. The larger quads, one path per colour.
+    auto fill_bins = [&](const std::array<std::vector<std::int64_t>, kSjKeys>& bins) {
+      for (int key = 0; key < kSjKeys; ++key) {
+        if (bins[key].empty()) continue;
+        set_colour(cr, key_colour(key));
+        cairo_new_path(cr);
+        for (const auto q : bins[key]) {
+          const DeviceQuad d = device_quad(mesh.quads[q]);
+          cairo_move_to(cr, m + d.p[0].x, m + d.p[0].y);
+          for (int k = 1; k < 4; ++k) cairo_line_to(cr, m + d.p[k].x, m + d.p[k].y);
+          cairo_close_path(cr);
+          // Inverted quads may overlap each other with opposite orientations, which
+          // would cancel out in a shared path: fill them one by one.
+          if (key == kInvertedKey) cairo_fill(cr);
+        }
+        cairo_fill(cr);
+      }
+    };
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+    fill_bins(crisp);
+    cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+    fill_bins(smooth);
+
+    // 4. Edges of the quads big enough for them to be seen.
+    if (!edged.empty()) {
+      cairo_new_path(cr);
+      for (const auto q : edged) {
+        const DeviceQuad d = device_quad(mesh.quads[q]);
+        cairo_move_to(cr, m + d.p[0].x, m + d.p[0].y);
+        for (int k = 1; k < 4; ++k) cairo_line_to(cr, m + d.p[k].x, m + d.p[k].y);
+        cairo_close_path(cr);
+      }
+      set_colour(cr, Rgb{64, 64, 64});
+      cairo_set_line_width(cr, 0.75);
+      cairo_set_line_join(cr, CAIRO_LINE_JOIN_BEVEL);
+      cairo_stroke(cr);
+    }
+
+    // 5. The boundary, chained into polylines where consecutive edges share a vertex (as
+    // the meshers list them, loop by loop) so that sub-pixel edges can be decimated.
+    {
+      const auto computed = mesh.boundary_edges.empty() ? single_use_edges(mesh)
+                                                        : std::vector<std::array<std::int64_t, 2>>{};
+      const auto& edges = mesh.boundary_edges.empty() ? computed : mesh.boundary_edges;
+      cairo_new_path(cr);
+      PolylinePath line(cr, 0.25);
+      std::int64_t last = -1;
+      for (const auto& e : edges) {
+        if (e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;
+        if (!line.open() || e[0] != last) line.start(lay.to_device(mesh.coords[e[0]]));
+        line.to(lay.to_device(mesh.coords[e[1]]));
+        last = e[1];
+      }
+      line.end();
+      set_colour(cr, Rgb{0, 0, 0});
+      cairo_set_line_width(cr, 1.25);
+      cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+      cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+      cairo_stroke(cr);
+    }
+
+    // 6. Singular vertices, legend, caption.
+    const double dot_radius = 0.2 * lay.font;
+    draw_dots(cr, classify_singular(mesh, quality, lay), dot_radius);
+    draw_legend(cr, lay, dot_radius);
+    draw_caption(cr, lay, options.caption);
+  });
+}
+
+}  // namespace paraquad

@@ -1,0 +1,2 @@
+paraquad_add_gtest(test_io SOURCES test_mesh_io.cpp
+  LIBS paraquad_io paraquad_quadmesh nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,0 +1,1 @@
+paraquad_add_gtest(test_builtin SOURCES test_builtin.cpp LIBS paraquad_region)
