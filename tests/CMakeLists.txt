@@ -11,8 +11,10 @@ function(paraquad_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     PARAQUAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    PARAQUAD_TESTS_ROOT="${PROJECT_SOURCE_DIR}/tests"
     PARAQUAD_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     PARAQUAD_BINARY="$<TARGET_FILE:paraquad>"
     PARAQUAD_PYTHON="${PARAQUAD_PYTHON}"

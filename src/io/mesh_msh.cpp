@@ -411,39 +411,56 @@ const ElementType* element_type(std::int64_t type) {
 
 constexpr int kLine = 1, kQuad = 3;
 
-/// Node tag -> 0-based vertex id: a table when the tags are dense (the usual case), a hash
-/// map when they are sparse enough that a table would waste memory.
+/// Node tag -> 0-based vertex id, ids in increasing tag order (not file order: Gmsh keeps
+/// node tags when it re-saves a mesh but may regroup the nodes by entity, so numbering by
+/// tag gives back the vertex numbering of the file that Gmsh read). A table when the tags
+/// are dense (the usual case), a binary search in the sorted tags when they are sparse.
 class NodeIndex {
  public:
-  /// Returns the tag of a duplicate, or 0 when the tags are unique.
-  std::uint64_t build(const std::vector<std::uint64_t>& tags) {
+  /// Numbers the nodes and reorders `coords` (given in file order) to match. Returns the
+  /// tag of a duplicate, or 0 when the tags are unique.
+  std::uint64_t build(const std::vector<std::uint64_t>& tags, std::vector<Point>& coords) {
     std::uint64_t max_tag = 0;
     for (auto t : tags) max_tag = std::max(max_tag, t);
     dense_ = max_tag <= 2 * tags.size() + 1024;
+    std::vector<Point> sorted(coords.size());
     if (dense_) {
       table_.assign(max_tag + 1, -1);
       for (std::size_t i = 0; i < tags.size(); ++i) {
         if (table_[tags[i]] >= 0) return tags[i];
         table_[tags[i]] = static_cast<std::int64_t>(i);
       }
+      std::int64_t next = 0;
+      for (auto& slot : table_)
+        if (slot >= 0) {
+          sorted[static_cast<std::size_t>(next)] = coords[static_cast<std::size_t>(slot)];
+          slot = next++;
+        }
     } else {
-      map_.reserve(tags.size());
-      for (std::size_t i = 0; i < tags.size(); ++i)
-        if (!map_.emplace(tags[i], static_cast<std::int64_t>(i)).second) return tags[i];
+      std::vector<std::size_t> order(tags.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::sort(order.begin(), order.end(), [&](auto a, auto b) { return tags[a] < tags[b]; });
+      sorted_tags_.resize(tags.size());
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        sorted_tags_[k] = tags[order[k]];
+        if (k > 0 && sorted_tags_[k] == sorted_tags_[k - 1]) return sorted_tags_[k];
+        sorted[k] = coords[order[k]];
+      }
     }
+    coords = std::move(sorted);
     return 0;
   }
   /// -1 when the tag is no node's.
   std::int64_t operator()(std::uint64_t tag) const {
     if (dense_) return tag < table_.size() ? table_[tag] : -1;
-    const auto it = map_.find(tag);
-    return it == map_.end() ? -1 : it->second;
+    const auto it = std::lower_bound(sorted_tags_.begin(), sorted_tags_.end(), tag);
+    return it == sorted_tags_.end() || *it != tag ? -1 : it - sorted_tags_.begin();
   }
 
  private:
   bool dense_ = true;
   std::vector<std::int64_t> table_;
-  std::unordered_map<std::uint64_t, std::int64_t> map_;
+  std::vector<std::uint64_t> sorted_tags_;
 };
 
 /// Recursive-descent reader over the whole file held in memory. Positions are byte offsets;
@@ -519,6 +536,12 @@ class MshReader {
   void skip_line() {
     const auto nl = data_.find('\n', pos_);
     pos_ = nl == std::string::npos ? data_.size() : nl + 1;
+  }
+  /// Where the next value starts, for error messages (in ASCII, past the whitespace so that
+  /// the line is the value's own).
+  std::size_t mark() {
+    if (!in_binary_) skip_space();
+    return pos_;
   }
   std::string_view token() {
     skip_space();
@@ -618,7 +641,7 @@ class MshReader {
 
   // --- sections ---
   void mesh_format() {
-    const std::size_t at = pos_;
+    const std::size_t at = mark();
     const auto version = token();
     double v = 0;
     std::from_chars(version.data(), version.data() + version.size(), v);
@@ -627,7 +650,6 @@ class MshReader {
     } else if (v >= 2 && v < 3) {
       v4_ = false;
     } else {
-      skip_space();
       fail_at(at, fmt::format("MSH version '{}' is not supported (4.1 and 2.x are)",
                               shorten(version)));
     }
@@ -655,7 +677,7 @@ class MshReader {
 
   void physical_names() {
     // Always ASCII, even in binary files. Names are not kept: tags identify boundaries.
-    const std::size_t at = pos_;
+    const std::size_t at = mark();
     const auto n = count(ascii_int<std::uint64_t>("number of physical names"), 6, at,
                          "number of physical names");
     for (std::uint64_t i = 0; i < n; ++i) {
@@ -675,14 +697,14 @@ class MshReader {
     in_binary_ = binary_;
     std::array<std::uint64_t, 4> n{};
     for (int d = 0; d < 4; ++d) {
-      const std::size_t at = pos_;
+      const std::size_t at = mark();
       n[d] = count_here(size("number of entities"), 4 + 24 + 8, at, "number of entities");
     }
     for (int d = 0; d < 4; ++d)
       for (std::uint64_t i = 0; i < n[d]; ++i) {
         const auto tag = int32("entity tag");
         for (int k = 0; k < (d == 0 ? 3 : 6); ++k) dbl("entity bounding box");
-        std::size_t at = pos_;
+        std::size_t at = mark();
         const auto n_phys = count_here(size("number of physical tags"), 4, at,
                                        "number of physical tags");
         for (std::uint64_t k = 0; k < n_phys; ++k) {
@@ -690,7 +712,7 @@ class MshReader {
           if (k == 0) physical_of_[{d, tag}] = p;
         }
         if (d > 0) {
-          at = pos_;
+          at = mark();
           const auto n_bound = count_here(size("number of bounding entities"), 4, at,
                                           "number of bounding entities");
           for (std::uint64_t k = 0; k < n_bound; ++k) int32("bounding entity tag");
@@ -710,9 +732,9 @@ class MshReader {
 
   void nodes4() {
     in_binary_ = binary_;
-    std::size_t at = pos_;
+    std::size_t at = mark();
     const auto n_blocks = count_here(size("number of node blocks"), 20, at, "number of node blocks");
-    at = pos_;
+    at = mark();
     const auto n_nodes = count_here(size("number of nodes"), 32, at, "number of nodes");
     size("min node tag");
     size("max node tag");
@@ -720,7 +742,7 @@ class MshReader {
     mesh_.coords.reserve(n_nodes);
     std::vector<std::uint64_t> block_tags;
     for (std::uint64_t b = 0; b < n_blocks; ++b) {
-      at = pos_;
+      at = mark();
       const auto dim = int32("entity dimension");
       int32("entity tag");
       const auto parametric = int32("parametric flag");
@@ -730,11 +752,11 @@ class MshReader {
       // All the block's tags come first, then all its coordinates.
       block_tags.resize(n);
       for (auto& t : block_tags) {
-        at = pos_;
+        at = mark();
         t = node_tag(size("node tag"), at);
       }
       for (const auto t : block_tags) {
-        at = pos_;
+        at = mark();
         const double x = dbl("x"), y = dbl("y");
         dbl("z");
         for (int k = 0; k < extra; ++k) dbl("parametric coordinate");
@@ -747,7 +769,7 @@ class MshReader {
   }
 
   void nodes2() {
-    std::size_t at = pos_;
+    std::size_t at = mark();
     const auto n = count(ascii_int<std::uint64_t>("number of nodes"), binary_ ? 28 : 8, at,
                          "number of nodes");
     if (binary_) skip_line();
@@ -755,7 +777,7 @@ class MshReader {
     node_tags_.reserve(n);
     mesh_.coords.reserve(n);
     for (std::uint64_t i = 0; i < n; ++i) {
-      at = pos_;
+      at = mark();
       std::uint64_t tag = 0;
       if (binary_) {
         const auto t = bin<std::int32_t>("node tag");
@@ -772,7 +794,7 @@ class MshReader {
 
   void finish_nodes(std::size_t section_at) {
     in_binary_ = false;
-    if (const auto dup = index_.build(node_tags_))
+    if (const auto dup = index_.build(node_tags_, mesh_.coords))
       fail_at(section_at, fmt::format("duplicate node tag {} in $Nodes", dup));
     node_tags_ = {};
     have_nodes_ = true;
@@ -801,7 +823,7 @@ class MshReader {
 
   void elements4() {
     in_binary_ = binary_;
-    std::size_t at = pos_;
+    std::size_t at = mark();
     const auto n_blocks = count_here(size("number of element blocks"), 20, at,
                                      "number of element blocks");
     size("number of elements");
@@ -809,7 +831,7 @@ class MshReader {
     size("max element tag");
     std::uint64_t nodes[1000];
     for (std::uint64_t b = 0; b < n_blocks; ++b) {
-      at = pos_;
+      at = mark();
       const auto dim = int32("entity dimension");
       const auto entity = int32("entity tag");
       const auto type = int32("element type");
@@ -823,7 +845,7 @@ class MshReader {
                                : entity > 0                                     ? entity
                                                                                 : 1;
       for (std::uint64_t i = 0; i < n; ++i) {
-        at = pos_;
+        at = mark();
         size("element tag");
         for (int k = 0; k < t->nodes; ++k) nodes[k] = size("element node tag");
         add_element(*t, nodes, tag, at);
@@ -832,7 +854,7 @@ class MshReader {
   }
 
   void elements2() {
-    std::size_t at = pos_;
+    std::size_t at = mark();
     const auto n = count(ascii_int<std::uint64_t>("number of elements"), 8, at,
                          "number of elements");
     if (binary_) skip_line();
@@ -848,7 +870,7 @@ class MshReader {
     };
     if (!binary_) {
       for (std::uint64_t i = 0; i < n; ++i) {
-        at = pos_;
+        at = mark();
         ascii_int<std::int64_t>("element tag");
         const auto type = ascii_int<std::int64_t>("element type");
         const auto* t = element_type(type);
@@ -866,7 +888,7 @@ class MshReader {
     // by its elements as ints: tag, tags, nodes.
     std::uint64_t done = 0;
     while (done < n) {
-      at = pos_;
+      at = mark();
       const auto type = bin<std::int32_t>("element type");
       const auto following = bin<std::int32_t>("number of elements following");
       const auto n_tags = bin<std::int32_t>("number of tags");
@@ -876,7 +898,7 @@ class MshReader {
           n_tags > 1000)
         fail_at(at, "bad element block header");
       for (std::int32_t i = 0; i < following; ++i) {
-        const std::size_t at_el = pos_;
+        const std::size_t at_el = mark();
         bin<std::int32_t>("element tag");
         tags.clear();
         for (std::int32_t k = 0; k < n_tags; ++k) tags.push_back(bin<std::int32_t>("tag"));

@@ -85,8 +85,11 @@ Region read_ogr(const std::string& path, const RegionReadOptions& options, const
   GDALAllRegister();
   CPLErrorReset();
   CPLPushErrorHandler(CPLQuietErrorHandler);  // errors become our messages, not stderr noise
+  // A compressed file is read through GDAL's /vsigzip/; messages keep the name as given.
+  const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
+  const std::string open_path = gz ? "/vsigzip/" + path : path;
   std::unique_ptr<GDALDataset, DatasetCloser> ds(GDALDataset::FromHandle(
-      GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+      GDALOpenEx(open_path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
   CPLPopErrorHandler();
   if (!ds) {
     const std::string why = CPLGetLastErrorMsg();

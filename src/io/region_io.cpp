@@ -96,7 +96,6 @@ Region read_region(const std::string& input, const RegionReadOptions& options,
   if (is_builtin(input)) return make_builtin(input);
   const std::string l = lower(input);
   if (ends_with(l, ".poly") || ends_with(l, ".poly.gz")) return read_poly(input, ctx);
-  if (ends_with(l, ".gz")) return read_ogr("/vsigzip/" + input, options, ctx);
   return read_ogr(input, options, ctx);
 }
 

@@ -153,15 +153,16 @@ void check_crossings(const Region& region, const std::vector<std::int64_t>& ring
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), on_overlap);
 }
 
-void check_areas(const Region& region) {
+/// A ring whose points all lie on one line has zero area (checked before the crossing
+/// tests, which would otherwise report it as a fold).
+void check_collinear_rings(const Region& region) {
   for (std::int64_t r = 0; r < region.n_rings(); ++r) {
-    bool all_collinear = true;
     const auto b = region.ring_start[r], e = region.ring_start[r + 1];
+    bool all_collinear = true;
     for (auto i = b + 2; i < e && all_collinear; ++i)
       all_collinear = CGAL::orientation(kp(region.points[b]), kp(region.points[b + 1]),
                                         kp(region.points[i])) == CGAL::COLLINEAR;
-    if (all_collinear || ring_signed_area(region, r) == 0.0)
-      fail(region, r, b, "the ring has zero area");
+    if (all_collinear) fail(region, r, b, "the ring has zero area (all its points are collinear)");
   }
 }
 
@@ -240,13 +241,14 @@ std::vector<std::int64_t> nesting_parents(const Region& region, RingLocator& loc
   return parent;
 }
 
+/// Reverses ring r's orientation, keeping its first point first (p0, p_{n-1}, ..., p1).
 void reverse_ring(Region& region, std::int64_t r) {
   const auto b = region.ring_start[r], e = region.ring_start[r + 1], n = e - b;
-  std::reverse(region.points.begin() + b, region.points.begin() + e);
-  std::reverse(region.vertex_source.begin() + b, region.vertex_source.begin() + e);
-  // Segment j of the reversed ring is the old segment n-2-j (mod n).
+  std::reverse(region.points.begin() + b + 1, region.points.begin() + e);
+  std::reverse(region.vertex_source.begin() + b + 1, region.vertex_source.begin() + e);
+  // Segment j of the reversed ring is the old segment n-1-j.
   std::vector<std::int32_t> tags(region.segment_tag.begin() + b, region.segment_tag.begin() + e);
-  for (std::int64_t j = 0; j < n; ++j) region.segment_tag[b + j] = tags[((n - 2 - j) % n + n) % n];
+  for (std::int64_t j = 0; j < n; ++j) region.segment_tag[b + j] = tags[n - 1 - j];
 }
 
 }  // namespace
@@ -275,12 +277,17 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
     ctx.log(fmt::format("{}: removed {} repeated consecutive points", region.source,
                         summary.repeated_points_removed));
   check_ring_sizes(region);
+  check_collinear_rings(region);
   const auto ring = ring_of_points(region);
   Problem problem;
   check_spikes(region, problem);
   check_crossings(region, ring, problem);
   if (problem) fail(region, problem.ring, problem.vertex, problem.message);
-  check_areas(region);
+  // A simple ring that is not collinear has a non-zero area; the rounded shoelace sum can
+  // still cancel for a sliver of a few ulps.
+  for (std::int64_t r = 0; r < region.n_rings(); ++r)
+    if (ring_signed_area(region, r) == 0.0)
+      fail(region, r, region.ring_start[r], "the ring has zero area");
 
   RingLocator locator(region, ring);
   const auto parent = nesting_parents(region, locator);

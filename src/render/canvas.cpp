@@ -137,42 +137,61 @@ void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption)
 void PolylinePath::start(Point p) {
   if (open_) end();
   cairo_move_to(cr_, p.x, p.y);
-  last_out_ = last_in_ = p;
+  first_ = last_out_ = last_in_ = p;
   open_ = true;
-  pending_ = any_segment_ = false;
+  pending_ = any_segment_ = split_ = false;
 }
 
-void PolylinePath::to(Point p, bool keep) {
+void PolylinePath::segment(Point p) {
+  cairo_line_to(cr_, p.x, p.y);
+  last_out_ = p;
+  pending_ = false;
+  any_segment_ = true;
+  if (stroke_every_ > 0 && ++segments_ >= stroke_every_) {
+    cairo_stroke(cr_);
+    cairo_move_to(cr_, p.x, p.y);
+    segments_ = 0;
+    split_ = true;
+  }
+}
+
+void PolylinePath::to(Point p) {
   last_in_ = p;
   const double dx = p.x - last_out_.x, dy = p.y - last_out_.y;
-  if (keep || dx * dx + dy * dy >= min_step2_) {
-    cairo_line_to(cr_, p.x, p.y);
-    last_out_ = p;
-    pending_ = false;
-    any_segment_ = true;
-  } else {
+  if (dx * dx + dy * dy >= min_step2_)
+    segment(p);
+  else
     pending_ = true;
-  }
 }
 
 void PolylinePath::close() {
   if (!open_) return;
-  // The skipped tail lies within min_step of the last kept vertex: closing from there
-  // looks the same.
-  if (any_segment_) {
-    cairo_close_path(cr_);
-  } else {
-    // Left open on purpose: a closed zero-length path draws nothing, an open one is
-    // capped, and a round cap makes the collapsed ring a dot.
-    cairo_line_to(cr_, last_out_.x, last_out_.y);
-  }
   open_ = false;
+  if (!any_segment_) {
+    // Left open on purpose: a closed zero-length path draws nothing, an open one is
+    // capped, and a round cap makes the collapsed ring a dot. (The skipped tail lies
+    // within min_step of the last kept vertex: closing from there looks the same.)
+    cairo_line_to(cr_, last_out_.x, last_out_.y);
+  } else if (split_) {
+    // The ring's start is in an earlier, already stroked sub-path: join it explicitly.
+    segment(first_);
+  } else {
+    cairo_close_path(cr_);
+  }
 }
 
 void PolylinePath::end() {
   if (!open_) return;
-  if (pending_ || !any_segment_) cairo_line_to(cr_, last_in_.x, last_in_.y);
   open_ = false;
+  if (pending_ || !any_segment_) segment(last_in_);
+}
+
+void PolylinePath::finish() {
+  if (open_) end();
+  if (stroke_every_ > 0) {
+    cairo_stroke(cr_);
+    segments_ = 0;
+  }
 }
 
 }  // namespace paraquad::render_detail

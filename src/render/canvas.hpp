@@ -77,30 +77,38 @@ void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption)
 
 /// Builds polylines in the current Cairo path, dropping the vertices closer than
 /// `min_step` device units to the last one kept: a 180 000-vertex coastline drawn on
-/// 1600 px would otherwise hand Cairo ~100 segments per pixel of outline, which is what
-/// makes stroking slow, for no visible difference. A polyline that collapses to one point
-/// still produces a zero-length segment, which a round cap draws as a dot.
+/// 1600 px would otherwise hand Cairo ~100 segments per pixel of outline, for no visible
+/// difference. A polyline that collapses to one point still produces a zero-length
+/// segment, which a round cap draws as a dot.
+///
+/// With stroke_every > 0 the builder strokes (with the current source and line settings)
+/// every stroke_every segments and at finish(): Cairo's stroker slows down several-fold on
+/// one path of 10^5 segments compared with many short ones. A polyline split this way is
+/// continued with a new sub-path, so use round caps for seamless joints.
 class PolylinePath {
  public:
-  PolylinePath(cairo_t* cr, double min_step) : cr_(cr), min_step2_(min_step * min_step) {}
-  /// Starts a new polyline at p.
+  PolylinePath(cairo_t* cr, double min_step, std::int64_t stroke_every = 0)
+      : cr_(cr), min_step2_(min_step * min_step), stroke_every_(stroke_every) {}
+  /// Starts a new polyline at p (ending any open one).
   void start(Point p);
-  /// Continues the polyline to p (skipped if within min_step of the last kept vertex,
-  /// unless `keep`).
-  void to(Point p, bool keep = false);
+  /// Continues the polyline to p, unless p is within min_step of the last kept vertex.
+  void to(Point p);
   /// Closes the polyline (joins its last vertex to its first).
   void close();
   /// Ends the polyline open, emitting its last vertex if it was skipped.
   void end();
-  /// True while a polyline is open; `last_input()` is then the last point passed in.
+  /// Ends any open polyline and, when stroking, strokes what is left.
+  void finish();
+  /// True while a polyline is open.
   bool open() const { return open_; }
-  Point last_input() const { return last_in_; }
 
  private:
+  void segment(Point p);
   cairo_t* cr_;
   double min_step2_;
-  Point last_out_{}, last_in_{};
-  bool open_ = false, pending_ = false, any_segment_ = false;
+  std::int64_t stroke_every_, segments_ = 0;
+  Point first_{}, last_out_{}, last_in_{};
+  bool open_ = false, pending_ = false, any_segment_ = false, split_ = false;
 };
 
 }  // namespace paraquad::render_detail

@@ -1,21 +1,25 @@
 // draw_mesh: quads coloured by scaled Jacobian, fast enough for 10^7 quads.
 //
-// Cairo costs about a microsecond per filled path whatever its size, so 10^7 sub-pixel
-// quads through Cairo would take tens of seconds and draw nothing one could see. Quads are
+// Cairo costs about a microsecond per quad filled through a path, so 10^7 sub-pixel quads
+// through Cairo would take tens of seconds and draw nothing one could see. Quads are
 // therefore split by their size on screen (the longer side of their device bounding box):
-//   * below kRasterBelow (1.5 px) a quad is rasterised by hand into a per-pixel buffer of
-//     colour keys (render/colormap.hpp): it marks every pixel whose centre it contains, or,
-//     when it contains none (it is much smaller than a pixel), the pixel holding its
-//     centroid. A pixel shows the MINIMUM SJ of the quads that marked it — not the mean:
-//     one inverted quad among a hundred good ones in a pixel stays visible, which is what
-//     a quality picture is for. The buffer becomes one image drawn with
-//     cairo_set_source_surface, embedded as a single raster in SVG/PDF so that these stay
-//     small.
-//   * larger quads go through Cairo paths, one path per colour level (257 fills, not
-//     one per quad). Quads up to kEdgesAbove (6 px) are filled without antialiasing:
-//     antialiased neighbours would each leave a partial pixel on their shared edge and the
-//     white background would show through as seams. Larger quads are filled antialiased
-//     and outlined in dark grey, which covers those seams.
+//   * small quads are rasterised by hand into a per-pixel buffer of colour keys
+//     (render/colormap.hpp): a quad marks every pixel whose centre it contains, or, when it
+//     contains none (it is much smaller than a pixel), the pixel holding its centroid. A
+//     pixel shows the MINIMUM SJ of the quads that marked it — not the mean: one inverted
+//     quad among a hundred good ones in a pixel stays visible, which is what a quality
+//     picture is for. The buffer becomes one image drawn with cairo_set_source_surface,
+//     embedded as a single raster in SVG/PDF so that these stay small.
+//     "Small" is below 1.5 px for SVG/PDF (larger quads stay vectors, for zooming in) and
+//     up to kFullEdges (8 px) for PNG: pixel-centre sampling is exactly what Cairo's
+//     non-antialiased fill does, so the picture is the same, only much faster.
+//   * the other quads go through Cairo paths, one path per colour level (257 fills, not
+//     one per quad). Up to 8 px they are filled without antialiasing: antialiased
+//     neighbours would each leave a partial pixel on their shared edge and the white
+//     background would show through as seams. Larger quads are filled antialiased; their
+//     dark-grey edges cover those seams.
+//   * quad edges are drawn from kEdgesFrom (5 px), fading in up to 8 px so that a graded
+//     mesh shows no speckled frontier where its quads cross the threshold.
 // Then the boundary, the singular vertices, the colour bar and the caption.
 #include <cairo.h>
 #include <fmt/format.h>
@@ -39,8 +43,11 @@ using namespace render_detail;
 
 namespace {
 
-constexpr double kRasterBelow = 1.5;  ///< device px: smaller quads are rasterised by hand
-constexpr double kEdgesAbove = 6.0;   ///< device px: larger quads get their edges drawn
+constexpr double kVectorRasterBelow = 1.5;  ///< device px: SVG/PDF rasterise smaller quads
+constexpr double kEdgesFrom = 5.0;   ///< device px: larger quads get (faint) edges
+constexpr double kFullEdges = 8.0;   ///< device px: larger quads get full edges, AA fills
+constexpr int kEdgeLevels = 4;       ///< opacity steps of the edges between the two
+constexpr std::int64_t kStrokeEvery = 1024;  ///< segments per cairo_stroke (PolylinePath)
 constexpr std::uint16_t kNoQuad = std::numeric_limits<std::uint16_t>::max();
 
 /// A quad in drawing-area device coordinates (origin at the drawing's top-left corner).
@@ -189,26 +196,37 @@ Rgb dot_colour(DotKind kind) {
   return Rgb{90, 90, 90};
 }
 
-/// Filled dots for interior singularities, rings for boundary ones; one path per colour
-/// and style, because 10^5 singular vertices are not rare in a large unstructured mesh.
+/// Filled dots for interior singularities, rings for boundary ones, each on a thin white
+/// halo so that a blue dot stays visible on a blue-green quad. Batched per colour and
+/// style, because 10^5 singular vertices are not rare in a large unstructured mesh.
 void draw_dots(cairo_t* cr, const std::vector<Dot>& dots, double radius) {
+  const double ring_r = 0.8 * radius, ring_w = 0.45 * radius, halo = 0.25 * radius;
+  std::vector<Point> at;
   for (DotKind kind : {DotKind::fewer, DotKind::more, DotKind::other})
     for (bool boundary : {false, true}) {
-      cairo_new_path(cr);
-      bool any = false;
+      at.clear();
       for (const auto& d : dots)
-        if (d.kind == kind && d.boundary == boundary) {
-          cairo_new_sub_path(cr);
-          cairo_arc(cr, d.at.x, d.at.y, boundary ? radius * 0.8 : radius, 0, 2 * std::numbers::pi);
-          any = true;
+        if (d.kind == kind && d.boundary == boundary) at.push_back(d.at);
+      for (std::size_t b = 0; b < at.size(); b += kStrokeEvery / 8) {
+        const std::size_t e = std::min(at.size(), b + kStrokeEvery / 8);
+        for (int pass = 0; pass < 2; ++pass) {  // halo, then the dot
+          cairo_new_path(cr);
+          for (std::size_t i = b; i < e; ++i) {
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, at[i].x, at[i].y, boundary ? ring_r : radius + (pass ? 0 : halo), 0,
+                      2 * std::numbers::pi);
+          }
+          if (pass == 0)
+            set_colour(cr, Rgb{255, 255, 255});
+          else
+            set_colour(cr, dot_colour(kind));
+          if (boundary) {
+            cairo_set_line_width(cr, ring_w + (pass ? 0 : 2 * halo));
+            cairo_stroke(cr);
+          } else {
+            cairo_fill(cr);
+          }
         }
-      if (!any) continue;
-      set_colour(cr, dot_colour(kind));
-      if (boundary) {
-        cairo_set_line_width(cr, radius * 0.45);
-        cairo_stroke(cr);
-      } else {
-        cairo_fill(cr);
       }
     }
 }
@@ -314,7 +332,7 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
   for (const auto& p : mesh.coords) bounds.add(p);
   const Layout lay = make_layout(bounds, options, /*with_legend=*/true);
 
-  render_to_file(path, lay, [&](cairo_t* cr, Format) {
+  render_to_file(path, lay, [&](cairo_t* cr, Format format) {
     const double m = lay.margin;
     auto device = [&](std::int64_t v) {
       const Point p = mesh.coords[v];
@@ -331,20 +349,24 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
     };
 
     // 1. Split the quads by size; rasterise the small ones.
+    const double raster_below = format == Format::png ? kFullEdges : kVectorRasterBelow;
     KeyRaster raster(lay.draw_w, lay.draw_h);
     std::array<std::vector<std::int64_t>, kSjKeys> crisp, smooth;  // per colour key
-    std::vector<std::int64_t> edged;
+    std::array<std::vector<std::int64_t>, kEdgeLevels> edged;      // per edge opacity
     for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
       const DeviceQuad d = device_quad(mesh.quads[q]);
       const auto key = static_cast<std::uint16_t>(sj_key(quality.quad_sj[q]));
       const double size = d.size();
-      if (size < kRasterBelow) {
+      const auto id = static_cast<std::int64_t>(q);
+      if (size <= raster_below)
         raster.add(d, key);
-      } else if (size <= kEdgesAbove) {
-        crisp[key].push_back(static_cast<std::int64_t>(q));
-      } else {
-        smooth[key].push_back(static_cast<std::int64_t>(q));
-        edged.push_back(static_cast<std::int64_t>(q));
+      else if (size <= kFullEdges)
+        crisp[key].push_back(id);
+      else
+        smooth[key].push_back(id);
+      if (size > kEdgesFrom) {
+        const int level = static_cast<int>((size - kEdgesFrom) / (kFullEdges - kEdgesFrom) * kEdgeLevels);
+        edged[std::min(level, kEdgeLevels - 1)].push_back(id);
       }
     }
 
@@ -381,16 +403,19 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
     raster.keys = {};
 
     // 3. The larger quads, one path per colour.
+    auto quad_path = [&](std::int64_t q) {
+      const DeviceQuad d = device_quad(mesh.quads[q]);
+      cairo_move_to(cr, m + d.p[0].x, m + d.p[0].y);
+      for (int k = 1; k < 4; ++k) cairo_line_to(cr, m + d.p[k].x, m + d.p[k].y);
+      cairo_close_path(cr);
+    };
     auto fill_bins = [&](const std::array<std::vector<std::int64_t>, kSjKeys>& bins) {
       for (int key = 0; key < kSjKeys; ++key) {
         if (bins[key].empty()) continue;
         set_colour(cr, key_colour(key));
         cairo_new_path(cr);
         for (const auto q : bins[key]) {
-          const DeviceQuad d = device_quad(mesh.quads[q]);
-          cairo_move_to(cr, m + d.p[0].x, m + d.p[0].y);
-          for (int k = 1; k < 4; ++k) cairo_line_to(cr, m + d.p[k].x, m + d.p[k].y);
-          cairo_close_path(cr);
+          quad_path(q);
           // Inverted quads may overlap each other with opposite orientations, which
           // would cancel out in a shared path: fill them one by one.
           if (key == kInvertedKey) cairo_fill(cr);
@@ -404,18 +429,21 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
     cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
     fill_bins(smooth);
 
-    // 4. Edges of the quads big enough for them to be seen.
-    if (!edged.empty()) {
+    // 4. Edges of the quads big enough for them to be seen, stroked in batches.
+    cairo_set_line_width(cr, 0.75);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_BEVEL);
+    for (int level = 0; level < kEdgeLevels; ++level) {
+      if (edged[level].empty()) continue;
+      set_colour(cr, Rgb{64, 64, 64}, (level + 1.0) / kEdgeLevels);
       cairo_new_path(cr);
-      for (const auto q : edged) {
-        const DeviceQuad d = device_quad(mesh.quads[q]);
-        cairo_move_to(cr, m + d.p[0].x, m + d.p[0].y);
-        for (int k = 1; k < 4; ++k) cairo_line_to(cr, m + d.p[k].x, m + d.p[k].y);
-        cairo_close_path(cr);
+      std::int64_t in_path = 0;
+      for (const auto q : edged[level]) {
+        quad_path(q);
+        if (++in_path * 4 >= kStrokeEvery) {
+          cairo_stroke(cr);
+          in_path = 0;
+        }
       }
-      set_colour(cr, Rgb{64, 64, 64});
-      cairo_set_line_width(cr, 0.75);
-      cairo_set_line_join(cr, CAIRO_LINE_JOIN_BEVEL);
       cairo_stroke(cr);
     }
 
@@ -425,8 +453,12 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
       const auto computed = mesh.boundary_edges.empty() ? single_use_edges(mesh)
                                                         : std::vector<std::array<std::int64_t, 2>>{};
       const auto& edges = mesh.boundary_edges.empty() ? computed : mesh.boundary_edges;
+      set_colour(cr, Rgb{0, 0, 0});
+      cairo_set_line_width(cr, 1.25);
+      cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+      cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
       cairo_new_path(cr);
-      PolylinePath line(cr, 0.25);
+      PolylinePath line(cr, 0.5, kStrokeEvery);
       std::int64_t last = -1;
       for (const auto& e : edges) {
         if (e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;
@@ -434,16 +466,11 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
         line.to(lay.to_device(mesh.coords[e[1]]));
         last = e[1];
       }
-      line.end();
-      set_colour(cr, Rgb{0, 0, 0});
-      cairo_set_line_width(cr, 1.25);
-      cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-      cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-      cairo_stroke(cr);
+      line.finish();
     }
 
     // 6. Singular vertices, legend, caption.
-    const double dot_radius = 0.2 * lay.font;
+    const double dot_radius = 0.25 * lay.font;
     draw_dots(cr, classify_singular(mesh, quality, lay), dot_radius);
     draw_legend(cr, lay, dot_radius);
     draw_caption(cr, lay, options.caption);

@@ -175,10 +175,11 @@ TEST_F(RenderTest, RegionPngHasHoleFillAndDarkBoundary) {
   EXPECT_TRUE(colour_near(img.at(X(1.5), Y(1.5)), kRegionFill, 0)) << "inside the region";
   EXPECT_TRUE(colour_near(img.at(X(8.5), Y(5)), kRegionFill, 0)) << "right of the hole";
   EXPECT_TRUE(colour_near(img.at(10, 10), kBackground, 0)) << "in the margin";
-  // Outer boundary x = 0 at X = 32, hole boundary x = 3 at X = 512: a ~1 px black line.
-  EXPECT_LT(darkest(img, 30, 33, Y(5), Y(5)), 110);
-  EXPECT_LT(darkest(img, X(3) - 2, X(3) + 1, Y(5), Y(5)), 110);
-  EXPECT_LT(darkest(img, X(5), X(5), Y(7) - 2, Y(7) + 1), 110);
+  // Outer boundary x = 0 at X = 32, hole boundary x = 3 at X = 512: a 1 px black line.
+  // It lies on a pixel border here, so it is two half-covered pixels (~50 % black).
+  EXPECT_LT(darkest(img, 30, 33, Y(5), Y(5)), 135);
+  EXPECT_LT(darkest(img, X(3) - 2, X(3) + 1, Y(5), Y(5)), 135);
+  EXPECT_LT(darkest(img, X(5), X(5), Y(7) - 2, Y(7) + 1), 135);
   // ... and only a line: two pixels away it is fill / background again.
   EXPECT_TRUE(colour_near(img.at(X(3) - 3, Y(5)), kRegionFill, 0));
   EXPECT_TRUE(colour_near(img.at(X(3) + 3, Y(5)), kBackground, 0));
@@ -302,8 +303,9 @@ TEST_F(RenderTest, MeshPngColoursQuadsBySjAndMarksSingularities) {
   EXPECT_TRUE(colour_near(img.at(1664, 1492 - 1448 / 2), sj_colour(0.5), 6));
   EXPECT_TRUE(colour_near(img.at(1664, 48), sj_colour(1.0), 6));
   EXPECT_TRUE(colour_near(img.at(1664, 1488), sj_colour(0.001), 6));
-  // Caption band.
-  EXPECT_LT(darkest(img, 32, 400, 1664, 1703), 80);
+  // Caption band: y in [32 + 1600, 32 + 1640).
+  EXPECT_LT(darkest(img, 32, 400, 1632, 1671), 80);
+  EXPECT_EQ(darkest(img, 32, 400, 1672, 1703), 255) << "bottom margin";
 }
 
 TEST_F(RenderTest, BoundarySingularitiesAreHollow) {
