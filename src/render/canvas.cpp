@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <numbers>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -168,10 +169,7 @@ void PolylinePath::close() {
   if (!open_) return;
   open_ = false;
   if (!any_segment_) {
-    // Left open on purpose: a closed zero-length path draws nothing, an open one is
-    // capped, and a round cap makes the collapsed ring a dot. (The skipped tail lies
-    // within min_step of the last kept vertex: closing from there looks the same.)
-    cairo_line_to(cr_, last_out_.x, last_out_.y);
+    dot();
   } else if (split_) {
     // The ring's start is in an earlier, already stroked sub-path: join it explicitly.
     segment(first_);
@@ -183,7 +181,23 @@ void PolylinePath::close() {
 void PolylinePath::end() {
   if (!open_) return;
   open_ = false;
-  if (pending_ || !any_segment_) segment(last_in_);
+  if (any_segment_) {
+    if (pending_) segment(last_in_);
+  } else {
+    dot();
+  }
+}
+
+void PolylinePath::dot() {
+  // A circle of radius 0.5: stroked 1 px wide it is a 2 px disc, so that an island or a
+  // hole smaller than a pixel still shows (a zero-length capped segment is a faint 1 px
+  // dot, easily lost). Its centre is the polyline's first point, which is kept.
+  cairo_new_sub_path(cr_);
+  cairo_arc(cr_, first_.x, first_.y, 0.5, 0, 2 * std::numbers::pi);
+  if (stroke_every_ > 0 && (segments_ += 4) >= stroke_every_) {
+    cairo_stroke(cr_);
+    segments_ = 0;
+  }
 }
 
 void PolylinePath::finish() {

@@ -78,8 +78,8 @@ void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption)
 /// Builds polylines in the current Cairo path, dropping the vertices closer than
 /// `min_step` device units to the last one kept: a 180 000-vertex coastline drawn on
 /// 1600 px would otherwise hand Cairo ~100 segments per pixel of outline, for no visible
-/// difference. A polyline that collapses to one point still produces a zero-length
-/// segment, which a round cap draws as a dot.
+/// difference. A polyline that collapses to one point becomes a circle of radius 0.5, so
+/// that stroked 1 px wide it is a visible 2 px dot.
 ///
 /// With stroke_every > 0 the builder strokes (with the current source and line settings)
 /// every stroke_every segments and at finish(): Cairo's stroker slows down several-fold on
@@ -104,6 +104,7 @@ class PolylinePath {
 
  private:
   void segment(Point p);
+  void dot();
   cairo_t* cr_;
   double min_step2_;
   std::int64_t stroke_every_, segments_ = 0;

@@ -35,7 +35,8 @@ void draw_region(const Region& region, const std::filesystem::path& path,
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
     set_colour(cr, kRegionFill);
     cairo_fill(cr);
-    // The outline is stroked in pieces (see PolylinePath): 4x faster on 2 841 rings.
+    // The outline is stroked in pieces (see PolylinePath): 4x faster on 2 841 rings in
+    // PNG, and no slower in SVG/PDF.
     set_colour(cr, Rgb{0, 0, 0});
     cairo_set_line_width(cr, 1.0);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);

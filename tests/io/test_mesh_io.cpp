@@ -706,9 +706,9 @@ TEST_P(GmshResave, GmshKeepsNodesQuadsAndBoundary) {
     // and after reading a 2.2 file (which has no node entities) it has moved the boundary
     // nodes onto the curves.
     const bool tags_kept = GetParam() != MshFormat::v22_ascii || std::string(format) == "msh41";
-    if (tags_kept)
-      for (std::size_t v = 0; v < map.size(); ++v)
-        EXPECT_EQ(map[v], static_cast<std::int64_t>(v));
+    if (tags_kept) {
+      for (std::size_t v = 0; v < map.size(); ++v) EXPECT_EQ(map[v], static_cast<std::int64_t>(v));
+    }
   }
 }
 

@@ -353,6 +353,41 @@ TEST_F(RenderTest, MillionSubPixelQuadsAreRasterisedWithTheWorstSjPerPixel) {
   // The same as SVG stays small: the quads are one embedded image, not 10^6 paths.
   draw_mesh(m, q, dir_ / "million.svg");
   EXPECT_LT(fs::file_size(dir_ / "million.svg"), 3u << 20);
+  EXPECT_NE(head(dir_ / "million.svg", 1u << 20).find("<image"), std::string::npos);
+}
+
+TEST_F(RenderTest, SubPixelRingStillShowsAsADot) {
+  Region r = square_with_hole();
+  r.begin_ring(false);  // an island in the hole, 0.002 wide: a third of a pixel
+  for (int i = 0; i < 20; ++i)
+    r.add_point({4 + 0.001 * std::cos(i * 0.314159), 4 + 0.001 * std::sin(i * 0.314159)});
+  r.end_ring();
+  const auto out = dir_ / "island.png";
+  draw_region(r, out);
+  const Image img = read_png(out);
+  const int x = 32 + 4 * 160, y = 32 + 6 * 160;
+  EXPECT_LT(darkest(img, x - 1, x + 1, y - 1, y + 1), 128);
+  EXPECT_TRUE(colour_near(img.at(x + 4, y), kBackground, 0)) << "a dot, not a blob";
+}
+
+TEST_F(RenderTest, EmptyInputsDrawAnEmptyPicture) {
+  draw_region(Region{}, dir_ / "empty_region.png");
+  const QuadMesh m;
+  draw_mesh(m, MeshQuality{}, dir_ / "empty_mesh.png");
+  const Image img = read_png(dir_ / "empty_region.png");
+  EXPECT_EQ(img.w, 1664);
+  EXPECT_EQ(darkest(img, 0, img.w - 1, 0, img.h - 1), 255);
+  EXPECT_EQ(read_png(dir_ / "empty_mesh.png").w, 1664 + 170);
+}
+
+TEST_F(RenderTest, BadSizeOrVertexIdIsAnInputError) {
+  PictureOptions opt;
+  opt.long_side_px = 0;
+  EXPECT_THROW(draw_region(square_with_hole(), dir_ / "r.png", opt), InputError);
+  QuadMesh m = grid_mesh(2, 2);
+  m.quads[1][2] = 99;
+  EXPECT_THROW(draw_mesh(m, uniform_quality(m, 1), dir_ / "m.png"), InputError);
+  EXPECT_EQ(files_in_dir(), 0u);
 }
 
 }  // namespace

@@ -1,0 +1,1 @@
+paraquad_add_gtest(test_quality SOURCES test_quality.cpp LIBS paraquad_quadmesh)
