@@ -74,6 +74,7 @@ BENCHMARK(BM_DrawMeshPng)
     ->Args({1'000'000, 1})
     ->Args({10'000'000, 1})
     ->Args({1'000'000, 0})
+    ->Args({10'000'000, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

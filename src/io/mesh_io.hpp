@@ -10,25 +10,40 @@ namespace paraquad {
 enum class MshFormat { v41_ascii, v41_binary, v22_ascii };
 
 /// Writes `mesh` as Gmsh MSH. One plane surface entity (tag 1) in physical surface 1
-/// "domain"; every boundary edge as a line element on a curve entity per (ring, run of
-/// equal tag), and one physical curve per boundary tag ("boundary_<tag>"). When the mesh
-/// has no boundary_edges they are derived from the quads (edges used once, tag 1).
-/// Written to a temporary file and renamed: a failure leaves no file. Throws InternalError.
+/// "domain", holding every node and the quads (type 3); every boundary edge as a line
+/// element (type 1) on a curve entity per (ring, maximal run of equal tag) in boundary_edges
+/// order (a run that wraps around the start of a closed ring is one curve), and one
+/// physical curve per boundary tag ("boundary_<tag>"). Node and element tags are 1..n, in
+/// vertex and (lines, then quads) order. Coordinates are written in their shortest
+/// round-trip form (ASCII) or as raw doubles (binary): reading gives them back bitwise.
+/// When the mesh has no boundary_edges they are derived from the quads: the edges used by
+/// exactly one quad, in that quad's orientation, all tag 1, ring 0.
+/// Written to a temporary file and renamed: a failure leaves no file. Throws InternalError
+/// (also for a mesh that cannot be written: vertex ids out of range, a non-finite
+/// coordinate, a boundary tag <= 0).
 void write_msh(const QuadMesh& mesh, const std::filesystem::path& path,
                MshFormat format = MshFormat::v41_ascii);
 
 /// Writes `mesh` as VTK XML UnstructuredGrid, appended raw binary (UInt64 headers), with
-/// cell data "scaled_jacobian" (Float64) and "part" (Int32). Atomic like write_msh.
+/// cell data "scaled_jacobian" (Float64) and "part" (Int32, 0 when quad_part is empty) and
+/// point data "boundary_tag" (Int32: vertex_tag, or when it is empty the tags of the
+/// boundary edges at their vertices, else 0). Atomic like write_msh.
 void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path);
 
 /// Writes by extension: .msh (as `format`) or .vtu. Throws InputError for another extension.
 void write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
                 MshFormat format = MshFormat::v41_ascii);
 
-/// Reads a Gmsh MSH file (4.1 or 2.2, ASCII or binary): its 4-node quads become quads,
-/// other 2D elements are counted in n_non_quad_elements, line elements become
-/// boundary_edges (tag: their physical tag, else their entity tag). Throws InputError
-/// naming the file and the line (or byte offset) on a malformed file.
+/// Reads a Gmsh MSH file (4.1 or 2.x, ASCII or binary, either byte order): its 4-node
+/// quads become quads, other 2D elements are counted in n_non_quad_elements, 2-node line
+/// elements become boundary_edges (tag: the first physical tag of their entity in 4.1, the
+/// physical tag in 2.x; else the entity tag), points and other elements are ignored.
+/// Vertices are numbered 0.. in increasing node tag order (Gmsh keeps tags when it
+/// re-saves a file, not always the order); z is dropped. vertex_tag: 0 off the boundary,
+/// else the tag of the boundary edge leaving the vertex (of one entering it if none
+/// leaves). boundary_edge_ring: the connected component of the boundary edges, numbered in
+/// order of appearance. quad_part: all 0. Throws InputError "FILE: line N: what" (in binary
+/// data "FILE: byte N: what") on a malformed or unsupported file.
 QuadMesh read_msh(const std::filesystem::path& path);
 
 }  // namespace paraquad

@@ -1,16 +1,20 @@
 // paraquad — Gmsh MSH writer (4.1 ASCII/binary, 2.2 ASCII) and reader (4.1, 2.x; ASCII and
 // binary). Layout follows the Gmsh 4.8 reference manual, "MSH file format"; the reader was
 // checked against files written by Gmsh 4.8.4 itself.
+#include <fmt/compile.h>
 #include <fmt/format.h>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <bit>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <limits>
 #include <map>
 #include <numeric>
 #include <span>
@@ -37,13 +41,19 @@ namespace {
 class ChunkedOut {
  public:
   explicit ChunkedOut(std::ostream& out) : out_(out) {}
-  ~ChunkedOut() = default;
   ChunkedOut(const ChunkedOut&) = delete;
   ChunkedOut& operator=(const ChunkedOut&) = delete;
 
   template <typename... Args>
   void text(fmt::format_string<Args...> f, Args&&... args) {
     fmt::format_to(fmt::appender(buf_), f, std::forward<Args>(args)...);
+    maybe_flush();
+  }
+  /// For the per-node and per-element lines: a FMT_COMPILE format is parsed at compile
+  /// time, which matters at 10^7 lines.
+  template <typename S, typename... Args>
+  void line(const S& compiled, const Args&... args) {
+    fmt::format_to(fmt::appender(buf_), compiled, args...);
     maybe_flush();
   }
   void raw(std::string_view s) {
@@ -297,7 +307,7 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
   if (nv > 0) {
     in(2), in(1), in(0), sz(nv), eol();
     for (std::size_t v = 0; v < nv; ++v) {
-      if (binary) o.bin<std::uint64_t>(v + 1); else o.text("{}\n", v + 1);
+      if (binary) o.bin<std::uint64_t>(v + 1); else o.line(FMT_COMPILE("{}\n"), v + 1);
     }
     for (std::size_t v = 0; v < nv; ++v) {
       check_finite(mesh, v);
@@ -305,7 +315,7 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
       if (binary) {
         o.bin(p.x), o.bin(p.y), o.bin(0.0);
       } else {
-        o.text("{} {} 0\n", p.x, p.y);  // shortest round-trip form: bitwise on reading
+        o.line(FMT_COMPILE("{} {} 0\n"), p.x, p.y);  // shortest round-trip form: bitwise on reading
       }
     }
   }
@@ -323,7 +333,7 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
       if (binary) {
         o.bin(tag++), o.bin(a), o.bin(z);
       } else {
-        o.text("{} {} {}\n", tag++, a, z);
+        o.line(FMT_COMPILE("{} {} {}\n"), tag++, a, z);
       }
     }
   }
@@ -335,7 +345,7 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
       if (binary) {
         o.bin(tag++), o.bin(a), o.bin(bb), o.bin(c), o.bin(d);
       } else {
-        o.text("{} {} {} {} {}\n", tag++, a, bb, c, d);
+        o.line(FMT_COMPILE("{} {} {} {} {}\n"), tag++, a, bb, c, d);
       }
     }
   }
@@ -354,7 +364,7 @@ void write_msh22(std::ostream& out, const QuadMesh& mesh) {
   o.text("$Nodes\n{}\n", mesh.coords.size());
   for (std::size_t v = 0; v < mesh.coords.size(); ++v) {
     check_finite(mesh, v);
-    o.text("{} {} {} 0\n", v + 1, mesh.coords[v].x, mesh.coords[v].y);
+    o.line(FMT_COMPILE("{} {} {} 0\n"), v + 1, mesh.coords[v].x, mesh.coords[v].y);
   }
   o.raw("$EndNodes\n");
   // Tags: physical, then elementary (the curve entity, as in the 4.1 files).
@@ -363,10 +373,10 @@ void write_msh22(std::ostream& out, const QuadMesh& mesh) {
   for (std::size_t c = 0; c < curves.size(); ++c)
     for (std::size_t k = curves[c].first; k < curves[c].first + curves[c].count; ++k) {
       const auto& e = b.edges[order[k]];
-      o.text("{} 1 2 {} {} {} {}\n", tag++, curves[c].tag, c + 1, e[0] + 1, e[1] + 1);
+      o.line(FMT_COMPILE("{} 1 2 {} {} {} {}\n"), tag++, curves[c].tag, c + 1, e[0] + 1, e[1] + 1);
     }
   for (const auto& q : mesh.quads)
-    o.text("{} 3 2 1 1 {} {} {} {}\n", tag++, q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
+    o.line(FMT_COMPILE("{} 3 2 1 1 {} {} {} {}\n"), tag++, q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
   o.raw("$EndElements\n");
   o.flush();
 }
@@ -423,7 +433,7 @@ class NodeIndex {
     std::uint64_t max_tag = 0;
     for (auto t : tags) max_tag = std::max(max_tag, t);
     dense_ = max_tag <= 2 * tags.size() + 1024;
-    std::vector<Point> sorted(coords.size());
+    std::vector<Point> sorted;
     if (dense_) {
       table_.assign(max_tag + 1, -1);
       for (std::size_t i = 0; i < tags.size(); ++i) {
@@ -431,16 +441,22 @@ class NodeIndex {
         table_[tags[i]] = static_cast<std::int64_t>(i);
       }
       std::int64_t next = 0;
+      bool identity = true;  // the usual case: tags in file order; no copy needed
       for (auto& slot : table_)
         if (slot >= 0) {
-          sorted[static_cast<std::size_t>(next)] = coords[static_cast<std::size_t>(slot)];
+          identity = identity && slot == next;
           slot = next++;
         }
+      if (identity) return 0;
+      sorted.resize(coords.size());
+      for (std::size_t i = 0; i < tags.size(); ++i)
+        sorted[static_cast<std::size_t>(table_[tags[i]])] = coords[i];
     } else {
       std::vector<std::size_t> order(tags.size());
       std::iota(order.begin(), order.end(), std::size_t{0});
       std::sort(order.begin(), order.end(), [&](auto a, auto b) { return tags[a] < tags[b]; });
       sorted_tags_.resize(tags.size());
+      sorted.resize(coords.size());
       for (std::size_t k = 0; k < order.size(); ++k) {
         sorted_tags_[k] = tags[order[k]];
         if (k > 0 && sorted_tags_[k] == sorted_tags_[k - 1]) return sorted_tags_[k];
@@ -463,12 +479,51 @@ class NodeIndex {
   std::vector<std::uint64_t> sorted_tags_;
 };
 
+/// The file mapped read-only into memory: reading a 10^7-quad file through a buffer would
+/// first zero-fill then copy a gigabyte.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+      throw InputError(fmt::format("{}: cannot open the file: {}", path.string(),
+                                   std::strerror(errno)));
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd);
+      throw InputError(fmt::format("{}: not a regular file", path.string()));
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (p == MAP_FAILED) {
+        const int err = errno;
+        ::close(fd);
+        throw InputError(fmt::format("{}: cannot read the file: {}", path.string(),
+                                     std::strerror(err)));
+      }
+      data_ = static_cast<const char*>(p);
+    }
+    ::close(fd);  // the mapping outlives the descriptor
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view data() const { return {data_ == nullptr ? "" : data_, size_}; }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 /// Recursive-descent reader over the whole file held in memory. Positions are byte offsets;
 /// the line number is only computed when reporting an error.
 class MshReader {
  public:
-  MshReader(std::filesystem::path path, std::string data)
-      : path_(std::move(path)), data_(std::move(data)) {}
+  MshReader(std::filesystem::path path, std::string_view data)
+      : path_(std::move(path)), data_(data) {}
 
   QuadMesh read() {
     while (true) {
@@ -535,7 +590,7 @@ class MshReader {
   /// Moves past the end of the current line, and no further: binary data may follow.
   void skip_line() {
     const auto nl = data_.find('\n', pos_);
-    pos_ = nl == std::string::npos ? data_.size() : nl + 1;
+    pos_ = nl == std::string_view::npos ? data_.size() : nl + 1;
   }
   /// Where the next value starts, for error messages (in ASCII, past the whitespace so that
   /// the line is the value's own).
@@ -630,7 +685,7 @@ class MshReader {
     std::size_t p = pos_;
     while (true) {
       p = data_.find(end, p);
-      if (p == std::string::npos) fail_at(at, fmt::format("${} is not closed by {}", name, end));
+      if (p == std::string_view::npos) fail_at(at, fmt::format("${} is not closed by {}", name, end));
       // A real end marker starts a line; the same letters inside binary data do not count.
       if (p == 0 || data_[p - 1] == '\n' || data_[p - 1] == '\r') break;
       ++p;
@@ -687,7 +742,7 @@ class MshReader {
       if (pos_ >= data_.size() || data_[pos_] != '"') fail("expected a quoted physical name");
       const auto close = data_.find('"', pos_ + 1);
       const auto nl = data_.find('\n', pos_ + 1);
-      if (close == std::string::npos || (nl != std::string::npos && close > nl))
+      if (close == std::string_view::npos || (nl != std::string_view::npos && close > nl))
         fail("unterminated physical name");
       pos_ = close + 1;
     }
@@ -840,6 +895,7 @@ class MshReader {
       const auto n = count_here(size("number of elements in block"),
                                 8 * (1 + static_cast<std::size_t>(t->nodes)), at,
                                 "number of elements in block");
+      if (t->type == kQuad && mesh_.quads.empty()) mesh_.quads.reserve(n);
       const auto phys = physical_of_.find({dim, entity});
       const std::int32_t tag = phys != physical_of_.end() && phys->second > 0 ? phys->second
                                : entity > 0                                     ? entity
@@ -952,7 +1008,7 @@ class MshReader {
   }
 
   std::filesystem::path path_;
-  std::string data_;
+  std::string_view data_;
   std::size_t pos_ = 0;
   bool have_format_ = false, have_nodes_ = false, have_elements_ = false;
   bool v4_ = true, binary_ = false, swap_ = false;
@@ -976,17 +1032,8 @@ void write_msh(const QuadMesh& mesh, const std::filesystem::path& path, MshForma
 }
 
 QuadMesh read_msh(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the file", path.string()));
-  std::string data;
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) throw InputError(fmt::format("{}: cannot read the file", path.string()));
-  data.resize(static_cast<std::size_t>(size));
-  in.seekg(0, std::ios::beg);
-  in.read(data.data(), size);
-  if (!in) throw InputError(fmt::format("{}: cannot read the file", path.string()));
-  return MshReader(path, std::move(data)).read();
+  const MappedFile file(path);
+  return MshReader(path, file.data()).read();
 }
 
 }  // namespace paraquad

@@ -21,21 +21,24 @@ Format format_for(const std::filesystem::path& path) {
   if (ext == ".png") return Format::png;
   if (ext == ".svg") return Format::svg;
   if (ext == ".pdf") return Format::pdf;
-  throw InputError(fmt::format("{}: unknown picture format '{}': use .png, .svg or .pdf",
-                               path.string(), ext));
+  throw InputError(
+      fmt::format("{}: unknown picture format '{}': use .png, .svg or .pdf", path.string(), ext));
 }
 
-Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_legend) {
+Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_legend,
+                   const std::filesystem::path& path) {
   const int L = options.long_side_px;
   // 16384 keeps the whole picture (legend and margins included) inside Cairo's 32767
   // pixel limit for image surfaces, and its buffer within a few gigabytes.
   if (L < 16 || L > 16384)
-    throw InputError(fmt::format("picture size {} px: the long side must be between 16 and 16384", L));
+    throw InputError(fmt::format(
+        "{}: picture size {} px: the long side must be between 16 and 16384", path.string(), L));
   Box b = bounds;
   if (b.empty()) b = Box{0, 0, 1, 1};
   if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) ||
       !std::isfinite(b.ymax))
-    throw InputError("cannot draw: the coordinates are not all finite");
+    throw InputError(
+        fmt::format("{}: cannot draw: the coordinates are not all finite", path.string()));
   double w = b.width(), h = b.height();
   if (w <= 0 && h <= 0) {  // a single point: show a unit square around it
     b = Box{b.xmin - 0.5, b.ymin - 0.5, b.xmax + 0.5, b.ymax + 0.5};
@@ -50,8 +53,8 @@ Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_l
   lay.draw_w = w >= h ? L : std::max(1, static_cast<int>(std::ceil(w * lay.scale - 1e-9)));
   lay.draw_h = h >= w ? L : std::max(1, static_cast<int>(std::ceil(h * lay.scale - 1e-9)));
   lay.legend_w = with_legend ? static_cast<int>(std::lround(8.5 * lay.font)) : 0;
-  lay.body_h = with_legend ? std::max(lay.draw_h, static_cast<int>(std::lround(16 * lay.font)))
-                           : lay.draw_h;
+  lay.body_h =
+      with_legend ? std::max(lay.draw_h, static_cast<int>(std::lround(16 * lay.font))) : lay.draw_h;
   lay.caption_h = options.caption.empty() ? 0 : static_cast<int>(std::lround(2 * lay.font));
   lay.width = 2 * lay.margin + lay.draw_w + lay.legend_w;
   lay.height = 2 * lay.margin + lay.body_h + lay.caption_h;
@@ -138,15 +141,28 @@ void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption)
 void PolylinePath::start(Point p) {
   if (open_) end();
   cairo_move_to(cr_, p.x, p.y);
-  first_ = last_out_ = last_in_ = p;
+  first_ = last_out_ = p;
+  skipped_.clear();
+  extent2_ = 0;
   open_ = true;
-  pending_ = any_segment_ = split_ = false;
+  any_segment_ = split_ = false;
+}
+
+bool PolylinePath::fits(Point p) const {
+  const Point d = p - last_out_;
+  const double len2 = dot(d, d);
+  for (const Point q : skipped_) {
+    const Point e = q - last_out_;
+    const double t = len2 > 0 ? std::clamp(dot(e, d) / len2, 0.0, 1.0) : 0.0;
+    const Point off = e - t * d;
+    if (dot(off, off) > tol2_) return false;
+  }
+  return true;
 }
 
 void PolylinePath::segment(Point p) {
   cairo_line_to(cr_, p.x, p.y);
   last_out_ = p;
-  pending_ = false;
   any_segment_ = true;
   if (stroke_every_ > 0 && ++segments_ >= stroke_every_) {
     cairo_stroke(cr_);
@@ -156,42 +172,44 @@ void PolylinePath::segment(Point p) {
   }
 }
 
+void PolylinePath::flush_pending() {
+  if (skipped_.empty()) return;
+  const Point q = skipped_.back();
+  skipped_.clear();
+  segment(q);
+}
+
 void PolylinePath::to(Point p) {
-  last_in_ = p;
-  const double dx = p.x - last_out_.x, dy = p.y - last_out_.y;
-  if (dx * dx + dy * dy >= min_step2_)
-    segment(p);
-  else
-    pending_ = true;
+  const Point d = p - first_;
+  extent2_ = std::max(extent2_, dot(d, d));
+  if (skipped_.size() >= kMaxRun || !fits(p)) flush_pending();  // keep the candidate
+  skipped_.push_back(p);
 }
 
 void PolylinePath::close() {
   if (!open_) return;
   open_ = false;
-  if (!any_segment_) {
-    dot();
-  } else if (split_) {
+  flush_pending();
+  if (split_) {
     // The ring's start is in an earlier, already stroked sub-path: join it explicitly.
     segment(first_);
-  } else {
+  } else if (any_segment_) {
     cairo_close_path(cr_);
   }
+  if (extent2_ < 0.25) draw_dot();
 }
 
 void PolylinePath::end() {
   if (!open_) return;
   open_ = false;
-  if (any_segment_) {
-    if (pending_) segment(last_in_);
-  } else {
-    dot();
-  }
+  flush_pending();
+  if (extent2_ < 0.25) draw_dot();
 }
 
-void PolylinePath::dot() {
+void PolylinePath::draw_dot() {
   // A circle of radius 0.5: stroked 1 px wide it is a 2 px disc, so that an island or a
   // hole smaller than a pixel still shows (a zero-length capped segment is a faint 1 px
-  // dot, easily lost). Its centre is the polyline's first point, which is kept.
+  // dot, easily lost).
   cairo_new_sub_path(cr_);
   cairo_arc(cr_, first_.x, first_.y, 0.5, 0, 2 * std::numbers::pi);
   if (stroke_every_ > 0 && (segments_ += 4) >= stroke_every_) {

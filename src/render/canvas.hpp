@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/geometry.hpp"
 #include "render/colormap.hpp"
@@ -37,8 +38,8 @@ Format format_for(const std::filesystem::path& path);
 
 /// Where everything goes; see the file comment for the numbers.
 struct Layout {
-  double scale = 1;            ///< device units per model unit
-  double x0 = 0, y1 = 0;       ///< model coordinates of the drawing's top-left corner
+  double scale = 1;       ///< device units per model unit
+  double x0 = 0, y1 = 0;  ///< model coordinates of the drawing's top-left corner
   int margin = 0, draw_w = 0, draw_h = 0, legend_w = 0, body_h = 0, caption_h = 0;
   int width = 0, height = 0;
   double font = 0;
@@ -53,9 +54,10 @@ struct Layout {
 };
 
 /// The layout of a picture of everything in `bounds` (an empty or degenerate box gets a
-/// unit square around it). Throws InputError for a long_side_px outside [16, 16384] or
-/// non-finite bounds.
-Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_legend);
+/// unit square around it). Throws InputError, naming `path`, for a long_side_px outside
+/// [16, 16384] or non-finite bounds.
+Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_legend,
+                   const std::filesystem::path& path);
 
 /// Cairo status → InternalError naming the output file and what failed.
 void check_cairo(cairo_status_t status, const std::filesystem::path& path, const char* what);
@@ -75,11 +77,14 @@ inline void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0) {
 /// Draws the caption, left-aligned in its band (shrunk to fit the width if needed).
 void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption);
 
-/// Builds polylines in the current Cairo path, dropping the vertices closer than
-/// `min_step` device units to the last one kept: a 180 000-vertex coastline drawn on
-/// 1600 px would otherwise hand Cairo ~100 segments per pixel of outline, for no visible
-/// difference. A polyline that collapses to one point becomes a circle of radius 0.5, so
-/// that stroked 1 px wide it is a visible 2 px dot.
+/// Builds polylines in the current Cairo path, simplified to within `tolerance` device
+/// units: a vertex is dropped while every dropped vertex since the last kept one stays
+/// within `tolerance` of the chord from that vertex to the newest (a streaming, bounded
+/// version of Douglas–Peucker: runs are capped at 64 vertices so the cost stays linear).
+/// A 180 000-vertex region drawn on 1600 px would otherwise hand Cairo several segments
+/// per pixel of outline — what makes filling, stroking and writing PDF slow — for no
+/// visible difference. A polyline that lies within 0.5 px of its first point also gets a
+/// circle of radius 0.5 there, so that stroked 1 px wide it is a visible 2 px dot.
 ///
 /// With stroke_every > 0 the builder strokes (with the current source and line settings)
 /// every stroke_every segments and at finish(): Cairo's stroker slows down several-fold on
@@ -87,15 +92,15 @@ void draw_caption(cairo_t* cr, const Layout& layout, const std::string& caption)
 /// continued with a new sub-path, so use round caps for seamless joints.
 class PolylinePath {
  public:
-  PolylinePath(cairo_t* cr, double min_step, std::int64_t stroke_every = 0)
-      : cr_(cr), min_step2_(min_step * min_step), stroke_every_(stroke_every) {}
+  PolylinePath(cairo_t* cr, double tolerance, std::int64_t stroke_every = 0)
+      : cr_(cr), tol2_(tolerance * tolerance), stroke_every_(stroke_every) {}
   /// Starts a new polyline at p (ending any open one).
   void start(Point p);
-  /// Continues the polyline to p, unless p is within min_step of the last kept vertex.
+  /// Continues the polyline to p.
   void to(Point p);
   /// Closes the polyline (joins its last vertex to its first).
   void close();
-  /// Ends the polyline open, emitting its last vertex if it was skipped.
+  /// Ends the polyline open at its last vertex.
   void end();
   /// Ends any open polyline and, when stroking, strokes what is left.
   void finish();
@@ -103,13 +108,18 @@ class PolylinePath {
   bool open() const { return open_; }
 
  private:
+  static constexpr std::size_t kMaxRun = 64;
+  bool fits(Point p) const;
+  void flush_pending();
   void segment(Point p);
-  void dot();
+  void draw_dot();
   cairo_t* cr_;
-  double min_step2_;
+  double tol2_;
   std::int64_t stroke_every_, segments_ = 0;
-  Point first_{}, last_out_{}, last_in_{};
-  bool open_ = false, pending_ = false, any_segment_ = false, split_ = false;
+  Point first_{}, last_out_{};
+  std::vector<Point> skipped_;  ///< inputs since last_out_; the last is the candidate vertex
+  double extent2_ = 0;          ///< max squared distance of the polyline's inputs to first_
+  bool open_ = false, any_segment_ = false, split_ = false;
 };
 
 }  // namespace paraquad::render_detail

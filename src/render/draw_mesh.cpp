@@ -43,10 +43,10 @@ using namespace render_detail;
 
 namespace {
 
-constexpr double kVectorRasterBelow = 1.5;  ///< device px: SVG/PDF rasterise smaller quads
-constexpr double kEdgesFrom = 5.0;   ///< device px: larger quads get (faint) edges
-constexpr double kFullEdges = 8.0;   ///< device px: larger quads get full edges, AA fills
-constexpr int kEdgeLevels = 4;       ///< opacity steps of the edges between the two
+constexpr double kVectorRasterBelow = 1.5;   ///< device px: SVG/PDF rasterise smaller quads
+constexpr double kEdgesFrom = 5.0;           ///< device px: larger quads get (faint) edges
+constexpr double kFullEdges = 8.0;           ///< device px: larger quads get full edges, AA fills
+constexpr int kEdgeLevels = 4;               ///< opacity steps of the edges between the two
 constexpr std::int64_t kStrokeEvery = 1024;  ///< segments per cairo_stroke (PolylinePath)
 constexpr std::uint16_t kNoQuad = std::numeric_limits<std::uint16_t>::max();
 
@@ -105,10 +105,11 @@ struct KeyRaster {
   }
 };
 
-/// The edges used by exactly one quad (the boundary, when the mesh does not list it),
-/// found by bucketing each edge under its smaller vertex: O(quads) time and 4 ids per quad
-/// of memory, with 32-bit ids when the vertex count allows, instead of a hash set of edges
-/// that would be several times slower and larger at 10^7 quads.
+/// The edges used by exactly one quad (the boundary, when the mesh does not list it), as
+/// oriented in their quad, found by bucketing each edge under its smaller vertex: O(quads)
+/// time and one id per quad side of memory (32-bit when the vertex count allows), instead
+/// of a hash set of edges that would be several times slower and larger at 10^7 quads.
+/// The bucket entry is (larger vertex << 1 | the edge leaves the smaller vertex).
 template <class Id>
 std::vector<std::array<std::int64_t, 2>> single_use_edges_as(const QuadMesh& mesh) {
   const std::size_t nv = mesh.coords.size();
@@ -122,7 +123,8 @@ std::vector<std::array<std::int64_t, 2>> single_use_edges_as(const QuadMesh& mes
     for (const auto& q : mesh.quads)
       for (int k = 0; k < 4; ++k) {
         const auto a = q[k], b = q[(k + 1) % 4];
-        other[fill[std::min(a, b)]++] = static_cast<Id>(std::max(a, b));
+        other[fill[std::min(a, b)]++] =
+            static_cast<Id>((static_cast<Id>(std::max(a, b)) << 1) | (a < b ? 1 : 0));
       }
   }
   std::vector<std::array<std::int64_t, 2>> edges;
@@ -131,17 +133,38 @@ std::vector<std::array<std::int64_t, 2>> single_use_edges_as(const QuadMesh& mes
     std::sort(b, e);
     for (auto it = b; it != e;) {
       auto next = it + 1;
-      while (next != e && *next == *it) ++next;
-      if (next - it == 1) edges.push_back({static_cast<std::int64_t>(v), static_cast<std::int64_t>(*it)});
+      while (next != e && (*next >> 1) == (*it >> 1)) ++next;
+      if (next - it == 1) {
+        const auto lo = static_cast<std::int64_t>(v), hi = static_cast<std::int64_t>(*it >> 1);
+        edges.push_back((*it & 1) ? std::array{lo, hi} : std::array{hi, lo});
+      }
       it = next;
     }
   }
   return edges;
 }
 
-std::vector<std::array<std::int64_t, 2>> single_use_edges(const QuadMesh& mesh) {
-  return mesh.coords.size() < (std::size_t{1} << 32) ? single_use_edges_as<std::uint32_t>(mesh)
-                                                     : single_use_edges_as<std::int64_t>(mesh);
+/// The boundary of a mesh that does not list it, ordered into chains (loops, as far as
+/// orientation allows) so that it is drawn as polylines rather than as separate edges.
+std::vector<std::array<std::int64_t, 2>> chained_boundary(const QuadMesh& mesh) {
+  auto edges = mesh.coords.size() < (std::size_t{1} << 31)
+                   ? single_use_edges_as<std::uint32_t>(mesh)
+                   : single_use_edges_as<std::uint64_t>(mesh);
+  std::unordered_map<std::int64_t, std::size_t> leaving;  // vertex → an edge leaving it
+  leaving.reserve(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) leaving.emplace(edges[i][0], i);
+  std::vector<std::uint8_t> done(edges.size(), 0);
+  std::vector<std::array<std::int64_t, 2>> chained;
+  chained.reserve(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    for (std::size_t j = i; !done[j];) {
+      done[j] = 1;
+      chained.push_back(edges[j]);
+      const auto it = leaving.find(edges[j][1]);
+      if (it == leaving.end()) break;
+      j = it->second;
+    }
+  return chained;
 }
 
 enum class DotKind { fewer, more, other };
@@ -178,7 +201,8 @@ std::vector<Dot> classify_singular(const QuadMesh& mesh, const MeshQuality& qual
     if (s.vertex < 0 || s.vertex >= mesh.n_vertices()) continue;
     int regular = 4;
     if (s.on_boundary)
-      regular = std::max(1, static_cast<int>(std::lround(angle[s.vertex] / (std::numbers::pi / 2))));
+      regular =
+          std::max(1, static_cast<int>(std::lround(angle[s.vertex] / (std::numbers::pi / 2))));
     const DotKind kind = s.valence < regular   ? DotKind::fewer
                          : s.valence > regular ? DotKind::more
                                                : DotKind::other;
@@ -189,9 +213,12 @@ std::vector<Dot> classify_singular(const QuadMesh& mesh, const MeshQuality& qual
 
 Rgb dot_colour(DotKind kind) {
   switch (kind) {
-    case DotKind::fewer: return kFewerQuadsColour;
-    case DotKind::more: return kMoreQuadsColour;
-    case DotKind::other: break;
+    case DotKind::fewer:
+      return kFewerQuadsColour;
+    case DotKind::more:
+      return kMoreQuadsColour;
+    case DotKind::other:
+      break;
   }
   return Rgb{90, 90, 90};
 }
@@ -316,21 +343,23 @@ void draw_legend(cairo_t* cr, const Layout& lay, double dot_radius) {
 
 }  // namespace
 
-void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
-               const std::filesystem::path& path, const PictureOptions& options) {
+void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::filesystem::path& path,
+               const PictureOptions& options) {
   format_for(path);  // a bad extension fails before any work
   if (quality.quad_sj.size() != mesh.quads.size())
-    throw InternalError(fmt::format("{}: the quality figures ({} quads) do not match the mesh ({} quads)",
-                                    path.string(), quality.quad_sj.size(), mesh.quads.size()));
+    throw InternalError(
+        fmt::format("{}: the quality figures ({} quads) do not match the mesh ({} quads)",
+                    path.string(), quality.quad_sj.size(), mesh.quads.size()));
   const std::int64_t nv = mesh.n_vertices();
   for (std::size_t q = 0; q < mesh.quads.size(); ++q)
     for (auto v : mesh.quads[q])
       if (v < 0 || v >= nv)
-        throw InputError(fmt::format("cannot draw {}: quad {} uses vertex {}, the mesh has {} vertices",
-                                     path.string(), q, v, nv));
+        throw InputError(
+            fmt::format("cannot draw {}: quad {} uses vertex {}, the mesh has {} vertices",
+                        path.string(), q, v, nv));
   Box bounds;
   for (const auto& p : mesh.coords) bounds.add(p);
-  const Layout lay = make_layout(bounds, options, /*with_legend=*/true);
+  const Layout lay = make_layout(bounds, options, /*with_legend=*/true, path);
 
   render_to_file(path, lay, [&](cairo_t* cr, Format format) {
     const double m = lay.margin;
@@ -365,14 +394,16 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
       else
         smooth[key].push_back(id);
       if (size > kEdgesFrom) {
-        const int level = static_cast<int>((size - kEdgesFrom) / (kFullEdges - kEdgesFrom) * kEdgeLevels);
+        const int level =
+            static_cast<int>((size - kEdgesFrom) / (kFullEdges - kEdgesFrom) * kEdgeLevels);
         edged[std::min(level, kEdgeLevels - 1)].push_back(id);
       }
     }
 
     // 2. The raster, as one image.
     if (raster.used) {
-      cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, lay.draw_w, lay.draw_h);
+      cairo_surface_t* img =
+          cairo_image_surface_create(CAIRO_FORMAT_ARGB32, lay.draw_w, lay.draw_h);
       if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
         const auto st = cairo_surface_status(img);
         cairo_surface_destroy(img);
@@ -387,7 +418,8 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
       unsigned char* data = cairo_image_surface_get_data(img);
       const int stride = cairo_image_surface_get_stride(img);
       for (int iy = 0; iy < lay.draw_h; ++iy) {
-        auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(iy) * stride);
+        auto* row =
+            reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(iy) * stride);
         const std::uint16_t* keys = raster.keys.data() + static_cast<std::size_t>(iy) * lay.draw_w;
         for (int ix = 0; ix < lay.draw_w; ++ix) row[ix] = keys[ix] == kNoQuad ? 0u : argb[keys[ix]];
       }
@@ -450,15 +482,16 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality,
     // 5. The boundary, chained into polylines where consecutive edges share a vertex (as
     // the meshers list them, loop by loop) so that sub-pixel edges can be decimated.
     {
-      const auto computed = mesh.boundary_edges.empty() ? single_use_edges(mesh)
-                                                        : std::vector<std::array<std::int64_t, 2>>{};
+      const auto computed = mesh.boundary_edges.empty()
+                                ? chained_boundary(mesh)
+                                : std::vector<std::array<std::int64_t, 2>>{};
       const auto& edges = mesh.boundary_edges.empty() ? computed : mesh.boundary_edges;
       set_colour(cr, Rgb{0, 0, 0});
       cairo_set_line_width(cr, 1.25);
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
       cairo_new_path(cr);
-      PolylinePath line(cr, 0.5, kStrokeEvery);
+      PolylinePath line(cr, 0.2, kStrokeEvery);
       std::int64_t last = -1;
       for (const auto& e : edges) {
         if (e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;

@@ -1,5 +1,5 @@
 // draw_region: every ring in one Cairo path filled even-odd (which cuts the holes out by
-// itself), then the rings stroked in black in pieces of a few hundred segments.
+// itself), then the rings stroked in black (in pieces of a few hundred segments for PNG).
 #include <cairo.h>
 
 #include "render/canvas.hpp"
@@ -12,10 +12,10 @@ using namespace render_detail;
 void draw_region(const Region& region, const std::filesystem::path& path,
                  const PictureOptions& options) {
   format_for(path);  // a bad extension fails before any work
-  const Layout lay = make_layout(region_bounds(region), options, /*with_legend=*/false);
-  render_to_file(path, lay, [&](cairo_t* cr, Format) {
-    // Half a device pixel: below what a 1 px line can show.
-    constexpr double kStep = 0.5;
+  const Layout lay = make_layout(region_bounds(region), options, /*with_legend=*/false, path);
+  render_to_file(path, lay, [&](cairo_t* cr, Format format) {
+    // A fifth of a device pixel: well below what a 1 px line can show.
+    constexpr double kTolerance = 0.2;
     auto trace = [&](PolylinePath& line) {
       for (std::int64_t r = 0; r < region.n_rings(); ++r) {
         const auto b = region.ring_start[r], e = region.ring_start[r + 1];
@@ -30,19 +30,27 @@ void draw_region(const Region& region, const std::filesystem::path& path,
     // when a ring's orientation is wrong (a picture is often drawn to see what is wrong
     // with an input).
     cairo_new_path(cr);
-    PolylinePath outline(cr, kStep);
+    PolylinePath outline(cr, kTolerance);
     trace(outline);
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
     set_colour(cr, kRegionFill);
-    cairo_fill(cr);
-    // The outline is stroked in pieces (see PolylinePath): 4x faster on 2 841 rings in
-    // PNG, and no slower in SVG/PDF.
-    set_colour(cr, Rgb{0, 0, 0});
     cairo_set_line_width(cr, 1.0);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    PolylinePath stroked(cr, kStep, 256);
-    trace(stroked);
+    if (format == Format::png) {
+      // Rasterised, the outline is much faster stroked in pieces (see PolylinePath): 4x
+      // on 2 841 rings.
+      cairo_fill(cr);
+      set_colour(cr, Rgb{0, 0, 0});
+      PolylinePath stroked(cr, kTolerance, 256);
+      trace(stroked);
+    } else {
+      // In SVG/PDF the cost is writing (and deflating) the path: fill then stroke of the
+      // same path is written once (PDF's fill-and-stroke operator).
+      cairo_fill_preserve(cr);
+      set_colour(cr, Rgb{0, 0, 0});
+      cairo_stroke(cr);
+    }
     draw_caption(cr, lay, options.caption);
   });
 }

@@ -74,6 +74,8 @@ std::vector<Case> cases() {
   };
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class ValidationCli : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ValidationCli, RefusedWithExitTwoAndANamedRingAndVertex) {

@@ -213,6 +213,13 @@ int find_line(const std::vector<std::string>& lines, const std::string& what) {
   return -1;
 }
 
+}  // namespace
+
+// gtest prints parameters through this (found by argument-dependent lookup).
+void PrintTo(MshFormat f, std::ostream* os) { *os << extension_name(f); }
+
+namespace {
+
 const MshFormat kAllFormats[] = {MshFormat::v41_ascii, MshFormat::v41_binary, MshFormat::v22_ascii};
 
 // --- our own round trip ---------------------------------------------------------------
@@ -486,6 +493,47 @@ $EndElements
   EXPECT_EQ(m.quads[0], (std::array<std::int64_t, 4>{0, 1, 2, 3}));
   EXPECT_EQ(m.boundary_edge_tag, (std::vector<std::int32_t>{6, 4}));
   EXPECT_EQ(m.vertex_tag, (std::vector<std::int32_t>{6, 4, 4, 0}));
+}
+
+/// A tiny MSH 2.2 binary file (one quad, one line) in native or swapped byte order.
+std::string msh22_binary(bool swapped) {
+  std::string s = "$MeshFormat\n2.2 1 8\n";
+  const auto put = [&](auto v) {
+    char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    if (swapped) std::reverse(b, b + sizeof v);
+    s.append(b, sizeof v);
+  };
+  put(std::int32_t{1});
+  s += "\n$EndMeshFormat\n$Nodes\n4\n";
+  const double xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0.1, 0.9}};
+  for (int i = 0; i < 4; ++i) {
+    put(std::int32_t{10 + i});  // 10 = '\n' as the first data byte: must not be skipped
+    put(xy[i][0]), put(xy[i][1]), put(0.0);
+  }
+  s += "\n$EndNodes\n$Elements\n2\n";
+  put(std::int32_t{1}), put(std::int32_t{1}), put(std::int32_t{2});  // type, count, tags
+  put(std::int32_t{1}), put(std::int32_t{8}), put(std::int32_t{3}), put(std::int32_t{10}),
+      put(std::int32_t{11});
+  put(std::int32_t{3}), put(std::int32_t{1}), put(std::int32_t{2});
+  put(std::int32_t{2}), put(std::int32_t{1}), put(std::int32_t{1});
+  for (int i = 0; i < 4; ++i) put(std::int32_t{10 + i});
+  s += "\n$EndElements\n";
+  return s;
+}
+
+TEST_F(MshReader, Binary22EitherByteOrder) {
+  for (bool swapped : {false, true}) {
+    SCOPED_TRACE(swapped ? "swapped" : "native");
+    write_text(dir_ / "b.msh", msh22_binary(swapped));
+    const auto m = read_msh(dir_ / "b.msh");
+    EXPECT_EQ(m.coords, (std::vector<Point>{{0, 0}, {1, 0}, {1, 1}, {0.1, 0.9}}));
+    ASSERT_EQ(m.n_quads(), 1);
+    EXPECT_EQ(m.quads[0], (std::array<std::int64_t, 4>{0, 1, 2, 3}));
+    ASSERT_EQ(m.boundary_edges.size(), 1u);
+    EXPECT_EQ(m.boundary_edges[0], (std::array<std::int64_t, 2>{0, 1}));
+    EXPECT_EQ(m.boundary_edge_tag, std::vector<std::int32_t>{8});
+  }
 }
 
 TEST_F(MshReader, MalformedFilesNameTheLine) {

@@ -40,7 +40,9 @@ struct Image {
     return Rgb{static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>(v >> 8),
                static_cast<std::uint8_t>(v)};
   }
-  int alpha(int x, int y) const { return static_cast<int>(px.at(static_cast<std::size_t>(y) * w + x) >> 24); }
+  int alpha(int x, int y) const {
+    return static_cast<int>(px.at(static_cast<std::size_t>(y) * w + x) >> 24);
+  }
 };
 
 Image read_png(const fs::path& path) {
@@ -58,7 +60,8 @@ Image read_png(const fs::path& path) {
   const unsigned char* data = cairo_image_surface_get_data(s);
   img.px.resize(static_cast<std::size_t>(img.w) * img.h);
   for (int y = 0; y < img.h; ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    const auto* row =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
     for (int x = 0; x < img.w; ++x) img.px[static_cast<std::size_t>(y) * img.w + x] = row[x];
   }
   cairo_surface_destroy(s);
@@ -72,9 +75,9 @@ int brightest_channel(Rgb c) { return std::max({c.r, c.g, c.b}); }
 
 ::testing::AssertionResult colour_near(Rgb got, Rgb want, int tol = 2) {
   if (channel_diff(got, want) <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "got (" << int(got.r) << "," << int(got.g) << ","
-                                       << int(got.b) << "), want (" << int(want.r) << ","
-                                       << int(want.g) << "," << int(want.b) << ")";
+  return ::testing::AssertionFailure()
+         << "got (" << int(got.r) << "," << int(got.g) << "," << int(got.b) << "), want ("
+         << int(want.r) << "," << int(want.g) << "," << int(want.b) << ")";
 }
 
 /// The darkest pixel (by brightest channel) of the window [x0, x1] × [y0, y1].
@@ -104,7 +107,8 @@ class RenderTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::size_t files_in_dir() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
   }
   fs::path dir_;
 };
@@ -155,9 +159,9 @@ TEST(Colormap, EndsAndInvertedAreDistinct) {
   EXPECT_EQ(sj_colour(0.0), kInvertedColour);
   EXPECT_EQ(sj_colour(-0.5), kInvertedColour);
   EXPECT_EQ(sj_colour(std::nan("")), kInvertedColour);
-  EXPECT_EQ(sj_colour(1.0), (Rgb{253, 231, 37}));   // viridis' yellow end
-  EXPECT_EQ(sj_colour(1e-9), (Rgb{68, 1, 84}));     // its purple end
-  EXPECT_EQ(sj_colour(2.0), sj_colour(1.0));        // clamped
+  EXPECT_EQ(sj_colour(1.0), (Rgb{253, 231, 37}));  // viridis' yellow end
+  EXPECT_EQ(sj_colour(1e-9), (Rgb{68, 1, 84}));    // its purple end
+  EXPECT_EQ(sj_colour(2.0), sj_colour(1.0));       // clamped
   EXPECT_NE(sj_colour(0.3), sj_colour(1.0));
   for (int i = 0; i < 256; ++i) EXPECT_NE(render_detail::kViridis[i], kInvertedColour);
 }
@@ -308,6 +312,26 @@ TEST_F(RenderTest, MeshPngColoursQuadsBySjAndMarksSingularities) {
   EXPECT_EQ(darkest(img, 32, 400, 1672, 1703), 255) << "bottom margin";
 }
 
+TEST_F(RenderTest, MeshWithoutBoundaryListGetsItsHoleOutlined) {
+  QuadMesh m = grid_mesh(10, 10);  // boundary_edges empty: found from single-use edges
+  std::vector<std::array<std::int64_t, 4>> kept;
+  for (std::int64_t j = 0; j < 10; ++j)
+    for (std::int64_t i = 0; i < 10; ++i)
+      if (!(i >= 4 && i < 6 && j >= 4 && j < 6)) kept.push_back(m.quads[j * 10 + i]);
+  m.quads = kept;  // a 2 x 2 hole in the middle
+  const auto out = dir_ / "holed.png";
+  draw_mesh(m, uniform_quality(m, 1.0), out);
+  const Image img = read_png(out);
+  auto X = [](double x) { return static_cast<int>(32 + x * 160); };
+  auto Y = [](double y) { return static_cast<int>(32 + (10 - y) * 160); };
+  EXPECT_TRUE(colour_near(img.at(X(5.2), Y(5.3)), kBackground, 0)) << "inside the hole";
+  // The hole's sides x = 4 and y = 6 are boundary (black, 1.25 px), unlike the interior
+  // line x = 2 (dark grey, 0.75 px).
+  EXPECT_LT(darkest(img, X(4) - 1, X(4), Y(5.5), Y(5.5)), 90);
+  EXPECT_LT(darkest(img, X(5.5), X(5.5), Y(6) - 1, Y(6)), 90);
+  EXPECT_GT(darkest(img, X(2) - 1, X(2), Y(5.5), Y(5.5)), 90);
+}
+
 TEST_F(RenderTest, BoundarySingularitiesAreHollow) {
   const QuadMesh m = grid_mesh(10, 10, true);
   MeshQuality q = uniform_quality(m, 1.0);
@@ -321,7 +345,8 @@ TEST_F(RenderTest, BoundarySingularitiesAreHollow) {
   EXPECT_FALSE(colour_near(img.at(x, y - 1), kMoreQuadsColour, 40));
   bool red_ring = false;
   for (int dx = -5; dx <= 5; ++dx)
-    for (int dy = -5; dy <= 5; ++dy) red_ring |= colour_near(img.at(x + dx, y + dy), kMoreQuadsColour, 40);
+    for (int dy = -5; dy <= 5; ++dy)
+      red_ring |= colour_near(img.at(x + dx, y + dy), kMoreQuadsColour, 40);
   EXPECT_TRUE(red_ring);
 }
 
@@ -345,15 +370,23 @@ TEST_F(RenderTest, MillionSubPixelQuadsAreRasterisedWithTheWorstSjPerPixel) {
   EXPECT_EQ(background, 0) << "pixels left white inside the mesh";
   EXPECT_TRUE(colour_near(img.at(32 + 400, 32 + 200), sj_colour(0.5), 0));
   EXPECT_TRUE(colour_near(img.at(32 + 1000, 32 + 100), sj_colour(1.0), 0));
-  // The bad quad's centre (1500.5, 250.5) → (32 + 1200.4, 32 + 199.6): a mean would show
-  // ~0.8 there; the minimum shows 0.1.
-  EXPECT_TRUE(colour_near(img.at(32 + 1200, 32 + 199), sj_colour(0.1), 0));
   EXPECT_LT(darkest(img, 31, 33, 200, 200), 90) << "boundary";
 
   // The same as SVG stays small: the quads are one embedded image, not 10^6 paths.
   draw_mesh(m, q, dir_ / "million.svg");
   EXPECT_LT(fs::file_size(dir_ / "million.svg"), 3u << 20);
   EXPECT_NE(head(dir_ / "million.svg", 1u << 20).find("<image"), std::string::npos);
+
+  // At 400 px the quads are 0.2 px, 25 to a pixel. The bad quad's centre (1500.5, 250.5)
+  // → (8 + 300.1, 8 + 49.9): the mean of that pixel would be ~0.96; the minimum is 0.1.
+  PictureOptions opt;
+  opt.long_side_px = 400;
+  draw_mesh(m, q, out, opt);
+  const Image small = read_png(out);
+  ASSERT_EQ(small.w, 400 + 16 + 68);  // legend 8.5 f, f = 8 px (the font size floor)
+  EXPECT_TRUE(colour_near(small.at(308, 57), sj_colour(0.1), 0));
+  EXPECT_TRUE(colour_near(small.at(310, 57), sj_colour(1.0), 0));
+  EXPECT_TRUE(colour_near(small.at(308, 59), sj_colour(1.0), 0));
 }
 
 TEST_F(RenderTest, SubPixelRingStillShowsAsADot) {
