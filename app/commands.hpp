@@ -25,6 +25,7 @@ struct Session {
 
 int run_info(const Options& options, Session& session);
 int run_quality(const Options& options, Session& session);
+int run_mesh(const Options& options, Session& session);
 
 /// The report's "input" block for a validated region.
 nlohmann::json input_json(const Region& region);

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   cli::add_options(*info, "info", options);
   auto* quality = app.add_subcommand("quality", "Validity and quality figures of a quad mesh");
   cli::add_options(*quality, "quality", options);
+  auto* mesh = app.add_subcommand("mesh", "Mesh a region into quadrilaterals");
+  cli::add_options(*mesh, "mesh", options);
 
   try {
     app.parse(argc, argv);
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
     cli::Session session;
     if (info->parsed()) return cli::run_info(options, session);
     if (quality->parsed()) return cli::run_quality(options, session);
+    if (mesh->parsed()) return cli::run_mesh(options, session);
   } catch (const InputError& e) {
     std::fprintf(stderr, "paraquad: %s\n", e.what());
     return kExitBadInput;

@@ -37,30 +37,51 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::input, "INPUT", "INPUT",
                     "The region: a vector file GDAL reads (GeoJSON, Shapefile, GeoPackage, KML, "
                     "...), a Triangle .poly, or builtin:key[:N] / builtin:pipe[:N].",
-                    "", {"info"}, "", true));
+                    "", {"info", "mesh"}, "", true));
     t.push_back(row(&Options::input, "MESH", "MESH",
                     "A quad mesh: Gmsh MSH 4.1 or 2.2, ASCII or binary.", "", {"quality"}, "",
                     true));
     t.push_back(row(&Options::output, "-o,--output", "FILE",
-                    "Write the validated, normalised region (.geojson or .poly).", "", {"info"}));
+                    "info: write the validated, normalised region (.geojson or .poly); mesh: "
+                    "write the mesh (.msh or .vtu).",
+                    "", {"info", "mesh"}));
+    t.push_back(row(&Options::method, "--method", "M",
+                    "Partition method. Only none (the whole region meshed by one front) exists "
+                    "so far; cvt-gp, cvt, metis, madd and exact arrive with the partitioners.",
+                    "none", {"mesh"}, "method"));
+    t.push_back(row(&Options::size, "--size", "H",
+                    "Target quad edge length h (default: the mean input boundary segment length).",
+                    "mean segment", {"mesh"}, "size"));
+    t.push_back(row(&Options::resample, "--resample", "",
+                    "Resample every boundary ring at spacing h, even where its segments lie "
+                    "within [h/2, 2h].",
+                    "off", {"mesh"}, "resample"));
+    t.push_back(row(&Options::feature_angle, "--feature-angle", "DEG",
+                    "When resampling, keep every boundary vertex that turns by more than this.",
+                    "20", {"mesh"}, "feature_angle"));
+    t.push_back(row(&Options::msh_version, "--msh-version", "V",
+                    "Gmsh MSH version of the output: 4.1 or 2.2 (for older readers).", "4.1",
+                    {"mesh"}));
+    t.push_back(row(&Options::binary, "--binary", "", "Write MSH 4.1 in binary.", "off",
+                    {"mesh"}));
     t.push_back(row(&Options::region, "--region", "INPUT",
                     "Check the mesh against this region (boundary on it, one loop per ring, "
                     "same area).",
                     "", {"quality"}, "region"));
     t.push_back(row(&Options::layer, "--layer", "NAME",
-                    "The OGR layer to read (default: the first).", "", {"info", "quality"},
+                    "The OGR layer to read (default: the first).", "", {"info", "quality", "mesh"},
                     "layer"));
     t.push_back(row(&Options::crs, "--crs", "CRS",
                     "Project the input to this CRS (e.g. EPSG:32615) instead of the automatic "
                     "local equal-area one used for lon/lat input.",
-                    "", {"info", "quality"}, "crs"));
+                    "", {"info", "quality", "mesh"}, "crs"));
     t.push_back(row(&Options::report, "--report", "R.json",
                     "Write the JSON report (SPEC §4) instead of the summary on stdout.", "",
-                    {"info", "quality"}));
+                    {"info", "quality", "mesh"}));
     t.push_back(row(&Options::picture, "--picture", "FILE",
-                    "Draw a picture: .png, .svg or .pdf.", "", {"info", "quality"}));
+                    "Draw a picture: .png, .svg or .pdf.", "", {"info", "quality", "mesh"}));
     t.push_back(row(&Options::picture_size, "--picture-size", "PX",
-                    "Long side of the picture in pixels.", "1600", {"info", "quality"}));
+                    "Long side of the picture in pixels.", "1600", {"info", "quality", "mesh"}));
     return t;
   }();
   return table;
@@ -72,6 +93,10 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
       continue;
     auto* opt = spec.add(app, options, spec);
     if (spec.positional) opt->required();
+    if (spec.flags == "--method") opt->check(CLI::IsMember({"none"}));
+    if (spec.flags == "--msh-version") opt->check(CLI::IsMember({"4.1", "2.2"}));
+    if (spec.flags == "--size") opt->check(CLI::NonNegativeNumber);
+    if (spec.flags == "--feature-angle") opt->check(CLI::Range(0.0, 180.0));
   }
 }
 

@@ -20,6 +20,12 @@ struct Options {
   std::string layer;
   std::string crs;
   std::string region;
+  std::string method = "none";
+  double size = 0.0;
+  bool resample = false;
+  double feature_angle = 20.0;
+  std::string msh_version = "4.1";
+  bool binary = false;
 };
 
 /// One row of the table.

@@ -1,0 +1,223 @@
+// Mesher step 2: interior points by an advancing front of rows, then a lattice core.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "quadmesh/mesher_detail.hpp"
+
+namespace paraquad::detail {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+
+namespace {
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+Kernel::Point_2 kp(Point p) { return {p.x, p.y}; }
+
+double point_segment_distance(Point q, Point a, Point b) {
+  const Point d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+  return distance(q, a + t * d);
+}
+}  // namespace
+
+BoundaryIndex::BoundaryIndex(const Region& boundary) : boundary_(boundary) {
+  next_.resize(boundary.points.size());
+  std::vector<Value> values;
+  values.reserve(boundary.points.size());
+  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
+      next_[i] = boundary.next_in_ring(r, i);
+      const Point a = boundary.points[i], b = boundary.points[next_[i]];
+      values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
+                               BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
+                          i);
+    }
+  tree_ = decltype(tree_)(values.begin(), values.end());
+}
+
+bool BoundaryIndex::crosses(Point a, Point b, std::int64_t skip) const {
+  hits_.clear();
+  tree_.query(bgi::intersects(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
+                                   BPoint(std::max(a.x, b.x), std::max(a.y, b.y)))),
+              std::back_inserter(hits_));
+  const Kernel::Segment_2 s(kp(a), kp(b));
+  for (const auto& [box, i] : hits_) {
+    if (i == skip || next_[i] == skip) continue;
+    if (CGAL::do_intersect(s, Kernel::Segment_2(kp(boundary_.points[i]),
+                                                kp(boundary_.points[next_[i]]))))
+      return true;
+  }
+  return false;
+}
+
+bool BoundaryIndex::clear_of(Point q, double d) const {
+  hits_.clear();
+  tree_.query(bgi::intersects(BBox(BPoint(q.x - d, q.y - d), BPoint(q.x + d, q.y + d))),
+              std::back_inserter(hits_));
+  for (const auto& [box, i] : hits_)
+    if (point_segment_distance(q, boundary_.points[i], boundary_.points[next_[i]]) < d)
+      return false;
+  return true;
+}
+
+void PointHash::insert(Point p) {
+  cells_[key(static_cast<std::int64_t>(std::floor(p.x / cell_)),
+             static_cast<std::int64_t>(std::floor(p.y / cell_)))]
+      .push_back(p);
+}
+
+bool PointHash::any_within(Point q, double r) const {
+  const auto ix = static_cast<std::int64_t>(std::floor(q.x / cell_));
+  const auto iy = static_cast<std::int64_t>(std::floor(q.y / cell_));
+  const auto reach = static_cast<std::int64_t>(std::ceil(r / cell_));
+  const double r2 = r * r;
+  for (auto dx = -reach; dx <= reach; ++dx)
+    for (auto dy = -reach; dy <= reach; ++dy) {
+      const auto it = cells_.find(key(ix + dx, iy + dy));
+      if (it == cells_.end()) continue;
+      for (const Point& p : it->second)
+        if (dot(p - q, p - q) < r2) return true;
+    }
+  return false;
+}
+
+namespace {
+
+/// The dominant boundary direction modulo 90°, weighted by length: the lattice is laid
+/// along it so that straight boundaries meet it square.
+double dominant_direction(const Region& boundary) {
+  double c = 0, s = 0;
+  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
+      const Point d = boundary.points[boundary.next_in_ring(r, i)] - boundary.points[i];
+      const double phi = std::atan2(d.y, d.x), l = norm(d);
+      c += l * std::cos(4 * phi);
+      s += l * std::sin(4 * phi);
+    }
+  return 0.25 * std::atan2(s, c);
+}
+
+/// A candidate of one row: where it is and the boundary vertex it was offset from.
+struct Candidate {
+  Point q;
+  std::int64_t origin;
+};
+
+/// Row k of the front from ring r: every vertex offset inward by k h — along the miter at
+/// ends and sides, along an arc of nodes at corners and reversals — then the row is
+/// resampled so that no gap is wider than 1.5 h.
+void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vector<Candidate>& out) {
+  const auto s = b.ring_start[r], e = b.ring_start[r + 1];
+  std::vector<Candidate> row;
+  for (auto i = s; i < e; ++i) {
+    const Point prev = b.points[i == s ? e - 1 : i - 1], p = b.points[i],
+                next = b.points[b.next_in_ring(r, i)];
+    const Point d1 = p - prev, d2 = next - p;
+    const Point n1 = (1.0 / norm(d1)) * Point{-d1.y, d1.x};  // inward: domain on the left
+    const Point n2 = (1.0 / norm(d2)) * Point{-d2.y, d2.x};
+    const double turn = std::atan2(cross(d1, d2), dot(d1, d2));  // > 0: convex vertex
+    const double dist = k * h;
+    if (turn > -std::numbers::pi / 4) {
+      // End or side: the miter point, its length capped at sharp ends.
+      const double c = std::max(std::cos(0.5 * turn), 0.5);
+      Point m = n1 + n2;
+      const double lm = norm(m);
+      m = lm > 0 ? (1.0 / (lm * c)) * m : n1;
+      row.push_back({p + dist * m, i});
+    } else {
+      // Corner or reversal: nodes on the arc of radius k h from n1 to n2 (paving's 3 nodes
+      // at a corner and 5 at a reversal on the first row).
+      const double sweep = -turn;  // the arc turns right, from n1 to n2
+      const int parts = std::max(2, static_cast<int>(std::ceil(sweep * dist / h - 0.25)));
+      const double a1 = std::atan2(n1.y, n1.x);
+      for (int j = 0; j <= parts; ++j) {
+        const double a = a1 - sweep * j / parts;
+        row.push_back({p + dist * Point{std::cos(a), std::sin(a)}, i});
+      }
+    }
+  }
+  const auto n = row.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto& a = row[j];
+    const auto& c = row[(j + 1) % n];
+    out.push_back(a);
+    const double gap = distance(a.q, c.q);
+    const int extra = static_cast<int>(std::ceil(gap / h - 1.5));
+    for (int t = 1; t <= extra; ++t)
+      out.push_back({a.q + (double(t) / (extra + 1)) * (c.q - a.q), a.origin});
+  }
+}
+
+}  // namespace
+
+std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
+                                         const BoundaryIndex& index) {
+  const double spacing = 0.7 * h;  // no two points closer than this
+  PointHash placed(spacing);
+  for (const Point& p : boundary.points) placed.insert(p);
+  std::vector<Point> interior;
+  std::vector<Candidate> candidates;
+
+  for (int k = 1; k <= rows; ++k) {
+    std::int64_t accepted = 0;
+    for (std::int64_t r = 0; r < boundary.n_rings(); ++r) {
+      candidates.clear();
+      row_candidates(boundary, r, k, h, candidates);
+      for (const auto& c : candidates) {
+        if (placed.any_within(c.q, spacing)) continue;  // collision with another front
+        if (!index.clear_of(c.q, (k - 0.4) * h)) continue;  // too near the boundary
+        if (index.crosses(boundary.points[c.origin], c.q, c.origin)) continue;  // left the domain
+        placed.insert(c.q);
+        interior.push_back(c.q);
+        ++accepted;
+      }
+    }
+    if (accepted == 0) break;
+  }
+
+  // The core: a square lattice along the dominant boundary direction, clipped to the
+  // domain by scanlines (even-odd over every ring).
+  const double theta = dominant_direction(boundary);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  auto to_frame = [&](Point p) { return Point{ct * p.x + st * p.y, -st * p.x + ct * p.y}; };
+  auto from_frame = [&](Point u) { return Point{ct * u.x - st * u.y, st * u.x + ct * u.y}; };
+  Box box;
+  std::vector<Point> uv(boundary.points.size());
+  for (std::size_t i = 0; i < uv.size(); ++i) box.add(uv[i] = to_frame(boundary.points[i]));
+  if (box.empty()) return interior;
+  const double v0 = box.ymin + 0.5 * h, u0 = box.xmin + 0.5 * h;
+  const auto n_rows = static_cast<std::int64_t>(std::floor((box.ymax - v0) / h)) + 1;
+  std::vector<std::vector<double>> crossings(std::max<std::int64_t>(n_rows, 0));
+  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
+      const Point a = uv[i], c = uv[boundary.next_in_ring(r, i)];
+      const double lo = std::min(a.y, c.y), hi = std::max(a.y, c.y);
+      auto j0 = static_cast<std::int64_t>(std::ceil((lo - v0) / h));
+      for (auto j = std::max<std::int64_t>(j0, 0); j < n_rows && v0 + j * h < hi; ++j) {
+        const double v = v0 + j * h;
+        if (v < lo) continue;  // half-open [lo, hi): a vertex on the line counts once
+        crossings[j].push_back(a.x + (v - a.y) * (c.x - a.x) / (c.y - a.y));
+      }
+    }
+  for (std::int64_t j = 0; j < n_rows; ++j) {
+    auto& xs = crossings[j];
+    std::sort(xs.begin(), xs.end());
+    const double v = v0 + j * h;
+    for (std::size_t t = 0; t + 1 < xs.size(); t += 2) {
+      const auto i0 = static_cast<std::int64_t>(std::ceil((xs[t] - u0) / h));
+      for (auto i = i0; u0 + i * h < xs[t + 1]; ++i) {
+        const Point q = from_frame({u0 + i * h, v});
+        if (placed.any_within(q, 0.75 * h) || !index.clear_of(q, 0.5 * h)) continue;
+        placed.insert(q);
+        interior.push_back(q);
+      }
+    }
+  }
+  return interior;
+}
+
+}  // namespace paraquad::detail

@@ -1,0 +1,81 @@
+// Mesher step 4: triangles merged in pairs into quads, front by front from the boundary.
+#include <algorithm>
+#include <deque>
+
+#include "quadmesh/mesher_detail.hpp"
+#include "quadmesh/quality.hpp"
+
+namespace paraquad::detail {
+
+MixedMesh merge_triangles(const Triangulation& t, double min_sj) {
+  const auto n = static_cast<std::int64_t>(t.tri.size());
+  // Fronts: breadth-first layers of triangles, layer 0 touching the boundary.
+  std::vector<std::int32_t> layer(n, -1);
+  std::deque<std::int64_t> queue;
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int i = 0; i < 3; ++i)
+      if (t.nbr[f][i] < 0 && layer[f] < 0) {
+        layer[f] = 0;
+        queue.push_back(f);
+      }
+  while (!queue.empty()) {
+    const auto f = queue.front();
+    queue.pop_front();
+    for (int i = 0; i < 3; ++i) {
+      const auto g = t.nbr[f][i];
+      if (g >= 0 && layer[g] < 0) {
+        layer[g] = layer[f] + 1;
+        queue.push_back(g);
+      }
+    }
+  }
+
+  // Every interior edge is a candidate quad; the front nearest the boundary goes first and,
+  // within a front, the best quad first (the order is total, so the result is deterministic).
+  struct Candidate {
+    std::int32_t layer;
+    float sj;
+    std::int64_t f;
+    std::int32_t edge;
+  };
+  std::vector<Candidate> candidates;
+  candidates.reserve(static_cast<std::size_t>(n) * 3 / 2);
+  auto quad_of = [&](std::int64_t f, int i) {
+    const auto& v = t.tri[f];
+    const auto g = t.nbr[f][i];
+    const auto a = v[i], b = v[(i + 1) % 3], c = v[(i + 2) % 3];
+    std::int64_t d = -1;
+    for (auto w : t.tri[g])
+      if (w != a && w != b) d = w;
+    return std::array<std::int64_t, 4>{a, d, b, c};
+  };
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const auto g = t.nbr[f][i];
+      if (g < f) continue;  // each interior edge once; boundary edges (-1) skipped
+      const auto q = quad_of(f, i);
+      const double sj = scaled_jacobian(t.xy[q[0]], t.xy[q[1]], t.xy[q[2]], t.xy[q[3]]);
+      if (sj < min_sj) continue;
+      candidates.push_back({std::min(layer[f], layer[g]), static_cast<float>(sj), f, i});
+    }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    if (x.layer != y.layer) return x.layer < y.layer;
+    if (x.sj != y.sj) return x.sj > y.sj;
+    return x.f != y.f ? x.f < y.f : x.edge < y.edge;
+  });
+
+  MixedMesh out;
+  out.xy = t.xy;
+  std::vector<std::uint8_t> used(n, 0);
+  for (const auto& c : candidates) {
+    const auto g = t.nbr[c.f][c.edge];
+    if (used[c.f] || used[g]) continue;
+    used[c.f] = used[g] = 1;
+    out.cells.push_back(quad_of(c.f, c.edge));
+  }
+  for (std::int64_t f = 0; f < n; ++f)
+    if (!used[f]) out.cells.push_back({t.tri[f][0], t.tri[f][1], t.tri[f][2], -1});
+  return out;
+}
+
+}  // namespace paraquad::detail

@@ -1,0 +1,78 @@
+// paraquad — the quad mesher: all-quadrilateral meshing of one region (SPEC §1.6).
+//
+// Design (see docs/MESHER.md for the argument): a Q-Morph-style advancing front on a
+// background triangulation.
+//  1. The boundary is prepared (prepare_boundary): kept or resampled at spacing h, every
+//     connected component with an even number of segments. The mesh never adds, moves or
+//     drops a prepared boundary vertex.
+//  2. Interior points are placed by an advancing front of rows: each boundary ring is
+//     offset inward row by row at distance h (vertices classified as end, side, corner or
+//     reversal by their angle; corners and reversals get the extra nodes of paving), points
+//     that collide with another front, with the boundary, or with points already placed
+//     are dropped (spatial hash), so that fronts merge and split where they meet; the core
+//     that no row reaches is filled with a square lattice aligned with the boundary.
+//  3. A constrained Delaunay triangulation (CGAL) of the boundary and the points.
+//  4. Triangles are merged in pairs into quads, front by front from the boundary inward
+//     (Lee & Lo; the Q-Morph front order), best quad first.
+//  5. The triangles left over are closed (an even number, by parity): each is joined to
+//     its nearest partner by a path of edges split through quads, and every element is
+//     replaced by a template (a triangle with one split edge becomes one quad; a quad with
+//     two or four split edges becomes two, three or four quads). Always all-quad.
+//  6. Smoothing that never moves the boundary, never inverts a quad and never lowers the
+//     minimum scaled Jacobian.
+#pragma once
+
+#include <cstdint>
+
+#include "core/context.hpp"
+#include "quadmesh/quad_mesh.hpp"
+#include "region/region.hpp"
+
+namespace paraquad {
+
+struct MeshOptions {
+  double size = 0.0;             ///< target edge length h; <= 0: the mean input segment length
+  bool resample = false;         ///< resample every ring even when its segments fit [h/2, 2h]
+  double feature_angle_deg = 20; ///< boundary vertices turning more than this are kept
+  int boundary_rows = 4;         ///< rows of the front before the lattice takes over
+  int smoothing_iterations = 8;  ///< global smoothing passes
+  bool force_fallback = false;   ///< tests: skip the front and close everything by templates
+};
+
+/// Figures of one meshing run, for the report.
+struct MeshStats {
+  double size = 0.0;                    ///< h used
+  std::int64_t n_boundary_segments = 0; ///< after preparation
+  std::int64_t rings_resampled = 0;
+  std::int64_t segments_split_for_parity = 0;
+  std::int64_t interior_points = 0;
+  std::int64_t triangles = 0;
+  std::int64_t leftover_triangles = 0;  ///< closed by the parity templates
+  std::int64_t fallback_fronts = 0;     ///< fronts finished by the fallback
+  std::int64_t smoothing_moves = 0;
+};
+
+/// The prepared boundary (step 1): a copy of `region` with rings resampled where needed and
+/// every connected component (an outer ring, its holes) holding an even number of segments
+/// (the longest segment of an odd component is split). `h` is set to the size used.
+/// Requires a validated region.
+Region prepare_boundary(const Region& region, const MeshOptions& options, MeshStats& stats);
+
+/// Meshes a region whose boundary is already prepared (even segment count per component).
+/// The result is all-quad, conforming, with no quad of SJ <= 0 and exactly the prepared
+/// boundary; throws InternalError if that cannot be achieved (never expected).
+QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
+                              const Context& ctx, MeshStats& stats);
+
+/// prepare_boundary then mesh_prepared_region.
+QuadMesh mesh_region(const Region& region, const MeshOptions& options, const Context& ctx,
+                     MeshStats& stats);
+
+/// Smoothing (step 6) of the free vertices (those on no boundary edge: mesh.boundary_edges,
+/// or the edges used by one quad when that list is empty): Gauss–Seidel passes in vertex
+/// order moving each vertex toward the centroid of its edge neighbours, a move kept only if
+/// no incident quad ends below min(its SJ before, 0.5) — so no quad is inverted and the
+/// minimum never falls. Returns the number of moves kept. Deterministic.
+std::int64_t smooth_mesh(QuadMesh& mesh, int iterations);
+
+}  // namespace paraquad

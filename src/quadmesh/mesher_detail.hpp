@@ -1,0 +1,85 @@
+// paraquad — internals of the quad mesher, shared by its steps (not a public header).
+#pragma once
+
+#include <array>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "quadmesh/mesher.hpp"
+
+namespace paraquad::detail {
+
+/// The prepared boundary's segments in an R-tree: crossing and clearance queries.
+class BoundaryIndex {
+ public:
+  explicit BoundaryIndex(const Region& boundary);
+  /// True when segment (a, b) crosses or touches a boundary segment that does not have
+  /// boundary point `skip` (a region point index, or -1) as an endpoint. Exact predicates.
+  bool crosses(Point a, Point b, std::int64_t skip) const;
+  /// True when no boundary segment comes closer to q than d.
+  bool clear_of(Point q, double d) const;
+
+ private:
+  using BPoint = boost::geometry::model::point<double, 2, boost::geometry::cs::cartesian>;
+  using BBox = boost::geometry::model::box<BPoint>;
+  using Value = std::pair<BBox, std::int64_t>;  // segment from point i to its successor
+  const Region& boundary_;
+  std::vector<std::int64_t> next_;
+  boost::geometry::index::rtree<Value, boost::geometry::index::rstar<16>> tree_;
+  mutable std::vector<Value> hits_;
+};
+
+/// Points in a uniform hash grid: "is any point within r of q?" in O(1).
+class PointHash {
+ public:
+  explicit PointHash(double cell) : cell_(cell) {}
+  void insert(Point p);
+  bool any_within(Point q, double r) const;
+
+ private:
+  std::int64_t key(std::int64_t ix, std::int64_t iy) const { return ix * 73856093LL ^ iy * 19349663LL; }
+  double cell_;
+  std::unordered_map<std::int64_t, std::vector<Point>> cells_;
+};
+
+/// Step 2: interior points (rows of the front, then the lattice core).
+std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
+                                         const BoundaryIndex& index);
+
+/// A triangulation of the domain: boundary points first (region point i is vertex i), then
+/// the interior points. nbr[t][i] is the triangle across edge (v[i], v[i+1]) or -1 on the
+/// boundary.
+struct Triangulation {
+  std::vector<Point> xy;
+  std::vector<std::array<std::int64_t, 3>> tri;
+  std::vector<std::array<std::int64_t, 3>> nbr;
+};
+
+/// Step 3: constrained Delaunay triangulation (CGAL) of the boundary and the interior
+/// points, keeping the triangles inside the domain (odd nesting depth).
+Triangulation triangulate(const Region& boundary, const std::vector<Point>& interior);
+
+/// A mixed mesh of quads and triangles (v[3] == -1 for a triangle), counter-clockwise.
+struct MixedMesh {
+  std::vector<Point> xy;
+  std::vector<std::array<std::int64_t, 4>> cells;
+  std::int64_t n_triangles() const {
+    std::int64_t n = 0;
+    for (const auto& c : cells) n += c[3] < 0;
+    return n;
+  }
+};
+
+/// Step 4: frontal pairing of triangles into quads (a pair is merged only if the quad's
+/// scaled Jacobian is at least `min_sj`).
+MixedMesh merge_triangles(const Triangulation& t, double min_sj);
+
+/// Step 5: closes the leftover triangles (an even number per connected component) by
+/// split paths and templates. Returns an all-quad mesh; `fallback` counts the triangles
+/// closed. Throws InternalError if a component has an odd number of triangles.
+std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::int64_t& fallback);
+
+}  // namespace paraquad::detail

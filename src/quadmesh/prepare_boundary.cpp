@@ -1,0 +1,135 @@
+// Boundary preparation (mesher step 1).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "quadmesh/mesher.hpp"
+
+namespace paraquad {
+
+namespace {
+
+/// Turning angle at point i of ring r (radians, signed: positive turns left).
+double turning_angle(const Region& region, std::int64_t r, std::int64_t i) {
+  const auto b = region.ring_start[r], e = region.ring_start[r + 1];
+  const Point prev = region.points[i == b ? e - 1 : i - 1], p = region.points[i],
+              next = region.points[region.next_in_ring(r, i)];
+  const Point d1 = p - prev, d2 = next - p;
+  return std::atan2(cross(d1, d2), dot(d1, d2));
+}
+
+bool ring_fits(const Region& region, std::int64_t r, double h) {
+  for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
+    const double l = distance(region.points[i], region.points[region.next_in_ring(r, i)]);
+    if (l < 0.5 * h || l > 2.0 * h) return false;
+  }
+  return true;
+}
+
+/// Appends ring r of `in` to `out` resampled at spacing about h: the ring is cut at its
+/// feature vertices (turning more than `feature` radians) and each piece is divided into
+/// equal arc-length parts. Tags follow the input segment each new point falls on.
+void resample_ring(const Region& in, std::int64_t r, double h, double feature, Region& out) {
+  const auto b = in.ring_start[r], e = in.ring_start[r + 1], n = e - b;
+  std::vector<std::int64_t> features;
+  for (auto i = b; i < e; ++i)
+    if (std::abs(turning_angle(in, r, i)) > feature) features.push_back(i);
+  // A smooth closed ring (a circle) has no feature: cut it at its first point.
+  if (features.empty()) features.push_back(b);
+  out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
+  const auto nf = static_cast<std::int64_t>(features.size());
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const auto start = features[f];
+    const auto stop = features[(f + 1) % nf];
+    // The piece from `start` to `stop` along the ring (the whole ring when nf == 1).
+    std::vector<std::int64_t> piece{start};
+    for (auto i = in.next_in_ring(r, start); ; i = in.next_in_ring(r, i)) {
+      piece.push_back(i);
+      if (i == stop) break;
+    }
+    std::vector<double> cum{0.0};
+    for (std::size_t k = 1; k < piece.size(); ++k)
+      cum.push_back(cum.back() + distance(in.points[piece[k - 1]], in.points[piece[k]]));
+    const double length = cum.back();
+    const auto parts = std::max<std::int64_t>(1, std::llround(length / h));
+    out.add_point(in.points[start], in.segment_tag[start], in.vertex_source[start]);
+    std::size_t k = 1;
+    for (std::int64_t j = 1; j < parts; ++j) {
+      const double s = length * static_cast<double>(j) / static_cast<double>(parts);
+      while (k + 1 < cum.size() && cum[k] < s) ++k;
+      const double t = (s - cum[k - 1]) / std::max(cum[k] - cum[k - 1], 1e-300);
+      const Point a = in.points[piece[k - 1]], c = in.points[piece[k]];
+      out.add_point(a + t * (c - a), in.segment_tag[piece[k - 1]], -1);
+    }
+  }
+  out.end_ring();
+  (void)n;
+}
+
+}  // namespace
+
+Region prepare_boundary(const Region& region, const MeshOptions& options, MeshStats& stats) {
+  const double h = options.size > 0 ? options.size : mean_segment_length(region);
+  stats.size = h;
+  const double feature = options.feature_angle_deg * std::numbers::pi / 180.0;
+  Region out;
+  out.source = region.source;
+  out.crs = region.crs;
+  for (std::int64_t r = 0; r < region.n_rings(); ++r) {
+    if (!options.resample && ring_fits(region, r, h)) {
+      out.begin_ring(region.ring_is_hole[r], region.ring_source[r]);
+      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
+        out.add_point(region.points[i], region.segment_tag[i], region.vertex_source[i]);
+      out.end_ring();
+    } else {
+      resample_ring(region, r, h, feature, out);
+      ++stats.rings_resampled;
+    }
+    // A resampled ring keeps at least a triangle.
+    if (out.ring_size(out.n_rings() - 1) < 3) {
+      out.points.resize(out.ring_start[out.n_rings() - 1]);
+      out.segment_tag.resize(out.points.size());
+      out.vertex_source.resize(out.points.size());
+      out.ring_start.pop_back();
+      out.ring_is_hole.pop_back();
+      out.ring_source.pop_back();
+      out.begin_ring(region.ring_is_hole[r], region.ring_source[r]);
+      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
+        out.add_point(region.points[i], region.segment_tag[i], region.vertex_source[i]);
+      out.end_ring();
+    }
+  }
+  out.ring_parent = region.ring_parent;
+
+  // Parity per connected component (an outer ring and the holes whose parent it is): a
+  // quad mesh of a connected domain has an even number of boundary edges.
+  const auto n = out.n_rings();
+  std::vector<std::int64_t> count(n, 0);
+  for (std::int64_t r = 0; r < n; ++r) {
+    const auto owner = out.ring_is_hole[r] ? out.ring_parent[r] : r;
+    count[owner] += out.ring_size(r);
+  }
+  for (std::int64_t o = 0; o < n; ++o) {
+    if (out.ring_is_hole[o] || count[o] % 2 == 0) continue;
+    // The longest segment of the component, split at its midpoint.
+    std::int64_t best = -1, best_ring = -1;
+    double best_len = -1;
+    for (std::int64_t r = 0; r < n; ++r) {
+      if (r != o && !(out.ring_is_hole[r] && out.ring_parent[r] == o)) continue;
+      for (auto i = out.ring_start[r]; i < out.ring_start[r + 1]; ++i) {
+        const double l = distance(out.points[i], out.points[out.next_in_ring(r, i)]);
+        if (l > best_len) best_len = l, best = i, best_ring = r;
+      }
+    }
+    const Point a = out.points[best], c = out.points[out.next_in_ring(best_ring, best)];
+    out.points.insert(out.points.begin() + best + 1, 0.5 * (a + c));
+    out.segment_tag.insert(out.segment_tag.begin() + best + 1, out.segment_tag[best]);
+    out.vertex_source.insert(out.vertex_source.begin() + best + 1, -1);
+    for (auto r = best_ring + 1; r <= n; ++r) ++out.ring_start[r];
+    ++stats.segments_split_for_parity;
+  }
+  stats.n_boundary_segments = out.n_points();
+  return out;
+}
+
+}  // namespace paraquad

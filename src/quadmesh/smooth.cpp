@@ -1,0 +1,87 @@
+// Mesher step 6: smoothing that never inverts a quad and never lowers the minimum SJ.
+#include <algorithm>
+#include <cmath>
+
+#include "quadmesh/mesher.hpp"
+#include "quadmesh/quality.hpp"
+
+namespace paraquad {
+
+std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
+  const auto nv = mesh.n_vertices();
+  const auto nq = mesh.n_quads();
+  // Vertex -> quads (CSR).
+  std::vector<std::int64_t> start(nv + 1, 0), inc(static_cast<std::size_t>(nq) * 4);
+  for (const auto& q : mesh.quads)
+    for (auto v : q) ++start[v + 1];
+  for (std::int64_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  {
+    auto fill = start;
+    for (std::int64_t q = 0; q < nq; ++q)
+      for (auto v : mesh.quads[q]) inc[fill[v]++] = q;
+  }
+  // Fixed vertices: those on the boundary.
+  std::vector<std::uint8_t> fixed(nv, 0);
+  if (!mesh.boundary_edges.empty()) {
+    for (const auto& e : mesh.boundary_edges) fixed[e[0]] = fixed[e[1]] = 1;
+  } else {
+    std::vector<std::array<std::int64_t, 2>> edges;
+    for (const auto& q : mesh.quads)
+      for (int i = 0; i < 4; ++i) edges.push_back({std::min(q[i], q[(i + 1) % 4]), std::max(q[i], q[(i + 1) % 4])});
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i == 1) fixed[edges[i][0]] = fixed[edges[i][1]] = 1;
+      i = j;
+    }
+  }
+  auto quad_sj = [&](std::int64_t q) {
+    const auto& v = mesh.quads[q];
+    return scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]], mesh.coords[v[3]]);
+  };
+  auto local_min = [&](std::int64_t v) {
+    double m = INFINITY;
+    for (auto i = start[v]; i < start[v + 1]; ++i) m = std::min(m, quad_sj(inc[i]));
+    return m;
+  };
+
+  std::int64_t moves = 0;
+  for (int it = 0; it < iterations; ++it) {
+    std::int64_t moved_this_pass = 0;
+    for (std::int64_t v = 0; v < nv; ++v) {
+      if (fixed[v] || start[v] == start[v + 1]) continue;
+      // Edge neighbours of v: in each incident quad, the two vertices next to v.
+      Point sum{};
+      int count = 0;
+      for (auto i = start[v]; i < start[v + 1]; ++i) {
+        const auto& q = mesh.quads[inc[i]];
+        int k = 0;
+        while (q[k] != v) ++k;
+        sum = sum + mesh.coords[q[(k + 1) % 4]] + mesh.coords[q[(k + 3) % 4]];
+        count += 2;
+      }
+      const Point old = mesh.coords[v];
+      const Point target = (1.0 / count) * sum;
+      if (distance(old, target) < 1e-12 * (1 + norm(old))) continue;
+      const double before = local_min(v);
+      const double floor = std::min(before, 0.5);
+      bool kept = false;
+      for (double step : {1.0, 0.5, 0.25}) {
+        mesh.coords[v] = old + step * (target - old);
+        const double after = local_min(v);
+        if (after >= floor && after > 0) {
+          kept = true;
+          break;
+        }
+      }
+      if (!kept) mesh.coords[v] = old;
+      else ++moved_this_pass;
+    }
+    moves += moved_this_pass;
+    if (moved_this_pass == 0) break;
+  }
+  return moves;
+}
+
+}  // namespace paraquad
