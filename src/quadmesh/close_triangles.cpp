@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <queue>
 
 #include "core/error.hpp"
 #include "quadmesh/mesher_detail.hpp"
@@ -58,61 +59,97 @@ std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::i
       link[half[i + 1].cell][half[i + 1].edge] = {half[i].cell, half[i].edge};
     }
 
-  // Pair the leftover triangles along shortest paths through quads.
+  // Pair the leftover triangles along cheapest paths through quads. A path that crosses a
+  // quad straight (in one side, out the opposite one) splits it into two regular halves; a
+  // turn costs a three-quad template with a valence-3 vertex, so it costs more.
+  constexpr double kStraight = 1.0, kTurn = 3.0;
   std::vector<std::array<std::uint8_t, 4>> split(n, {0, 0, 0, 0});
   std::vector<std::uint8_t> paired(n, 0);
-  std::vector<std::int64_t> stamp(n, -1);
-  std::vector<Link> came_from(n);
+  // Search state: (cell, edge it was entered through), 4 per cell.
+  std::vector<std::int64_t> stamp(static_cast<std::size_t>(n) * 4, -1);
+  std::vector<double> cost(static_cast<std::size_t>(n) * 4, 0.0);
+  std::vector<std::int64_t> came_from(static_cast<std::size_t>(n) * 4, -1);
   std::vector<std::array<std::int64_t, 4>> merged;  // adjacent pairs merged outright
   std::vector<std::uint8_t> removed(n, 0);
+  using Entry = std::pair<double, std::int64_t>;  // (cost, state)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
   for (std::int64_t t = 0; t < n; ++t) {
     if (size_of(cells[t]) != 3 || paired[t]) continue;
-    std::deque<std::int64_t> queue{t};
-    stamp[t] = t;
-    std::int64_t target = -1;
+    // Adjacent leftover triangle whose union with t is a convex quad: merge them.
     bool merged_with_neighbour = false;
-    auto searching = [&] { return target < 0 && !merged_with_neighbour; };
-    while (!queue.empty() && searching()) {
-      const auto c = queue.front();
-      queue.pop_front();
-      for (int k = 0, s = size_of(cells[c]); k < s && searching(); ++k) {
-        const auto [d, dk] = link[c][k];
-        if (d < 0 || stamp[d] == t) continue;
-        stamp[d] = t;
-        came_from[d] = {c, k};
-        if (size_of(cells[d]) == 4) {
-          queue.push_back(d);
-        } else if (!paired[d]) {
-          if (c != t) {
-            target = d;
-          } else {
-            // Adjacent to t: merge the two if their union is a convex quad.
-            const auto& v = cells[t];
-            const auto a = v[k], b = v[(k + 1) % 3], apex = v[(k + 2) % 3];
-            std::int64_t e = -1;
-            for (int j = 0; j < 3; ++j)
-              if (cells[d][j] != a && cells[d][j] != b) e = cells[d][j];
-            const std::array<std::int64_t, 4> q{a, e, b, apex};
-            if (scaled_jacobian(mesh.xy[q[0]], mesh.xy[q[1]], mesh.xy[q[2]], mesh.xy[q[3]]) > 0.05) {
-              merged.push_back(q);
-              removed[t] = removed[d] = 1;
-              paired[t] = paired[d] = 1;
-              merged_with_neighbour = true;
-            }
-          }
-        }
+    for (int k = 0; k < 3 && !merged_with_neighbour; ++k) {
+      const auto d = link[t][k].cell;
+      if (d < 0 || size_of(cells[d]) != 3 || paired[d]) continue;
+      const auto& v = cells[t];
+      const auto a = v[k], b = v[(k + 1) % 3], apex = v[(k + 2) % 3];
+      std::int64_t e = -1;
+      for (int j = 0; j < 3; ++j)
+        if (cells[d][j] != a && cells[d][j] != b) e = cells[d][j];
+      const std::array<std::int64_t, 4> q{a, e, b, apex};
+      if (scaled_jacobian(mesh.xy[q[0]], mesh.xy[q[1]], mesh.xy[q[2]], mesh.xy[q[3]]) > 0.05) {
+        merged.push_back(q);
+        removed[t] = removed[d] = 1;
+        paired[t] = paired[d] = 1;
+        merged_with_neighbour = true;
       }
     }
     if (merged_with_neighbour) continue;
-    if (target < 0)
+
+    // Dijkstra from t over (cell, entry edge) states; quads are crossed, a leftover
+    // triangle not adjacent to t ends the search.
+    heap = {};
+    std::int64_t target_state = -1;
+    for (int k = 0; k < 3; ++k) {
+      const auto [d, dk] = link[t][k];
+      if (d < 0 || size_of(cells[d]) != 4) continue;
+      const auto s0 = d * 4 + dk;
+      if (stamp[s0] == t && cost[s0] <= kStraight) continue;
+      stamp[s0] = t;
+      cost[s0] = kStraight;
+      came_from[s0] = -1 - k;  // entered from t through t's edge k
+      heap.push({kStraight, s0});
+    }
+    while (!heap.empty()) {
+      const auto [c0, state] = heap.top();
+      heap.pop();
+      if (c0 > cost[state]) continue;
+      const auto c = state / 4;
+      const int in = static_cast<int>(state % 4);
+      if (size_of(cells[c]) == 3) {
+        target_state = state;
+        break;
+      }
+      for (int k = 0; k < 4; ++k) {
+        if (k == in) continue;
+        const auto [d, dk] = link[c][k];
+        if (d < 0 || d == t) continue;
+        if (size_of(cells[d]) == 3 && paired[d]) continue;
+        const double next = c0 + (k == (in + 2) % 4 ? kStraight : kTurn);
+        const auto s1 = d * 4 + dk;
+        if (stamp[s1] == t && cost[s1] <= next) continue;
+        stamp[s1] = t;
+        cost[s1] = next;
+        came_from[s1] = state * 4 + k;  // from `state`, leaving through edge k
+        heap.push({next, s1});
+      }
+    }
+    if (target_state < 0)
       throw InternalError(fmt::format("mesher: leftover triangle {} has no partner to close with", t));
+    const auto target = target_state / 4;
     paired[t] = paired[target] = 1;
-    for (auto c = target; c != t;) {
-      const auto [p, pk] = came_from[c];
-      const auto back = link[p][pk];
-      split[p][pk] ^= 1;
-      split[back.cell][back.edge] ^= 1;
-      c = p;
+    // Walk back, toggling the split flag of every edge crossed.
+    for (auto state = target_state;;) {
+      const auto c = state / 4;
+      const int in = static_cast<int>(state % 4);
+      split[c][in] ^= 1;
+      const auto from = came_from[state];
+      if (from < 0) {
+        split[t][-1 - from] ^= 1;
+        break;
+      }
+      const auto prev_state = from / 4;
+      split[prev_state / 4][from % 4] ^= 1;
+      state = prev_state;
     }
     ++fallback;
   }

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/resources.hpp"
 #include "quadmesh/mesher_detail.hpp"
 #include "quadmesh/quality.hpp"
 
@@ -16,21 +17,29 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   stats.size = h;
   stats.n_boundary_segments = prepared.n_points();
   const detail::BoundaryIndex index(prepared);
+  Stopwatch clock;
   ctx.progress("meshing: points", 0.0);
   const auto interior = options.force_fallback
                             ? std::vector<Point>{}
                             : detail::place_interior_points(prepared, h, options.boundary_rows, index);
   stats.interior_points = static_cast<std::int64_t>(interior.size());
+  stats.t_points = clock.seconds();
+  clock = Stopwatch();
   ctx.progress("meshing: triangulation", 0.2);
   const auto triangulation = detail::triangulate(prepared, interior);
   stats.triangles = static_cast<std::int64_t>(triangulation.tri.size());
+  stats.t_triangulate = clock.seconds();
+  clock = Stopwatch();
   ctx.progress("meshing: fronts", 0.5);
   // With force_fallback nothing is paired: every triangle goes through the closure.
   auto mixed = detail::merge_triangles(triangulation, options.force_fallback ? 2.0 : 0.3);
   stats.leftover_triangles = mixed.n_triangles();
+  stats.t_pair = clock.seconds();
+  clock = Stopwatch();
   std::int64_t closed = 0;
   auto quads = detail::close_triangles(mixed, closed);
   stats.fallback_fronts = closed;
+  stats.t_close = clock.seconds();
 
   QuadMesh mesh;
   mesh.crs = prepared.crs;
@@ -46,7 +55,10 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       mesh.vertex_tag[i] = std::max(1, prepared.segment_tag[i]);
     }
   ctx.progress("meshing: smoothing", 0.8);
+  clock = Stopwatch();
   stats.smoothing_moves = smooth_mesh(mesh, options.smoothing_iterations);
+  stats.t_smooth = clock.seconds();
+  clock = Stopwatch();
 
   // The guarantee: no quad with SJ <= 0 leaves the mesher.
   const auto sj = scaled_jacobians(mesh);
@@ -55,6 +67,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       throw InternalError(fmt::format("mesher: quad {} has scaled Jacobian {:.3g} after closure "
                                       "and smoothing",
                                       q, sj[q]));
+  stats.t_check = clock.seconds();
   ctx.progress("meshing", 1.0);
   return mesh;
 }

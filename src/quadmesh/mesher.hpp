@@ -50,6 +50,8 @@ struct MeshStats {
   std::int64_t leftover_triangles = 0;  ///< closed by the parity templates
   std::int64_t fallback_fronts = 0;     ///< fronts finished by the fallback
   std::int64_t smoothing_moves = 0;
+  /// Seconds per step: points, triangulation, pairing, closure, smoothing, final check.
+  double t_points = 0, t_triangulate = 0, t_pair = 0, t_close = 0, t_smooth = 0, t_check = 0;
 };
 
 /// The prepared boundary (step 1): a copy of `region` with rings resampled where needed and

@@ -1,1 +1,2 @@
 paraquad_add_gtest(test_quality SOURCES test_quality.cpp LIBS paraquad_quadmesh)
+paraquad_add_gtest(test_mesher SOURCES test_mesher.cpp LIBS paraquad_quadmesh)

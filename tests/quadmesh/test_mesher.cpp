@@ -1,0 +1,804 @@
+// Property tests of the quad mesher (quadmesh/mesher.hpp): for every mesh produced,
+//   - assess_quality(mesh, &prepared) is valid (SPEC §2), all-quad, nothing inverted,
+//     min SJ > 0;
+//   - the mesh boundary is exactly the prepared boundary: as many boundary edges as prepared
+//     segments, every prepared segment a boundary edge with the domain on its left, and the
+//     prepared points are mesh vertices 0 .. n-1, bitwise;
+//   - the prepared boundary has an even number of segments per connected component.
+// Cases: a few hundred random star polygons with random star holes (fixed seeds), hard
+// shapes (narrow channels, islands, spikes, slits, annuli, combs, spirals, several
+// components), the forced fallback, the built-in shapes (validity and determinism), and the
+// boundary preparation itself. Failures found are kept as MesherRegression.* tests with the
+// shrunk region.
+//
+// Shrinking: PARAQUAD_MESHER_SHRINK=1 makes the random test shrink the first failure of every
+// kind (delete holes, delete vertices, round coordinates while the failure persists) and
+// print the result as C++ for a regression test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "quadmesh/mesher.hpp"
+#include "quadmesh/quality.hpp"
+#include "region/builtin.hpp"
+#include "region/region.hpp"
+#include "region/validate.hpp"
+
+namespace paraquad {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// ---------------------------------------------------------------------------------------
+// Shapes: rings as plain point lists, turned into validated regions.
+
+struct Ring {
+  std::vector<Point> pts;
+  bool hole = false;
+  std::int32_t polygon = 0;  ///< RingSource.polygon: which outer ring a hole belongs to
+};
+
+struct Shape {
+  std::string name;
+  std::vector<Ring> rings;
+};
+
+Region to_region(const Shape& s) {
+  Region r;
+  r.source = s.name;
+  std::map<std::int32_t, std::int32_t> ring_in_polygon;
+  for (const auto& ring : s.rings) {
+    const std::int32_t k = ring_in_polygon[ring.polygon]++;
+    r.begin_ring(ring.hole, RingSource{-1, ring.polygon, k});
+    for (const Point& p : ring.pts) r.add_point(p);
+    r.end_ring();
+  }
+  return r;
+}
+
+/// The validated region of `s`; throws InputError when it is not a valid region.
+Region validated(const Shape& s) {
+  Region r = to_region(s);
+  validate_region(r, Context{});
+  return r;
+}
+
+/// The closed polyline through `corners`, every side cut into round(len / h) (>= 1) equal
+/// pieces; corners stay vertices.
+std::vector<Point> polyline(const std::vector<Point>& corners, double h) {
+  std::vector<Point> out;
+  const auto n = corners.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point a = corners[i], b = corners[(i + 1) % n];
+    const auto parts = std::max<long>(1, std::lround(distance(a, b) / h));
+    for (long j = 0; j < parts; ++j) out.push_back(a + (double(j) / double(parts)) * (b - a));
+  }
+  return out;
+}
+
+/// A circle of `n` segments.
+std::vector<Point> circle(Point c, double r, int n, double phase = 0) {
+  std::vector<Point> out;
+  for (int i = 0; i < n; ++i) {
+    const double a = phase + 2 * kPi * i / n;
+    out.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  return out;
+}
+
+std::vector<Point> rect(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+/// C++ source for the shape, for a regression test.
+std::string as_cpp(const Shape& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "Shape{\"" << s.name << "\", {\n";
+  for (const auto& r : s.rings) {
+    o << "  Ring{{";
+    for (std::size_t i = 0; i < r.pts.size(); ++i)
+      o << (i ? ", " : "") << "{" << r.pts[i].x << ", " << r.pts[i].y << "}";
+    o << "}, " << (r.hole ? "true" : "false") << ", " << r.polygon << "},\n";
+  }
+  o << "}}";
+  return o.str();
+}
+
+std::string describe(const MeshOptions& o) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "size=" << o.size << " resample=" << o.resample << " feature_angle_deg="
+    << o.feature_angle_deg << " boundary_rows=" << o.boundary_rows
+    << " smoothing_iterations=" << o.smoothing_iterations << " force_fallback=" << o.force_fallback;
+  return s.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// The properties.
+
+bool same_bits(Point a, Point b) {
+  return std::bit_cast<std::uint64_t>(a.x) == std::bit_cast<std::uint64_t>(b.x) &&
+         std::bit_cast<std::uint64_t>(a.y) == std::bit_cast<std::uint64_t>(b.y);
+}
+
+/// Connected component (outer ring) of every ring of a validated / prepared region.
+std::vector<std::int64_t> component_of(const Region& r) {
+  std::vector<std::int64_t> c(r.n_rings());
+  for (std::int64_t k = 0; k < r.n_rings(); ++k) c[k] = r.ring_is_hole[k] ? r.ring_parent[k] : k;
+  return c;
+}
+
+/// Problems of the prepared boundary: odd components.
+std::vector<std::string> check_prepared(const Region& prepared) {
+  std::vector<std::string> out;
+  if (static_cast<std::int64_t>(prepared.ring_parent.size()) != prepared.n_rings()) {
+    out.push_back("prepared: ring_parent has the wrong size");
+    return out;
+  }
+  const auto comp = component_of(prepared);
+  std::map<std::int64_t, std::int64_t> count;
+  for (std::int64_t r = 0; r < prepared.n_rings(); ++r) count[comp[r]] += prepared.ring_size(r);
+  for (const auto& [c, n] : count)
+    if (n % 2) out.push_back("prepared: component of ring " + std::to_string(c) + " has " +
+                             std::to_string(n) + " segments (odd)");
+  return out;
+}
+
+/// Every property of `mesh` against its prepared boundary; empty when all hold.
+std::vector<std::string> check_mesh(const QuadMesh& mesh, const Region& prepared) {
+  std::vector<std::string> out;
+  const MeshQuality q = assess_quality(mesh, &prepared);
+  if (!q.valid) {
+    std::string s = "assess_quality: invalid:";
+    for (const auto& p : q.problems) s += " [" + p + "]";
+    out.push_back(s);
+  }
+  if (q.n_non_quads != 0) out.push_back("n_non_quads = " + std::to_string(q.n_non_quads));
+  if (q.inverted != 0) out.push_back("inverted = " + std::to_string(q.inverted));
+  if (!(q.sj_min > 0)) out.push_back("sj_min = " + std::to_string(q.sj_min));
+  const auto n = prepared.n_points();
+  if (q.n_boundary_edges != n)
+    out.push_back("boundary edges = " + std::to_string(q.n_boundary_edges) + ", prepared points = " +
+                  std::to_string(n));
+  // Vertices 0 .. n-1 are the prepared boundary points, bit for bit.
+  if (mesh.n_vertices() < n) {
+    out.push_back("the mesh has fewer vertices than the prepared boundary");
+  } else {
+    std::int64_t moved = 0, first = -1;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (!same_bits(mesh.coords[i], prepared.points[i])) {
+        ++moved;
+        if (first < 0) first = i;
+      }
+    if (moved)
+      out.push_back(std::to_string(moved) + " prepared boundary points are not mesh vertices " +
+                    "0..n-1 bitwise (first: " + std::to_string(first) + ")");
+  }
+  // Every prepared segment is an edge of exactly one quad, with the domain on its left.
+  std::map<std::pair<std::int64_t, std::int64_t>, int> directed;
+  for (const auto& v : mesh.quads)
+    for (int k = 0; k < 4; ++k) ++directed[{v[k], v[(k + 1) % 4]}];
+  std::int64_t missing = 0, first_missing = -1;
+  for (std::int64_t r = 0; r < prepared.n_rings(); ++r)
+    for (auto i = prepared.ring_start[r]; i < prepared.ring_start[r + 1]; ++i) {
+      const auto j = prepared.next_in_ring(r, i);
+      const auto it = directed.find({i, j});
+      const bool ok = it != directed.end() && it->second == 1 && !directed.count({j, i});
+      if (!ok) {
+        ++missing;
+        if (first_missing < 0) first_missing = i;
+      }
+    }
+  if (missing)
+    out.push_back(std::to_string(missing) + " prepared segments are not a boundary edge of the " +
+                  "mesh (first: segment " + std::to_string(first_missing) + ")");
+  return out;
+}
+
+/// The failure, with numbers masked, so that a shrunk case can be checked to fail "the same
+/// way".
+std::string mask_digits(const std::string& s) {
+  auto digit = [&](std::size_t i) {
+    return i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]));
+  };
+  std::string o;
+  for (std::size_t i = 0; i < s.size();) {
+    if (digit(i) || ((s[i] == '-' || s[i] == '.') && digit(i + 1))) {
+      // A number: digits, '.', and an exponent.
+      ++i;
+      while (i < s.size()) {
+        if (digit(i) || s[i] == '.') ++i;
+        else if ((s[i] == 'e' || s[i] == 'E') && (digit(i + 1) || ((s[i + 1] == '-' || s[i + 1] == '+') && digit(i + 2)))) i += 2;
+        else break;
+      }
+      o += '#';
+    } else {
+      o += s[i++];
+    }
+  }
+  return o;
+}
+
+struct Outcome {
+  std::vector<std::string> failures;  ///< empty: every property holds
+  std::string kind;                   ///< the first failure, numbers masked
+  MeshStats stats;
+  Region prepared;
+  QuadMesh mesh;
+  bool ok() const { return failures.empty(); }
+};
+
+/// Prepares, meshes (mesh_region, the public path) and checks a validated region.
+Outcome run_case(const Region& region, const MeshOptions& options) {
+  Outcome o;
+  MeshStats prep_stats;
+  try {
+    o.prepared = prepare_boundary(region, options, prep_stats);
+  } catch (const std::exception& e) {
+    o.failures.push_back(std::string("prepare_boundary threw: ") + e.what());
+    o.kind = mask_digits(o.failures[0]);
+    return o;
+  }
+  o.failures = check_prepared(o.prepared);
+  try {
+    o.mesh = mesh_region(region, options, Context{}, o.stats);
+    for (auto& f : check_mesh(o.mesh, o.prepared)) o.failures.push_back(std::move(f));
+  } catch (const InternalError& e) {
+    o.failures.push_back(std::string("InternalError: ") + e.what());
+  } catch (const std::exception& e) {
+    o.failures.push_back(std::string("exception: ") + e.what());
+  }
+  if (!o.failures.empty()) o.kind = mask_digits(o.failures[0]);
+  return o;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += "\n    " + x;
+  return s;
+}
+
+/// Asserts every property for `shape` meshed with `options`; returns the outcome.
+Outcome expect_valid(const Shape& shape, const MeshOptions& options) {
+  Region region;
+  try {
+    region = validated(shape);
+  } catch (const InputError& e) {
+    ADD_FAILURE() << shape.name << ": the test shape is not a valid region: " << e.what();
+    return {};
+  }
+  Outcome o = run_case(region, options);
+  EXPECT_TRUE(o.ok()) << shape.name << " (" << describe(options) << "): " << joined(o.failures);
+  return o;
+}
+
+// ---------------------------------------------------------------------------------------
+// Shrinking: the smallest shape we can find that still fails the same way.
+
+Shape shrink(Shape s, const MeshOptions& options, const std::string& kind) {
+  auto fails = [&](const Shape& c) {
+    Region r;
+    try {
+      r = validated(c);
+    } catch (const InputError&) {
+      return false;
+    }
+    const auto o = run_case(r, options);
+    return !o.ok() && o.kind == kind;
+  };
+  bool progress = true;
+  while (progress) {
+    progress = false;
+    // Whole rings (never the last outer ring).
+    for (std::size_t k = 0; k < s.rings.size() && s.rings.size() > 1; ++k) {
+      Shape c = s;
+      c.rings.erase(c.rings.begin() + static_cast<long>(k));
+      if (fails(c)) s = c, progress = true, --k;
+    }
+    // Vertices, in chunks of decreasing size.
+    for (std::size_t k = 0; k < s.rings.size(); ++k)
+      for (std::size_t chunk = std::max<std::size_t>(1, s.rings[k].pts.size() / 2); chunk >= 1;
+           chunk /= 2) {
+        for (std::size_t i = 0; i + chunk <= s.rings[k].pts.size();) {
+          if (s.rings[k].pts.size() - chunk < 3) break;
+          Shape c = s;
+          auto& p = c.rings[k].pts;
+          p.erase(p.begin() + static_cast<long>(i), p.begin() + static_cast<long>(i + chunk));
+          if (fails(c)) s = c, progress = true;
+          else i += chunk;
+        }
+        if (chunk == 1) break;
+      }
+  }
+  // Round coordinates (coarsest first) while it still fails.
+  Box box;
+  for (const auto& r : s.rings)
+    for (auto p : r.pts) box.add(p);
+  const double scale = std::max(box.width(), box.height());
+  for (double step : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+    const double q = std::pow(10.0, std::floor(std::log10(scale * step)));
+    Shape c = s;
+    for (auto& r : c.rings)
+      for (auto& p : r.pts) p = {std::round(p.x / q) * q, std::round(p.y / q) * q};
+    if (fails(c)) {
+      s = c;
+      break;
+    }
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// Random star polygons with star holes.
+
+std::vector<Point> random_star(std::mt19937_64& rng, Point c, double R, int n) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> angles(n);
+  const bool jittered = u(rng) < 0.5;
+  for (int i = 0; i < n; ++i)
+    angles[i] = jittered ? 2 * kPi * (i + 0.9 * u(rng)) / n : 2 * kPi * u(rng);
+  std::sort(angles.begin(), angles.end());
+  const int mode = static_cast<int>(u(rng) * 3);  // 0: spiky, 1: smooth harmonics, 2: mixed
+  std::vector<double> amp(4), ph(4);
+  for (int k = 0; k < 4; ++k) amp[k] = 0.25 * u(rng) / (k + 1), ph[k] = 2 * kPi * u(rng);
+  std::vector<Point> out;
+  const double phase = 2 * kPi * u(rng);
+  for (int i = 0; i < n; ++i) {
+    const double a = angles[i];
+    double r = 1.0;
+    if (mode == 0) {
+      r = 0.3 + 0.7 * u(rng);
+    } else {
+      for (int k = 0; k < 4; ++k) r += amp[k] * std::sin((k + 2) * a + ph[k]);
+      if (mode == 2) r *= 0.8 + 0.2 * u(rng);
+      r = std::max(r, 0.3);
+    }
+    out.push_back({c.x + R * r * std::cos(a + phase), c.y + R * r * std::sin(a + phase)});
+  }
+  return out;
+}
+
+struct RandomCase {
+  Shape shape;
+  MeshOptions options;
+};
+
+/// Case `seed`: a star outer ring (8..200 vertices), 0..6 star holes placed by rejection
+/// (validate_region), a random size in [0.5, 2] x the mean segment length, sometimes
+/// resampled; sometimes far from the origin or at another scale.
+RandomCase random_case(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto uniform_int = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  RandomCase c;
+  c.shape.name = "random:" + std::to_string(seed);
+  const double R = 10.0;
+  c.shape.rings.push_back({random_star(rng, {0, 0}, R, uniform_int(8, 200)), false, 0});
+  const int holes = uniform_int(0, 6);
+  for (int h = 0; h < holes; ++h)
+    for (int attempt = 0; attempt < 12; ++attempt) {
+      const double d = 0.6 * R * std::sqrt(u(rng)), phi = 2 * kPi * u(rng);
+      const double rh = R * (0.03 + 0.2 * u(rng));
+      Shape candidate = c.shape;
+      candidate.rings.push_back(
+          {random_star(rng, {d * std::cos(phi), d * std::sin(phi)}, rh, uniform_int(3, 40)), true, 0});
+      try {
+        (void)validated(candidate);
+      } catch (const InputError&) {
+        continue;
+      }
+      c.shape = candidate;
+      break;
+    }
+  // Where and how large.
+  const double where = u(rng);
+  double scale = 1.0;
+  Point offset{0, 0};
+  if (where < 0.15) scale = 1000.0, offset = {500000.0, 2000000.0};  // projected metres
+  else if (where < 0.25) scale = 1e-3;
+  for (auto& r : c.shape.rings)
+    for (auto& p : r.pts) p = offset + scale * p;
+  const Region region = validated(c.shape);
+  c.options.size = mean_segment_length(region) * std::exp(std::log(0.5) + u(rng) * std::log(4.0));
+  c.options.resample = u(rng) < 0.3;
+  return c;
+}
+
+/// How many random cases: PARAQUAD_MESHER_CASES overrides the default.
+int random_case_count(int fallback) {
+  if (const char* s = std::getenv("PARAQUAD_MESHER_CASES")) return std::max(1, std::atoi(s));
+  return fallback;
+}
+
+TEST(MesherRandom, StarPolygonsWithHoles) {
+  const int n_cases = random_case_count(300);
+  const bool shrinking = std::getenv("PARAQUAD_MESHER_SHRINK") != nullptr;
+  const auto t0 = std::chrono::steady_clock::now();
+  int passed = 0, odd_totals = 0, with_holes = 0, resampled = 0;
+  std::int64_t total_quads = 0;
+  std::map<std::string, std::vector<std::uint64_t>> failures_by_kind;
+  for (int k = 0; k < n_cases; ++k) {
+    const std::uint64_t seed = 0x9a7a9ad0000ULL + static_cast<std::uint64_t>(k);
+    const RandomCase c = random_case(seed);
+    const Region region = validated(c.shape);
+    odd_totals += region.n_points() % 2;
+    with_holes += region.n_rings() > 1;
+    resampled += c.options.resample;
+    const Outcome o = run_case(region, c.options);
+    if (o.ok()) {
+      ++passed;
+      total_quads += o.mesh.n_quads();
+      // Determinism on a subset: the same input gives the same mesh, bit for bit.
+      if (k % 10 == 0) {
+        MeshStats s2;
+        const QuadMesh again = mesh_region(region, c.options, Context{}, s2);
+        bool same = again.quads == o.mesh.quads && again.coords.size() == o.mesh.coords.size();
+        for (std::size_t i = 0; same && i < again.coords.size(); ++i)
+          same = same_bits(again.coords[i], o.mesh.coords[i]);
+        EXPECT_TRUE(same) << c.shape.name << ": two runs differ";
+      }
+      continue;
+    }
+    auto& seen = failures_by_kind[o.kind];
+    seen.push_back(seed);
+    ADD_FAILURE() << c.shape.name << " (" << region.n_points() << " points, " << region.n_rings()
+                  << " rings; " << describe(c.options) << "):" << joined(o.failures);
+    if (shrinking && seen.size() == 1) {
+      const Shape small = shrink(c.shape, c.options, o.kind);
+      const Outcome so = run_case(validated(small), c.options);
+      std::cout << "shrunk " << c.shape.name << " (" << describe(c.options)
+                << "):" << joined(so.failures) << "\n" << as_cpp(small) << "\n";
+    }
+  }
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "random mesher cases: " << n_cases << " run, " << passed << " passed ("
+            << with_holes << " with holes, " << odd_totals << " with an odd segment total, "
+            << resampled << " resampled; " << total_quads << " quads) in " << secs << " s\n";
+  for (const auto& [kind, seeds] : failures_by_kind) {
+    std::cout << "  failure kind x" << seeds.size() << ": " << kind << "\n    seeds:";
+    for (std::size_t i = 0; i < std::min<std::size_t>(seeds.size(), 8); ++i)
+      std::cout << " 0x" << std::hex << seeds[i] << std::dec;
+    std::cout << "\n";
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Hard shapes. Model size h = 1 throughout, boundaries sampled at about h.
+
+MeshOptions with_size(double h, bool resample = false) {
+  MeshOptions o;
+  o.size = h;
+  o.resample = resample;
+  return o;
+}
+
+/// Two 10 x 10 squares joined by a corridor of width w and length 6 (at mid height).
+Shape narrow_channel(double w) {
+  const double y0 = 5 - 0.5 * w, y1 = 5 + 0.5 * w;
+  return {"channel:w=" + std::to_string(w),
+          {{polyline({{0, 0}, {10, 0}, {10, y0}, {16, y0}, {16, 0}, {26, 0}, {26, 10}, {16, 10},
+                      {16, y1}, {10, y1}, {10, 10}, {0, 10}},
+                     1.0),
+            false}}};
+}
+
+/// A 20 x 20 square with small islands (holes) a few h wide: squares, triangles, circles.
+Shape islands() {
+  Shape s{"islands", {{polyline(rect(0, 0, 20, 20), 1.0), false}}};
+  s.rings.push_back({polyline({{3, 3}, {3, 4}, {4, 4}, {4, 3}}, 1.0), true});             // 1 h square
+  s.rings.push_back({polyline({{8, 3}, {8, 5}, {10, 5}, {10, 3}}, 1.0), true});           // 2 h square
+  s.rings.push_back({{{14, 3}, {15.5, 6}, {17, 3}}, true});                                 // triangle
+  auto c1 = circle({5, 14}, 1.0, 6);
+  std::reverse(c1.begin(), c1.end());
+  s.rings.push_back({c1, true});
+  auto c2 = circle({12, 12}, 1.5, 9);
+  s.rings.push_back({c2, true});
+  s.rings.push_back({polyline({{16, 15}, {17, 17.5}, {18, 15}, {17, 16}}, 1.0), true});     // arrow
+  return s;
+}
+
+/// A star with `k` tips of angle `tip_deg`, tips at radius R, sampled at h = 1.
+Shape spiky_star(int k, double tip_deg, double R = 12) {
+  const double beta = kPi / k, t = std::tan(0.5 * tip_deg * kPi / 180);
+  const double r = R * t / (std::sin(beta) + t * std::cos(beta));
+  std::vector<Point> corners;
+  for (int j = 0; j < k; ++j) {
+    const double a = 2 * kPi * j / k;
+    corners.push_back({R * std::cos(a), R * std::sin(a)});
+    corners.push_back({r * std::cos(a + beta), r * std::sin(a + beta)});
+  }
+  return {"spikes:k=" + std::to_string(k) + ":tip=" + std::to_string(tip_deg),
+          {{polyline(corners, 1.0), false}}};
+}
+
+/// A 20 x 20 square with a slit-like notch of width w and depth 15 from the top.
+Shape thin_bay(double w) {
+  const double x0 = 10 - 0.5 * w, x1 = 10 + 0.5 * w;
+  return {"bay:w=" + std::to_string(w),
+          {{polyline({{0, 0}, {20, 0}, {20, 20}, {x1, 20}, {x1, 5}, {x0, 5}, {x0, 20}, {0, 20}}, 1.0),
+            false}}};
+}
+
+/// An annulus (R 10, r 5) with a tiny hole of radius `tiny` in its body.
+Shape annulus_tiny_hole(double tiny) {
+  Shape s{"annulus+tiny:r=" + std::to_string(tiny), {{circle({0, 0}, 10, 63), false}}};
+  s.rings.push_back({circle({0, 0}, 5, 32), true});
+  s.rings.push_back({circle({7.5, 0.3}, tiny, 5), true});
+  return s;
+}
+
+/// A thin annulus: R 10, r = 10 - width.
+Shape thin_annulus(double width) {
+  Shape s{"thin-annulus:w=" + std::to_string(width), {{circle({0, 0}, 10, 64), false}}};
+  s.rings.push_back({circle({0, 0}, 10 - width, 61, 0.03), true});
+  return s;
+}
+
+/// A comb: a 3-high base with `teeth` teeth of width tw, length 8, gaps g.
+Shape comb(int teeth, double tw, double g) {
+  const double width = teeth * tw + (teeth - 1) * g;
+  std::vector<Point> d{{0, 0}, {width, 0}};
+  for (int t = teeth - 1; t >= 0; --t) {
+    const double x0 = t * (tw + g), x1 = x0 + tw;
+    if (t == teeth - 1) d.push_back({x1, 11});
+    else d.push_back({x1, 3}), d.push_back({x1, 11});
+    d.push_back({x0, 11});
+    if (t > 0) d.push_back({x0, 3});
+  }
+  return {"comb:" + std::to_string(teeth) + ":tw=" + std::to_string(tw) + ":g=" + std::to_string(g),
+          {{polyline(d, 1.0), false}}};
+}
+
+/// A corridor of width w along an Archimedean spiral (pitch 2 w, `turns` turns).
+Shape spiral(double w, double turns) {
+  const double b = 2 * w / (2 * kPi), r0 = 3 * w;
+  std::vector<Point> left, right;
+  double theta = 0;
+  const double end = 2 * kPi * turns;
+  while (theta <= end) {
+    const double r = r0 + b * theta;
+    const Point p{r * std::cos(theta), r * std::sin(theta)};
+    const Point d{b * std::cos(theta) - r * std::sin(theta), b * std::sin(theta) + r * std::cos(theta)};
+    const Point nrm = (1.0 / norm(d)) * Point{-d.y, d.x};
+    left.push_back(p + 0.5 * w * nrm);
+    right.push_back(p - 0.5 * w * nrm);
+    theta += 1.0 / r;  // arc length about h = 1 along the centre line
+  }
+  std::vector<Point> ring = right;
+  ring.insert(ring.end(), left.rbegin(), left.rend());
+  return {"spiral:w=" + std::to_string(w), {{ring, false}}};
+}
+
+/// Two separate components with an odd number of segments each: an 11-segment square, and
+/// a 10-segment square with a 5-segment hole (15).
+Shape two_odd_components() {
+  Shape s{"two-odd-components", {}};
+  s.rings.push_back({{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}, {3, 3}, {2, 3}, {1, 3}, {0, 3},
+                      {0, 1.5}},
+                     false, 0});
+  s.rings.push_back({polyline(rect(6, 0, 11, 5), 1.0) /* 20 */, false, 1});
+  s.rings.push_back({circle({8.5, 2.5}, 1.0, 5), true, 1});
+  return s;
+}
+
+TEST(MesherHard, NarrowChannel) {
+  for (double w : {0.5, 0.75, 1.0, 1.5, 2.0}) {
+    SCOPED_TRACE("channel width " + std::to_string(w));
+    expect_valid(narrow_channel(w), with_size(1.0));
+    expect_valid(narrow_channel(w), with_size(1.0, true));
+  }
+}
+
+TEST(MesherHard, Islands) {
+  expect_valid(islands(), with_size(1.0));
+  expect_valid(islands(), with_size(1.0, true));
+  expect_valid(islands(), with_size(0.5));
+}
+
+TEST(MesherHard, SharpSpikes) {
+  for (double tip : {5.0, 8.0, 10.0, 15.0})
+    for (int k : {3, 5, 8}) {
+      SCOPED_TRACE("tip " + std::to_string(tip) + " k " + std::to_string(k));
+      expect_valid(spiky_star(k, tip), with_size(1.0));
+    }
+}
+
+TEST(MesherHard, LongThinBay) {
+  for (double w : {0.3, 0.5, 1.0, 1.5}) {
+    SCOPED_TRACE("bay width " + std::to_string(w));
+    expect_valid(thin_bay(w), with_size(1.0));
+  }
+}
+
+TEST(MesherHard, AnnulusWithTinyHole) {
+  for (double r : {0.05, 0.2, 0.5}) expect_valid(annulus_tiny_hole(r), with_size(1.0));
+  for (double w : {0.5, 1.0, 2.0}) expect_valid(thin_annulus(w), with_size(1.0));
+}
+
+TEST(MesherHard, Comb) {
+  expect_valid(comb(6, 1.5, 1.0), with_size(1.0));
+  expect_valid(comb(6, 1.0, 0.5), with_size(1.0));
+  expect_valid(comb(4, 3.0, 2.0), with_size(1.0, true));
+}
+
+TEST(MesherHard, SpiralCorridor) {
+  expect_valid(spiral(2.0, 3), with_size(1.0));
+  expect_valid(spiral(1.0, 2.5), with_size(1.0));
+}
+
+TEST(MesherHard, TwoOddComponents) {
+  const Shape s = two_odd_components();
+  const Region region = validated(s);
+  ASSERT_EQ(region.n_rings(), 3);
+  ASSERT_EQ(region.ring_size(0) % 2, 1);
+  ASSERT_EQ((region.ring_size(1) + region.ring_size(2)) % 2, 1);
+  const auto o = expect_valid(s, with_size(1.0));
+  EXPECT_EQ(o.stats.segments_split_for_parity, 2);
+}
+
+// ---------------------------------------------------------------------------------------
+// The fallback: everything closed by templates.
+
+MeshOptions fallback(double h, bool resample = false) {
+  MeshOptions o = with_size(h, resample);
+  o.force_fallback = true;
+  return o;
+}
+
+TEST(MesherFallback, ForcedFallbackGivesValidMeshes) {
+  for (const Shape& s : {narrow_channel(1.0), islands(), spiky_star(5, 10.0), thin_bay(0.5),
+                         annulus_tiny_hole(0.2), comb(4, 1.5, 1.0), two_odd_components(),
+                         Shape{"square", {{polyline(rect(0, 0, 6, 6), 1.0), false}}}}) {
+    SCOPED_TRACE(s.name);
+    const auto o = expect_valid(s, fallback(1.0));
+    if (o.ok()) {
+      EXPECT_GT(o.stats.fallback_fronts, 0) << s.name;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// The built-in shapes.
+
+TEST(MesherBuiltin, KeyAndPipeValidAndDeterministic) {
+  for (const char* name : {"builtin:key:1000", "builtin:pipe:1000"}) {
+    SCOPED_TRACE(name);
+    Region region = make_builtin(name);
+    validate_region(region, Context{});
+    const MeshOptions options;  // size: the mean segment length
+    const Outcome a = run_case(region, options);
+    EXPECT_TRUE(a.ok()) << name << ":" << joined(a.failures);
+    const Outcome b = run_case(region, options);
+    ASSERT_EQ(a.mesh.coords.size(), b.mesh.coords.size());
+    for (std::size_t i = 0; i < a.mesh.coords.size(); ++i)
+      ASSERT_TRUE(same_bits(a.mesh.coords[i], b.mesh.coords[i])) << "vertex " << i;
+    EXPECT_EQ(a.mesh.quads, b.mesh.quads);
+    EXPECT_EQ(a.stats.interior_points, b.stats.interior_points);
+    EXPECT_EQ(a.stats.smoothing_moves, b.stats.smoothing_moves);
+    std::cout << name << ": " << a.mesh.n_quads() << " quads, " << a.stats.leftover_triangles
+              << " leftover triangles, " << a.stats.fallback_fronts << " fallback fronts\n";
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Boundary preparation.
+
+TEST(MesherPrepare, OddTotalIsSplitOnce) {
+  // A 4 x 4 square with 16 unit segments, one of its corners' neighbours removed: 15.
+  Shape s{"odd-square", {{polyline(rect(0, 0, 4, 4), 1.0), false}}};
+  s.rings[0].pts.erase(s.rings[0].pts.begin() + 1);
+  const Region region = validated(s);
+  ASSERT_EQ(region.n_points(), 15);
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  EXPECT_EQ(stats.segments_split_for_parity, 1);
+  EXPECT_EQ(prepared.n_points(), region.n_points() + 1);
+  EXPECT_EQ(prepared.n_points() % 2, 0);
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  expect_valid(s, with_size(1.0));
+}
+
+TEST(MesherPrepare, EveryComponentEven) {
+  const Region region = validated(two_odd_components());
+  for (bool resample : {false, true}) {
+    MeshStats stats;
+    const Region prepared = prepare_boundary(region, with_size(1.0, resample), stats);
+    if (!resample) {
+      EXPECT_EQ(stats.segments_split_for_parity, 2);
+      EXPECT_EQ(prepared.n_points(), region.n_points() + 2);
+    }
+    EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  }
+  // An even total made of two odd rings of one component is left alone.
+  Shape s{"even-of-odds", {{polyline(rect(0, 0, 6, 6), 1.0), false}}};
+  s.rings[0].pts.pop_back();  // 23
+  s.rings.push_back({circle({3, 3}, 1.0, 7), true});  // +7 = 30
+  const Region r2 = validated(s);
+  ASSERT_EQ(r2.n_points() % 2, 0);
+  MeshStats stats;
+  const Region p2 = prepare_boundary(r2, with_size(1.0), stats);
+  EXPECT_EQ(stats.segments_split_for_parity, 0);
+  EXPECT_EQ(p2.n_points(), r2.n_points());
+  expect_valid(s, with_size(1.0));
+}
+
+TEST(MesherPrepare, IslandInALakeIsItsOwnComponent) {
+  Shape s{"island-in-lake", {}};
+  s.rings.push_back({polyline(rect(0, 0, 12, 12), 1.0), false, 0});  // 48
+  s.rings.push_back({polyline(rect(3, 3, 9, 9), 1.0), true, 0});     // 24
+  s.rings.push_back({{{5, 5}, {7, 5}, {7, 7}, {6, 7.5}, {5, 7}}, false, 1});  // 5: odd island
+  const Region region = validated(s);
+  ASSERT_EQ(region.ring_parent[2], 1);
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  EXPECT_EQ(stats.segments_split_for_parity, 1);
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  expect_valid(s, with_size(1.0));
+}
+
+TEST(MesherPrepare, ResampleKeepsFeatureVertices) {
+  // A square with 3 segments per side, resampled at h = side / 5.5: the 4 corners (90°
+  // turns, above the 20° feature angle) stay vertices, bitwise.
+  const auto corners = rect(0, 0, 11, 11);
+  const Shape s{"square", {{polyline(corners, 11.0 / 3), false}}};
+  const Region region = validated(s);
+  MeshOptions options = with_size(2.0, true);
+  options.feature_angle_deg = 20;
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, options, stats);
+  EXPECT_EQ(stats.rings_resampled, 1);
+  EXPECT_GT(prepared.n_points(), region.n_points());
+  for (const Point c : corners) {
+    const bool kept = std::any_of(prepared.points.begin(), prepared.points.end(),
+                                  [&](Point p) { return same_bits(p, c); });
+    EXPECT_TRUE(kept) << "corner (" << c.x << ", " << c.y << ") lost by resampling";
+  }
+  // Every prepared segment within a reasonable factor of h.
+  for (std::int64_t i = 0; i < prepared.n_points(); ++i) {
+    const double l = distance(prepared.points[i], prepared.points[prepared.next_in_ring(0, i)]);
+    EXPECT_GT(l, 0.5 * options.size);
+    EXPECT_LT(l, 2.0 * options.size);
+  }
+  const auto o = expect_valid(s, options);
+  for (const Point c : corners) {
+    const bool vertex = std::any_of(o.mesh.coords.begin(), o.mesh.coords.end(),
+                                    [&](Point p) { return same_bits(p, c); });
+    EXPECT_TRUE(vertex) << "corner (" << c.x << ", " << c.y << ") is not a mesh vertex";
+  }
+  // A pentagon whose vertex (10, 0) turns by 30°, the others by 60° and 90°: resampled at
+  // h = 0.7 with the 20° feature angle, all five stay vertices.
+  const Point bend{10 + 8 * std::cos(kPi / 6), 8 * std::sin(kPi / 6)};
+  const std::vector<Point> kc{{0, 0}, {10, 0}, bend, {bend.x, 12}, {0, 12}};
+  const Shape kite{"bend30", {{polyline(kc, 1.0), false}}};
+  const Region kr = validated(kite);
+  MeshStats ks;
+  const Region kp = prepare_boundary(kr, with_size(0.7, true), ks);
+  for (const Point c : kc)
+    EXPECT_TRUE(std::any_of(kp.points.begin(), kp.points.end(), [&](Point p) { return same_bits(p, c); }))
+        << "kite corner (" << c.x << ", " << c.y << ") lost";
+  expect_valid(kite, with_size(0.7, true));
+}
+
+// ---------------------------------------------------------------------------------------
+// Regressions: shrunk failures (filled in from the runs above).
+
+}  // namespace
+}  // namespace paraquad
