@@ -78,6 +78,8 @@ int run_mesh(const Options& options, Session& session) {
                              {"triangles", stats.triangles},
                              {"leftover_triangles", stats.leftover_triangles},
                              {"smoothing_moves", stats.smoothing_moves},
+                             {"edge_rotations", stats.edge_rotations},
+                             {"refinements", stats.refinements},
                              {"timing_s",
                               {{"points", stats.t_points},
                                {"triangulate", stats.t_triangulate},

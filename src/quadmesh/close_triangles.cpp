@@ -1,19 +1,24 @@
 // Mesher step 5: closing the triangles left by the pairing, so that the mesh is all-quad.
 //
-// By parity (an even number of boundary edges per connected component) the leftover
-// triangles of a component are even in number. Each is joined to the nearest other leftover
-// triangle by a path through quads; every edge the path crosses is split at its midpoint
-// (an edge crossed by two paths is not split). Then every element has a template:
-//   - a triangle with one split edge is one quad, its split point moved a little into it
-//     (so that the quad is convex and the neighbour across, which sees a slight bulge, is
-//     still fine);
-//   - a quad with two opposite split edges is two quads; with two adjacent ones, three
-//     quads around a new interior point; with four, four quads around its centre.
-// Two adjacent leftover triangles whose union is convex are simply merged.
+// This is a T-join on the mixed mesh: choose interior edges to split so that every
+// triangle has an odd number of split edges (1 or 3) and every quad an even number (0, 2
+// or 4); then every cell has a template. By parity (an even number of boundary edges per
+// connected component) the leftover triangles of a component are even in number, and
+// joining them in pairs by paths of split edges (the XOR of the paths) is such a T-join.
+// Paths are cheapest paths (Dijkstra) across cells: straight through a quad costs least
+// (it splits the quad into two regular halves), a turn in a quad more (three quads and a
+// valence-3 vertex), through a triangle most (three quads around its centroid).
+// Templates:
+//   - triangle, one split edge: one quad; the split point is moved a little out of the
+//     triangle (into the neighbour), so that the quad is convex;
+//   - triangle, three split edges: three quads around its centroid;
+//   - quad, two opposite split edges: two quads; two adjacent: three quads around a new
+//     point; four: four quads around its centre.
+// Two leftover triangles facing each other across an edge are merged outright when their
+// union is convex.
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <deque>
 #include <queue>
 
 #include "core/error.hpp"
@@ -24,90 +29,106 @@ namespace paraquad::detail {
 
 namespace {
 
-struct Link {
-  std::int64_t cell = -1;  // neighbour across this edge, -1 on the boundary
-  std::int32_t edge = -1;  // its local edge index
-};
-
 int size_of(const std::array<std::int64_t, 4>& c) { return c[3] < 0 ? 3 : 4; }
+
+Point centroid(const MixedMesh& mesh, std::int64_t c) {
+  const auto& v = mesh.cells[c];
+  const int s = size_of(v);
+  Point p{};
+  for (int k = 0; k < s; ++k) p = p + mesh.xy[v[k]];
+  return (1.0 / s) * p;
+}
+
+/// The quad made of triangle t and its neighbour d across t's edge k, or nullopt-like
+/// {-1,...} if d is not a triangle.
+std::array<std::int64_t, 4> union_quad(const MixedMesh& mesh, std::int64_t t, int k, std::int64_t d) {
+  const auto& v = mesh.cells[t];
+  const auto a = v[k], b = v[(k + 1) % 3], apex = v[(k + 2) % 3];
+  std::int64_t e = -1;
+  for (int j = 0; j < 3; ++j)
+    if (mesh.cells[d][j] != a && mesh.cells[d][j] != b) e = mesh.cells[d][j];
+  return {a, e, b, apex};
+}
+
+double sj_of(const MixedMesh& mesh, const std::array<std::int64_t, 4>& q) {
+  return scaled_jacobian(mesh.xy[q[0]], mesh.xy[q[1]], mesh.xy[q[2]], mesh.xy[q[3]]);
+}
 
 }  // namespace
 
-std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::int64_t& fallback) {
+bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& quads,
+                     std::int64_t& closures, std::vector<Point>& trouble) {
   auto& cells = mesh.cells;
+  auto& link = mesh.link;
   const auto n = static_cast<std::int64_t>(cells.size());
+  constexpr double kStraight = 1.0, kTurn = 3.0, kThroughTriangle = 4.0;
+  constexpr double kMergeSj = 0.05;  // two triangles merge when their quad is at least this good
 
-  // Adjacency through sorted half-edges.
-  struct Half {
-    std::int64_t lo, hi, cell;
-    std::int32_t edge;
+  std::vector<std::uint8_t> paired(n, 0), removed(n, 0);
+  // Merges triangle d into triangle t across t's edge k: t becomes the quad
+  // (a, e, b, apex), d is removed, and the neighbours' links follow.
+  auto merge = [&](std::int64_t t, int k, std::int64_t d) {
+    const int dk = link[t][k].edge;
+    const std::array<Link, 4> around{link[d][(dk + 1) % 3], link[d][(dk + 2) % 3],
+                                     link[t][(k + 1) % 3], link[t][(k + 2) % 3]};
+    cells[t] = union_quad(mesh, t, k, d);
+    link[t] = around;
+    for (int i = 0; i < 4; ++i)
+      if (around[i].cell >= 0) link[around[i].cell][around[i].edge] = {t, i};
+    removed[d] = 1;
+    paired[t] = paired[d] = 1;
   };
-  std::vector<Half> half;
-  half.reserve(static_cast<std::size_t>(n) * 4);
-  for (std::int64_t c = 0; c < n; ++c)
-    for (int k = 0, s = size_of(cells[c]); k < s; ++k) {
-      const auto a = cells[c][k], b = cells[c][(k + 1) % s];
-      half.push_back({std::min(a, b), std::max(a, b), c, k});
-    }
-  std::sort(half.begin(), half.end(), [](const Half& x, const Half& y) {
-    return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.cell < y.cell;
-  });
-  std::vector<std::array<Link, 4>> link(n);
-  for (std::size_t i = 0; i + 1 < half.size(); ++i)
-    if (half[i].lo == half[i + 1].lo && half[i].hi == half[i + 1].hi) {
-      link[half[i].cell][half[i].edge] = {half[i + 1].cell, half[i + 1].edge};
-      link[half[i + 1].cell][half[i + 1].edge] = {half[i].cell, half[i].edge};
-    }
 
-  // Pair the leftover triangles along cheapest paths through quads. A path that crosses a
-  // quad straight (in one side, out the opposite one) splits it into two regular halves; a
-  // turn costs a three-quad template with a valence-3 vertex, so it costs more.
-  constexpr double kStraight = 1.0, kTurn = 3.0;
+  // 1. Adjacent leftover triangles with a convex union: merge them, best pairs first.
+  {
+    struct Pair {
+      double sj;
+      std::int64_t t;
+      int k;
+    };
+    std::vector<Pair> pairs;
+    for (std::int64_t t = 0; t < n; ++t) {
+      if (size_of(cells[t]) != 3) continue;
+      for (int k = 0; k < 3; ++k) {
+        const auto d = link[t][k].cell;
+        if (d <= t || size_of(cells[d]) != 3) continue;
+        const double sj = sj_of(mesh, union_quad(mesh, t, k, d));
+        if (sj > kMergeSj) pairs.push_back({sj, t, k});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+      return a.sj != b.sj ? a.sj > b.sj : a.t != b.t ? a.t < b.t : a.k < b.k;
+    });
+    for (const auto& p : pairs) {
+      const auto d = link[p.t][p.k].cell;
+      if (!paired[p.t] && !paired[d]) merge(p.t, p.k, d);
+    }
+  }
+
+  // 2. Paths between the remaining leftovers: Dijkstra over (cell, entry edge) states.
   std::vector<std::array<std::uint8_t, 4>> split(n, {0, 0, 0, 0});
-  std::vector<std::uint8_t> paired(n, 0);
-  // Search state: (cell, edge it was entered through), 4 per cell.
   std::vector<std::int64_t> stamp(static_cast<std::size_t>(n) * 4, -1);
   std::vector<double> cost(static_cast<std::size_t>(n) * 4, 0.0);
   std::vector<std::int64_t> came_from(static_cast<std::size_t>(n) * 4, -1);
-  std::vector<std::array<std::int64_t, 4>> merged;  // adjacent pairs merged outright
-  std::vector<std::uint8_t> removed(n, 0);
-  using Entry = std::pair<double, std::int64_t>;  // (cost, state)
+  using Entry = std::pair<double, std::int64_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  for (std::int64_t t = 0; t < n; ++t) {
-    if (size_of(cells[t]) != 3 || paired[t]) continue;
-    // Adjacent leftover triangle whose union with t is a convex quad: merge them.
-    bool merged_with_neighbour = false;
-    for (int k = 0; k < 3 && !merged_with_neighbour; ++k) {
-      const auto d = link[t][k].cell;
-      if (d < 0 || size_of(cells[d]) != 3 || paired[d]) continue;
-      const auto& v = cells[t];
-      const auto a = v[k], b = v[(k + 1) % 3], apex = v[(k + 2) % 3];
-      std::int64_t e = -1;
-      for (int j = 0; j < 3; ++j)
-        if (cells[d][j] != a && cells[d][j] != b) e = cells[d][j];
-      const std::array<std::int64_t, 4> q{a, e, b, apex};
-      if (scaled_jacobian(mesh.xy[q[0]], mesh.xy[q[1]], mesh.xy[q[2]], mesh.xy[q[3]]) > 0.05) {
-        merged.push_back(q);
-        removed[t] = removed[d] = 1;
-        paired[t] = paired[d] = 1;
-        merged_with_neighbour = true;
-      }
-    }
-    if (merged_with_neighbour) continue;
-
-    // Dijkstra from t over (cell, entry edge) states; quads are crossed, a leftover
-    // triangle not adjacent to t ends the search.
+  std::int64_t search = 0;
+  // Cheapest path from triangle `t` (not leaving through edge `skip`) to a cell that
+  // `is_target(cell, state)` accepts; returns the target state or -1.
+  auto shortest_path = [&](std::int64_t t, int skip, auto&& is_target) -> std::int64_t {
     heap = {};
-    std::int64_t target_state = -1;
+    ++search;
+    auto relax = [&](std::int64_t s1, double c1, std::int64_t from) {
+      if (stamp[s1] == search && cost[s1] <= c1) return;
+      stamp[s1] = search;
+      cost[s1] = c1;
+      came_from[s1] = from;
+      heap.push({c1, s1});
+    };
     for (int k = 0; k < 3; ++k) {
       const auto [d, dk] = link[t][k];
-      if (d < 0 || size_of(cells[d]) != 4) continue;
-      const auto s0 = d * 4 + dk;
-      if (stamp[s0] == t && cost[s0] <= kStraight) continue;
-      stamp[s0] = t;
-      cost[s0] = kStraight;
-      came_from[s0] = -1 - k;  // entered from t through t's edge k
-      heap.push({kStraight, s0});
+      if (k == skip || d < 0 || removed[d]) continue;
+      relax(d * 4 + dk, size_of(cells[d]) == 4 ? kStraight : kThroughTriangle, -1 - k);
     }
     while (!heap.empty()) {
       const auto [c0, state] = heap.top();
@@ -115,46 +136,99 @@ std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::i
       if (c0 > cost[state]) continue;
       const auto c = state / 4;
       const int in = static_cast<int>(state % 4);
-      if (size_of(cells[c]) == 3) {
-        target_state = state;
-        break;
-      }
-      for (int k = 0; k < 4; ++k) {
+      const int s = size_of(cells[c]);
+      if (is_target(c, state)) return state;
+      for (int k = 0; k < s; ++k) {
         if (k == in) continue;
         const auto [d, dk] = link[c][k];
-        if (d < 0 || d == t) continue;
-        if (size_of(cells[d]) == 3 && paired[d]) continue;
-        const double next = c0 + (k == (in + 2) % 4 ? kStraight : kTurn);
-        const auto s1 = d * 4 + dk;
-        if (stamp[s1] == t && cost[s1] <= next) continue;
-        stamp[s1] = t;
-        cost[s1] = next;
-        came_from[s1] = state * 4 + k;  // from `state`, leaving through edge k
-        heap.push({next, s1});
+        if (d < 0 || d == t || removed[d]) continue;
+        const double step = size_of(cells[d]) == 3 ? kThroughTriangle
+                            : s == 4 && k == (in + 2) % 4 ? kStraight
+                                                          : kTurn;
+        relax(d * 4 + dk, c0 + step, state * 4 + k);
       }
     }
-    if (target_state < 0)
-      throw InternalError(fmt::format("mesher: leftover triangle {} has no partner to close with", t));
-    const auto target = target_state / 4;
-    paired[t] = paired[target] = 1;
-    // Walk back, toggling the split flag of every edge crossed.
+    return -1;
+  };
+  // Toggles the split flag of every edge on the path found from t to `target_state`.
+  auto toggle_path = [&](std::int64_t t, std::int64_t target_state) {
     for (auto state = target_state;;) {
-      const auto c = state / 4;
-      const int in = static_cast<int>(state % 4);
-      split[c][in] ^= 1;
+      split[state / 4][state % 4] ^= 1;
       const auto from = came_from[state];
       if (from < 0) {
         split[t][-1 - from] ^= 1;
-        break;
+        return;
       }
-      const auto prev_state = from / 4;
-      split[prev_state / 4][from % 4] ^= 1;
-      state = prev_state;
+      split[(from / 4) / 4][from % 4] ^= 1;
+      state = from / 4;
     }
-    ++fallback;
+  };
+  bool ok = true;
+  for (std::int64_t t = 0; t < n; ++t) {
+    if (size_of(cells[t]) != 3 || paired[t]) continue;
+    // A leftover triangle ends the path, unless it is t's direct neighbour: the two would
+    // both be one-split triangles facing each other (they did not merge).
+    const auto target_state = shortest_path(t, -1, [&](std::int64_t c, std::int64_t state) {
+      return size_of(cells[c]) == 3 && !paired[c] && came_from[state] >= 0;
+    });
+    if (target_state < 0) {
+      trouble.push_back(centroid(mesh, t));
+      ok = false;
+      paired[t] = 1;  // go on, to collect every trouble spot in one pass
+      continue;
+    }
+    paired[t] = paired[target_state / 4] = 1;
+    toggle_path(t, target_state);
+    ++closures;
   }
+  if (!ok) return false;
 
-  // Split points, shared by the two sides of an edge.
+  // 3. Two one-split triangles facing each other across their split edge (paths that
+  // cancelled): merge them when convex; otherwise route a cycle through that edge (a path
+  // from one to the other around it), after which neither is split there.
+  auto splits_of = [&](std::int64_t c) {
+    int m = 0;
+    for (int k = 0; k < size_of(cells[c]); ++k) m += split[c][k];
+    return m;
+  };
+  for (int round = 0; round < 8; ++round) {
+    bool conflict = false;
+    for (std::int64_t t = 0; t < n; ++t) {
+      if (removed[t] || size_of(cells[t]) != 3 || splits_of(t) != 1) continue;
+      int k = 0;
+      while (!split[t][k]) ++k;
+      const auto [d, dk] = link[t][k];
+      if (d < 0 || size_of(cells[d]) != 3 || splits_of(d) != 1) continue;
+      conflict = true;
+      if (sj_of(mesh, union_quad(mesh, t, k, d)) > 0) {
+        split[t] = {0, 0, 0, 0};
+        split[d] = {0, 0, 0, 0};
+        merge(t, k, d);  // their other edges are not split: the quad has no split edge
+        continue;
+      }
+      const auto to_d = shortest_path(t, k, [&](std::int64_t c, std::int64_t) { return c == d; });
+      if (to_d < 0) {
+        trouble.push_back(centroid(mesh, t));
+        trouble.push_back(centroid(mesh, d));
+        ok = false;
+        continue;
+      }
+      split[t][k] ^= 1;
+      split[d][dk] ^= 1;
+      toggle_path(t, to_d);
+    }
+    if (!ok) return false;
+    if (!conflict) break;
+    if (round == 7) {
+      ok = false;
+      for (std::int64_t t = 0; t < n; ++t)
+        if (!removed[t] && size_of(cells[t]) == 3 && splits_of(t) == 1) trouble.push_back(centroid(mesh, t));
+    }
+  }
+  if (!ok) return false;
+
+  // 4. Split points, shared by both sides. Beside a one-split triangle the point moves out
+  // of it, into the neighbour, by a fifth of the smaller of the two heights over the edge.
   std::vector<std::array<std::int64_t, 4>> mid(n, {-1, -1, -1, -1});
   auto& xy = mesh.xy;
   for (std::int64_t c = 0; c < n; ++c) {
@@ -164,12 +238,24 @@ std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::i
       if (!split[c][k] || mid[c][k] >= 0) continue;
       const auto a = cells[c][k], b = cells[c][(k + 1) % s];
       Point m = 0.5 * (xy[a] + xy[b]);
-      // Into the triangle side, if one side is a triangle.
       const auto [d, dk] = link[c][k];
-      std::int64_t apex = -1;
-      if (s == 3) apex = cells[c][(k + 2) % 3];
-      else if (d >= 0 && size_of(cells[d]) == 3) apex = cells[d][(dk + 2) % 3];
-      if (apex >= 0) m = m + 0.2 * (xy[apex] - m);
+      std::int64_t tri = -1, tri_edge = -1, other = -1;
+      if (s == 3 && splits_of(c) == 1) tri = c, tri_edge = k, other = d;
+      else if (d >= 0 && size_of(cells[d]) == 3 && splits_of(d) == 1) tri = d, tri_edge = dk, other = c;
+      if (tri >= 0 && other >= 0) {
+        const Point apex = xy[cells[tri][(tri_edge + 2) % 3]];
+        const Point e = xy[b] - xy[a];
+        const double len = norm(e);
+        const Point normal = (1.0 / len) * Point{-e.y, e.x};
+        const double h_tri = std::abs(dot(apex - m, normal));
+        double h_other = INFINITY;
+        for (int j = 0; j < size_of(cells[other]); ++j) {
+          const auto w = cells[other][j];
+          if (w != a && w != b) h_other = std::min(h_other, std::abs(dot(xy[w] - m, normal)));
+        }
+        const double side = dot(apex - m, normal) > 0 ? -1.0 : 1.0;  // away from the apex
+        m = m + (side * 0.2 * std::min(h_tri, h_other)) * normal;
+      }
       const auto id = static_cast<std::int64_t>(xy.size());
       xy.push_back(m);
       mid[c][k] = id;
@@ -177,48 +263,58 @@ std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::i
     }
   }
 
-  std::vector<std::array<std::int64_t, 4>> quads;
-  quads.reserve(static_cast<std::size_t>(n) + merged.size());
+  // 5. Templates.
+  quads.clear();
+  quads.reserve(static_cast<std::size_t>(n));
+  auto new_point = [&](Point p) {
+    xy.push_back(p);
+    return static_cast<std::int64_t>(xy.size()) - 1;
+  };
   for (std::int64_t c = 0; c < n; ++c) {
     if (removed[c]) continue;
     const auto& v = cells[c];
     const auto& m = mid[c];
     if (size_of(v) == 3) {
-      int k = 0;
-      while (k < 3 && m[k] < 0) ++k;
-      if (k == 3) throw InternalError(fmt::format("mesher: triangle {} was left unclosed", c));
-      quads.push_back({v[k], m[k], v[(k + 1) % 3], v[(k + 2) % 3]});
+      const int count = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0);
+      if (count == 1) {
+        int k = 0;
+        while (m[k] < 0) ++k;
+        quads.push_back({v[k], m[k], v[(k + 1) % 3], v[(k + 2) % 3]});
+      } else if (count == 3) {
+        const auto x = new_point(centroid(mesh, c));
+        for (int k = 0; k < 3; ++k) quads.push_back({v[k], m[k], x, m[(k + 2) % 3]});
+      } else {
+        throw InternalError(fmt::format("mesher: triangle {} has {} split edges", c, count));
+      }
       continue;
     }
-    int count = 0;
-    for (int k = 0; k < 4; ++k) count += m[k] >= 0;
+    const int count = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0) + (m[3] >= 0);
     if (count == 0) {
       quads.push_back(v);
     } else if (count == 4) {
-      const auto x = static_cast<std::int64_t>(xy.size());
-      xy.push_back(0.25 * (xy[v[0]] + xy[v[1]] + xy[v[2]] + xy[v[3]]));
+      const auto x = new_point(centroid(mesh, c));
       for (int k = 0; k < 4; ++k) quads.push_back({v[k], m[k], x, m[(k + 3) % 4]});
-    } else if (m[0] >= 0 && m[2] >= 0) {
+    } else if (count == 2 && m[0] >= 0 && m[2] >= 0) {
       quads.push_back({v[0], m[0], m[2], v[3]});
       quads.push_back({m[0], v[1], v[2], m[2]});
-    } else if (m[1] >= 0 && m[3] >= 0) {
+    } else if (count == 2 && m[1] >= 0 && m[3] >= 0) {
       quads.push_back({v[1], m[1], m[3], v[0]});
       quads.push_back({m[1], v[2], v[3], m[3]});
-    } else {
+    } else if (count == 2) {
       // Two adjacent split edges k (A→B) and k+1 (B→C): three quads around X.
       int k = 0;
       while (!(m[k] >= 0 && m[(k + 1) % 4] >= 0)) ++k;
       const auto A = v[k], B = v[(k + 1) % 4], C = v[(k + 2) % 4], D = v[(k + 3) % 4];
       const auto m1 = m[k], m2 = m[(k + 1) % 4];
-      const auto x = static_cast<std::int64_t>(xy.size());
-      xy.push_back(0.25 * (xy[A] + xy[B] + xy[C] + xy[D]));
+      const auto x = new_point(centroid(mesh, c));
       quads.push_back({m1, B, m2, x});
       quads.push_back({A, m1, x, D});
       quads.push_back({x, m2, C, D});
+    } else {
+      throw InternalError(fmt::format("mesher: quad {} has {} split edges", c, count));
     }
   }
-  quads.insert(quads.end(), merged.begin(), merged.end());
-  return quads;
+  return true;
 }
 
 }  // namespace paraquad::detail

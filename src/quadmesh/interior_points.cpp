@@ -64,24 +64,40 @@ bool BoundaryIndex::clear_of(Point q, double d) const {
   return true;
 }
 
-void PointHash::insert(Point p) {
-  cells_[key(static_cast<std::int64_t>(std::floor(p.x / cell_)),
-             static_cast<std::int64_t>(std::floor(p.y / cell_)))]
-      .push_back(p);
+PointGrid::PointGrid(const Box& box, double cell, std::int64_t expected_points)
+    : box_(box), cell_(cell) {
+  // At most about four cells per expected point (and never fewer than 1 x 1).
+  const double area = std::max(box.width(), cell) * std::max(box.height(), cell);
+  const double max_cells = 4.0 * static_cast<double>(std::max<std::int64_t>(expected_points, 1024));
+  if (area / (cell_ * cell_) > max_cells) cell_ = std::sqrt(area / max_cells);
+  nx_ = static_cast<std::int64_t>(std::floor(box.width() / cell_)) + 1;
+  ny_ = static_cast<std::int64_t>(std::floor(box.height() / cell_)) + 1;
+  head_.assign(static_cast<std::size_t>(nx_ * ny_), -1);
 }
 
-bool PointHash::any_within(Point q, double r) const {
-  const auto ix = static_cast<std::int64_t>(std::floor(q.x / cell_));
-  const auto iy = static_cast<std::int64_t>(std::floor(q.y / cell_));
+std::int64_t PointGrid::cell_of(Point p) const {
+  const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.x - box_.xmin) / cell_), 0, nx_ - 1);
+  const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y - box_.ymin) / cell_), 0, ny_ - 1);
+  return iy * nx_ + ix;
+}
+
+void PointGrid::insert(Point p) {
+  const auto c = cell_of(p);
+  const auto id = static_cast<std::int32_t>(points_.size());
+  points_.push_back(p);
+  next_.push_back(head_[c]);
+  head_[c] = id;
+}
+
+bool PointGrid::any_within(Point q, double r) const {
+  const auto c = cell_of(q);
+  const auto cx = c % nx_, cy = c / nx_;
   const auto reach = static_cast<std::int64_t>(std::ceil(r / cell_));
   const double r2 = r * r;
-  for (auto dx = -reach; dx <= reach; ++dx)
-    for (auto dy = -reach; dy <= reach; ++dy) {
-      const auto it = cells_.find(key(ix + dx, iy + dy));
-      if (it == cells_.end()) continue;
-      for (const Point& p : it->second)
-        if (dot(p - q, p - q) < r2) return true;
-    }
+  for (auto iy = std::max<std::int64_t>(cy - reach, 0); iy <= std::min(cy + reach, ny_ - 1); ++iy)
+    for (auto ix = std::max<std::int64_t>(cx - reach, 0); ix <= std::min(cx + reach, nx_ - 1); ++ix)
+      for (auto i = head_[iy * nx_ + ix]; i >= 0; i = next_[i])
+        if (dot(points_[i] - q, points_[i] - q) < r2) return true;
   return false;
 }
 
@@ -157,8 +173,15 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index) {
   const double spacing = 0.7 * h;  // no two points closer than this
-  PointHash placed(spacing);
+  const Box bounds = region_bounds(boundary);
+  const auto expected = static_cast<std::int64_t>(std::abs(region_area(boundary)) / (h * h)) +
+                        boundary.n_points();
+  PointGrid placed(bounds, spacing, expected);
   for (const Point& p : boundary.points) placed.insert(p);
+  // Cells of size h within two cells of a boundary vertex: only lattice points there need
+  // the (costlier) clearance test against boundary segments, which are at most 2h long.
+  PointGrid near_boundary(bounds, h, expected);
+  for (const Point& p : boundary.points) near_boundary.insert(p);
   std::vector<Point> interior;
   std::vector<Candidate> candidates;
 
@@ -211,7 +234,8 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
       const auto i0 = static_cast<std::int64_t>(std::ceil((xs[t] - u0) / h));
       for (auto i = i0; u0 + i * h < xs[t + 1]; ++i) {
         const Point q = from_frame({u0 + i * h, v});
-        if (placed.any_within(q, 0.75 * h) || !index.clear_of(q, 0.5 * h)) continue;
+        if (placed.any_within(q, 0.75 * h)) continue;
+        if (near_boundary.any_within(q, 2.0 * h) && !index.clear_of(q, 0.5 * h)) continue;
         placed.insert(q);
         interior.push_back(q);
       }

@@ -66,15 +66,40 @@ MixedMesh merge_triangles(const Triangulation& t, double min_sj) {
 
   MixedMesh out;
   out.xy = t.xy;
-  std::vector<std::uint8_t> used(n, 0);
+  // Where each triangle edge went: cell and local edge (for the links below).
+  std::vector<std::int64_t> cell_of(n, -1);
+  std::vector<std::array<std::int8_t, 3>> local_edge(n, {-1, -1, -1});
   for (const auto& c : candidates) {
     const auto g = t.nbr[c.f][c.edge];
-    if (used[c.f] || used[g]) continue;
-    used[c.f] = used[g] = 1;
+    if (cell_of[c.f] >= 0 || cell_of[g] >= 0) continue;
+    const auto id = static_cast<std::int64_t>(out.cells.size());
     out.cells.push_back(quad_of(c.f, c.edge));
+    cell_of[c.f] = cell_of[g] = id;
+    // Quad (a, d, b, c): edges a-d and d-b come from g, b-c and c-a from f.
+    const int i = c.edge;
+    local_edge[c.f][(i + 1) % 3] = 2;  // b -> c
+    local_edge[c.f][(i + 2) % 3] = 3;  // c -> a
+    int j = 0;  // g's edge (b, a)
+    while (t.nbr[g][j] != c.f) ++j;
+    local_edge[g][(j + 1) % 3] = 0;  // a -> d
+    local_edge[g][(j + 2) % 3] = 1;  // d -> b
   }
   for (std::int64_t f = 0; f < n; ++f)
-    if (!used[f]) out.cells.push_back({t.tri[f][0], t.tri[f][1], t.tri[f][2], -1});
+    if (cell_of[f] < 0) {
+      cell_of[f] = static_cast<std::int64_t>(out.cells.size());
+      out.cells.push_back({t.tri[f][0], t.tri[f][1], t.tri[f][2], -1});
+      local_edge[f] = {0, 1, 2};
+    }
+  out.link.assign(out.cells.size(), {});
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const auto k = local_edge[f][i];
+      const auto g = t.nbr[f][i];
+      if (k < 0 || g < 0) continue;  // the diagonal inside a quad, or the boundary
+      int j = 0;
+      while (t.nbr[g][j] != f) ++j;
+      out.link[cell_of[f]][k] = {cell_of[g], local_edge[g][j]};
+    }
   return out;
 }
 

@@ -34,7 +34,7 @@ struct MeshOptions {
   double size = 0.0;             ///< target edge length h; <= 0: the mean input segment length
   bool resample = false;         ///< resample every ring even when its segments fit [h/2, 2h]
   double feature_angle_deg = 20; ///< boundary vertices turning more than this are kept
-  int boundary_rows = 4;         ///< rows of the front before the lattice takes over
+  int boundary_rows = 2;         ///< rows of the front before the lattice takes over
   int smoothing_iterations = 8;  ///< global smoothing passes
   bool force_fallback = false;   ///< tests: skip the front and close everything by templates
 };
@@ -48,8 +48,10 @@ struct MeshStats {
   std::int64_t interior_points = 0;
   std::int64_t triangles = 0;
   std::int64_t leftover_triangles = 0;  ///< closed by the parity templates
-  std::int64_t fallback_fronts = 0;     ///< fronts finished by the fallback
+  std::int64_t fallback_fronts = 0;     ///< leftover pairs closed by split paths
+  std::int64_t refinements = 0;         ///< rounds of local refinement the closure needed
   std::int64_t smoothing_moves = 0;
+  std::int64_t edge_rotations = 0;      ///< topological clean-up
   /// Seconds per step: points, triangulation, pairing, closure, smoothing, final check.
   double t_points = 0, t_triangulate = 0, t_pair = 0, t_close = 0, t_smooth = 0, t_check = 0;
 };
@@ -69,6 +71,13 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
 /// prepare_boundary then mesh_prepared_region.
 QuadMesh mesh_region(const Region& region, const MeshOptions& options, const Context& ctx,
                      MeshStats& stats);
+
+/// Topological clean-up: rotates interior edges (the shared edge of two quads is replaced
+/// by another diagonal of their hexagon) when that brings the vertices' quad counts closer
+/// to regular (4 inside; on the boundary the count its angle calls for) and keeps both new
+/// quads' SJ at least min(their SJ before, 0.35). Boundary edges never change. Returns the
+/// number of rotations. Deterministic.
+std::int64_t rotate_edges(QuadMesh& mesh, int sweeps);
 
 /// Smoothing (step 6) of the free vertices (those on no boundary edge: mesh.boundary_edges,
 /// or the edges used by one quad when that list is empty): Gauss–Seidel passes in vertex

@@ -32,17 +32,23 @@ class BoundaryIndex {
   mutable std::vector<Value> hits_;
 };
 
-/// Points in a uniform hash grid: "is any point within r of q?" in O(1).
-class PointHash {
+/// Points in a dense uniform grid over a box: "is any point within r of q?" by scanning the
+/// few cells around q. The cell grows when the box is large for the points expected, so
+/// memory stays proportional to the points.
+class PointGrid {
  public:
-  explicit PointHash(double cell) : cell_(cell) {}
+  PointGrid(const Box& box, double cell, std::int64_t expected_points);
   void insert(Point p);
   bool any_within(Point q, double r) const;
 
  private:
-  std::int64_t key(std::int64_t ix, std::int64_t iy) const { return ix * 73856093LL ^ iy * 19349663LL; }
+  std::int64_t cell_of(Point p) const;
+  Box box_;
   double cell_;
-  std::unordered_map<std::int64_t, std::vector<Point>> cells_;
+  std::int64_t nx_ = 0, ny_ = 0;
+  std::vector<std::int32_t> head_;  // first point of each cell, -1 for none
+  std::vector<std::int32_t> next_;
+  std::vector<Point> points_;
 };
 
 /// Step 2: interior points (rows of the front, then the lattice core).
@@ -62,10 +68,18 @@ struct Triangulation {
 /// points, keeping the triangles inside the domain (odd nesting depth).
 Triangulation triangulate(const Region& boundary, const std::vector<Point>& interior);
 
-/// A mixed mesh of quads and triangles (v[3] == -1 for a triangle), counter-clockwise.
+/// The neighbour of a cell across one of its edges.
+struct Link {
+  std::int64_t cell = -1;  ///< -1 on the boundary
+  std::int32_t edge = -1;  ///< the shared edge's index in that cell
+};
+
+/// A mixed mesh of quads and triangles (v[3] == -1 for a triangle), counter-clockwise;
+/// edge k of a cell joins v[k] to v[k+1]; link[c][k] is the cell across it.
 struct MixedMesh {
   std::vector<Point> xy;
   std::vector<std::array<std::int64_t, 4>> cells;
+  std::vector<std::array<Link, 4>> link;
   std::int64_t n_triangles() const {
     std::int64_t n = 0;
     for (const auto& c : cells) n += c[3] < 0;
@@ -78,8 +92,12 @@ struct MixedMesh {
 MixedMesh merge_triangles(const Triangulation& t, double min_sj);
 
 /// Step 5: closes the leftover triangles (an even number per connected component) by
-/// split paths and templates. Returns an all-quad mesh; `fallback` counts the triangles
-/// closed. Throws InternalError if a component has an odd number of triangles.
-std::vector<std::array<std::int64_t, 4>> close_triangles(MixedMesh& mesh, std::int64_t& fallback);
+/// split paths and templates. On success returns true and fills `quads` (all-quad);
+/// `closures` counts the paths used. On failure (a triangle with no partner, or two
+/// one-split triangles facing each other across a split edge whose union is not convex)
+/// returns false and appends to `trouble` points inside the cells at fault, where the caller
+/// refines the triangulation before trying again.
+bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& quads,
+                     std::int64_t& closures, std::vector<Point>& trouble);
 
 }  // namespace paraquad::detail

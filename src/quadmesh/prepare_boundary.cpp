@@ -3,7 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/error.hpp"
 #include "quadmesh/mesher.hpp"
+#include "region/validate.hpp"
 
 namespace paraquad {
 
@@ -66,9 +68,51 @@ void resample_ring(const Region& in, std::int64_t r, double h, double feature, R
   (void)n;
 }
 
+/// Appends ring r of `in` to `out` with every input vertex kept and every segment longer
+/// than 1.5 h divided into equal parts of about h. It cannot make rings cross: the
+/// geometry is unchanged.
+void subdivide_ring(const Region& in, std::int64_t r, double h, Region& out) {
+  out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
+  for (auto i = in.ring_start[r]; i < in.ring_start[r + 1]; ++i) {
+    const Point a = in.points[i], b = in.points[in.next_in_ring(r, i)];
+    out.add_point(a, in.segment_tag[i], in.vertex_source[i]);
+    const double l = distance(a, b);
+    const auto parts = l > 1.5 * h ? std::llround(l / h) : 1;
+    for (std::int64_t j = 1; j < parts; ++j)
+      out.add_point(a + (double(j) / double(parts)) * (b - a), in.segment_tag[i], -1);
+  }
+  out.end_ring();
+}
+
+/// Whether the prepared rings are still simple and apart (resampling replaces pieces of a
+/// ring by chords, which can cut across a narrow feature or a nearby ring).
+bool still_valid(const Region& prepared) {
+  Region copy = prepared;
+  copy.ring_roles_from_nesting = false;
+  try {
+    validate_region(copy, Context{});
+  } catch (const InputError&) {
+    return false;
+  }
+  return true;
+}
+
+Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats, bool subdivide_only);
+
 }  // namespace
 
 Region prepare_boundary(const Region& region, const MeshOptions& options, MeshStats& stats) {
+  Region out = prepare(region, options, stats, false);
+  if (stats.rings_resampled > 0 && !still_valid(out)) {
+    stats = MeshStats{};
+    out = prepare(region, options, stats, true);
+  }
+  return out;
+}
+
+namespace {
+
+Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats, bool subdivide_only) {
   const double h = options.size > 0 ? options.size : mean_segment_length(region);
   stats.size = h;
   const double feature = options.feature_angle_deg * std::numbers::pi / 180.0;
@@ -82,7 +126,8 @@ Region prepare_boundary(const Region& region, const MeshOptions& options, MeshSt
         out.add_point(region.points[i], region.segment_tag[i], region.vertex_source[i]);
       out.end_ring();
     } else {
-      resample_ring(region, r, h, feature, out);
+      if (subdivide_only) subdivide_ring(region, r, h, out);
+      else resample_ring(region, r, h, feature, out);
       ++stats.rings_resampled;
     }
     // A resampled ring keeps at least a triangle.
@@ -131,5 +176,7 @@ Region prepare_boundary(const Region& region, const MeshOptions& options, MeshSt
   stats.n_boundary_segments = out.n_points();
   return out;
 }
+
+}  // namespace
 
 }  // namespace paraquad

@@ -46,24 +46,31 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
     return m;
   };
 
+  // Active set: the first pass visits every free vertex, later passes only the neighbours
+  // of vertices that moved by more than a thousandth of their local edge length.
+  std::vector<std::uint8_t> active(nv, 1), next_active(nv, 0);
   std::int64_t moves = 0;
   for (int it = 0; it < iterations; ++it) {
     std::int64_t moved_this_pass = 0;
+    std::fill(next_active.begin(), next_active.end(), 0);
     for (std::int64_t v = 0; v < nv; ++v) {
-      if (fixed[v] || start[v] == start[v + 1]) continue;
+      if (!active[v] || fixed[v] || start[v] == start[v + 1]) continue;
       // Edge neighbours of v: in each incident quad, the two vertices next to v.
       Point sum{};
       int count = 0;
+      double edge = 0;
       for (auto i = start[v]; i < start[v + 1]; ++i) {
         const auto& q = mesh.quads[inc[i]];
         int k = 0;
         while (q[k] != v) ++k;
-        sum = sum + mesh.coords[q[(k + 1) % 4]] + mesh.coords[q[(k + 3) % 4]];
+        const Point a = mesh.coords[q[(k + 1) % 4]], b = mesh.coords[q[(k + 3) % 4]];
+        sum = sum + a + b;
+        edge += distance(a, mesh.coords[v]) + distance(b, mesh.coords[v]);
         count += 2;
       }
       const Point old = mesh.coords[v];
       const Point target = (1.0 / count) * sum;
-      if (distance(old, target) < 1e-12 * (1 + norm(old))) continue;
+      if (distance(old, target) < 1e-3 * edge / count) continue;
       const double before = local_min(v);
       const double floor = std::min(before, 0.5);
       bool kept = false;
@@ -75,10 +82,16 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
           break;
         }
       }
-      if (!kept) mesh.coords[v] = old;
-      else ++moved_this_pass;
+      if (!kept) {
+        mesh.coords[v] = old;
+        continue;
+      }
+      ++moved_this_pass;
+      for (auto i = start[v]; i < start[v + 1]; ++i)
+        for (auto w : mesh.quads[inc[i]]) next_active[w] = 1;
     }
     moves += moved_this_pass;
+    active.swap(next_active);
     if (moved_this_pass == 0) break;
   }
   return moves;

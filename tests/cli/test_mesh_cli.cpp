@@ -1,0 +1,85 @@
+// paraquad mesh --method none end to end: a valid mesh that Gmsh, meshio and the
+// independent checker read with the figures of the report.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run.hpp"
+
+namespace paraquad::test {
+namespace {
+
+const std::string kBinary = PARAQUAD_BINARY;
+const std::string kTests = PARAQUAD_TESTS_ROOT;
+
+TEST(MeshCli, PipeRoundTripsThroughGmshMeshioAndTheChecker) {
+  TempDir dir;
+  const auto msh = (dir / "pipe.msh").string();
+  const auto region = (dir / "pipe.poly").string();
+  ASSERT_EQ(run(kBinary + " info builtin:pipe:2000 -o '" + region + "'").status, 0);
+  const auto r = run(kBinary + " mesh '" + region + "' -o '" + msh + "' --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  const auto& m = report["mesh"];
+  EXPECT_TRUE(m["valid"].get<bool>());
+  EXPECT_EQ(m["n_non_quads"], 0);
+  EXPECT_EQ(m["inverted"], 0);
+  EXPECT_GT(m["sj_min"].get<double>(), 0.0);
+  EXPECT_GT(m["sj_mean"].get<double>(), 0.9);
+  for (const char* key : {"read", "mesh", "write", "total"}) EXPECT_TRUE(report["timing_s"].contains(key));
+  EXPECT_TRUE(m.contains("fallback_fronts"));
+
+  // The independent checker, against the region: valid, the same figures.
+  const auto c = run(std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" + msh +
+                     "' --region '" + region + "'");
+  ASSERT_EQ(c.status, 0) << c.out << c.err;
+  const auto chk = nlohmann::json::parse(c.out);
+  for (const char* key : {"n_vertices", "n_quads", "inverted", "singularities", "singularities_boundary"})
+    EXPECT_EQ(chk[key], m[key]) << key;
+  for (const char* key : {"sj_mean", "sj_std", "sj_min"})
+    EXPECT_NEAR(chk[key].get<double>(), m[key].get<double>(), 1e-12) << key;
+
+  // Gmsh loads and re-saves it; our reader finds the same mesh in Gmsh's file.
+  const auto resaved = (dir / "resaved.msh").string();
+  ASSERT_EQ(run(std::string(GMSH_EXECUTABLE) + " '" + msh + "' -save -format msh41 -o '" + resaved + "'").status, 0);
+  const auto q = run(kBinary + " quality '" + resaved + "' --report -");
+  ASSERT_EQ(q.status, 0) << q.err;
+  const auto back = nlohmann::json::parse(q.out)["mesh"];
+  EXPECT_EQ(back["n_quads"], m["n_quads"]);
+  EXPECT_EQ(back["n_vertices"], m["n_vertices"]);
+  EXPECT_NEAR(back["sj_min"].get<double>(), m["sj_min"].get<double>(), 1e-9);
+
+  // meshio reads the same counts.
+  const auto mio = run(std::string(PARAQUAD_PYTHON) + " -c \"import meshio; m = meshio.read('" + msh +
+                       "'); print(len(m.points), sum(len(c.data) for c in m.cells if c.type == 'quad'))\"");
+  ASSERT_EQ(mio.status, 0) << mio.err;
+  // (meshio 5.0 prints a blank line before its own output.)
+  const std::string expected = std::to_string(m["n_vertices"].get<long>()) + " " +
+                               std::to_string(m["n_quads"].get<long>()) + "\n";
+  EXPECT_TRUE(mio.out.ends_with(expected)) << mio.out;
+}
+
+TEST(MeshCli, VtuAndMsh22AndBinaryOutputs) {
+  TempDir dir;
+  for (const std::string& args : {std::string("-o '") + (dir / "k.vtu").string() + "'",
+                                  std::string("-o '") + (dir / "k22.msh").string() + "' --msh-version 2.2",
+                                  std::string("-o '") + (dir / "kb.msh").string() + "' --binary"}) {
+    const auto r = run(kBinary + " mesh builtin:key:600 " + args);
+    EXPECT_EQ(r.status, 0) << args << r.err;
+  }
+  EXPECT_NE(slurp(dir / "k.vtu").find("<VTKFile"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "k22.msh").substr(0, 20), "$MeshFormat\n2.2 0 8\n");
+  EXPECT_EQ(slurp(dir / "kb.msh").substr(0, 20), "$MeshFormat\n4.1 1 8\n");
+  for (const char* f : {"k22.msh", "kb.msh"})
+    EXPECT_EQ(run(kBinary + " quality '" + (dir / f).string() + "'").status, 0) << f;
+}
+
+TEST(MeshCli, BadOutputExtensionLeavesNothing) {
+  TempDir dir;
+  const auto r = run(kBinary + " mesh builtin:key:200 -o '" + (dir / "k.stl").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "k.stl"));
+}
+
+}  // namespace
+}  // namespace paraquad::test
