@@ -19,13 +19,15 @@ build: configure
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)
 
-# The main job on the built-in key model. Until the mesher lands (issue 3) this is
-# `paraquad info` with a picture; the full pipeline replaces it (issue 6).
+# The main job on the built-in key model: the region described and drawn, then meshed
+# into quads by one advancing front (--method none, the sequential algorithm). The
+# parallel pipeline replaces the second step when it lands (issue 6).
 demo: build
 	@mkdir -p out
-	$(BUILD)/paraquad info builtin:key -o out/key.geojson --picture out/key.png
-	$(BUILD)/paraquad info builtin:key --report out/key.json
-	@echo "wrote out/key.geojson, out/key.png, out/key.json"
+	$(BUILD)/paraquad info builtin:key -o out/key.geojson --picture out/key-region.png
+	$(BUILD)/paraquad mesh builtin:key --method none -o out/key.msh --picture out/key.png --report out/key.json
+	$(BUILD)/paraquad quality out/key.msh --region builtin:key
+	@echo "wrote out/key.geojson, out/key-region.png, out/key.msh, out/key.png, out/key.json"
 
 bench: build
 	bash bench/run.sh

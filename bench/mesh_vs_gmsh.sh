@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The quad mesher against Gmsh 4.8 on the same prepared boundary and size (issue 3):
+# paraquad mesh --method none, and Gmsh's frontal-Delaunay for quads + blossom full-quad
+# recombination (Mesh.Algorithm 8, RecombineAll 1, RecombinationAlgorithm 3,
+# CrossFieldClosestPoint 0), one thread each, in the same run. Quality of both meshes is
+# measured by `paraquad quality` (the SPEC §2 figures).
+#   CASES="builtin:key:4000 builtin:pipe:4000"   inputs (Gmsh is skipped for GMSH=0)
+# Prints one Markdown table row per mesher and input.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=build/release/paraquad
+CASES=${CASES:-"builtin:key:4000 builtin:pipe:4000"}
+GMSH=${GMSH:-1}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+row() {  # name mesher wall rss report.json
+  /usr/bin/python3 - "$@" <<'PY'
+import json, sys
+name, mesher, wall, rss_kb, rep = sys.argv[1:6]
+m = json.load(open(rep))["mesh"]
+q = m["n_quads"]
+print(f"| {name} | {mesher} | {q} | {m['n_non_quads']} | {float(wall):.2f} | {q / float(wall):,.0f} | "
+      f"{int(rss_kb) * 1024 / max(q, 1):.0f} | {m['sj_mean']:.4f} | {m['sj_std']:.4f} | {m['sj_min']:.3f} | "
+      f"{m['singularities']} | {m['singularities_boundary']} | {m['valid']} |")
+PY
+}
+
+timed() {  # out_prefix command... -> sets WALL, RSS
+  /usr/bin/time -f "%e %M" -o "$1.time" "${@:2}" > "$1.out" 2> "$1.err"
+  read -r WALL RSS < "$1.time"
+}
+
+echo "| input | mesher | quads | non-quads | wall s | quads/s | peak B/quad | SJ mean | SJ std | SJ min | singular | singular (bdry) | valid |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+for input in $CASES; do
+  name=${input#builtin:}
+  base="$work/${name//[:\/]/_}"
+  $BIN info "$input" -o "$base.poly" > /dev/null
+  timed "$base.pq" $BIN mesh "$base.poly" --method none -o "$base.pq.msh" --report "$base.pq.json"
+  row "$name" "paraquad" "$WALL" "$RSS" "$base.pq.json"
+  h=$(/usr/bin/python3 -c "import json; print(json.load(open('$base.pq.json'))['params']['size'])")
+  if [[ $GMSH == 1 ]]; then
+    /usr/bin/python3 bench/gmsh_geo.py "$base.poly" "$base.geo" "$h" 8
+    timed "$base.gm" gmsh "$base.geo" -2 -o "$base.gm.msh"
+    $BIN quality "$base.gm.msh" --report "$base.gm.json" 2> /dev/null || true
+    row "$name" "Gmsh 4.8 alg. 8 + blossom" "$WALL" "$RSS" "$base.gm.json"
+  fi
+done
