@@ -113,3 +113,50 @@ TEST(InfoCli, OptionsDocumentIsTheTable) {
 
 }  // namespace
 }  // namespace paraquad::test
+
+namespace paraquad::test {
+namespace {
+
+// Any OGR format: the same region through GeoPackage (two layers, --layer) and Shapefile
+// gives the same figures as the GeoJSON it was converted from.
+TEST(InfoCliFormats, GeoPackageLayersAndShapefile) {
+  TempDir dir;
+  const auto pipe = (dir / "pipe.geojson").string(), key = (dir / "key.geojson").string();
+  ASSERT_EQ(run(kBinary + " info builtin:pipe -o '" + pipe + "'").status, 0);
+  ASSERT_EQ(run(kBinary + " info builtin:key -o '" + key + "'").status, 0);
+  const auto gpkg = (dir / "shapes.gpkg").string(), shp = (dir / "pipe.shp").string();
+  ASSERT_EQ(run("ogr2ogr -f GPKG '" + gpkg + "' '" + pipe + "' -nln pipe").status, 0);
+  ASSERT_EQ(run("ogr2ogr -f GPKG -update '" + gpkg + "' '" + key + "' -nln key").status, 0);
+  ASSERT_EQ(run("ogr2ogr -f 'ESRI Shapefile' '" + shp + "' '" + pipe + "'").status, 0);
+  const auto want_pipe = info_report(pipe)["input"], want_key = info_report(key)["input"];
+  const auto first = info_report(gpkg)["input"];                // the first layer: pipe
+  const auto named = info_report(gpkg, "--layer key")["input"];  // the layer asked for
+  const auto from_shp = info_report(shp)["input"];
+  for (const auto* got : {&first, &from_shp}) {
+    EXPECT_EQ((*got)["n_rings"], want_pipe["n_rings"]);
+    EXPECT_EQ((*got)["n_boundary_segments"], want_pipe["n_boundary_segments"]);
+    EXPECT_NEAR((*got)["area"].get<double>() / want_pipe["area"].get<double>(), 1.0, 1e-12);
+  }
+  EXPECT_EQ(named["n_rings"], want_key["n_rings"]);
+  EXPECT_NEAR(named["area"].get<double>() / want_key["area"].get<double>(), 1.0, 1e-12);
+  const auto missing = run(kBinary + " info '" + gpkg + "' --layer nope");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("no layer named 'nope'"), std::string::npos) << missing.err;
+}
+
+// Long stages show progress on stderr when it is a terminal (here a pseudo-terminal made
+// by script(1)), and nothing when it is not.
+TEST(InfoCliProgress, ShownOnATerminalOnly) {
+  if (run("command -v script").status != 0) GTEST_SKIP() << "script(1) is not installed";
+  TempDir dir;
+  const std::string job = kBinary + " mesh builtin:key:6000 --report '" + (dir / "r.json").string() + "'";
+  const auto tty = run("script -qefc \"" + job + "\" /dev/null");
+  ASSERT_EQ(tty.status, 0) << tty.out << tty.err;
+  EXPECT_NE(tty.out.find("meshing"), std::string::npos) << "no progress line on the terminal";
+  const auto plain = run(job);
+  ASSERT_EQ(plain.status, 0);
+  EXPECT_EQ(plain.err, "") << "progress must not reach a non-terminal stderr";
+}
+
+}  // namespace
+}  // namespace paraquad::test
