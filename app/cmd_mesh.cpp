@@ -41,7 +41,8 @@ int run_mesh(const Options& options, Session& session) {
   if (!quality.valid) {
     std::string why;
     for (const auto& p : quality.problems) why += "\n  " + p;
-    throw InternalError(fmt::format("{}: the mesher produced an invalid mesh:{}", options.input, why));
+    throw InternalError(
+        fmt::format("{}: the mesher produced an invalid mesh:{}", options.input, why));
   }
 
   clock = Stopwatch();

@@ -60,8 +60,8 @@ int run_quality(const Options& options, Session& session) {
     fmt::print("{}\n", options.input);
     fmt::print("  vertices / quads     {} / {}\n", quality.n_vertices, quality.n_quads);
     fmt::print("  non-quads, inverted  {}, {}\n", quality.n_non_quads, quality.inverted);
-    fmt::print("  SJ mean / std / min  {:.4f} / {:.4f} / {:.4f}\n", quality.sj_mean,
-               quality.sj_std, quality.sj_min);
+    fmt::print("  SJ mean / std / min  {:.4f} / {:.4f} / {:.4f}\n", quality.sj_mean, quality.sj_std,
+               quality.sj_min);
     fmt::print("  singularities        {} interior, {} boundary\n", quality.singularities,
                quality.singularities_boundary);
     if (quality.has_region)

@@ -13,9 +13,15 @@ template <class T>
 OptionSpec row(T Options::*field, std::string flags, std::string value_name, std::string help,
                std::string default_text, std::vector<std::string> commands,
                std::string report_key = "", bool positional = false) {
-  OptionSpec spec{std::move(flags), std::move(value_name), std::move(help),
-                  std::move(default_text), std::move(commands), std::move(report_key),
-                  positional, nullptr, nullptr};
+  OptionSpec spec{std::move(flags),
+                  std::move(value_name),
+                  std::move(help),
+                  std::move(default_text),
+                  std::move(commands),
+                  std::move(report_key),
+                  positional,
+                  nullptr,
+                  nullptr};
   spec.add = [field](CLI::App& app, Options& o, const OptionSpec& s) -> CLI::Option* {
     if constexpr (std::is_same_v<T, bool>) {
       return app.add_flag(s.flags, o.*field, s.help);
@@ -62,8 +68,7 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::msh_version, "--msh-version", "V",
                     "Gmsh MSH version of the output: 4.1 or 2.2 (for older readers).", "4.1",
                     {"mesh"}));
-    t.push_back(row(&Options::binary, "--binary", "", "Write MSH 4.1 in binary.", "off",
-                    {"mesh"}));
+    t.push_back(row(&Options::binary, "--binary", "", "Write MSH 4.1 in binary.", "off", {"mesh"}));
     t.push_back(row(&Options::region, "--region", "INPUT",
                     "Check the mesh against this region (boundary on it, one loop per ring, "
                     "same area).",
@@ -78,8 +83,8 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::report, "--report", "R.json",
                     "Write the JSON report (SPEC §4) instead of the summary on stdout.", "",
                     {"info", "quality", "mesh"}));
-    t.push_back(row(&Options::picture, "--picture", "FILE",
-                    "Draw a picture: .png, .svg or .pdf.", "", {"info", "quality", "mesh"}));
+    t.push_back(row(&Options::picture, "--picture", "FILE", "Draw a picture: .png, .svg or .pdf.",
+                    "", {"info", "quality", "mesh"}));
     t.push_back(row(&Options::picture_size, "--picture-size", "PX",
                     "Long side of the picture in pixels.", "1600", {"info", "quality", "mesh"}));
     return t;
@@ -121,10 +126,10 @@ std::string options_markdown() {
     for (const auto& c : s.commands) commands += (commands.empty() ? "" : ", ") + c;
     std::string flags = s.flags;
     std::replace(flags.begin(), flags.end(), ',', ' ');
-    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", flags,
-                       s.positional ? "" : s.value_name, commands,
-                       s.default_text.empty() ? "" : "`" + s.default_text + "`",
-                       s.report_key.empty() ? "" : "`" + s.report_key + "`", s.help);
+    out +=
+        fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", flags, s.positional ? "" : s.value_name,
+                    commands, s.default_text.empty() ? "" : "`" + s.default_text + "`",
+                    s.report_key.empty() ? "" : "`" + s.report_key + "`", s.help);
   }
   return out;
 }

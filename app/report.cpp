@@ -65,7 +65,8 @@ void write_report(const std::string& path, const nlohmann::json& report) {
     std::cout << text;
     return;
   }
-  write_file_atomically(path, [&](std::ostream& os) { os << text; }, false);
+  write_file_atomically(
+      path, [&](std::ostream& os) { os << text; }, false);
 }
 
 }  // namespace paraquad::cli

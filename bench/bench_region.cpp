@@ -16,8 +16,10 @@ const Region& gulf(const std::string& ext) {
   static std::map<std::string, Region> cache;
   auto it = cache.find(ext);
   if (it == cache.end())
-    it = cache.emplace(ext, read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico" + ext,
-                                        {}, Context{})).first;
+    it = cache
+             .emplace(ext, read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico" + ext, {},
+                                       Context{}))
+             .first;
   return it->second;
 }
 

@@ -15,8 +15,8 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
   // The pid keeps two concurrent runs from sharing a temporary file. The extension
   // is kept so that writers that look at it (GDAL, Cairo) still see the right one.
   auto tmp = path;
-  tmp.replace_filename(fmt::format(".{}.{}.tmp{}", path.stem().string(), ::getpid(),
-                                   path.extension().string()));
+  tmp.replace_filename(
+      fmt::format(".{}.{}.tmp{}", path.stem().string(), ::getpid(), path.extension().string()));
   return tmp;
 }
 

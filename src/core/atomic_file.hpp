@@ -12,8 +12,7 @@ namespace paraquad {
 /// and the exception propagates; `path` is then untouched. Throws InternalError when the
 /// file cannot be created or written.
 void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& write,
-                           bool binary = true);
+                           const std::function<void(std::ostream&)>& write, bool binary = true);
 
 /// Like write_file_atomically, for writers that need a file name (Cairo, GDAL):
 /// `write(tmp_path)` must create tmp_path; it is renamed onto `path` on success.

@@ -1,10 +1,9 @@
 // paraquad — Gmsh MSH writer (4.1 ASCII/binary, 2.2 ASCII) and reader (4.1, 2.x; ASCII and
 // binary). Layout follows the Gmsh 4.8 reference manual, "MSH file format"; the reader was
 // checked against files written by Gmsh 4.8.4 itself.
+#include <fcntl.h>
 #include <fmt/compile.h>
 #include <fmt/format.h>
-
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -85,8 +84,8 @@ class ChunkedOut {
 /// The boundary edges a writer emits: the mesh's own, or derived from the quads.
 struct Boundary {
   std::span<const std::array<std::int64_t, 2>> edges;
-  std::vector<std::int32_t> tag;   // per edge
-  std::vector<std::int32_t> ring;  // per edge
+  std::vector<std::int32_t> tag;                     // per edge
+  std::vector<std::int32_t> ring;                    // per edge
   std::vector<std::array<std::int64_t, 2>> derived;  // storage when derived
 };
 
@@ -101,12 +100,12 @@ void check_mesh(const QuadMesh& mesh) {
     for (auto v : mesh.boundary_edges[e])
       if (v < 0 || v >= n)
         throw InternalError(fmt::format(
-            "mesh writer: boundary edge {} references vertex {}, but the mesh has {} vertices",
-            e, v, n));
+            "mesh writer: boundary edge {} references vertex {}, but the mesh has {} vertices", e,
+            v, n));
   auto sized = [&](std::size_t got, std::size_t want, const char* what) {
     if (got != 0 && got != want)
-      throw InternalError(fmt::format("mesh writer: {} has {} entries, expected {}", what, got,
-                                      want));
+      throw InternalError(
+          fmt::format("mesh writer: {} has {} entries, expected {}", what, got, want));
   };
   sized(mesh.boundary_edge_tag.size(), mesh.boundary_edges.size(), "boundary_edge_tag");
   sized(mesh.boundary_edge_ring.size(), mesh.boundary_edges.size(), "boundary_edge_ring");
@@ -119,7 +118,8 @@ std::vector<std::array<std::int64_t, 2>> derive_boundary_edges(const QuadMesh& m
   const auto n = static_cast<std::size_t>(mesh.n_vertices());
   std::vector<std::int64_t> start(n + 1, 0);
   for (const auto& q : mesh.quads)
-    for (int k = 0; k < 4; ++k) ++start[static_cast<std::size_t>(std::min(q[k], q[(k + 1) % 4])) + 1];
+    for (int k = 0; k < 4; ++k)
+      ++start[static_cast<std::size_t>(std::min(q[k], q[(k + 1) % 4])) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::int64_t> other(static_cast<std::size_t>(start[n]));
   {
@@ -257,13 +257,22 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
   const std::size_t nv = mesh.coords.size(), nq = mesh.quads.size(), ne = b.edges.size();
   ChunkedOut o(out);
   const auto sz = [&](std::size_t v) {
-    if (binary) o.bin<std::uint64_t>(v); else o.text("{} ", v);
+    if (binary)
+      o.bin<std::uint64_t>(v);
+    else
+      o.text("{} ", v);
   };
   const auto in = [&](std::int32_t v) {
-    if (binary) o.bin<std::int32_t>(v); else o.text("{} ", v);
+    if (binary)
+      o.bin<std::int32_t>(v);
+    else
+      o.text("{} ", v);
   };
   const auto dbl = [&](double v) {
-    if (binary) o.bin<double>(v); else o.text("{} ", v);
+    if (binary)
+      o.bin<double>(v);
+    else
+      o.text("{} ", v);
   };
   const auto eol = [&] {
     if (!binary) o.raw("\n");
@@ -307,7 +316,10 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
   if (nv > 0) {
     in(2), in(1), in(0), sz(nv), eol();
     for (std::size_t v = 0; v < nv; ++v) {
-      if (binary) o.bin<std::uint64_t>(v + 1); else o.line(FMT_COMPILE("{}\n"), v + 1);
+      if (binary)
+        o.bin<std::uint64_t>(v + 1);
+      else
+        o.line(FMT_COMPILE("{}\n"), v + 1);
     }
     for (std::size_t v = 0; v < nv; ++v) {
       check_finite(mesh, v);
@@ -340,7 +352,8 @@ void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
   if (nq > 0) {
     in(2), in(1), in(3), sz(nq), eol();
     for (const auto& q : mesh.quads) {
-      const auto a = static_cast<std::uint64_t>(q[0]) + 1, bb = static_cast<std::uint64_t>(q[1]) + 1,
+      const auto a = static_cast<std::uint64_t>(q[0]) + 1,
+                 bb = static_cast<std::uint64_t>(q[1]) + 1,
                  c = static_cast<std::uint64_t>(q[2]) + 1, d = static_cast<std::uint64_t>(q[3]) + 1;
       if (binary) {
         o.bin(tag++), o.bin(a), o.bin(bb), o.bin(c), o.bin(d);
@@ -392,25 +405,25 @@ struct ElementType {
   int type, dim, nodes;
 };
 constexpr ElementType kElementTypes[] = {
-    {1, 1, 2},     {2, 2, 3},     {3, 2, 4},     {4, 3, 4},     {5, 3, 8},     {6, 3, 6},
-    {7, 3, 5},     {8, 1, 3},     {9, 2, 6},     {10, 2, 9},    {11, 3, 10},   {12, 3, 27},
-    {13, 3, 18},   {14, 3, 14},   {15, 0, 1},    {16, 2, 8},    {17, 3, 20},   {18, 3, 15},
-    {19, 3, 13},   {20, 2, 9},    {21, 2, 10},   {22, 2, 12},   {23, 2, 15},   {24, 2, 15},
-    {25, 2, 21},   {26, 1, 4},    {27, 1, 5},    {28, 1, 6},    {29, 3, 20},   {30, 3, 35},
-    {31, 3, 56},   {32, 3, 22},   {33, 3, 28},   {36, 2, 16},   {37, 2, 25},   {38, 2, 36},
-    {39, 2, 12},   {40, 2, 16},   {41, 2, 20},   {42, 2, 28},   {43, 2, 36},   {44, 2, 45},
-    {45, 2, 55},   {46, 2, 66},   {47, 2, 49},   {48, 2, 64},   {49, 2, 81},   {50, 2, 100},
-    {51, 2, 121},  {52, 2, 18},   {53, 2, 21},   {54, 2, 24},   {55, 2, 27},   {56, 2, 30},
-    {57, 2, 24},   {58, 2, 28},   {59, 2, 32},   {60, 2, 36},   {61, 2, 40},   {62, 1, 7},
-    {63, 1, 8},    {64, 1, 9},    {65, 1, 10},   {66, 1, 11},   {71, 3, 84},   {72, 3, 120},
-    {73, 3, 165},  {74, 3, 220},  {75, 3, 286},  {79, 3, 34},   {80, 3, 40},   {81, 3, 46},
-    {82, 3, 52},   {83, 3, 58},   {84, 1, 1},    {85, 2, 1},    {86, 2, 1},    {87, 3, 1},
-    {88, 3, 1},    {89, 3, 1},    {92, 3, 64},   {93, 3, 125},  {94, 3, 216},  {95, 3, 343},
-    {96, 3, 512},  {97, 3, 729},  {98, 3, 1000}, {99, 3, 32},   {100, 3, 44},  {101, 3, 56},
-    {102, 3, 68},  {103, 3, 80},  {104, 3, 92},  {105, 3, 104}, {118, 3, 30},  {119, 3, 55},
-    {120, 3, 91},  {121, 3, 140}, {122, 3, 204}, {123, 3, 285}, {124, 3, 385}, {125, 3, 21},
-    {126, 3, 29},  {127, 3, 37},  {128, 3, 45},  {129, 3, 53},  {130, 3, 61},  {131, 3, 69},
-    {132, 3, 1},   {137, 3, 16},
+    {1, 1, 2},    {2, 2, 3},     {3, 2, 4},     {4, 3, 4},     {5, 3, 8},     {6, 3, 6},
+    {7, 3, 5},    {8, 1, 3},     {9, 2, 6},     {10, 2, 9},    {11, 3, 10},   {12, 3, 27},
+    {13, 3, 18},  {14, 3, 14},   {15, 0, 1},    {16, 2, 8},    {17, 3, 20},   {18, 3, 15},
+    {19, 3, 13},  {20, 2, 9},    {21, 2, 10},   {22, 2, 12},   {23, 2, 15},   {24, 2, 15},
+    {25, 2, 21},  {26, 1, 4},    {27, 1, 5},    {28, 1, 6},    {29, 3, 20},   {30, 3, 35},
+    {31, 3, 56},  {32, 3, 22},   {33, 3, 28},   {36, 2, 16},   {37, 2, 25},   {38, 2, 36},
+    {39, 2, 12},  {40, 2, 16},   {41, 2, 20},   {42, 2, 28},   {43, 2, 36},   {44, 2, 45},
+    {45, 2, 55},  {46, 2, 66},   {47, 2, 49},   {48, 2, 64},   {49, 2, 81},   {50, 2, 100},
+    {51, 2, 121}, {52, 2, 18},   {53, 2, 21},   {54, 2, 24},   {55, 2, 27},   {56, 2, 30},
+    {57, 2, 24},  {58, 2, 28},   {59, 2, 32},   {60, 2, 36},   {61, 2, 40},   {62, 1, 7},
+    {63, 1, 8},   {64, 1, 9},    {65, 1, 10},   {66, 1, 11},   {71, 3, 84},   {72, 3, 120},
+    {73, 3, 165}, {74, 3, 220},  {75, 3, 286},  {79, 3, 34},   {80, 3, 40},   {81, 3, 46},
+    {82, 3, 52},  {83, 3, 58},   {84, 1, 1},    {85, 2, 1},    {86, 2, 1},    {87, 3, 1},
+    {88, 3, 1},   {89, 3, 1},    {92, 3, 64},   {93, 3, 125},  {94, 3, 216},  {95, 3, 343},
+    {96, 3, 512}, {97, 3, 729},  {98, 3, 1000}, {99, 3, 32},   {100, 3, 44},  {101, 3, 56},
+    {102, 3, 68}, {103, 3, 80},  {104, 3, 92},  {105, 3, 104}, {118, 3, 30},  {119, 3, 55},
+    {120, 3, 91}, {121, 3, 140}, {122, 3, 204}, {123, 3, 285}, {124, 3, 385}, {125, 3, 21},
+    {126, 3, 29}, {127, 3, 37},  {128, 3, 45},  {129, 3, 53},  {130, 3, 61},  {131, 3, 69},
+    {132, 3, 1},  {137, 3, 16},
 };
 
 const ElementType* element_type(std::int64_t type) {
@@ -486,8 +499,8 @@ class MappedFile {
   explicit MappedFile(const std::filesystem::path& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0)
-      throw InputError(fmt::format("{}: cannot open the file: {}", path.string(),
-                                   std::strerror(errno)));
+      throw InputError(
+          fmt::format("{}: cannot open the file: {}", path.string(), std::strerror(errno)));
     struct stat st {};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
       ::close(fd);
@@ -499,8 +512,8 @@ class MappedFile {
       if (p == MAP_FAILED) {
         const int err = errno;
         ::close(fd);
-        throw InputError(fmt::format("{}: cannot read the file: {}", path.string(),
-                                     std::strerror(err)));
+        throw InputError(
+            fmt::format("{}: cannot read the file: {}", path.string(), std::strerror(err)));
       }
       data_ = static_cast<const char*>(p);
     }
@@ -574,10 +587,10 @@ class MshReader {
   // --- errors ---
   [[noreturn]] void fail_at(std::size_t at, std::string_view what) const {
     if (in_binary_) throw InputError(fmt::format("{}: byte {}: {}", path_.string(), at, what));
-    const auto line = 1 + std::count(data_.begin(),
-                                     data_.begin() + static_cast<std::ptrdiff_t>(
-                                                         std::min(at, data_.size())),
-                                     '\n');
+    const auto line =
+        1 + std::count(data_.begin(),
+                       data_.begin() + static_cast<std::ptrdiff_t>(std::min(at, data_.size())),
+                       '\n');
     throw InputError(fmt::format("{}: line {}: {}", path_.string(), line, what));
   }
   [[noreturn]] void fail(std::string_view what) const { fail_at(pos_, what); }
@@ -657,9 +670,7 @@ class MshReader {
   std::uint64_t size(std::string_view what) {
     return binary_ ? bin<std::uint64_t>(what) : ascii_int<std::uint64_t>(what);
   }
-  double dbl(std::string_view what) {
-    return binary_ ? bin<double>(what) : ascii_double(what);
-  }
+  double dbl(std::string_view what) { return binary_ ? bin<double>(what) : ascii_double(what); }
   /// A count read from the file, checked against the bytes left (each item needs at least
   /// `min_bytes`) so that a corrupt count fails cleanly instead of allocating terabytes.
   std::uint64_t count(std::uint64_t n, std::size_t min_bytes, std::size_t at,
@@ -685,7 +696,8 @@ class MshReader {
     std::size_t p = pos_;
     while (true) {
       p = data_.find(end, p);
-      if (p == std::string_view::npos) fail_at(at, fmt::format("${} is not closed by {}", name, end));
+      if (p == std::string_view::npos)
+        fail_at(at, fmt::format("${} is not closed by {}", name, end));
       // A real end marker starts a line; the same letters inside binary data do not count.
       if (p == 0 || data_[p - 1] == '\n' || data_[p - 1] == '\r') break;
       ++p;
@@ -705,8 +717,8 @@ class MshReader {
     } else if (v >= 2 && v < 3) {
       v4_ = false;
     } else {
-      fail_at(at, fmt::format("MSH version '{}' is not supported (4.1 and 2.x are)",
-                              shorten(version)));
+      fail_at(at,
+              fmt::format("MSH version '{}' is not supported (4.1 and 2.x are)", shorten(version)));
     }
     const auto file_type = ascii_int<int>("file-type");
     if (file_type != 0 && file_type != 1)
@@ -760,16 +772,16 @@ class MshReader {
         const auto tag = int32("entity tag");
         for (int k = 0; k < (d == 0 ? 3 : 6); ++k) dbl("entity bounding box");
         std::size_t at = mark();
-        const auto n_phys = count_here(size("number of physical tags"), 4, at,
-                                       "number of physical tags");
+        const auto n_phys =
+            count_here(size("number of physical tags"), 4, at, "number of physical tags");
         for (std::uint64_t k = 0; k < n_phys; ++k) {
           const auto p = int32("physical tag");
           if (k == 0) physical_of_[{d, tag}] = p;
         }
         if (d > 0) {
           at = mark();
-          const auto n_bound = count_here(size("number of bounding entities"), 4, at,
-                                          "number of bounding entities");
+          const auto n_bound =
+              count_here(size("number of bounding entities"), 4, at, "number of bounding entities");
           for (std::uint64_t k = 0; k < n_bound; ++k) int32("bounding entity tag");
         }
       }
@@ -788,7 +800,8 @@ class MshReader {
   void nodes4() {
     in_binary_ = binary_;
     std::size_t at = mark();
-    const auto n_blocks = count_here(size("number of node blocks"), 20, at, "number of node blocks");
+    const auto n_blocks =
+        count_here(size("number of node blocks"), 20, at, "number of node blocks");
     at = mark();
     const auto n_nodes = count_here(size("number of nodes"), 32, at, "number of nodes");
     size("min node tag");
@@ -801,7 +814,8 @@ class MshReader {
       const auto dim = int32("entity dimension");
       int32("entity tag");
       const auto parametric = int32("parametric flag");
-      const auto n = count_here(size("number of nodes in block"), 32, at, "number of nodes in block");
+      const auto n =
+          count_here(size("number of nodes in block"), 32, at, "number of nodes in block");
       if (dim < 0 || dim > 3) fail_at(at, fmt::format("bad entity dimension {}", dim));
       const int extra = parametric != 0 ? dim : 0;  // u, (v, (w)) after x y z
       // All the block's tags come first, then all its coordinates.
@@ -825,8 +839,8 @@ class MshReader {
 
   void nodes2() {
     std::size_t at = mark();
-    const auto n = count(ascii_int<std::uint64_t>("number of nodes"), binary_ ? 28 : 8, at,
-                         "number of nodes");
+    const auto n =
+        count(ascii_int<std::uint64_t>("number of nodes"), binary_ ? 28 : 8, at, "number of nodes");
     if (binary_) skip_line();
     in_binary_ = binary_;
     node_tags_.reserve(n);
@@ -865,8 +879,8 @@ class MshReader {
   void add_element(const ElementType& t, const std::uint64_t* nodes, std::int32_t tag,
                    std::size_t at) {
     if (t.type == kQuad) {
-      mesh_.quads.push_back({node(nodes[0], at), node(nodes[1], at), node(nodes[2], at),
-                             node(nodes[3], at)});
+      mesh_.quads.push_back(
+          {node(nodes[0], at), node(nodes[1], at), node(nodes[2], at), node(nodes[3], at)});
     } else if (t.type == kLine) {
       mesh_.boundary_edges.push_back({node(nodes[0], at), node(nodes[1], at)});
       mesh_.boundary_edge_tag.push_back(tag);
@@ -879,8 +893,8 @@ class MshReader {
   void elements4() {
     in_binary_ = binary_;
     std::size_t at = mark();
-    const auto n_blocks = count_here(size("number of element blocks"), 20, at,
-                                     "number of element blocks");
+    const auto n_blocks =
+        count_here(size("number of element blocks"), 20, at, "number of element blocks");
     size("number of elements");
     size("min element tag");
     size("max element tag");
@@ -898,8 +912,8 @@ class MshReader {
       if (t->type == kQuad && mesh_.quads.empty()) mesh_.quads.reserve(n);
       const auto phys = physical_of_.find({dim, entity});
       const std::int32_t tag = phys != physical_of_.end() && phys->second > 0 ? phys->second
-                               : entity > 0                                     ? entity
-                                                                                : 1;
+                               : entity > 0                                   ? entity
+                                                                              : 1;
       for (std::uint64_t i = 0; i < n; ++i) {
         at = mark();
         size("element tag");
@@ -911,15 +925,15 @@ class MshReader {
 
   void elements2() {
     std::size_t at = mark();
-    const auto n = count(ascii_int<std::uint64_t>("number of elements"), 8, at,
-                         "number of elements");
+    const auto n =
+        count(ascii_int<std::uint64_t>("number of elements"), 8, at, "number of elements");
     if (binary_) skip_line();
     in_binary_ = binary_;
     std::uint64_t nodes[1000];
     std::vector<std::int64_t> tags;
     const auto element = [&](const ElementType& t, std::size_t at_el) {
       // Tags: physical, elementary, then partitions; 0 means none.
-      const std::int32_t tag = !tags.empty() && tags[0] > 0            ? static_cast<std::int32_t>(tags[0])
+      const std::int32_t tag = !tags.empty() && tags[0] > 0     ? static_cast<std::int32_t>(tags[0])
                                : tags.size() > 1 && tags[1] > 0 ? static_cast<std::int32_t>(tags[1])
                                                                 : 1;
       add_element(t, nodes, tag, at_el);
@@ -931,8 +945,8 @@ class MshReader {
         const auto type = ascii_int<std::int64_t>("element type");
         const auto* t = element_type(type);
         if (t == nullptr) fail_at(at, fmt::format("unknown element type {}", type));
-        const auto n_tags = count(ascii_int<std::uint64_t>("number of tags"), 2, at,
-                                  "number of tags");
+        const auto n_tags =
+            count(ascii_int<std::uint64_t>("number of tags"), 2, at, "number of tags");
         tags.clear();
         for (std::uint64_t k = 0; k < n_tags; ++k) tags.push_back(ascii_int<std::int64_t>("tag"));
         for (int k = 0; k < t->nodes; ++k) nodes[k] = ascii_int<std::uint64_t>("element node tag");
@@ -1024,9 +1038,15 @@ class MshReader {
 void write_msh(const QuadMesh& mesh, const std::filesystem::path& path, MshFormat format) {
   write_file_atomically(path, [&](std::ostream& out) {
     switch (format) {
-      case MshFormat::v41_ascii: write_msh41(out, mesh, false); break;
-      case MshFormat::v41_binary: write_msh41(out, mesh, true); break;
-      case MshFormat::v22_ascii: write_msh22(out, mesh); break;
+      case MshFormat::v41_ascii:
+        write_msh41(out, mesh, false);
+        break;
+      case MshFormat::v41_binary:
+        write_msh41(out, mesh, true);
+        break;
+      case MshFormat::v22_ascii:
+        write_msh22(out, mesh);
+        break;
     }
   });
 }

@@ -139,9 +139,8 @@ void write_vtu_stream(std::ostream& out, const QuadMesh& mesh) {
     out.write(reinterpret_cast<const char*>(mesh.quads.data()),
               static_cast<std::streamsize>(bytes));
   }
-  write_array<std::int64_t>(out, nq, [](std::size_t i) {
-    return static_cast<std::int64_t>(4 * (i + 1));
-  });
+  write_array<std::int64_t>(out, nq,
+                            [](std::size_t i) { return static_cast<std::int64_t>(4 * (i + 1)); });
   write_array<std::uint8_t>(out, nq, [](std::size_t) { return kVtkQuad; });
   // The newline before </AppendedData> matters: meshio 5.0 strips the data at the last
   // newline before that tag.

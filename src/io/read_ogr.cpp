@@ -73,8 +73,8 @@ void transform_points(Region& region, const OGRSpatialReference& from,
   for (std::size_t i = 0; i < xs.size(); ++i) {
     if (!ok[i])
       throw InputError(fmt::format("{}: vertex {} ({}, {}) cannot be projected to {}", file,
-                                   region.vertex_source[i], region.points[i].x,
-                                   region.points[i].y, crs_name(to)));
+                                   region.vertex_source[i], region.points[i].x, region.points[i].y,
+                                   crs_name(to)));
     region.points[i] = {xs[i], ys[i]};
   }
 }
@@ -93,12 +93,12 @@ Region read_ogr(const std::string& path, const RegionReadOptions& options, const
   CPLPopErrorHandler();
   if (!ds) {
     const std::string why = CPLGetLastErrorMsg();
-    throw InputError(fmt::format("{}: cannot read as vector data{}{}", path,
-                                 why.empty() ? "" : ": ", why));
+    throw InputError(
+        fmt::format("{}: cannot read as vector data{}{}", path, why.empty() ? "" : ": ", why));
   }
   if (ds->GetLayerCount() == 0) throw InputError(fmt::format("{}: the file has no layer", path));
-  OGRLayer* layer = options.layer.empty() ? ds->GetLayer(0)
-                                          : ds->GetLayerByName(options.layer.c_str());
+  OGRLayer* layer =
+      options.layer.empty() ? ds->GetLayer(0) : ds->GetLayerByName(options.layer.c_str());
   if (!layer) throw InputError(fmt::format("{}: no layer named '{}'", path, options.layer));
 
   Region region;
@@ -119,7 +119,8 @@ Region read_ogr(const std::string& path, const RegionReadOptions& options, const
         break;
       case wkbMultiPolygon: {
         int i = 0;
-        for (const auto* poly : *g->toMultiPolygon()) add_polygon(region, *poly, fid, i++, path, ctx);
+        for (const auto* poly : *g->toMultiPolygon())
+          add_polygon(region, *poly, fid, i++, path, ctx);
         break;
       }
       default:
@@ -155,17 +156,17 @@ Region read_ogr(const std::string& path, const RegionReadOptions& options, const
       CPLPopErrorHandler();
     }
     if (file_srs && file_srs->IsGeographic())
-      ctx.log(fmt::format("{}: the file declares {} but its coordinates are not lon/lat; "
-                          "they are taken as metric{}",
-                          path, crs_name(*file_srs),
-                          have_source ? " in " + crs_name(source) : ""));
+      ctx.log(
+          fmt::format("{}: the file declares {} but its coordinates are not lon/lat; "
+                      "they are taken as metric{}",
+                      path, crs_name(*file_srs), have_source ? " in " + crs_name(source) : ""));
   }
   source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
 
   if (!options.target_crs.empty()) {
     if (!have_source)
-      throw InputError(fmt::format("{}: the file has no CRS, so it cannot be projected to {}",
-                                   path, options.target_crs));
+      throw InputError(fmt::format("{}: the file has no CRS, so it cannot be projected to {}", path,
+                                   options.target_crs));
     OGRSpatialReference target;
     if (target.SetFromUserInput(options.target_crs.c_str()) != OGRERR_NONE)
       throw InputError(fmt::format("--crs {}: not a CRS GDAL knows", options.target_crs));
@@ -180,10 +181,10 @@ Region read_ogr(const std::string& path, const RegionReadOptions& options, const
     // shapes are little distorted over a region of a few thousand kilometres.
     const double lon0 = 0.5 * (box.xmin + box.xmax), lat0 = 0.5 * (box.ymin + box.ymax);
     OGRSpatialReference target;
-    const std::string proj =
-        fmt::format("+proj=laea +lat_0={:.6f} +lon_0={:.6f} +x_0=0 +y_0=0 +datum=WGS84 "
-                    "+units=m +no_defs",
-                    lat0, lon0);
+    const std::string proj = fmt::format(
+        "+proj=laea +lat_0={:.6f} +lon_0={:.6f} +x_0=0 +y_0=0 +datum=WGS84 "
+        "+units=m +no_defs",
+        lat0, lon0);
     target.importFromProj4(proj.c_str());
     target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     transform_points(region, source, target, path);

@@ -48,8 +48,8 @@ class PolyTokens {
 
   void require_line(std::string_view what) {
     if (!next_line())
-      throw InputError(fmt::format("{}: line {}: unexpected end of file, expected {}", file_,
-                                   line_no_, what));
+      throw InputError(
+          fmt::format("{}: line {}: unexpected end of file, expected {}", file_, line_no_, what));
   }
   std::size_t size() const { return tokens_.size(); }
   long line() const { return line_no_; }
@@ -62,8 +62,8 @@ class PolyTokens {
     const auto tok = tokens_[i];
     const auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), value);
     if (ec != std::errc() || ptr != tok.data() + tok.size())
-      throw InputError(fmt::format("{}: line {}: '{}' is not a valid {}", file_, line_no_, tok,
-                                   what));
+      throw InputError(
+          fmt::format("{}: line {}: '{}' is not a valid {}", file_, line_no_, tok, what));
     return value;
   }
 
@@ -179,8 +179,7 @@ Region read_poly(const std::filesystem::path& path, const Context& ctx) {
   }
   std::int64_t unused = 0;
   for (auto d : degree) unused += d == 0;
-  if (unused)
-    ctx.log(fmt::format("{}: {} vertices on no segment were ignored", file, unused));
+  if (unused) ctx.log(fmt::format("{}: {} vertices on no segment were ignored", file, unused));
   region.ring_roles_from_nesting = true;
   return region;
 }

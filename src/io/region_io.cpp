@@ -1,13 +1,14 @@
 // Region input dispatch and the region writers (GeoJSON, Triangle .poly).
+#include "io/region_io.hpp"
+
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "io/region_io.hpp"
 #include "region/builtin.hpp"
 
 namespace paraquad {
@@ -37,15 +38,16 @@ void write_geojson(const Region& region, std::ostream& os) {
   out.reserve(static_cast<std::size_t>(region.n_points()) * 40 + 1024);
   out += "{\"type\":\"FeatureCollection\",";
   if (region.crs.rfind("EPSG:", 0) == 0)
-    fmt::format_to(std::back_inserter(out),
-                   "\"crs\":{{\"type\":\"name\",\"properties\":{{\"name\":\"urn:ogc:def:crs:EPSG::{}\"}}}},",
-                   region.crs.substr(5));
+    fmt::format_to(
+        std::back_inserter(out),
+        "\"crs\":{{\"type\":\"name\",\"properties\":{{\"name\":\"urn:ogc:def:crs:EPSG::{}\"}}}},",
+        region.crs.substr(5));
   fmt::format_to(std::back_inserter(out),
                  "\"features\":[{{\"type\":\"Feature\",\"properties\":{{\"source\":{},"
                  "\"crs\":{},\"n_rings\":{},\"n_vertices\":{},\"area\":{}}},"
                  "\"geometry\":{{\"type\":\"MultiPolygon\",\"coordinates\":[",
-                 nlohmann::json(region.source).dump(), nlohmann::json(region.crs).dump(), region.n_rings(), region.n_points(),
-                 region_area(region));
+                 nlohmann::json(region.source).dump(), nlohmann::json(region.crs).dump(),
+                 region.n_rings(), region.n_points(), region_area(region));
   bool first_polygon = true;
   for (std::int64_t r = 0; r < region.n_rings(); ++r) {
     if (region.ring_is_hole[r]) continue;
@@ -91,8 +93,7 @@ void write_poly(const Region& region, std::ostream& os) {
 
 }  // namespace
 
-Region read_region(const std::string& input, const RegionReadOptions& options,
-                   const Context& ctx) {
+Region read_region(const std::string& input, const RegionReadOptions& options, const Context& ctx) {
   if (is_builtin(input)) return make_builtin(input);
   const std::string l = lower(input);
   if (ends_with(l, ".poly") || ends_with(l, ".poly.gz")) return read_poly(input, ctx);

@@ -21,8 +21,7 @@ struct RegionReadOptions {
 /// CRS centred on the region (or to options.target_crs). Closes unclosed rings, with a
 /// note through ctx.log. Does not validate: call validate_region next.
 /// Throws InputError naming the file (and line, for .poly) on unreadable input.
-Region read_region(const std::string& input, const RegionReadOptions& options,
-                   const Context& ctx);
+Region read_region(const std::string& input, const RegionReadOptions& options, const Context& ctx);
 
 /// Triangle .poly reader (see read_region). Segments must form closed rings; segment
 /// markers become segment tags; the ring roles (outer, hole) come from nesting depth.

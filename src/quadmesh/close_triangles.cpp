@@ -41,7 +41,8 @@ Point centroid(const MixedMesh& mesh, std::int64_t c) {
 
 /// The quad made of triangle t and its neighbour d across t's edge k, or nullopt-like
 /// {-1,...} if d is not a triangle.
-std::array<std::int64_t, 4> union_quad(const MixedMesh& mesh, std::int64_t t, int k, std::int64_t d) {
+std::array<std::int64_t, 4> union_quad(const MixedMesh& mesh, std::int64_t t, int k,
+                                       std::int64_t d) {
   const auto& v = mesh.cells[t];
   const auto a = v[k], b = v[(k + 1) % 3], apex = v[(k + 2) % 3];
   std::int64_t e = -1;
@@ -142,7 +143,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
         if (k == in) continue;
         const auto [d, dk] = link[c][k];
         if (d < 0 || d == t || removed[d]) continue;
-        const double step = size_of(cells[d]) == 3 ? kThroughTriangle
+        const double step = size_of(cells[d]) == 3        ? kThroughTriangle
                             : s == 4 && k == (in + 2) % 4 ? kStraight
                                                           : kTurn;
         relax(d * 4 + dk, c0 + step, state * 4 + k);
@@ -222,7 +223,8 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     if (round == 7) {
       ok = false;
       for (std::int64_t t = 0; t < n; ++t)
-        if (!removed[t] && size_of(cells[t]) == 3 && splits_of(t) == 1) trouble.push_back(centroid(mesh, t));
+        if (!removed[t] && size_of(cells[t]) == 3 && splits_of(t) == 1)
+          trouble.push_back(centroid(mesh, t));
     }
   }
   if (!ok) return false;
@@ -240,8 +242,10 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       Point m = 0.5 * (xy[a] + xy[b]);
       const auto [d, dk] = link[c][k];
       std::int64_t tri = -1, tri_edge = -1, other = -1;
-      if (s == 3 && splits_of(c) == 1) tri = c, tri_edge = k, other = d;
-      else if (d >= 0 && size_of(cells[d]) == 3 && splits_of(d) == 1) tri = d, tri_edge = dk, other = c;
+      if (s == 3 && splits_of(c) == 1)
+        tri = c, tri_edge = k, other = d;
+      else if (d >= 0 && size_of(cells[d]) == 3 && splits_of(d) == 1)
+        tri = d, tri_edge = dk, other = c;
       if (tri >= 0 && other >= 0) {
         const Point apex = xy[cells[tri][(tri_edge + 2) % 3]];
         const Point e = xy[b] - xy[a];

@@ -47,8 +47,8 @@ bool BoundaryIndex::crosses(Point a, Point b, std::int64_t skip) const {
   const Kernel::Segment_2 s(kp(a), kp(b));
   for (const auto& [box, i] : hits_) {
     if (i == skip || next_[i] == skip) continue;
-    if (CGAL::do_intersect(s, Kernel::Segment_2(kp(boundary_.points[i]),
-                                                kp(boundary_.points[next_[i]]))))
+    if (CGAL::do_intersect(
+            s, Kernel::Segment_2(kp(boundary_.points[i]), kp(boundary_.points[next_[i]]))))
       return true;
   }
   return false;
@@ -76,8 +76,10 @@ PointGrid::PointGrid(const Box& box, double cell, std::int64_t expected_points)
 }
 
 std::int64_t PointGrid::cell_of(Point p) const {
-  const auto ix = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.x - box_.xmin) / cell_), 0, nx_ - 1);
-  const auto iy = std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y - box_.ymin) / cell_), 0, ny_ - 1);
+  const auto ix =
+      std::clamp<std::int64_t>(static_cast<std::int64_t>((p.x - box_.xmin) / cell_), 0, nx_ - 1);
+  const auto iy =
+      std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y - box_.ymin) / cell_), 0, ny_ - 1);
   return iy * nx_ + ix;
 }
 
@@ -174,8 +176,8 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
                                          const BoundaryIndex& index) {
   const double spacing = 0.7 * h;  // no two points closer than this
   const Box bounds = region_bounds(boundary);
-  const auto expected = static_cast<std::int64_t>(std::abs(region_area(boundary)) / (h * h)) +
-                        boundary.n_points();
+  const auto expected =
+      static_cast<std::int64_t>(std::abs(region_area(boundary)) / (h * h)) + boundary.n_points();
   PointGrid placed(bounds, spacing, expected);
   for (const Point& p : boundary.points) placed.insert(p);
   // Cells of size h within two cells of a boundary vertex: only lattice points there need
@@ -191,7 +193,7 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
       candidates.clear();
       row_candidates(boundary, r, k, h, candidates);
       for (const auto& c : candidates) {
-        if (placed.any_within(c.q, spacing)) continue;  // collision with another front
+        if (placed.any_within(c.q, spacing)) continue;      // collision with another front
         if (!index.clear_of(c.q, (k - 0.4) * h)) continue;  // too near the boundary
         if (index.crosses(boundary.points[c.origin], c.q, c.origin)) continue;  // left the domain
         placed.insert(c.q);

@@ -79,7 +79,7 @@ MixedMesh merge_triangles(const Triangulation& t, double min_sj) {
     const int i = c.edge;
     local_edge[c.f][(i + 1) % 3] = 2;  // b -> c
     local_edge[c.f][(i + 2) % 3] = 3;  // c -> a
-    int j = 0;  // g's edge (b, a)
+    int j = 0;                         // g's edge (b, a)
     while (t.nbr[g][j] != c.f) ++j;
     local_edge[g][(j + 1) % 3] = 0;  // a -> d
     local_edge[g][(j + 2) % 3] = 1;  // d -> b

@@ -41,9 +41,9 @@ std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vec
                                   double radius) {
   Box box;
   for (const auto& p : spots) box.add(p);
-  detail::PointGrid grid(Box{box.xmin - radius, box.ymin - radius, box.xmax + radius,
-                             box.ymax + radius},
-                         radius, static_cast<std::int64_t>(spots.size()));
+  detail::PointGrid grid(
+      Box{box.xmin - radius, box.ymin - radius, box.xmax + radius, box.ymax + radius}, radius,
+      static_cast<std::int64_t>(spots.size()));
   for (const auto& p : spots) grid.insert(p);
   std::vector<Point> out;
   for (const auto& v : t.tri) {
@@ -58,16 +58,17 @@ std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vec
 
 QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
                               const Context& ctx, MeshStats& stats) {
-  const double h = stats.size > 0 ? stats.size
-                                  : (options.size > 0 ? options.size : mean_segment_length(prepared));
+  const double h = stats.size > 0
+                       ? stats.size
+                       : (options.size > 0 ? options.size : mean_segment_length(prepared));
   stats.size = h;
   stats.n_boundary_segments = prepared.n_points();
   const detail::BoundaryIndex index(prepared);
   Stopwatch clock;
   ctx.progress("meshing: points", 0.0);
-  const auto interior = options.force_fallback
-                            ? std::vector<Point>{}
-                            : detail::place_interior_points(prepared, h, options.boundary_rows, index);
+  const auto interior = options.force_fallback ? std::vector<Point>{}
+                                               : detail::place_interior_points(
+                                                     prepared, h, options.boundary_rows, index);
   stats.interior_points = static_cast<std::int64_t>(interior.size());
   stats.t_points = clock.seconds();
   // Triangulate, pair, close; where the closure or the final check fails, refine the
@@ -131,4 +132,3 @@ QuadMesh mesh_region(const Region& region, const MeshOptions& options, const Con
 }
 
 }  // namespace paraquad
-

@@ -31,18 +31,18 @@
 namespace paraquad {
 
 struct MeshOptions {
-  double size = 0.0;             ///< target edge length h; <= 0: the mean input segment length
-  bool resample = false;         ///< resample every ring even when its segments fit [h/2, 2h]
-  double feature_angle_deg = 20; ///< boundary vertices turning more than this are kept
-  int boundary_rows = 2;         ///< rows of the front before the lattice takes over
-  int smoothing_iterations = 8;  ///< global smoothing passes
-  bool force_fallback = false;   ///< tests: skip the front and close everything by templates
+  double size = 0.0;              ///< target edge length h; <= 0: the mean input segment length
+  bool resample = false;          ///< resample every ring even when its segments fit [h/2, 2h]
+  double feature_angle_deg = 20;  ///< boundary vertices turning more than this are kept
+  int boundary_rows = 2;          ///< rows of the front before the lattice takes over
+  int smoothing_iterations = 8;   ///< global smoothing passes
+  bool force_fallback = false;    ///< tests: skip the front and close everything by templates
 };
 
 /// Figures of one meshing run, for the report.
 struct MeshStats {
-  double size = 0.0;                    ///< h used
-  std::int64_t n_boundary_segments = 0; ///< after preparation
+  double size = 0.0;                     ///< h used
+  std::int64_t n_boundary_segments = 0;  ///< after preparation
   std::int64_t rings_resampled = 0;
   std::int64_t segments_split_for_parity = 0;
   std::int64_t interior_points = 0;
@@ -51,7 +51,7 @@ struct MeshStats {
   std::int64_t fallback_fronts = 0;     ///< leftover pairs closed by split paths
   std::int64_t refinements = 0;         ///< rounds of local refinement the closure needed
   std::int64_t smoothing_moves = 0;
-  std::int64_t edge_rotations = 0;      ///< topological clean-up
+  std::int64_t edge_rotations = 0;  ///< topological clean-up
   /// Seconds per step: points, triangulation, pairing, closure, smoothing, final check.
   double t_points = 0, t_triangulate = 0, t_pair = 0, t_close = 0, t_smooth = 0, t_check = 0;
 };

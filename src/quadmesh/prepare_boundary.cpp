@@ -45,7 +45,7 @@ void resample_ring(const Region& in, std::int64_t r, double h, double feature, R
     const auto stop = features[(f + 1) % nf];
     // The piece from `start` to `stop` along the ring (the whole ring when nf == 1).
     std::vector<std::int64_t> piece{start};
-    for (auto i = in.next_in_ring(r, start); ; i = in.next_in_ring(r, i)) {
+    for (auto i = in.next_in_ring(r, start);; i = in.next_in_ring(r, i)) {
       piece.push_back(i);
       if (i == stop) break;
     }
@@ -97,7 +97,8 @@ bool still_valid(const Region& prepared) {
   return true;
 }
 
-Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats, bool subdivide_only);
+Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats,
+               bool subdivide_only);
 
 }  // namespace
 
@@ -112,7 +113,8 @@ Region prepare_boundary(const Region& region, const MeshOptions& options, MeshSt
 
 namespace {
 
-Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats, bool subdivide_only) {
+Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats,
+               bool subdivide_only) {
   const double h = options.size > 0 ? options.size : mean_segment_length(region);
   stats.size = h;
   const double feature = options.feature_angle_deg * std::numbers::pi / 180.0;
@@ -126,8 +128,10 @@ Region prepare(const Region& region, const MeshOptions& options, MeshStats& stat
         out.add_point(region.points[i], region.segment_tag[i], region.vertex_source[i]);
       out.end_ring();
     } else {
-      if (subdivide_only) subdivide_ring(region, r, h, out);
-      else resample_ring(region, r, h, feature, out);
+      if (subdivide_only)
+        subdivide_ring(region, r, h, out);
+      else
+        resample_ring(region, r, h, feature, out);
       ++stats.rings_resampled;
     }
     // A resampled ring keeps at least a triangle.

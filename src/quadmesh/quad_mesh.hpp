@@ -26,7 +26,7 @@ struct QuadMesh {
   std::vector<std::array<std::int64_t, 2>> boundary_edges;
   std::vector<std::int32_t> boundary_edge_tag;   ///< per boundary edge
   std::vector<std::int32_t> boundary_edge_ring;  ///< per boundary edge: region ring index
-  std::int64_t n_non_quad_elements = 0;  ///< 2D elements read that were not quads
+  std::int64_t n_non_quad_elements = 0;          ///< 2D elements read that were not quads
   std::string crs;                               ///< as the region's, "" for model units
 
   std::int64_t n_vertices() const { return static_cast<std::int64_t>(coords.size()); }

@@ -41,7 +41,7 @@ struct HalfEdge {
 std::int64_t count_boundary_conflicts(const std::vector<Point>& xy,
                                       const std::vector<std::array<std::int64_t, 2>>& edges) {
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t,
-                                                         CGAL::Box_intersection_d::ID_EXPLICIT>;
+                                                        CGAL::Box_intersection_d::ID_EXPLICIT>;
   std::vector<Box> boxes;
   boxes.reserve(edges.size());
   for (std::size_t e = 0; e < edges.size(); ++e) {
@@ -123,8 +123,8 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
   std::vector<double> sj(mesh.quads.size());
   for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
     const auto& v = mesh.quads[q];
-    sj[q] = scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]],
-                            mesh.coords[v[3]]);
+    sj[q] =
+        scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]], mesh.coords[v[3]]);
   }
   return sj;
 }
@@ -188,7 +188,8 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
   out.sj_mean = sum / static_cast<double>(quads.size());
   for (auto sj : out.quad_sj) sum2 += (sj - out.sj_mean) * (sj - out.sj_mean);
   out.sj_std = std::sqrt(sum2 / static_cast<double>(quads.size()));
-  if (out.inverted) problem(fmt::format("{} quads have SJ <= 0 (inverted or non-convex)", out.inverted));
+  if (out.inverted)
+    problem(fmt::format("{} quads have SJ <= 0 (inverted or non-convex)", out.inverted));
 
   // Edges: each interior edge in exactly two quads, traversed in opposite directions.
   std::vector<HalfEdge> half;
@@ -231,9 +232,10 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
   if (unused) problem(fmt::format("{} vertices are used by no quad", unused));
 
   if (const auto conflicts = count_boundary_conflicts(xy, boundary))
-    problem(fmt::format("{} pairs of boundary edges cross, touch or overlap (non-conforming "
-                        "edges, a T-junction or overlapping quads)",
-                        conflicts));
+    problem(
+        fmt::format("{} pairs of boundary edges cross, touch or overlap (non-conforming "
+                    "edges, a T-junction or overlapping quads)",
+                    conflicts));
 
   // Boundary loops, followed along the boundary edges (domain on their left).
   std::unordered_map<std::int64_t, std::int64_t> succ;

@@ -21,7 +21,7 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh);
 /// A vertex whose number of incident quads is not the regular one.
 struct SingularVertex {
   std::int64_t vertex;
-  std::int32_t valence;   ///< incident quads
+  std::int32_t valence;  ///< incident quads
   bool on_boundary;
 };
 

@@ -27,7 +27,8 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
   } else {
     std::vector<std::array<std::int64_t, 2>> edges;
     for (const auto& q : mesh.quads)
-      for (int i = 0; i < 4; ++i) edges.push_back({std::min(q[i], q[(i + 1) % 4]), std::max(q[i], q[(i + 1) % 4])});
+      for (int i = 0; i < 4; ++i)
+        edges.push_back({std::min(q[i], q[(i + 1) % 4]), std::max(q[i], q[(i + 1) % 4])});
     std::sort(edges.begin(), edges.end());
     for (std::size_t i = 0; i < edges.size();) {
       std::size_t j = i;
@@ -38,7 +39,8 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
   }
   auto quad_sj = [&](std::int64_t q) {
     const auto& v = mesh.quads[q];
-    return scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]], mesh.coords[v[3]]);
+    return scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]],
+                           mesh.coords[v[3]]);
   };
   auto local_min = [&](std::int64_t v) {
     double m = INFINITY;

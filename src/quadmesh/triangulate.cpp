@@ -62,15 +62,17 @@ Triangulation triangulate(const Region& boundary, const std::vector<Point>& inte
 
   std::vector<std::pair<Kernel::Point_2, std::int64_t>> input;
   input.reserve(n);
-  for (std::int64_t i = 0; i < n; ++i) input.emplace_back(Kernel::Point_2(out.xy[i].x, out.xy[i].y), i);
+  for (std::int64_t i = 0; i < n; ++i)
+    input.emplace_back(Kernel::Point_2(out.xy[i].x, out.xy[i].y), i);
   Cdt cdt;
   cdt.insert(input.begin(), input.end());  // spatially sorted insertion
   std::vector<Cdt::Vertex_handle> handle(n);
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) handle[v->info()] = v;
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    handle[v->info()] = v;
   for (std::int64_t i = 0; i < n; ++i)
     if (handle[i] == Cdt::Vertex_handle())
-      throw InternalError(fmt::format("triangulation: point {} ({}, {}) coincides with another",
-                                      i, out.xy[i].x, out.xy[i].y));
+      throw InternalError(fmt::format("triangulation: point {} ({}, {}) coincides with another", i,
+                                      out.xy[i].x, out.xy[i].y));
   for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
     for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
       cdt.insert_constraint(handle[i], handle[boundary.next_in_ring(r, i)]);

@@ -24,21 +24,21 @@ struct RingSource {
 };
 
 struct Region {
-  std::vector<Point> points;               ///< every ring's points, ring after ring
-  std::vector<std::int32_t> segment_tag;   ///< boundary tag of the segment leaving point i
-  std::vector<std::int64_t> vertex_source; ///< vertex index in the input ring (messages)
-  std::vector<std::int64_t> ring_start;    ///< n_rings + 1 offsets into points
-  std::vector<std::uint8_t> ring_is_hole;  ///< 1 for a hole, 0 for an outer ring
-  std::vector<RingSource> ring_source;     ///< per ring
+  std::vector<Point> points;                ///< every ring's points, ring after ring
+  std::vector<std::int32_t> segment_tag;    ///< boundary tag of the segment leaving point i
+  std::vector<std::int64_t> vertex_source;  ///< vertex index in the input ring (messages)
+  std::vector<std::int64_t> ring_start;     ///< n_rings + 1 offsets into points
+  std::vector<std::uint8_t> ring_is_hole;   ///< 1 for a hole, 0 for an outer ring
+  std::vector<RingSource> ring_source;      ///< per ring
   /// Per ring, the innermost ring that contains it (-1 for none): a hole's parent is its
   /// outer ring, an island in a lake has that lake (a hole) as parent. Set by validation.
   std::vector<std::int64_t> ring_parent;
-  std::string source;                      ///< the file name or builtin:NAME as given
-  std::string crs;                         ///< e.g. "EPSG:6372", or "" for model units
+  std::string source;  ///< the file name or builtin:NAME as given
+  std::string crs;     ///< e.g. "EPSG:6372", or "" for model units
   /// True when the input did not say which rings are holes (Triangle .poly): validation
   /// then assigns roles by nesting depth (even: outer, odd: hole).
   bool ring_roles_from_nesting = false;
-  std::vector<Point> hole_points;          ///< Triangle .poly hole points (cross-checked)
+  std::vector<Point> hole_points;  ///< Triangle .poly hole points (cross-checked)
 
   std::int64_t n_rings() const { return static_cast<std::int64_t>(ring_start.size()) - 1; }
   std::int64_t n_points() const { return static_cast<std::int64_t>(points.size()); }

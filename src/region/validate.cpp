@@ -39,7 +39,8 @@ struct Problem {
   explicit operator bool() const { return ring >= 0; }
 };
 
-[[noreturn]] void fail(const Region& region, std::int64_t r, std::int64_t i, std::string_view what) {
+[[noreturn]] void fail(const Region& region, std::int64_t r, std::int64_t i,
+                       std::string_view what) {
   throw InputError(fmt::format("{}: {}: {}: {}", region.source, ring_label(region, r),
                                vertex_label(region, i), what));
 }
@@ -105,8 +106,9 @@ void check_spikes(const Region& region, Problem& problem) {
       const Point p = region.points[prev], v = region.points[i], n = region.points[next];
       if (CGAL::orientation(kp(p), kp(v), kp(n)) == CGAL::COLLINEAR &&
           CGAL::angle(kp(p), kp(v), kp(n)) == CGAL::ACUTE)
-        problem.offer(r, i, "the ring folds back on itself here (a zero-width spike): "
-                            "self-touching ring");
+        problem.offer(r, i,
+                      "the ring folds back on itself here (a zero-width spike): "
+                      "self-touching ring");
     }
   }
 }
@@ -115,7 +117,7 @@ void check_spikes(const Region& region, Problem& problem) {
 void check_crossings(const Region& region, const std::vector<std::int64_t>& ring,
                      Problem& problem) {
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::int64_t,
-                                                         CGAL::Box_intersection_d::ID_EXPLICIT>;
+                                                        CGAL::Box_intersection_d::ID_EXPLICIT>;
   std::vector<Box> boxes;
   boxes.reserve(region.points.size());
   for (std::int64_t i = 0; i < region.n_points(); ++i) {
@@ -136,15 +138,19 @@ void check_crossings(const Region& region, const std::vector<std::int64_t>& ring
     // Name the vertex that touches the other segment, if one does.
     auto on = [&](const KSegment& seg, std::int64_t v) { return seg.has_on(kp(region.points[v])); };
     std::int64_t at = i, other = j;
-    if (on(si, j)) at = j, other = i;
-    else if (on(si, nj)) at = nj, other = i;
-    else if (on(sj, ni)) at = ni, other = j;
+    if (on(si, j))
+      at = j, other = i;
+    else if (on(si, nj))
+      at = nj, other = i;
+    else if (on(sj, ni))
+      at = ni, other = j;
     const auto other_ring = ring[other];
     std::string what;
     if (ri == rj)
-      what = fmt::format("the ring intersects or touches itself (segment from vertex {} meets "
-                         "segment from vertex {})",
-                         region.vertex_source[i], region.vertex_source[j]);
+      what = fmt::format(
+          "the ring intersects or touches itself (segment from vertex {} meets "
+          "segment from vertex {})",
+          region.vertex_source[i], region.vertex_source[j]);
     else
       what = fmt::format("it crosses or touches {} (segment from vertex {})",
                          ring_label(region, other_ring), region.vertex_source[other]);
@@ -267,7 +273,8 @@ std::string vertex_label(const Region& region, std::int64_t i) {
 
 ValidationSummary validate_region(Region& region, const Context& ctx) {
   ValidationSummary summary;
-  if (region.n_rings() <= 0) throw InputError(fmt::format("{}: the region has no ring", region.source));
+  if (region.n_rings() <= 0)
+    throw InputError(fmt::format("{}: the region has no ring", region.source));
   {
     const auto ring = ring_of_points(region);
     check_finite(region, ring);
@@ -304,13 +311,15 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
       misplaced += around % 2 == 1;  // inside an odd number of rings: a meshed area
     }
     if (misplaced)
-      ctx.log(fmt::format("{}: {} hole points lie in the meshed area; holes are taken from the "
-                          "nesting of the rings (even-odd), not from hole points",
-                          region.source, misplaced));
+      ctx.log(
+          fmt::format("{}: {} hole points lie in the meshed area; holes are taken from the "
+                      "nesting of the rings (even-odd), not from hole points",
+                      region.source, misplaced));
   } else {
     auto outer_of = [&](std::int64_t h) {
       for (auto r = h; r >= 0; --r)
-        if (!region.ring_is_hole[r] && region.ring_source[r].feature == region.ring_source[h].feature &&
+        if (!region.ring_is_hole[r] &&
+            region.ring_source[r].feature == region.ring_source[h].feature &&
             region.ring_source[r].polygon == region.ring_source[h].polygon)
           return r;
       return std::int64_t{-1};

@@ -29,7 +29,8 @@ TEST(InfoCli, GulfOfMexicoGeoJsonAndPolyAgreeWithTheFileProperties) {
   for (const auto* rep : {&geo, &poly}) {
     const auto& in = (*rep)["input"];
     EXPECT_EQ(in["n_rings"].get<std::int64_t>(), props["n_rings"].get<std::int64_t>());
-    EXPECT_EQ(in["n_boundary_segments"].get<std::int64_t>(), props["n_vertices"].get<std::int64_t>());
+    EXPECT_EQ(in["n_boundary_segments"].get<std::int64_t>(),
+              props["n_vertices"].get<std::int64_t>());
     EXPECT_EQ(in["n_holes"].get<std::int64_t>(), 2840);
     const double area = props["area_m2"].get<double>();
     EXPECT_NEAR(in["area"].get<double>() / area, 1.0, 1e-9);
@@ -54,7 +55,8 @@ TEST(InfoCli, BuiltinKeySummaryAndPicture) {
 // -o writes the normalised region; reading it back gives the same figures (both formats).
 TEST(InfoCli, WrittenRegionsReadBackIdentically) {
   TempDir dir;
-  for (const std::string& input : {std::string("builtin:pipe"), kData + "/gulf_of_mexico.poly.gz"}) {
+  for (const std::string& input :
+       {std::string("builtin:pipe"), kData + "/gulf_of_mexico.poly.gz"}) {
     const auto original = info_report(input);
     for (const std::string& ext : {std::string(".geojson"), std::string(".poly")}) {
       const auto file = (dir / ("region" + ext)).string();
@@ -78,27 +80,34 @@ TEST(InfoCli, LonLatInputIsProjected) {
   const auto file = dir / "cell.geojson";
   // A densified 1° square so that the projected straight edges follow the true edges.
   std::string ring;
-  auto add = [&](double lon, double lat) { ring += "[" + std::to_string(lon) + "," + std::to_string(lat) + "],"; };
+  auto add = [&](double lon, double lat) {
+    // (appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a chain of operator+)
+    ring.append("[").append(std::to_string(lon)).append(",").append(std::to_string(lat)).append("],");
+  };
   for (int i = 0; i < 100; ++i) add(3 + i / 100.0, 0);
   for (int i = 0; i < 100; ++i) add(4, i / 100.0);
   for (int i = 0; i < 100; ++i) add(4 - i / 100.0, 1);
   for (int i = 0; i < 100; ++i) add(3, 1 - i / 100.0);
   ring += "[3,0]";
   write_text(file, R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{},)"
-                   R"("geometry":{"type":"Polygon","coordinates":[[)" + ring + "]]}}]}");
+                   R"("geometry":{"type":"Polygon","coordinates":[[)" +
+                       ring + "]]}}]}");
   const auto laea = info_report(file.string());
   EXPECT_NE(laea["input"]["crs"].get<std::string>().find("+proj=laea"), std::string::npos);
   EXPECT_NEAR(laea["input"]["area"].get<double>() / 12308.778e6, 1.0, 1e-4);
   const auto utm = info_report(file.string(), "--crs EPSG:32631");
   EXPECT_EQ(utm["input"]["crs"], "EPSG:32631");
-  EXPECT_NEAR(utm["input"]["area"].get<double>() / 12308.778e6, 1.0, 2e-3);  // UTM is not equal-area
+  EXPECT_NEAR(utm["input"]["area"].get<double>() / 12308.778e6, 1.0,
+              2e-3);  // UTM is not equal-area
 }
 
 TEST(InfoCli, ReportHasTheSpecKeys) {
   const auto rep = info_report("builtin:key:1000");
-  for (const char* key : {"source", "n_rings", "n_boundary_segments", "area", "mean_segment_length"})
+  for (const char* key :
+       {"source", "n_rings", "n_boundary_segments", "area", "mean_segment_length"})
     EXPECT_TRUE(rep["input"].contains(key)) << key;
-  for (const char* key : {"read", "write", "total"}) EXPECT_TRUE(rep["timing_s"].contains(key)) << key;
+  for (const char* key : {"read", "write", "total"})
+    EXPECT_TRUE(rep["timing_s"].contains(key)) << key;
   EXPECT_GT(rep["peak_rss_mb"].get<double>(), 0.0);
   EXPECT_EQ(rep["input"]["n_boundary_segments"], 1000);
 }
@@ -129,7 +138,7 @@ TEST(InfoCliFormats, GeoPackageLayersAndShapefile) {
   ASSERT_EQ(run("ogr2ogr -f GPKG -update '" + gpkg + "' '" + key + "' -nln key").status, 0);
   ASSERT_EQ(run("ogr2ogr -f 'ESRI Shapefile' '" + shp + "' '" + pipe + "'").status, 0);
   const auto want_pipe = info_report(pipe)["input"], want_key = info_report(key)["input"];
-  const auto first = info_report(gpkg)["input"];                // the first layer: pipe
+  const auto first = info_report(gpkg)["input"];                 // the first layer: pipe
   const auto named = info_report(gpkg, "--layer key")["input"];  // the layer asked for
   const auto from_shp = info_report(shp)["input"];
   for (const auto* got : {&first, &from_shp}) {
@@ -149,7 +158,8 @@ TEST(InfoCliFormats, GeoPackageLayersAndShapefile) {
 TEST(InfoCliProgress, ShownOnATerminalOnly) {
   if (run("command -v script").status != 0) GTEST_SKIP() << "script(1) is not installed";
   TempDir dir;
-  const std::string job = kBinary + " mesh builtin:key:6000 --report '" + (dir / "r.json").string() + "'";
+  const std::string job =
+      kBinary + " mesh builtin:key:6000 --report '" + (dir / "r.json").string() + "'";
   const auto tty = run("script -qefc \"" + job + "\" /dev/null");
   ASSERT_EQ(tty.status, 0) << tty.out << tty.err;
   EXPECT_NE(tty.out.find("meshing"), std::string::npos) << "no progress line on the terminal";

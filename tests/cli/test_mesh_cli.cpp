@@ -26,22 +26,27 @@ TEST(MeshCli, PipeRoundTripsThroughGmshMeshioAndTheChecker) {
   EXPECT_EQ(m["inverted"], 0);
   EXPECT_GT(m["sj_min"].get<double>(), 0.0);
   EXPECT_GT(m["sj_mean"].get<double>(), 0.9);
-  for (const char* key : {"read", "mesh", "write", "total"}) EXPECT_TRUE(report["timing_s"].contains(key));
+  for (const char* key : {"read", "mesh", "write", "total"})
+    EXPECT_TRUE(report["timing_s"].contains(key));
   EXPECT_TRUE(m.contains("fallback_fronts"));
 
   // The independent checker, against the region: valid, the same figures.
-  const auto c = run(std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" + msh +
-                     "' --region '" + region + "'");
+  const auto c = run(std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" +
+                     msh + "' --region '" + region + "'");
   ASSERT_EQ(c.status, 0) << c.out << c.err;
   const auto chk = nlohmann::json::parse(c.out);
-  for (const char* key : {"n_vertices", "n_quads", "inverted", "singularities", "singularities_boundary"})
+  for (const char* key :
+       {"n_vertices", "n_quads", "inverted", "singularities", "singularities_boundary"})
     EXPECT_EQ(chk[key], m[key]) << key;
   for (const char* key : {"sj_mean", "sj_std", "sj_min"})
     EXPECT_NEAR(chk[key].get<double>(), m[key].get<double>(), 1e-12) << key;
 
   // Gmsh loads and re-saves it; our reader finds the same mesh in Gmsh's file.
   const auto resaved = (dir / "resaved.msh").string();
-  ASSERT_EQ(run(std::string(GMSH_EXECUTABLE) + " '" + msh + "' -save -format msh41 -o '" + resaved + "'").status, 0);
+  ASSERT_EQ(
+      run(std::string(GMSH_EXECUTABLE) + " '" + msh + "' -save -format msh41 -o '" + resaved + "'")
+          .status,
+      0);
   const auto q = run(kBinary + " quality '" + resaved + "' --report -");
   ASSERT_EQ(q.status, 0) << q.err;
   const auto back = nlohmann::json::parse(q.out)["mesh"];
@@ -50,8 +55,9 @@ TEST(MeshCli, PipeRoundTripsThroughGmshMeshioAndTheChecker) {
   EXPECT_NEAR(back["sj_min"].get<double>(), m["sj_min"].get<double>(), 1e-9);
 
   // meshio reads the same counts.
-  const auto mio = run(std::string(PARAQUAD_PYTHON) + " -c \"import meshio; m = meshio.read('" + msh +
-                       "'); print(len(m.points), sum(len(c.data) for c in m.cells if c.type == 'quad'))\"");
+  const auto mio =
+      run(std::string(PARAQUAD_PYTHON) + " -c \"import meshio; m = meshio.read('" + msh +
+          "'); print(len(m.points), sum(len(c.data) for c in m.cells if c.type == 'quad'))\"");
   ASSERT_EQ(mio.status, 0) << mio.err;
   // (meshio 5.0 prints a blank line before its own output.)
   const std::string expected = std::to_string(m["n_vertices"].get<long>()) + " " +
@@ -61,9 +67,10 @@ TEST(MeshCli, PipeRoundTripsThroughGmshMeshioAndTheChecker) {
 
 TEST(MeshCli, VtuAndMsh22AndBinaryOutputs) {
   TempDir dir;
-  for (const std::string& args : {std::string("-o '") + (dir / "k.vtu").string() + "'",
-                                  std::string("-o '") + (dir / "k22.msh").string() + "' --msh-version 2.2",
-                                  std::string("-o '") + (dir / "kb.msh").string() + "' --binary"}) {
+  for (const std::string& args :
+       {std::string("-o '") + (dir / "k.vtu").string() + "'",
+        std::string("-o '") + (dir / "k22.msh").string() + "' --msh-version 2.2",
+        std::string("-o '") + (dir / "kb.msh").string() + "' --binary"}) {
     const auto r = run(kBinary + " mesh builtin:key:600 " + args);
     EXPECT_EQ(r.status, 0) << args << r.err;
   }

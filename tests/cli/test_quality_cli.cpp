@@ -24,12 +24,13 @@ std::string gmsh_mesh(const TempDir& dir, const std::string& name, const std::st
 
 TEST(QualityCli, AgreesWithTheIndependentCheckerOnAGmshPlateWithAHole) {
   TempDir dir;
-  for (const auto& [format, binary] : {std::pair{"msh41", false}, std::pair{"msh41", true},
-                                       std::pair{"msh22", false}}) {
+  for (const auto& [format, binary] :
+       {std::pair{"msh41", false}, std::pair{"msh41", true}, std::pair{"msh22", false}}) {
     const auto mesh = gmsh_mesh(dir, "plate_with_hole", format, binary);
     const auto ours = run(kBinary + " quality '" + mesh + "' --report -");
     ASSERT_EQ(ours.status, 0) << ours.err;
-    const auto checker = run(std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" + mesh + "'");
+    const auto checker =
+        run(std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" + mesh + "'");
     ASSERT_EQ(checker.status, 0) << checker.out << checker.err;
     const auto m = nlohmann::json::parse(ours.out)["mesh"];
     const auto c = nlohmann::json::parse(checker.out);
@@ -52,7 +53,8 @@ TEST(QualityCli, InvalidMeshIsExitTwoWithTheReasonAndStillReported) {
              "4 0 1 0\n5 1 0 0\n6 2 0 0\n7 2 1 0\n8 1 1 0\n$EndNodes\n$Elements\n2\n"
              "1 3 2 1 1 1 2 3 4\n2 3 2 1 1 5 6 7 8\n$EndElements\n");
   const auto report = dir / "r.json";
-  const auto r = run(kBinary + " quality '" + mesh.string() + "' --report '" + report.string() + "'");
+  const auto r =
+      run(kBinary + " quality '" + mesh.string() + "' --report '" + report.string() + "'");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("the mesh is not valid"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cross, touch or overlap"), std::string::npos) << r.err;

@@ -14,9 +14,9 @@ const std::string kBinary = PARAQUAD_BINARY;
 
 struct Case {
   std::string name;
-  std::string file;     // file name (its extension decides the reader)
+  std::string file;  // file name (its extension decides the reader)
   std::string content;
-  std::string expect;   // regex the message must match
+  std::string expect;  // regex the message must match
 };
 
 // Test regions in model units: a legacy crs member (a projected CRS) keeps GDAL from
@@ -58,7 +58,8 @@ std::vector<Case> cases() {
        "ring [01] .*crosses or touches ring [01]"},
       {"RingsTouch", "holetouch.geojson",
        polygon("[[[0,0],[4,0],[4,4],[0,4],[0,0]],[[0,2],[2,3],[2,1],[0,2]]]"),
-       "ring 1 \\(feature 0, polygon 0, hole 1\\): vertex 0 \\(0, 2\\): it crosses or touches ring 0"},
+       "ring 1 \\(feature 0, polygon 0, hole 1\\): vertex 0 \\(0, 2\\): it crosses or touches ring "
+       "0"},
       {"HoleOutside", "holeout.geojson",
        polygon("[[[0,0],[4,0],[4,4],[0,4],[0,0]],[[5,1],[5,2],[6,2],[5,1]]]"),
        "ring 1 \\(feature 0, polygon 0, hole 1\\): vertex 0 .*outside every outer ring"},
@@ -105,7 +106,8 @@ TEST(RepairCli, RepeatedPointsAndUnclosedRingsAreRepairedWithANote) {
   TempDir dir;
   const auto input = dir / "repair.geojson";
   // Outer ring clockwise, unclosed, with a repeated point: all three are repaired.
-  write_text(input, geojson(R"({"type":"Polygon","coordinates":[[[0,0],[0,1],[0,1],[1,1],[1,0]]]})"));
+  write_text(input,
+             geojson(R"({"type":"Polygon","coordinates":[[[0,0],[0,1],[0,1],[1,1],[1,0]]]})"));
   const auto out = dir / "fixed.geojson";
   const auto r = run(kBinary + " info '" + input.string() + "' -o '" + out.string() +
                      "' --report '" + (dir / "r.json").string() + "'");

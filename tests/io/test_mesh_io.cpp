@@ -37,8 +37,8 @@ class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = fmt::format("paraquad_io_{}_{}_{}", info->test_suite_name(), info->name(),
-                                   ::getpid());
+    std::string name =
+        fmt::format("paraquad_io_{}_{}_{}", info->test_suite_name(), info->name(), ::getpid());
     std::replace(name.begin(), name.end(), '/', '_');
     dir_ = fs::temp_directory_path() / name;
     fs::remove_all(dir_);
@@ -75,9 +75,12 @@ std::uint64_t bits(double d) { return std::bit_cast<std::uint64_t>(d); }
 
 const char* extension_name(MshFormat f) {
   switch (f) {
-    case MshFormat::v41_ascii: return "v41_ascii";
-    case MshFormat::v41_binary: return "v41_binary";
-    case MshFormat::v22_ascii: return "v22_ascii";
+    case MshFormat::v41_ascii:
+      return "v41_ascii";
+    case MshFormat::v41_binary:
+      return "v41_binary";
+    case MshFormat::v22_ascii:
+      return "v22_ascii";
   }
   return "?";
 }
@@ -100,7 +103,8 @@ QuadMesh holed_grid(bool wrap = false) {
     for (int i = 0; i <= n; ++i) m.coords.push_back(grid_point(i, j));
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      if (!(i == 1 && j == 1)) m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      if (!(i == 1 && j == 1))
+        m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
   // Outer ring, counter-clockwise from (0, 0).
   std::vector<std::pair<std::int64_t, std::int32_t>> outer;  // (start vertex, tag)
   for (int i = 0; i < n; ++i) outer.push_back({id(i, 0), 3});
@@ -124,7 +128,8 @@ QuadMesh holed_grid(bool wrap = false) {
   m.vertex_tag.assign(m.coords.size(), 0);
   for (std::size_t e = 0; e < m.boundary_edges.size(); ++e)
     m.vertex_tag[static_cast<std::size_t>(m.boundary_edges[e][0])] = m.boundary_edge_tag[e];
-  for (std::size_t q = 0; q < m.quads.size(); ++q) m.quad_part.push_back(static_cast<std::int32_t>(q % 3));
+  for (std::size_t q = 0; q < m.quads.size(); ++q)
+    m.quad_part.push_back(static_cast<std::int32_t>(q % 3));
   return m;
 }
 
@@ -135,7 +140,8 @@ QuadMesh plain_grid(int nx, int ny) {
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i <= nx; ++i) m.coords.push_back({0.5 * i, 0.25 * j});
   for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+    for (int i = 0; i < nx; ++i)
+      m.quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
   return m;
 }
 
@@ -177,7 +183,8 @@ void expect_same_mesh(const QuadMesh& a, const QuadMesh& b, double tol) {
   ASSERT_EQ(a.n_quads(), b.n_quads());
   ASSERT_EQ(a.boundary_edges.size(), b.boundary_edges.size());
   const auto map = match_vertices(a, b, tol);
-  for (std::size_t v = 0; v < map.size(); ++v) ASSERT_GE(map[v], 0) << "vertex " << v << " not matched";
+  for (std::size_t v = 0; v < map.size(); ++v)
+    ASSERT_GE(map[v], 0) << "vertex " << v << " not matched";
   const auto canonical = [](std::array<std::int64_t, 4> q) {
     std::rotate(q.begin(), std::min_element(q.begin(), q.end()), q.end());
     return q;
@@ -259,7 +266,7 @@ TEST_P(MshRoundTrip, DerivesBoundaryWhenMeshHasNone) {
   for (int j = 2; j > 0; --j) expected.insert({id(0, j), id(0, j - 1)});
   ASSERT_EQ(back.boundary_edges.size(), 10u);
   const std::set<std::array<std::int64_t, 2>> got(back.boundary_edges.begin(),
-                                                 back.boundary_edges.end());
+                                                  back.boundary_edges.end());
   EXPECT_EQ(got, expected);
   EXPECT_EQ(back.boundary_edge_tag, std::vector<std::int32_t>(10, 1));
   EXPECT_EQ(back.boundary_edge_ring, std::vector<std::int32_t>(10, 0));
@@ -311,20 +318,23 @@ TEST_F(MshLayout, OneCurvePerRingAndTagRunWithBoundingBoxes) {
   for (int i = 1; i <= 2; ++i)
     for (int j = 1; j <= 2; ++j) hole.add(grid_point(i, j));
   for (const auto& p : mesh.coords) all.add(p);
-  EXPECT_EQ(box_by_phys[3], (std::array<double, 4>{bottom.xmin, bottom.ymin, bottom.xmax, bottom.ymax}));
+  EXPECT_EQ(box_by_phys[3],
+            (std::array<double, 4>{bottom.xmin, bottom.ymin, bottom.xmax, bottom.ymax}));
   EXPECT_EQ(box_by_phys[2], (std::array<double, 4>{hole.xmin, hole.ymin, hole.xmax, hole.ymax}));
   EXPECT_EQ(box_by_phys[1], (std::array<double, 4>{all.xmin, all.ymin, all.xmax, all.ymax}));
   // The surface: physical 1, bounded by the three curves.
   std::stringstream s(lines[ent + 5]);
   std::vector<double> v;
   for (double x; s >> x;) v.push_back(x);
-  EXPECT_EQ(v, (std::vector<double>{1, all.xmin, all.ymin, 0, all.xmax, all.ymax, 0, 1, 1, 3, 1, 2, 3}));
+  EXPECT_EQ(
+      v, (std::vector<double>{1, all.xmin, all.ymin, 0, all.xmax, all.ymax, 0, 1, 1, 3, 1, 2, 3}));
   // Physical names: domain and one per boundary tag.
   const int names = find_line(lines, "$PhysicalNames");
   ASSERT_GE(names, 0);
   EXPECT_EQ(lines[names + 1], "4");
   EXPECT_NE(find_line(lines, "2 1 \"domain\""), -1);
-  for (int t : {1, 2, 3}) EXPECT_NE(find_line(lines, fmt::format("1 {} \"boundary_{}\"", t, t)), -1);
+  for (int t : {1, 2, 3})
+    EXPECT_NE(find_line(lines, fmt::format("1 {} \"boundary_{}\"", t, t)), -1);
 
   // Read back, the merged curve's edges still follow each other.
   const auto back = read_msh(path);
@@ -554,7 +564,8 @@ TEST_F(MshReader, MalformedFilesNameTheLine) {
     const int nodes = find_line(l, "$Nodes");
     const int line = nodes + 3 + 25 + 4;  // header, block header, 25 tags, then the 5th point
     l[line] = "1000.1 abc 0";
-    cases.push_back({"bad coordinate", fmt::format("line {}: expected a number (y), got 'abc'", line + 1), l});
+    cases.push_back(
+        {"bad coordinate", fmt::format("line {}: expected a number (y), got 'abc'", line + 1), l});
   }
   {  // An element on a node that does not exist.
     auto l = good;
@@ -562,19 +573,22 @@ TEST_F(MshReader, MalformedFilesNameTheLine) {
     const int line = static_cast<int>(find_line(l, "$EndElements")) - 1;
     ASSERT_GT(line, elements);
     l[line] = fmt::format("{} 1 2 3 77", 24 + 15);
-    cases.push_back({"unknown node", fmt::format("line {}: element references node 77", line + 1), l});
+    cases.push_back(
+        {"unknown node", fmt::format("line {}: element references node 77", line + 1), l});
   }
   {  // An unknown element type.
     auto l = good;
     const int elements = find_line(l, "$Elements");
     l[elements + 2] = "1 1 999 12";
-    cases.push_back({"unknown type", fmt::format("line {}: unknown element type 999", elements + 3), l});
+    cases.push_back(
+        {"unknown type", fmt::format("line {}: unknown element type 999", elements + 3), l});
   }
   {  // A missing end marker.
     auto l = good;
     const int end = find_line(l, "$EndNodes");
     l[end] = "$EndNodez";
-    cases.push_back({"bad end", fmt::format("line {}: expected $EndNodes, got '$EndNodez'", end + 1), l});
+    cases.push_back(
+        {"bad end", fmt::format("line {}: expected $EndNodes, got '$EndNodez'", end + 1), l});
   }
   {  // Truncated in the middle of $Elements.
     auto l = good;
@@ -588,9 +602,11 @@ TEST_F(MshReader, MalformedFilesNameTheLine) {
     cases.push_back({"node count", "$Nodes declares 26 nodes but its blocks hold 25", l});
   }
   cases.push_back({"not msh", "line 1: not a Gmsh MSH file", {"hello world", "1 2 3"}});
-  cases.push_back({"version", "line 2: MSH version '3.0' is not supported",
+  cases.push_back({"version",
+                   "line 2: MSH version '3.0' is not supported",
                    {"$MeshFormat", "3.0 0 8", "$EndMeshFormat"}});
-  cases.push_back({"no elements", "no $Elements section",
+  cases.push_back({"no elements",
+                   "no $Elements section",
                    {"$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$Nodes", "0", "$EndNodes"}});
   for (const auto& c : cases) {
     const auto path = dir_ / "bad.msh";
@@ -625,9 +641,8 @@ TEST_F(MshReader, TruncatedOrCorruptBinaryIsAnInputError) {
   const std::uint64_t huge = std::uint64_t{1} << 60;
   std::memcpy(corrupt.data() + at, &huge, 8);
   write_text(path, corrupt);
-  EXPECT_THAT([&] { read_msh(path); },
-              ::testing::ThrowsMessage<InputError>(
-                  HasSubstr(fmt::format("byte {}: number of nodes {} is larger", at, huge))));
+  EXPECT_THAT([&] { read_msh(path); }, ::testing::ThrowsMessage<InputError>(HasSubstr(fmt::format(
+                                           "byte {}: number of nodes {} is larger", at, huge))));
 }
 
 // --- failed writes ----------------------------------------------------------------------
@@ -698,8 +713,8 @@ TEST_F(Vtu, AppendedBlocksMatchTheHeader) {
   std::size_t p = us + 1;
   // Each block: its byte count, then the bytes. Check every offset attribute too.
   const std::vector<std::pair<std::string, std::uint64_t>> blocks = {
-      {"boundary_tag", 25 * 4}, {"scaled_jacobian", 15 * 8}, {"part", 15 * 4}, {"Points", 25 * 24},
-      {"connectivity", 15 * 32}, {"offsets", 15 * 8}, {"types", 15}};
+      {"boundary_tag", 25 * 4},  {"scaled_jacobian", 15 * 8}, {"part", 15 * 4}, {"Points", 25 * 24},
+      {"connectivity", 15 * 32}, {"offsets", 15 * 8},         {"types", 15}};
   std::map<std::string, std::string> payload;
   for (const auto& [name, size] : blocks) {
     EXPECT_THAT(text, HasSubstr(fmt::format("Name=\"{}\"", name)));
@@ -815,9 +830,11 @@ TEST_P(Meshio, ReadsOurMsh) {
   const auto& phys = j.at("cell_data").at("gmsh:physical");
   ASSERT_EQ(phys.size(), cells.size());
   for (std::size_t b = 0; b < cells.size(); ++b)
-    for (const auto& t : phys[b]) (cells[b].at("type") == "quad" ? quad_phys : line_phys).push_back(t);
+    for (const auto& t : phys[b])
+      (cells[b].at("type") == "quad" ? quad_phys : line_phys).push_back(t);
   EXPECT_EQ(quad_phys, std::vector<std::int64_t>(mesh.quads.size(), 1));
-  EXPECT_EQ(line_phys, std::vector<std::int64_t>(mesh.boundary_edge_tag.begin(), mesh.boundary_edge_tag.end()));
+  EXPECT_EQ(line_phys, std::vector<std::int64_t>(mesh.boundary_edge_tag.begin(),
+                                                 mesh.boundary_edge_tag.end()));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFormats, Meshio, ::testing::ValuesIn(kAllFormats),
@@ -842,7 +859,8 @@ TEST_F(MeshioVtu, ReadsOurVtuWithItsData) {
   EXPECT_EQ(j.at("cells")[0].at("type"), "quad");
   const auto quads = j.at("cells")[0].at("data").get<std::vector<std::array<std::int64_t, 4>>>();
   EXPECT_EQ(quads, mesh.quads);
-  EXPECT_EQ(j.at("point_data").at("boundary_tag").get<std::vector<std::int32_t>>(), mesh.vertex_tag);
+  EXPECT_EQ(j.at("point_data").at("boundary_tag").get<std::vector<std::int32_t>>(),
+            mesh.vertex_tag);
   EXPECT_EQ(j.at("cell_data").at("part")[0].get<std::vector<std::int32_t>>(), mesh.quad_part);
   const auto sj = j.at("cell_data").at("scaled_jacobian")[0].get<std::vector<double>>();
   const auto expected = scaled_jacobians(mesh);
@@ -863,8 +881,8 @@ TEST_F(GmshOwn, SameMeshInEveryFormat) {
   std::vector<QuadMesh> meshes;
   for (const auto& [format, bin] : outputs) {
     const auto out = dir_ / fmt::format("g_{}{}.msh", format, bin[0] ? "_bin" : "");
-    const auto cmd = fmt::format("'{}' '{}' -2 -format {} {} -o '{}'", GMSH_EXECUTABLE, geo,
-                                 format, bin, out.string());
+    const auto cmd = fmt::format("'{}' '{}' -2 -format {} {} -o '{}'", GMSH_EXECUTABLE, geo, format,
+                                 bin, out.string());
     ASSERT_EQ(run(cmd, dir_ / "gmsh.log"), 0) << cmd << "\n" << read_text(dir_ / "gmsh.log");
     meshes.push_back(read_msh(out));
   }
@@ -888,7 +906,8 @@ TEST_F(GmshOwn, SameMeshInEveryFormat) {
   ASSERT_EQ(length.size(), 2u);
   EXPECT_NEAR(length[1], 4.0, 1e-12);
   EXPECT_NEAR(length[2], 1.2, 1e-12);
-  EXPECT_EQ(static_cast<std::size_t>(m.n_vertices() - std::count(m.vertex_tag.begin(), m.vertex_tag.end(), 0)),
+  EXPECT_EQ(static_cast<std::size_t>(m.n_vertices() -
+                                     std::count(m.vertex_tag.begin(), m.vertex_tag.end(), 0)),
             on_boundary.size());
   EXPECT_EQ(std::set<std::int32_t>(m.boundary_edge_ring.begin(), m.boundary_edge_ring.end()),
             (std::set<std::int32_t>{0, 1}));

@@ -130,8 +130,8 @@ std::string as_cpp(const Shape& s) {
 
 std::string describe(const MeshOptions& o) {
   std::ostringstream s;
-  s << "size=" << num(o.size) << " resample=" << o.resample << " feature_angle_deg="
-    << o.feature_angle_deg << " boundary_rows=" << o.boundary_rows
+  s << "size=" << num(o.size) << " resample=" << o.resample
+    << " feature_angle_deg=" << o.feature_angle_deg << " boundary_rows=" << o.boundary_rows
     << " smoothing_iterations=" << o.smoothing_iterations << " force_fallback=" << o.force_fallback;
   return s.str();
 }
@@ -163,8 +163,9 @@ std::vector<std::string> check_prepared(const Region& prepared) {
   try {
     const auto summary = validate_region(copy, Context{});
     if (summary.repeated_points_removed || summary.rings_reversed)
-      out.push_back("prepared: validation removed " + std::to_string(summary.repeated_points_removed) +
-                    " repeated points and reversed " + std::to_string(summary.rings_reversed) + " rings");
+      out.push_back(
+          "prepared: validation removed " + std::to_string(summary.repeated_points_removed) +
+          " repeated points and reversed " + std::to_string(summary.rings_reversed) + " rings");
     if (copy.ring_parent != prepared.ring_parent) out.push_back("prepared: ring nesting changed");
   } catch (const InputError& e) {
     out.push_back(std::string("prepared: not a valid region: ") + e.what());
@@ -173,8 +174,9 @@ std::vector<std::string> check_prepared(const Region& prepared) {
   std::map<std::int64_t, std::int64_t> count;
   for (std::int64_t r = 0; r < prepared.n_rings(); ++r) count[comp[r]] += prepared.ring_size(r);
   for (const auto& [c, n] : count)
-    if (n % 2) out.push_back("prepared: component of ring " + std::to_string(c) + " has " +
-                             std::to_string(n) + " segments (odd)");
+    if (n % 2)
+      out.push_back("prepared: component of ring " + std::to_string(c) + " has " +
+                    std::to_string(n) + " segments (odd)");
   return out;
 }
 
@@ -192,8 +194,8 @@ std::vector<std::string> check_mesh(const QuadMesh& mesh, const Region& prepared
   if (!(q.sj_min > 0)) out.push_back("sj_min = " + std::to_string(q.sj_min));
   const auto n = prepared.n_points();
   if (q.n_boundary_edges != n)
-    out.push_back("boundary edges = " + std::to_string(q.n_boundary_edges) + ", prepared points = " +
-                  std::to_string(n));
+    out.push_back("boundary edges = " + std::to_string(q.n_boundary_edges) +
+                  ", prepared points = " + std::to_string(n));
   // Vertices 0 .. n-1 are the prepared boundary points, bit for bit.
   if (mesh.n_vertices() < n) {
     out.push_back("the mesh has fewer vertices than the prepared boundary");
@@ -241,9 +243,13 @@ std::string mask_digits(const std::string& s) {
       // A number: digits, '.', and an exponent.
       ++i;
       while (i < s.size()) {
-        if (digit(i) || s[i] == '.') ++i;
-        else if ((s[i] == 'e' || s[i] == 'E') && (digit(i + 1) || ((s[i + 1] == '-' || s[i + 1] == '+') && digit(i + 2)))) i += 2;
-        else break;
+        if (digit(i) || s[i] == '.')
+          ++i;
+        else if ((s[i] == 'e' || s[i] == 'E') &&
+                 (digit(i + 1) || ((s[i + 1] == '-' || s[i + 1] == '+') && digit(i + 2))))
+          i += 2;
+        else
+          break;
       }
       o += '#';
     } else {
@@ -308,7 +314,8 @@ double round_to(double x, int k) {
 /// chunks of vertices, then coarser coordinates and a rounder size.
 using FailurePredicate = std::function<bool(const Region&, const MeshOptions&)>;
 
-std::pair<Shape, MeshOptions> shrink_while(Shape s, MeshOptions options, const FailurePredicate& still) {
+std::pair<Shape, MeshOptions> shrink_while(Shape s, MeshOptions options,
+                                           const FailurePredicate& still) {
   auto fails = [&](const Shape& c, const MeshOptions& o) {
     Region r;
     try {
@@ -335,8 +342,10 @@ std::pair<Shape, MeshOptions> shrink_while(Shape s, MeshOptions options, const F
           Shape c = s;
           auto& p = c.rings[k].pts;
           p.erase(p.begin() + static_cast<long>(i), p.begin() + static_cast<long>(i + chunk));
-          if (fails(c, options)) s = c, progress = true;
-          else i += chunk;
+          if (fails(c, options))
+            s = c, progress = true;
+          else
+            i += chunk;
         }
         if (chunk <= 1) break;
       }
@@ -371,7 +380,8 @@ std::pair<Shape, MeshOptions> shrink_while(Shape s, MeshOptions options, const F
   return {s, options};
 }
 
-std::pair<Shape, MeshOptions> shrink(const Shape& s, const MeshOptions& options, const std::string& kind) {
+std::pair<Shape, MeshOptions> shrink(const Shape& s, const MeshOptions& options,
+                                     const std::string& kind) {
   return shrink_while(s, options, [&](const Region& r, const MeshOptions& o) {
     const auto out = run_case(r, o);
     return !out.ok() && out.kind == kind;
@@ -381,8 +391,9 @@ std::pair<Shape, MeshOptions> shrink(const Shape& s, const MeshOptions& options,
 void print_shrunk(const Shape& shape, const MeshOptions& options, const std::string& kind) {
   const auto [small, small_options] = shrink(shape, options, kind);
   const Outcome so = run_case(validated(small), small_options);
-  std::cout << "shrunk " << shape.name << " (" << describe(small_options) << "):" << joined(so.failures)
-            << "\n" << as_cpp(small) << "\n";
+  std::cout << "shrunk " << shape.name << " (" << describe(small_options)
+            << "):" << joined(so.failures) << "\n"
+            << as_cpp(small) << "\n";
 }
 
 /// Asserts every property for `shape` meshed with `options`; returns the outcome.
@@ -405,7 +416,8 @@ Outcome expect_valid(const Shape& shape, const MeshOptions& options) {
 
 TEST(MesherProperties, CheckerCatchesBrokenMeshes) {
   // A 4 x 4 grid of unit squares, its 16 boundary points first in ring order.
-  const Region prepared = validated(Shape{"grid", {Ring{polyline(rect(0, 0, 4, 4), 1.0), false, 0}}});
+  const Region prepared =
+      validated(Shape{"grid", {Ring{polyline(rect(0, 0, 4, 4), 1.0), false, 0}}});
   ASSERT_EQ(prepared.n_points(), 16);
   QuadMesh m;
   std::map<std::pair<int, int>, std::int64_t> id;
@@ -489,7 +501,9 @@ struct RandomCase {
 RandomCase random_case(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  auto uniform_int = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  auto uniform_int = [&](int lo, int hi) {
+    return std::uniform_int_distribution<int>(lo, hi)(rng);
+  };
   RandomCase c;
   c.shape.name = "random:" + std::to_string(seed);
   const double R = 10.0;
@@ -501,7 +515,8 @@ RandomCase random_case(std::uint64_t seed) {
       const double rh = R * (0.03 + 0.2 * u(rng));
       Shape candidate = c.shape;
       candidate.rings.push_back(
-          {random_star(rng, {d * std::cos(phi), d * std::sin(phi)}, rh, uniform_int(3, 40)), true, 0});
+          {random_star(rng, {d * std::cos(phi), d * std::sin(phi)}, rh, uniform_int(3, 40)), true,
+           0});
       try {
         (void)validated(candidate);
       } catch (const InputError&) {
@@ -514,8 +529,10 @@ RandomCase random_case(std::uint64_t seed) {
   const double where = u(rng);
   double scale = 1.0;
   Point offset{0, 0};
-  if (where < 0.15) scale = 1000.0, offset = {500000.0, 2000000.0};  // projected metres
-  else if (where < 0.25) scale = 1e-3;
+  if (where < 0.15)
+    scale = 1000.0, offset = {500000.0, 2000000.0};  // projected metres
+  else if (where < 0.25)
+    scale = 1e-3;
   for (auto& r : c.shape.rings)
     for (auto& p : r.pts) p = offset + scale * p;
   const Region region = validated(c.shape);
@@ -548,7 +565,8 @@ TEST(MesherRandom, StarPolygonsWithHoles) {
     resampled += c.options.resample;
     const auto tc = std::chrono::steady_clock::now();
     const Outcome o = run_case(region, c.options);
-    const double case_secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count();
+    const double case_secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count();
     if (case_secs > slowest_secs) slowest_secs = case_secs, slowest = c.shape.name;
     if (o.ok()) {
       ++passed;
@@ -572,11 +590,10 @@ TEST(MesherRandom, StarPolygonsWithHoles) {
                     << " rings; " << describe(c.options) << "):" << joined(o.failures);
     if (shrinking && seen.size() == 1) print_shrunk(c.shape, c.options, o.kind);
   }
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "random mesher cases: " << n_cases << " run, " << passed << " passed ("
-            << with_holes << " with holes, " << odd_totals << " with an odd segment total, "
-            << resampled << " resampled; " << total_quads << " quads) in " << secs << " s\n";
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "random mesher cases: " << n_cases << " run, " << passed << " passed (" << with_holes
+            << " with holes, " << odd_totals << " with an odd segment total, " << resampled
+            << " resampled; " << total_quads << " quads) in " << secs << " s\n";
   for (const auto& [kind, seeds] : failures_by_kind) {
     std::cout << "  failure kind x" << seeds.size() << ": " << kind << "\n    seeds:";
     for (std::size_t i = 0; i < std::min<std::size_t>(seeds.size(), 8); ++i)
@@ -588,10 +605,11 @@ TEST(MesherRandom, StarPolygonsWithHoles) {
   // under a ceiling that may only go down as the closure improves (issue 3).
   int refused = 0;
   for (const auto& [kind, seeds] : failures_by_kind)
-    if (kind.find("could not be closed after") != std::string::npos) refused += static_cast<int>(seeds.size());
+    if (kind.find("could not be closed after") != std::string::npos)
+      refused += static_cast<int>(seeds.size());
   const int kMaxRefusals = n_cases * 16 / 100;
-  EXPECT_EQ(passed + refused, n_cases) << n_cases - passed - refused
-                                       << " random cases gave an invalid mesh or another error";
+  EXPECT_EQ(passed + refused, n_cases)
+      << n_cases - passed - refused << " random cases gave an invalid mesh or another error";
   EXPECT_LE(refused, kMaxRefusals) << "refusals rose above the ceiling";
   std::cout << "slowest case: " << slowest_secs << " s (" << slowest << ")\n";
 }
@@ -610,8 +628,18 @@ MeshOptions with_size(double h, bool resample = false) {
 Shape narrow_channel(double w) {
   const double y0 = 5 - 0.5 * w, y1 = 5 + 0.5 * w;
   return {"channel:w=" + std::to_string(w),
-          {{polyline({{0, 0}, {10, 0}, {10, y0}, {16, y0}, {16, 0}, {26, 0}, {26, 10}, {16, 10},
-                      {16, y1}, {10, y1}, {10, 10}, {0, 10}},
+          {{polyline({{0, 0},
+                      {10, 0},
+                      {10, y0},
+                      {16, y0},
+                      {16, 0},
+                      {26, 0},
+                      {26, 10},
+                      {16, 10},
+                      {16, y1},
+                      {10, y1},
+                      {10, 10},
+                      {0, 10}},
                      1.0),
             false}}};
 }
@@ -619,15 +647,15 @@ Shape narrow_channel(double w) {
 /// A 20 x 20 square with small islands (holes) a few h wide: squares, triangles, circles.
 Shape islands() {
   Shape s{"islands", {{polyline(rect(0, 0, 20, 20), 1.0), false}}};
-  s.rings.push_back({polyline({{3, 3}, {3, 4}, {4, 4}, {4, 3}}, 1.0), true});             // 1 h square
-  s.rings.push_back({polyline({{8, 3}, {8, 5}, {10, 5}, {10, 3}}, 1.0), true});           // 2 h square
-  s.rings.push_back({{{14, 3}, {15.5, 6}, {17, 3}}, true});                                 // triangle
+  s.rings.push_back({polyline({{3, 3}, {3, 4}, {4, 4}, {4, 3}}, 1.0), true});    // 1 h square
+  s.rings.push_back({polyline({{8, 3}, {8, 5}, {10, 5}, {10, 3}}, 1.0), true});  // 2 h square
+  s.rings.push_back({{{14, 3}, {15.5, 6}, {17, 3}}, true});                      // triangle
   auto c1 = circle({5, 14}, 1.0, 6);
   std::reverse(c1.begin(), c1.end());
   s.rings.push_back({c1, true});
   auto c2 = circle({12, 12}, 1.5, 9);
   s.rings.push_back({c2, true});
-  s.rings.push_back({polyline({{16, 15}, {17, 17.5}, {18, 15}, {17, 16}}, 1.0), true});     // arrow
+  s.rings.push_back({polyline({{16, 15}, {17, 17.5}, {18, 15}, {17, 16}}, 1.0), true});  // arrow
   return s;
 }
 
@@ -648,9 +676,10 @@ Shape spiky_star(int k, double tip_deg, double R = 12) {
 /// A 20 x 20 square with a slit-like notch of width w and depth 15 from the top.
 Shape thin_bay(double w) {
   const double x0 = 10 - 0.5 * w, x1 = 10 + 0.5 * w;
-  return {"bay:w=" + std::to_string(w),
-          {{polyline({{0, 0}, {20, 0}, {20, 20}, {x1, 20}, {x1, 5}, {x0, 5}, {x0, 20}, {0, 20}}, 1.0),
-            false}}};
+  return {
+      "bay:w=" + std::to_string(w),
+      {{polyline({{0, 0}, {20, 0}, {20, 20}, {x1, 20}, {x1, 5}, {x0, 5}, {x0, 20}, {0, 20}}, 1.0),
+        false}}};
 }
 
 /// An annulus (R 10, r 5) with a tiny hole of radius `tiny` in its body.
@@ -674,8 +703,10 @@ Shape comb(int teeth, double tw, double g) {
   std::vector<Point> d{{0, 0}, {width, 0}};
   for (int t = teeth - 1; t >= 0; --t) {
     const double x0 = t * (tw + g), x1 = x0 + tw;
-    if (t == teeth - 1) d.push_back({x1, 11});
-    else d.push_back({x1, 3}), d.push_back({x1, 11});
+    if (t == teeth - 1)
+      d.push_back({x1, 11});
+    else
+      d.push_back({x1, 3}), d.push_back({x1, 11});
     d.push_back({x0, 11});
     if (t > 0) d.push_back({x0, 3});
   }
@@ -692,7 +723,8 @@ Shape spiral(double w, double turns) {
   while (theta <= end) {
     const double r = r0 + b * theta;
     const Point p{r * std::cos(theta), r * std::sin(theta)};
-    const Point d{b * std::cos(theta) - r * std::sin(theta), b * std::sin(theta) + r * std::cos(theta)};
+    const Point d{b * std::cos(theta) - r * std::sin(theta),
+                  b * std::sin(theta) + r * std::cos(theta)};
     const Point nrm = (1.0 / norm(d)) * Point{-d.y, d.x};
     left.push_back(p + 0.5 * w * nrm);
     right.push_back(p - 0.5 * w * nrm);
@@ -707,9 +739,10 @@ Shape spiral(double w, double turns) {
 /// a 10-segment square with a 5-segment hole (15).
 Shape two_odd_components() {
   Shape s{"two-odd-components", {}};
-  s.rings.push_back({{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}, {3, 3}, {2, 3}, {1, 3}, {0, 3},
-                      {0, 1.5}},
-                     false, 0});
+  s.rings.push_back(
+      {{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}, {3, 3}, {2, 3}, {1, 3}, {0, 3}, {0, 1.5}},
+       false,
+       0});
   s.rings.push_back({polyline(rect(6, 0, 11, 5), 1.0) /* 20 */, false, 1});
   s.rings.push_back({circle({8.5, 2.5}, 1.0, 5), true, 1});
   return s;
@@ -772,8 +805,8 @@ TEST(MesherHard, TwoOddComponents) {
 
 TEST(MesherHard, NoSmoothingStillValid) {
   // Smoothing is an improvement, not a repair: the closure templates must already be valid.
-  for (const Shape& s : {Shape{"square", {{polyline(rect(0, 0, 8, 8), 1.0), false}}}, narrow_channel(1.0),
-                         islands(), thin_bay(1.0)}) {
+  for (const Shape& s : {Shape{"square", {{polyline(rect(0, 0, 8, 8), 1.0), false}}},
+                         narrow_channel(1.0), islands(), thin_bay(1.0)}) {
     MeshOptions o = with_size(1.0);
     o.smoothing_iterations = 0;
     expect_valid(s, o);
@@ -861,7 +894,7 @@ TEST(MesherPrepare, EveryComponentEven) {
   }
   // An even total made of two odd rings of one component is left alone.
   Shape s{"even-of-odds", {{polyline(rect(0, 0, 6, 6), 1.0), false}}};
-  s.rings[0].pts.pop_back();  // 23
+  s.rings[0].pts.pop_back();                          // 23
   s.rings.push_back({circle({3, 3}, 1.0, 7), true});  // +7 = 30
   const Region r2 = validated(s);
   ASSERT_EQ(r2.n_points() % 2, 0);
@@ -874,8 +907,8 @@ TEST(MesherPrepare, EveryComponentEven) {
 
 TEST(MesherPrepare, IslandInALakeIsItsOwnComponent) {
   Shape s{"island-in-lake", {}};
-  s.rings.push_back({polyline(rect(0, 0, 12, 12), 1.0), false, 0});  // 48
-  s.rings.push_back({polyline(rect(3, 3, 9, 9), 1.0), true, 0});     // 24
+  s.rings.push_back({polyline(rect(0, 0, 12, 12), 1.0), false, 0});           // 48
+  s.rings.push_back({polyline(rect(3, 3, 9, 9), 1.0), true, 0});              // 24
   s.rings.push_back({{{5, 5}, {7, 5}, {7, 7}, {6, 7.5}, {5, 7}}, false, 1});  // 5: odd island
   const Region region = validated(s);
   ASSERT_EQ(region.ring_parent[2], 1);
@@ -924,7 +957,8 @@ TEST(MesherPrepare, ResampleKeepsFeatureVertices) {
   MeshStats ks;
   const Region kp = prepare_boundary(kr, with_size(0.7, true), ks);
   for (const Point c : kc)
-    EXPECT_TRUE(std::any_of(kp.points.begin(), kp.points.end(), [&](Point p) { return same_bits(p, c); }))
+    EXPECT_TRUE(
+        std::any_of(kp.points.begin(), kp.points.end(), [&](Point p) { return same_bits(p, c); }))
         << "kite corner (" << c.x << ", " << c.y << ") lost";
   expect_valid(kite, with_size(0.7, true));
 }
@@ -947,8 +981,9 @@ MeshOptions options_of(double size, bool resample = false, int smoothing = -1, i
 // resampled points), so they are not merged; the ear has no quad neighbour to start a path
 // from and close_triangles throws "leftover triangle # has no partner to close with".
 TEST(MesherRegression, EarNextToCollinearTriangleHasNoPartner) {
-  expect_valid(Shape{"ear-collinear", {Ring{{{0.47, 0.81}, {-1.78, 1.73}, {-1.35, 0.87}}, false, 0}}},
-               options_of(1.0));
+  expect_valid(
+      Shape{"ear-collinear", {Ring{{{0.47, 0.81}, {-1.78, 1.73}, {-1.35, 0.87}}, false, 0}}},
+      options_of(1.0));
   expect_valid(Shape{"comb-tip", {Ring{{{14, 3}, {14, 5}, {0, 1}}, false, 0}}}, options_of(1.0));
 }
 
@@ -956,10 +991,11 @@ TEST(MesherRegression, EarNextToCollinearTriangleHasNoPartner) {
 // neighbour (or already a path end): "leftover triangle # has no partner to close with".
 // (Found with boundary_rows = 2, pinned here.)
 TEST(MesherRegression, EarNextToPairedTriangleHasNoPartner) {
-  expect_valid(Shape{"ear-paired",
-                     {Ring{{{-4.4, -5.8}, {-3.6, -5.6}, {-3.4, -7.2}, {11.1, -1.7}, {0.8, 8.7}}, false, 0},
-                      Ring{{{4.4, -1.7}, {4.3, -1.7}, {3.8, -1.4}}, true, 0}}},
-               options_of(0.373, false, -1, 2));
+  expect_valid(
+      Shape{"ear-paired",
+            {Ring{{{-4.4, -5.8}, {-3.6, -5.6}, {-3.4, -7.2}, {11.1, -1.7}, {0.8, 8.7}}, false, 0},
+             Ring{{{4.4, -1.7}, {4.3, -1.7}, {3.8, -1.4}}, true, 0}}},
+      options_of(0.373, false, -1, 2));
 }
 
 // A leftover triangle with three quad neighbours whose closure search finds no partner: every
@@ -967,9 +1003,17 @@ TEST(MesherRegression, EarNextToPairedTriangleHasNoPartner) {
 TEST(MesherRegression, ClosurePathBlockedByPairedTriangles) {
   expect_valid(Shape{"blocked",
                      {Ring{{{-4.34, -8.51}, {-2.54, -9.19}, {10.02, 3.56}, {8.17, 4.92}}, false, 0},
-                      Ring{{{4.31, -0.01}, {4.19, -0.17}, {4.33, -0.04}, {4.33, -0.09}, {4.37, -0.16},
-                            {4.53, -0.11}, {4.59, -0.01}, {4.55, 0.28}, {4.32, 0.23}},
-                           true, 0}}},
+                      Ring{{{4.31, -0.01},
+                            {4.19, -0.17},
+                            {4.33, -0.04},
+                            {4.33, -0.09},
+                            {4.37, -0.16},
+                            {4.53, -0.11},
+                            {4.59, -0.01},
+                            {4.55, 0.28},
+                            {4.32, 0.23}},
+                           true,
+                           0}}},
                options_of(0.3, false, -1, 2));
 }
 
@@ -981,21 +1025,23 @@ TEST(MesherRegression, ClosurePathBlockedByPairedTriangles) {
 TEST(MesherRegression, TriangleTemplateIsNonConvex) {
   expect_valid(Shape{"template-no-smoothing", {Ring{{{24, 0}, {25, 0}, {26, 9}}, false, 0}}},
                options_of(1.0, false, 0));
-  expect_valid(Shape{"template-smoothed",
-                     {Ring{{{2.6, -8.1}, {-6.3, 3.9}, {-7.3, -4.9}, {-3.5, -9.9}}, false, 0},
-                      Ring{{{-1.5, -5.1}, {-4.2, -3.6}, {-3.9, -5.6}, {-3.2, -5}, {-4, -5.8}}, true, 0}}},
-               options_of(1.0, true));
+  expect_valid(
+      Shape{"template-smoothed",
+            {Ring{{{2.6, -8.1}, {-6.3, 3.9}, {-7.3, -4.9}, {-3.5, -9.9}}, false, 0},
+             Ring{{{-1.5, -5.1}, {-4.2, -3.6}, {-3.9, -5.6}, {-3.2, -5}, {-4, -5.8}}, true, 0}}},
+      options_of(1.0, true));
 }
 
 // Resampling a tiny hole at h = 2 keeps only its feature vertices: the quadrilateral hole
 // loses a vertex and its new chord crosses the neighbouring tiny hole, so the prepared
 // boundary is not a valid region (CDT then: "boundary segment # was split").
 TEST(MesherRegression, ResampledHoleCrossesNeighbourHole) {
-  expect_valid(Shape{"resample-crossing",
-                     {Ring{{{5.324, -1.988}, {-4.091, 9.059}, {-5.075, 2.497}}, false, 0},
-                      Ring{{{-0.101, 3.5}, {0.037, 3.354}, {-0.038, 3.229}}, true, 0},
-                      Ring{{{-0.122, 3.248}, {-0.179, 3.272}, {-0.833, 3.023}, {0.013, 3.217}}, true, 0}}},
-               options_of(2.0, true));
+  expect_valid(
+      Shape{"resample-crossing",
+            {Ring{{{5.324, -1.988}, {-4.091, 9.059}, {-5.075, 2.497}}, false, 0},
+             Ring{{{-0.101, 3.5}, {0.037, 3.354}, {-0.038, 3.229}}, true, 0},
+             Ring{{{-0.122, 3.248}, {-0.179, 3.272}, {-0.833, 3.023}, {0.013, 3.217}}, true, 0}}},
+      options_of(2.0, true));
 }
 
 // force_fallback: no interior points and no pairing, so every cell is a triangle; the
@@ -1004,7 +1050,8 @@ TEST(MesherRegression, ResampledHoleCrossesNeighbourHole) {
 TEST(MesherRegression, ForcedFallbackSquareHasNoPartner) {
   MeshOptions o = options_of(1.0);
   o.force_fallback = true;
-  const auto out = expect_valid(Shape{"fallback-square", {Ring{polyline(rect(0, 0, 3, 3), 1.0), false, 0}}}, o);
+  const auto out =
+      expect_valid(Shape{"fallback-square", {Ring{polyline(rect(0, 0, 3, 3), 1.0), false, 0}}}, o);
   if (out.ok()) {
     EXPECT_GT(out.stats.fallback_fronts, 0);
   }

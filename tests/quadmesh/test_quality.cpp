@@ -98,7 +98,8 @@ TEST(Quality, ExactFiguresOfAnIrregularMesh) {
   EXPECT_NEAR(q.sj_min, r, 1e-15);
   EXPECT_NEAR(q.sj_mean, (2 * r + 1) / 3, 1e-15);
   const double mean = (2 * r + 1) / 3;
-  EXPECT_NEAR(q.sj_std, std::sqrt((2 * (r - mean) * (r - mean) + (1 - mean) * (1 - mean)) / 3), 1e-15);
+  EXPECT_NEAR(q.sj_std, std::sqrt((2 * (r - mean) * (r - mean) + (1 - mean) * (1 - mean)) / 3),
+              1e-15);
   EXPECT_EQ(q.singularities, 1);
   EXPECT_EQ(q.singularities_boundary, 1);
   ASSERT_EQ(q.singular_vertices.size(), 2u);
@@ -186,7 +187,7 @@ TEST(Quality, EdgeSharedByThreeQuadsAndUnusedVertex) {
   auto m = grid(1);
   m.coords.push_back({1, -1});
   m.coords.push_back({0, -1});
-  m.coords.push_back({5, 5});  // used by no quad
+  m.coords.push_back({5, 5});       // used by no quad
   m.quads.push_back({0, 1, 4, 5});  // folds under the first quad's edge 0-1... twice
   m.quads.push_back({0, 1, 4, 5});
   const auto q = assess_quality(m, nullptr);
