@@ -4,7 +4,6 @@
 #include "commands.hpp"
 #include "core/resources.hpp"
 #include "io/region_io.hpp"
-#include "region/validate.hpp"
 #include "render/render.hpp"
 
 namespace paraquad::cli {
@@ -13,18 +12,10 @@ int run_info(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
 
+  ValidationSummary summary;
+  const Region region = load_region(options.input, options, session, timing, &summary);
+
   Stopwatch clock;
-  session.progress.update("reading");
-  Region region = read_region(options.input, {options.layer, options.crs}, session.ctx);
-  timing["read"] = clock.seconds();
-
-  clock = Stopwatch();
-  session.progress.update("validating");
-  const auto summary = validate_region(region, session.ctx);
-  timing["validate"] = clock.seconds();
-  session.progress.finish();
-
-  clock = Stopwatch();
   if (!options.output.empty()) write_region(region, options.output);
   if (!options.picture.empty()) {
     std::int64_t holes = 0;

@@ -6,9 +6,7 @@
 #include "core/error.hpp"
 #include "core/resources.hpp"
 #include "io/mesh_io.hpp"
-#include "io/region_io.hpp"
 #include "quadmesh/mesher.hpp"
-#include "region/validate.hpp"
 #include "render/render.hpp"
 
 namespace paraquad::cli {
@@ -17,13 +15,9 @@ int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
 
-  Stopwatch clock;
-  session.progress.update("reading");
-  Region region = read_region(options.input, {options.layer, options.crs}, session.ctx);
-  validate_region(region, session.ctx);
-  timing["read"] = clock.seconds();
+  const Region region = load_region(options.input, options, session, timing);
 
-  clock = Stopwatch();
+  Stopwatch clock;
   MeshOptions mesh_options;
   mesh_options.size = options.size;
   mesh_options.resample = options.resample;

@@ -7,8 +7,6 @@
 #include "core/error.hpp"
 #include "core/resources.hpp"
 #include "io/mesh_io.hpp"
-#include "io/region_io.hpp"
-#include "region/validate.hpp"
 #include "render/render.hpp"
 
 namespace paraquad::cli {
@@ -21,12 +19,13 @@ int run_quality(const Options& options, Session& session) {
   session.progress.update("reading mesh");
   const QuadMesh mesh = read_msh(options.input);
   std::optional<Region> region;
-  if (!options.region.empty()) {
-    session.progress.update("reading region");
-    region = read_region(options.region, {options.layer, options.crs}, session.ctx);
-    validate_region(*region, session.ctx);
-  }
   timing["read"] = clock.seconds();
+  if (!options.region.empty()) {
+    nlohmann::json region_timing;
+    region = load_region(options.region, options, session, region_timing);
+    timing["read_region"] =
+        region_timing["read"].get<double>() + region_timing["validate"].get<double>();
+  }
 
   clock = Stopwatch();
   session.progress.update("measuring");

@@ -11,6 +11,7 @@
 #include "progress.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
+#include "region/validate.hpp"
 
 namespace paraquad::cli {
 
@@ -26,6 +27,11 @@ struct Session {
 int run_info(const Options& options, Session& session);
 int run_quality(const Options& options, Session& session);
 int run_mesh(const Options& options, Session& session);
+
+/// Reads `input` (a file or builtin:NAME, with the --layer and --crs options) and
+/// validates it, recording timing["read"] and timing["validate"]. Throws InputError.
+Region load_region(const std::string& input, const Options& options, Session& session,
+                   nlohmann::json& timing, ValidationSummary* summary = nullptr);
 
 /// The report's "input" block for a validated region.
 nlohmann::json input_json(const Region& region);

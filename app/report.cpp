@@ -5,6 +5,8 @@
 
 #include "commands.hpp"
 #include "core/atomic_file.hpp"
+#include "core/resources.hpp"
+#include "io/region_io.hpp"
 
 namespace paraquad::cli {
 
@@ -17,6 +19,21 @@ Session::Session() {
   ctx.progress = [this](std::string_view stage, double fraction) {
     progress.update(stage, fraction);
   };
+}
+
+Region load_region(const std::string& input, const Options& options, Session& session,
+                   nlohmann::json& timing, ValidationSummary* summary) {
+  Stopwatch clock;
+  session.progress.update("reading");
+  Region region = read_region(input, {options.layer, options.crs}, session.ctx);
+  timing["read"] = clock.seconds();
+  clock = Stopwatch();
+  session.progress.update("validating");
+  const auto s = validate_region(region, session.ctx);
+  if (summary) *summary = s;
+  timing["validate"] = clock.seconds();
+  session.progress.finish();
+  return region;
 }
 
 nlohmann::json input_json(const Region& region) {
