@@ -27,6 +27,7 @@ struct Session {
 int run_info(const Options& options, Session& session);
 int run_quality(const Options& options, Session& session);
 int run_mesh(const Options& options, Session& session);
+int run_partition(const Options& options, Session& session);
 
 /// Reads `input` (a file or builtin:NAME, with the --layer and --crs options) and
 /// validates it, recording timing["read"] and timing["validate"]. Throws InputError.

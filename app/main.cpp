@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <new>
+#include <thread>
 
 #include "commands.hpp"
 #include "core/error.hpp"
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
   cli::add_options(*quality, "quality", options);
   auto* mesh = app.add_subcommand("mesh", "Mesh a region into quadrilaterals");
   cli::add_options(*mesh, "mesh", options);
+  auto* partition = app.add_subcommand("partition", "Cut a region into k parts");
+  cli::add_options(*partition, "partition", options);
 
   try {
     app.parse(argc, argv);
@@ -50,8 +53,16 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  for (auto* sub : app.get_subcommands())
+    if (options.method.empty()) options.method = cli::default_method(sub->get_name());
+
   try {
     cli::Session session;
+    session.ctx.threads =
+        options.threads > 0 ? options.threads
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    session.ctx.seed = options.seed;
+    if (partition->parsed()) return cli::run_partition(options, session);
     if (info->parsed()) return cli::run_info(options, session);
     if (quality->parsed()) return cli::run_quality(options, session);
     if (mesh->parsed()) return cli::run_mesh(options, session);

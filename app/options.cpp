@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "pipeline/partition_region.hpp"
+
 namespace paraquad::cli {
 
 namespace {
@@ -37,24 +39,53 @@ OptionSpec row(T Options::*field, std::string flags, std::string value_name, std
 
 }  // namespace
 
+std::string default_method(const std::string& command) {
+  return command == "partition" ? "cvt-gp" : "none";
+}
+
+std::vector<std::string> accepted_methods(const std::string& command) {
+  if (command == "partition") return partition_methods();
+  return {"none"};
+}
+
 const std::vector<OptionSpec>& option_table() {
   static const std::vector<OptionSpec> table = [] {
     std::vector<OptionSpec> t;
     t.push_back(row(&Options::input, "INPUT", "INPUT",
                     "The region: a vector file GDAL reads (GeoJSON, Shapefile, GeoPackage, KML, "
                     "...), a Triangle .poly, or builtin:key[:N] / builtin:pipe[:N].",
-                    "", {"info", "mesh"}, "", true));
+                    "", {"info", "mesh", "partition"}, "", true));
     t.push_back(row(&Options::input, "MESH", "MESH",
                     "A quad mesh: Gmsh MSH 4.1 or 2.2, ASCII or binary.", "", {"quality"}, "",
                     true));
     t.push_back(row(&Options::output, "-o,--output", "FILE",
                     "info: write the validated, normalised region (.geojson or .poly); mesh: "
-                    "write the mesh (.msh or .vtu).",
-                    "", {"info", "mesh"}));
+                    "write the mesh (.msh or .vtu); partition: write the parts (.geojson, one "
+                    "feature per part).",
+                    "", {"info", "mesh", "partition"}));
     t.push_back(row(&Options::method, "--method", "M",
-                    "Partition method. Only none (the whole region meshed by one front) exists "
-                    "so far; cvt-gp, cvt, metis, madd and exact arrive with the partitioners.",
-                    "none", {"mesh"}, "method"));
+                    "Partition method. partition: cvt-gp (the L_p-CVT's dual graph cut by "
+                    "recursive bisection) or cvt (k CVT cells, each a part). mesh: none (the "
+                    "whole region meshed by one front) until the parallel pipeline lands.",
+                    "cvt-gp (partition), none (mesh)", {"mesh", "partition"}, "method"));
+    t.push_back(row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition"},
+                    "k"));
+    t.push_back(row(&Options::cells, "--cells", "N",
+                    "CVT cells for cvt-gp (the dual graph's nodes).", "4000", {"partition"},
+                    "cells"));
+    t.push_back(row(&Options::cvt_iterations, "--cvt-iterations", "N",
+                    "L-BFGS iterations of the CVT at most (it stops earlier when the gradient "
+                    "has fallen by 1e-6).",
+                    "100", {"partition"}, "cvt_iterations"));
+    t.push_back(row(&Options::imbalance, "--imbalance", "E",
+                    "Every part's area within (1 ± E) × its target.", "0.10", {"partition"},
+                    "imbalance"));
+    t.push_back(row(&Options::seed, "--seed", "S",
+                    "Seed of every random choice (the CVT grid's jitter, METIS).", "0",
+                    {"partition"}, "seed"));
+    t.push_back(row(&Options::threads, "--threads", "T",
+                    "Worker threads (0: every core). The output does not depend on it.", "0",
+                    {"partition", "mesh"}, "threads"));
     t.push_back(row(&Options::size, "--size", "H",
                     "Target quad edge length h (default: the mean input boundary segment length).",
                     "mean segment", {"mesh"}, "size"));
@@ -74,19 +105,19 @@ const std::vector<OptionSpec>& option_table() {
                     "same area).",
                     "", {"quality"}, "region"));
     t.push_back(row(&Options::layer, "--layer", "NAME",
-                    "The OGR layer to read (default: the first).", "", {"info", "quality", "mesh"},
+                    "The OGR layer to read (default: the first).", "", {"info", "quality", "mesh", "partition"},
                     "layer"));
     t.push_back(row(&Options::crs, "--crs", "CRS",
                     "Project the input to this CRS (e.g. EPSG:32615) instead of the automatic "
                     "local equal-area one used for lon/lat input.",
-                    "", {"info", "quality", "mesh"}, "crs"));
+                    "", {"info", "quality", "mesh", "partition"}, "crs"));
     t.push_back(row(&Options::report, "--report", "R.json",
                     "Write the JSON report (SPEC §4) instead of the summary on stdout.", "",
-                    {"info", "quality", "mesh"}));
+                    {"info", "quality", "mesh", "partition"}));
     t.push_back(row(&Options::picture, "--picture", "FILE", "Draw a picture: .png, .svg or .pdf.",
-                    "", {"info", "quality", "mesh"}));
+                    "", {"info", "quality", "mesh", "partition"}));
     t.push_back(row(&Options::picture_size, "--picture-size", "PX",
-                    "Long side of the picture in pixels.", "1600", {"info", "quality", "mesh"}));
+                    "Long side of the picture in pixels.", "1600", {"info", "quality", "mesh", "partition"}));
     return t;
   }();
   return table;
@@ -98,7 +129,12 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
       continue;
     auto* opt = spec.add(app, options, spec);
     if (spec.positional) opt->required();
-    if (spec.flags == "--method") opt->check(CLI::IsMember({"none"}));
+    if (spec.flags == "--method") opt->check(CLI::IsMember(accepted_methods(command)));
+    if (spec.flags == "-k,--parts") opt->check(CLI::Range(1, 1 << 24));
+    if (spec.flags == "--cells") opt->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 28));
+    if (spec.flags == "--cvt-iterations") opt->check(CLI::Range(0, 100000));
+    if (spec.flags == "--imbalance") opt->check(CLI::Range(0.0, 1.0));
+    if (spec.flags == "--threads") opt->check(CLI::Range(0, 4096));
     if (spec.flags == "--msh-version") opt->check(CLI::IsMember({"4.1", "2.2"}));
     if (spec.flags == "--size") opt->check(CLI::NonNegativeNumber);
     if (spec.flags == "--feature-angle") opt->check(CLI::Range(0.0, 180.0));

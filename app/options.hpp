@@ -20,7 +20,13 @@ struct Options {
   std::string layer;
   std::string crs;
   std::string region;
-  std::string method = "none";
+  std::string method;  ///< "" until parsed: then the command's default (default_method)
+  int k = 16;
+  std::int64_t cells = 4000;
+  int cvt_iterations = 100;
+  double imbalance = 0.10;
+  std::uint64_t seed = 0;
+  int threads = 0;  ///< 0: every core
   double size = 0.0;
   bool resample = false;
   double feature_angle = 20.0;
@@ -40,6 +46,13 @@ struct OptionSpec {
   std::function<CLI::Option*(CLI::App&, Options&, const OptionSpec&)> add;
   std::function<nlohmann::json(const Options&)> value;
 };
+
+/// The --method a command uses when none is given: cvt-gp for partition (SPEC §1); none for
+/// mesh until the parallel pipeline lands.
+std::string default_method(const std::string& command);
+
+/// The --method values a command accepts.
+std::vector<std::string> accepted_methods(const std::string& command);
 
 /// The table, in the order --help lists the options.
 const std::vector<OptionSpec>& option_table();

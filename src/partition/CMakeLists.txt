@@ -1,0 +1,4 @@
+file(GLOB PARAQUAD_PARTITION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(paraquad_partition STATIC ${PARAQUAD_PARTITION_SOURCES})
+target_link_libraries(paraquad_partition PUBLIC paraquad_cvt paraquad_quadmesh
+  PRIVATE CGAL::CGAL Boost::headers TBB::tbb paraquad::metis fmt::fmt)

@@ -1,0 +1,30 @@
+// paraquad — partitions of a tessellation into k parts, and their figures (SPEC §1.4, §2).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cvt/dual_graph.hpp"
+#include "cvt/tessellation.hpp"
+
+namespace paraquad {
+
+/// A k-way partition of a tessellation's cells: part[c] ∈ [0, k) for every cell c.
+struct Partition {
+  std::int32_t k = 0;
+  std::vector<std::int32_t> part;
+};
+
+/// The partition figures of SPEC §2, computed from the tessellation's edges.
+struct PartitionFigures {
+  double R_W = 0.0;              ///< max_i A_i / min_i A_i (inf when a part is empty)
+  double R_C = 0.0;              ///< L_S / (k · A_M)
+  double L_S = 0.0;              ///< total separator length
+  double delta_theta = 0.0;      ///< mean separator angle deviation (rad)
+  double delta_theta_std = 0.0;  ///< its population standard deviation
+  std::int64_t N_C = 0;          ///< number of separator edge pairs at shared vertices
+  bool connected = false;        ///< every part one edge-connected piece
+  std::vector<double> areas;     ///< A_i per part
+};
+
+}  // namespace paraquad

@@ -1,0 +1,61 @@
+#include "pipeline/partition_region.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/error.hpp"
+
+namespace paraquad {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+const std::vector<std::string>& partition_methods() {
+  static const std::vector<std::string> methods = {"cvt-gp", "cvt"};
+  return methods;
+}
+
+RegionPartition partition_region(const Region& region, const PartitionOptions& options,
+                                 const Context& ctx) {
+  const auto& methods = partition_methods();
+  if (std::find(methods.begin(), methods.end(), options.method) == methods.end())
+    throw InputError("unknown partition method '" + options.method + "'");
+  if (options.k < 1) throw InputError("-k must be at least 1");
+  RegionPartition out;
+  auto start = std::chrono::steady_clock::now();
+  CvtOptions cvt = options.cvt;
+  if (options.method == "cvt") cvt.cells = options.k;
+  if (options.method == "cvt-gp" && options.k > cvt.cells)
+    throw InputError("-k " + std::to_string(options.k) + " exceeds the number of CVT cells (" +
+                     std::to_string(cvt.cells) + "): raise --cells");
+  CvtResult result = compute_cvt(region, cvt, ctx);
+  out.tessellation = std::move(result.tessellation);
+  result.tessellation = Tessellation{};
+  out.cvt = std::move(result);
+  out.seconds_cvt = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  out.graph = build_dual_graph(out.tessellation);
+  if (options.method == "cvt") {
+    out.partition.k = static_cast<std::int32_t>(out.tessellation.n_cells());
+    out.partition.part.resize(out.tessellation.n_cells());
+    for (std::int64_t c = 0; c < out.tessellation.n_cells(); ++c)
+      out.partition.part[c] = static_cast<std::int32_t>(c);
+    if (out.partition.k != options.k)
+      ctx.log("cvt: the region cuts some of the " + std::to_string(options.k) +
+              " Voronoi cells into pieces: " + std::to_string(out.partition.k) + " parts");
+    measure_partition(out.graph, out.partition, options.imbalance, out.report);
+  } else {
+    out.partition =
+        partition_recursive_bisection(out.graph, options.k, options.imbalance, ctx, &out.report);
+  }
+  out.figures = partition_figures(out.tessellation, out.partition);
+  out.seconds_partition = seconds_since(start);
+  return out;
+}
+
+}  // namespace paraquad

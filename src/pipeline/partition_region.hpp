@@ -1,0 +1,48 @@
+// paraquad — a region cut into k parts by any of the methods of SPEC §1 (the partition
+// half of the pipeline: Region → Tessellation → DualGraph → Partition).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "core/context.hpp"
+#include "cvt/cvt.hpp"
+#include "cvt/dual_graph.hpp"
+#include "partition/figures.hpp"
+#include "partition/graph_partition.hpp"
+#include "partition/partition.hpp"
+#include "region/region.hpp"
+
+namespace paraquad {
+
+struct PartitionOptions {
+  std::string method = "cvt-gp";  ///< cvt-gp | cvt (see partition_methods())
+  int k = 16;                     ///< parts
+  CvtOptions cvt;                 ///< the tessellation (cells = n for cvt-gp, k for cvt)
+  double imbalance = 0.10;        ///< ±imbalance around each part's target area
+};
+
+/// The methods partition_region accepts.
+const std::vector<std::string>& partition_methods();
+
+struct RegionPartition {
+  Tessellation tessellation;
+  DualGraph graph;
+  Partition partition;
+  PartitionFigures figures;
+  std::optional<CvtResult> cvt;  ///< the CVT's figures (its tessellation moved out)
+  PartitionReport report;        ///< what the graph partitioner did (cvt-gp, metis)
+  double seconds_cvt = 0.0;
+  double seconds_partition = 0.0;
+};
+
+/// Partitions the validated region.
+///  - cvt: the L_p-CVT with k sites; every cell (a connected piece of a clipped Voronoi
+///    cell) is a part, so a region that cuts cells in pieces gets more than k parts.
+///  - cvt-gp: the L_p-CVT with options.cvt.cells sites, its dual graph cut into k connected
+///    parts by recursive bisection (partition/graph_partition.hpp).
+/// Throws InputError for an unknown method or k outside [1, cells].
+RegionPartition partition_region(const Region& region, const PartitionOptions& options,
+                                 const Context& ctx);
+
+}  // namespace paraquad
