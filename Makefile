@@ -25,7 +25,7 @@ test: build
 demo: build
 	@mkdir -p out
 	$(BUILD)/paraquad info builtin:key -o out/key.geojson --picture out/key-region.png
-	$(BUILD)/paraquad mesh builtin:key --method none -o out/key.msh --picture out/key.png --report out/key.json
+	$(BUILD)/paraquad mesh builtin:key -k 16 -o out/key.msh --picture out/key.png --report out/key.json
 	$(BUILD)/paraquad quality out/key.msh --region builtin:key
 	@echo "wrote out/key.geojson, out/key-region.png, out/key.msh, out/key.png, out/key.json"
 

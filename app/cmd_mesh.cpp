@@ -1,15 +1,20 @@
-// paraquad mesh: the whole job on one region. With --method none (the only method so far)
-// the region is meshed by one advancing front, the paper's sequential algorithm.
+// paraquad mesh: the whole job on one region. With --method none the region is meshed by
+// one advancing front (the paper's sequential algorithm); with a partition method it runs
+// the pipeline: partition, subregions, parallel meshing, merge, relaxation.
 #include <fmt/format.h>
 
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/resources.hpp"
 #include "io/mesh_io.hpp"
+#include "pipeline/mesh_partitioned.hpp"
 #include "quadmesh/mesher.hpp"
 #include "render/render.hpp"
 
 namespace paraquad::cli {
+
+nlohmann::json partition_json(const PartitionFigures& f);
+nlohmann::json cvt_json(const CvtResult& c, std::int64_t pieces);
 
 int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
@@ -23,9 +28,54 @@ int run_mesh(const Options& options, Session& session) {
   mesh_options.resample = options.resample;
   mesh_options.feature_angle_deg = options.feature_angle;
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, mesh_options, stats);
-  const QuadMesh mesh = mesh_prepared_region(prepared, mesh_options, session.ctx, stats);
-  timing["mesh"] = clock.seconds();
+  Region prepared;
+  QuadMesh mesh;
+  nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
+  if (options.method == "none") {
+    prepared = prepare_boundary(region, mesh_options, stats);
+    mesh = mesh_prepared_region(prepared, mesh_options, session.ctx, stats);
+    timing["mesh"] = clock.seconds();
+  } else {
+    PipelineOptions po;
+    po.mesh = mesh_options;
+    po.partition.method = options.method;
+    po.partition.k = options.k;
+    po.partition.imbalance = options.imbalance;
+    po.partition.cvt.cells = options.cells;
+    po.partition.cvt.iterations = options.cvt_iterations;
+    session.progress.update("meshing subregions");
+    PipelineResult r = mesh_partitioned(region, po, session.ctx);
+    mesh = std::move(r.mesh);
+    prepared = std::move(r.prepared);
+    stats.size = r.size;
+    stats.n_boundary_segments = prepared.n_points();
+    for (const auto& p : r.per_part) {
+      stats.fallback_fronts += p.stats.fallback_fronts;
+      stats.refinements += p.stats.refinements;
+      per_part.push_back({{"part", p.part},
+                          {"area", p.area},
+                          {"n_boundary_vertices", p.n_boundary_vertices},
+                          {"n_quads", p.n_quads},
+                          {"mesh_s", p.seconds},
+                          {"fallback_fronts", p.stats.fallback_fronts}});
+    }
+    timing["prepare"] = r.seconds_prepare;
+    timing["cvt"] = r.partition.seconds_cvt;
+    timing["partition"] = r.partition.seconds_partition;
+    timing["subregions"] = r.seconds_subregions;
+    timing["mesh"] = r.seconds_mesh;
+    timing["merge"] = r.seconds_merge;
+    timing["relax"] = r.seconds_relax;
+    partition_block = partition_json(r.partition.figures);
+    pipeline_block = {{"separator_curves", r.subregions.n_curves},
+                      {"subregion_vertices", r.subregions.node.size()},
+                      {"parity_splits", r.subregions.parity_splits},
+                      {"snapped_separator_ends", r.subregions.snapped_endpoints},
+                      {"relax_band_vertices", r.relax_band_vertices},
+                      {"relaxed_vertices", r.relaxed_vertices},
+                      {"relax_iterations", r.relax_iterations_done}};
+    if (r.partition.cvt) pipeline_block["cvt"] = cvt_json(*r.partition.cvt, r.partition.tessellation.n_cells());
+  }
 
   clock = Stopwatch();
   session.progress.update("measuring");
@@ -59,12 +109,15 @@ int run_mesh(const Options& options, Session& session) {
 
   nlohmann::json params = params_json("mesh", options);
   params["size"] = stats.size;
+  params["threads"] = session.ctx.threads;
+  params["ranks"] = 1;
   auto mesh_block = mesh_json(quality);
   mesh_block["fallback_fronts"] = stats.fallback_fronts;
   nlohmann::json report = {{"command", "mesh"},
                            {"input", input_json(region)},
                            {"params", params},
                            {"mesh", mesh_block},
+                           {"per_part", per_part},
                            {"mesher",
                             {{"n_boundary_segments", stats.n_boundary_segments},
                              {"rings_resampled", stats.rings_resampled},
@@ -85,6 +138,10 @@ int run_mesh(const Options& options, Session& session) {
                            {"notes", session.notes},
                            {"timing_s", timing},
                            {"peak_rss_mb", peak_rss_mb()}};
+  if (!partition_block.is_null()) {
+    report["partition"] = partition_block;
+    report["pipeline"] = pipeline_block;
+  }
   if (!options.report.empty()) {
     write_report(options.report, report);
     return 0;

@@ -39,13 +39,12 @@ OptionSpec row(T Options::*field, std::string flags, std::string value_name, std
 
 }  // namespace
 
-std::string default_method(const std::string& command) {
-  return command == "partition" ? "cvt-gp" : "none";
-}
+std::string default_method(const std::string&) { return "cvt-gp"; }
 
 std::vector<std::string> accepted_methods(const std::string& command) {
-  if (command == "partition") return partition_methods();
-  return {"none"};
+  auto methods = partition_methods();
+  if (command == "mesh") methods.push_back("none");
+  return methods;
 }
 
 const std::vector<OptionSpec>& option_table() {
@@ -64,25 +63,25 @@ const std::vector<OptionSpec>& option_table() {
                     "feature per part).",
                     "", {"info", "mesh", "partition"}));
     t.push_back(row(&Options::method, "--method", "M",
-                    "Partition method. partition: cvt-gp (the L_p-CVT's dual graph cut by "
-                    "recursive bisection) or cvt (k CVT cells, each a part). mesh: none (the "
-                    "whole region meshed by one front) until the parallel pipeline lands.",
-                    "cvt-gp (partition), none (mesh)", {"mesh", "partition"}, "method"));
-    t.push_back(row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition"},
+                    "Partition method: cvt-gp (the L_p-CVT's dual graph cut by recursive "
+                    "bisection), cvt (k CVT cells, each a part); mesh also takes none (the "
+                    "whole region meshed by one front, the sequential algorithm).",
+                    "cvt-gp", {"mesh", "partition"}, "method"));
+    t.push_back(row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition", "mesh"},
                     "k"));
     t.push_back(row(&Options::cells, "--cells", "N",
-                    "CVT cells for cvt-gp (the dual graph's nodes).", "4000", {"partition"},
+                    "CVT cells for cvt-gp (the dual graph's nodes).", "4000", {"partition", "mesh"},
                     "cells"));
     t.push_back(row(&Options::cvt_iterations, "--cvt-iterations", "N",
                     "L-BFGS iterations of the CVT at most (it stops earlier when the gradient "
                     "has fallen by 1e-6).",
-                    "100", {"partition"}, "cvt_iterations"));
+                    "100", {"partition", "mesh"}, "cvt_iterations"));
     t.push_back(row(&Options::imbalance, "--imbalance", "E",
-                    "Every part's area within (1 ± E) × its target.", "0.10", {"partition"},
+                    "Every part's area within (1 ± E) × its target.", "0.10", {"partition", "mesh"},
                     "imbalance"));
     t.push_back(row(&Options::seed, "--seed", "S",
                     "Seed of every random choice (the CVT grid's jitter, METIS).", "0",
-                    {"partition"}, "seed"));
+                    {"partition", "mesh"}, "seed"));
     t.push_back(row(&Options::threads, "--threads", "T",
                     "Worker threads (0: every core). The output does not depend on it.", "0",
                     {"partition", "mesh"}, "threads"));

@@ -47,8 +47,7 @@ struct OptionSpec {
   std::function<nlohmann::json(const Options&)> value;
 };
 
-/// The --method a command uses when none is given: cvt-gp for partition (SPEC §1); none for
-/// mesh until the parallel pipeline lands.
+/// The --method a command uses when none is given: cvt-gp (SPEC §1).
 std::string default_method(const std::string& command);
 
 /// The --method values a command accepts.

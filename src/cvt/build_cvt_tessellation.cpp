@@ -3,8 +3,11 @@
 // Loop vertices get global ids from their canonical keys (so neighbouring cells share
 // them); tiny Voronoi edges are collapsed (CvtOptions::collapse_tolerance); every loop of
 // positive area becomes a cell, each hole loop joins the outer loop that contains it.
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include <map>
@@ -45,7 +48,8 @@ Tessellation build_cvt_tessellation(const RegionClipper& clipper, const std::vec
   const VoronoiDiagram d = voronoi_diagram(sites, clipper.bounds());
   const std::int64_t n = d.n_sites;
   std::vector<ClippedCell> cells(n);
-  tbb::task_arena arena(std::max(1, ctx.threads));
+  // More threads than cores would only oversubscribe (and make TBB warn).
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& range) {
       for (std::int64_t i = range.begin(); i != range.end(); ++i) cells[i] = clip_cell(clipper, d, i);

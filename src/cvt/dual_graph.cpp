@@ -19,8 +19,8 @@ namespace paraquad {
 DualGraph build_dual_graph(const Tessellation& t) {
   const std::int64_t n = t.n_cells(), ne = t.n_edges();
   if (static_cast<std::int64_t>(t.edge_cells.size()) != ne)
-    throw InternalError(fmt::format("dual graph: {} edges but {} edge cell pairs", ne,
-                                    t.edge_cells.size()));
+    throw InternalError(
+        fmt::format("dual graph: {} edges but {} edge cell pairs", ne, t.edge_cells.size()));
   DualGraph g;
   g.node_weight = t.cell_area;
   g.node_boundary_length.assign(static_cast<std::size_t>(n), 0.0);

@@ -8,8 +8,11 @@
 // (the site moving with C fixed), every loop vertex's motion: Voronoi vertices move with
 // their three sites, bisector–boundary crossings with their two; region vertices are fixed.
 // For p ≠ 2 these boundary terms do not cancel (ALGORITHMS.md).
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include <array>
@@ -122,7 +125,8 @@ double lp_cvt_energy(const RegionClipper& clipper, const std::vector<Point>& sit
   std::vector<double> energy(n, 0.0), area(n, 0.0);
   std::vector<Point> moment(n, Point{0, 0});
   std::vector<std::vector<std::pair<std::int64_t, Point>>> contributions(gradient ? n : 0);
-  tbb::task_arena arena(std::max(1, ctx.threads));
+  // More threads than cores would only oversubscribe (and make TBB warn).
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& range) {
       for (std::int64_t i = range.begin(); i != range.end(); ++i) {

@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <string>
 
+#include "cvt/tessellation.hpp"
+#include "partition/part_geometry.hpp"
+#include "partition/partition.hpp"
 #include "quadmesh/quad_mesh.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
@@ -32,5 +35,16 @@ void draw_region(const Region& region, const std::filesystem::path& path,
 /// have one value per quad.
 void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::filesystem::path& path,
                const PictureOptions& options = {});
+
+/// Draws a partition: every part filled with a colour of render/part_colours.hpp (parts
+/// sharing a separator get different colours), the cell edges thin grey (fading out when
+/// cells are only a few pixels wide), the region boundary black ~1 px, the separators black
+/// ~2.5 px, the sites (when tessellation.sites is not empty and cells are large enough to
+/// show them) as small dark dots, and the caption. `polygons` must be
+/// part_polygons(tessellation, partition). Throws as draw_region, and InternalError for an
+/// invalid partition or polygons of another partition.
+void draw_partition(const Tessellation& tessellation, const Partition& partition,
+                    const PartPolygons& polygons, const std::filesystem::path& path,
+                    const PictureOptions& options = {});
 
 }  // namespace paraquad

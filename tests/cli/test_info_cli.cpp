@@ -159,7 +159,7 @@ TEST(InfoCliProgress, ShownOnATerminalOnly) {
   if (run("command -v script").status != 0) GTEST_SKIP() << "script(1) is not installed";
   TempDir dir;
   const std::string job =
-      kBinary + " mesh builtin:key:6000 --report '" + (dir / "r.json").string() + "'";
+      kBinary + " mesh builtin:key:6000 --method none --report '" + (dir / "r.json").string() + "'";
   const auto tty = run("script -qefc \"" + job + "\" /dev/null");
   ASSERT_EQ(tty.status, 0) << tty.out << tty.err;
   EXPECT_NE(tty.out.find("meshing"), std::string::npos) << "no progress line on the terminal";

@@ -148,9 +148,9 @@ TEST(UsageCli, HelpAndVersionExitZero) {
   const auto v = run(kBinary + " --version");
   EXPECT_EQ(v.status, 0);
   EXPECT_NE(v.out.find("paraquad"), std::string::npos);
-  // Subcommands of later stages are absent, not stubs; methods of later stages are refused.
-  EXPECT_EQ(run(kBinary + " partition builtin:key").status, 2);
-  EXPECT_EQ(run(kBinary + " mesh builtin:key:200 --method cvt-gp").status, 2);
+  // Methods of later stages are refused, not stubbed.
+  EXPECT_EQ(run(kBinary + " partition builtin:key --method madd").status, 2);
+  EXPECT_EQ(run(kBinary + " mesh builtin:key:200 --method exact").status, 2);
 }
 
 }  // namespace

@@ -1,0 +1,67 @@
+// paraquad — the whole job (SPEC §1): partition, subregions, parallel meshing of every
+// subregion with the quad mesher, merge on the shared separator vertices, relaxation near
+// the separators.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/partition_region.hpp"
+#include "pipeline/subregions.hpp"
+#include "quadmesh/mesher.hpp"
+#include "quadmesh/quad_mesh.hpp"
+
+namespace paraquad {
+
+struct PipelineOptions {
+  PartitionOptions partition;
+  MeshOptions mesh;
+  int relax_rings = 5;         ///< band around the separators (rings of quads)
+  int relax_iterations = 50;   ///< Jacobi iterations at most
+};
+
+struct PartMeshReport {
+  std::int32_t part = 0;
+  double area = 0.0;
+  std::int64_t n_boundary_vertices = 0;
+  std::int64_t n_quads = 0;
+  double seconds = 0.0;
+  std::string error;  ///< empty when the part meshed
+  MeshStats stats;
+};
+
+struct PipelineResult {
+  QuadMesh mesh;
+  Region prepared;  ///< the region's boundary as meshed (resampled where needed)
+  RegionPartition partition;
+  Subregions subregions;
+  std::vector<PartMeshReport> per_part;
+  double size = 0.0;
+  double seconds_prepare = 0.0, seconds_subregions = 0.0, seconds_mesh = 0.0,
+         seconds_merge = 0.0, seconds_relax = 0.0;
+  std::int64_t relax_band_vertices = 0;  ///< vertices in the band
+  std::int64_t relaxed_vertices = 0;     ///< vertices that moved
+  int relax_iterations_done = 0;
+};
+
+/// Runs the pipeline on a validated region. Parts are meshed in parallel (ctx.threads
+/// oneTBB workers, largest estimated work first); the result depends only on the input and
+/// the options. A part that fails is reported by id in per_part and the call throws
+/// InternalError naming every failed part (after all parts were tried).
+PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& options,
+                                const Context& ctx);
+
+/// Merges per-part meshes whose first vertices are their subregion's boundary points (in
+/// order) into one mesh: nodes first (by node id), then each part's interior vertices in
+/// part order. Quads keep their part in quad_part.
+QuadMesh merge_part_meshes(const Subregions& subregions, const std::vector<QuadMesh>& parts);
+
+/// Jacobi–Laplacian relaxation of the vertices within `rings` rings of a separator node:
+/// up to `iterations` iterations, each reading the previous positions (so the result does
+/// not depend on the order); a move is undone when any quad it touches would end below
+/// min(0.2, its SJ before the iteration). Vertices with a boundary tag never move.
+/// Returns the number of vertices that moved; band size through `band`.
+std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& seed_vertex,
+                              int rings, int iterations, std::int64_t* band, int* iterations_done);
+
+}  // namespace paraquad

@@ -1,0 +1,301 @@
+#include "pipeline/subregions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <map>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "partition/part_geometry.hpp"
+
+namespace paraquad {
+namespace {
+
+std::uint64_t edge_key(std::int64_t a, std::int64_t b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) ^ static_cast<std::uint64_t>(std::max(a, b));
+}
+
+}  // namespace
+
+Subregions build_subregions(const Region& region, const Tessellation& t, const Partition& partition,
+                            double h) {
+  Subregions out;
+  const std::int64_t nv = t.n_vertices();
+  // Tessellation edges by vertex pair.
+  std::unordered_map<std::uint64_t, std::int64_t> edge_of;
+  edge_of.reserve(t.n_edges() * 2);
+  for (std::int64_t e = 0; e < t.n_edges(); ++e)
+    edge_of.emplace(edge_key(t.edge_vertices[e][0], t.edge_vertices[e][1]), e);
+  auto part_of_cell = [&](std::int64_t c) { return c < 0 ? -1 : partition.part[c]; };
+  auto is_separator = [&](std::int64_t e) {
+    const auto a = t.edge_cells[e][0], b = t.edge_cells[e][1];
+    return a >= 0 && b >= 0 && part_of_cell(a) != part_of_cell(b);
+  };
+
+  // Region vertices of the tessellation: their tag and ring, from the prepared region
+  // (matched by coordinates: the CVT keeps region vertices bitwise).
+  std::map<std::pair<double, double>, std::int64_t> region_point;
+  for (std::int64_t i = 0; i < region.n_points(); ++i)
+    region_point.emplace(std::pair{region.points[i].x, region.points[i].y}, i);
+  std::vector<std::int64_t> vertex_region_point(nv, -1);
+  for (std::int64_t v = 0; v < nv; ++v)
+    if (t.vertex_on_boundary[v]) {
+      auto it = region_point.find({t.vertices[v].x, t.vertices[v].y});
+      if (it != region_point.end()) vertex_region_point[v] = it->second;
+    }
+
+  // Separator edges around every vertex.
+  std::vector<std::vector<std::int64_t>> sep_at(nv);
+  for (std::int64_t e = 0; e < t.n_edges(); ++e)
+    if (is_separator(e)) {
+      sep_at[t.edge_vertices[e][0]].push_back(e);
+      sep_at[t.edge_vertices[e][1]].push_back(e);
+    }
+  auto pair_of = [&](std::int64_t e) {
+    const auto a = part_of_cell(t.edge_cells[e][0]), b = part_of_cell(t.edge_cells[e][1]);
+    return std::pair{std::min(a, b), std::max(a, b)};
+  };
+  // A curve breaks at the region boundary, where the number of separators is not two, or
+  // where the two separators divide different pairs of parts.
+  std::vector<std::uint8_t> is_break(nv, 0);
+  for (std::int64_t v = 0; v < nv; ++v)
+    is_break[v] = t.vertex_on_boundary[v] || (!sep_at[v].empty() && sep_at[v].size() != 2) ||
+                  (sep_at[v].size() == 2 && pair_of(sep_at[v][0]) != pair_of(sep_at[v][1]));
+
+  // Nodes: every tessellation vertex on the region boundary or at a curve break is a node.
+  std::vector<std::int64_t> vertex_node(nv, -1);
+  auto add_node = [&](Point p, std::int32_t tag, bool sep) {
+    out.node.push_back(p);
+    out.node_tag.push_back(tag);
+    out.node_on_separator.push_back(sep ? 1 : 0);
+    return static_cast<std::int64_t>(out.node.size()) - 1;
+  };
+  auto vertex_tag = [&](std::int64_t v) -> std::int32_t {
+    if (!t.vertex_on_boundary[v]) return 0;
+    const auto rp = vertex_region_point[v];
+    return rp >= 0 ? std::max(1, region.segment_tag[rp]) : 1;
+  };
+
+  // Curves: walk from breaks, then the closed ones (from their smallest vertex).
+  std::vector<std::int64_t> edge_curve(t.n_edges(), -1);
+  std::vector<std::vector<std::int64_t>> curve_vertices;
+  auto walk = [&](std::int64_t start, std::int64_t e0) {
+    std::vector<std::int64_t> vs{start};
+    const auto c = static_cast<std::int64_t>(curve_vertices.size());
+    std::int64_t v = start, e = e0;
+    for (;;) {
+      edge_curve[e] = c;
+      const auto w = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
+      vs.push_back(w);
+      v = w;
+      if (is_break[v] || v == start) break;
+      const auto next = sep_at[v][0] == e ? sep_at[v][1] : sep_at[v][0];
+      e = next;
+      if (edge_curve[e] >= 0) break;
+    }
+    curve_vertices.push_back(std::move(vs));
+  };
+  for (std::int64_t v = 0; v < nv; ++v)
+    if (is_break[v])
+      for (const auto e : sep_at[v])
+        if (edge_curve[e] < 0) walk(v, e);
+  for (std::int64_t v = 0; v < nv; ++v)
+    for (const auto e : sep_at[v])
+      if (edge_curve[e] < 0) {
+        is_break[v] = 1;  // a closed curve starts (and ends) at its smallest vertex
+        walk(v, e);
+      }
+  out.n_curves = static_cast<std::int64_t>(curve_vertices.size());
+
+  // Boundary-ending curves whose end lies within h/3 of a region vertex end at it. The
+  // end vertex is a crossing on a region segment; its neighbours along the boundary are the
+  // segment's end points.
+  std::vector<std::int64_t> snap_to(nv, -1);
+  {
+    // Boundary edges around each boundary vertex.
+    std::vector<std::array<std::int64_t, 2>> bnbr(nv, {-1, -1});
+    for (std::int64_t e = 0; e < t.n_edges(); ++e)
+      if (t.edge_cells[e][0] < 0 || t.edge_cells[e][1] < 0) {
+        const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
+        (bnbr[a][0] < 0 ? bnbr[a][0] : bnbr[a][1]) = b;
+        (bnbr[b][0] < 0 ? bnbr[b][0] : bnbr[b][1]) = a;
+      }
+    for (std::int64_t v = 0; v < nv; ++v) {
+      if (!t.vertex_on_boundary[v] || vertex_region_point[v] >= 0 || sep_at[v].empty()) continue;
+      std::int64_t best = -1;
+      double best_d = h / 3.0;
+      for (const auto w : bnbr[v])
+        if (w >= 0 && vertex_region_point[w] >= 0 && snap_to[w] < 0 && distance(t.vertices[v], t.vertices[w]) < best_d)
+          best = w, best_d = distance(t.vertices[v], t.vertices[w]);
+      if (best >= 0) {
+        snap_to[v] = best;
+        ++out.snapped_endpoints;
+      }
+    }
+  }
+  auto canonical = [&](std::int64_t v) { return snap_to[v] >= 0 ? snap_to[v] : v; };
+  for (std::int64_t v = 0; v < nv; ++v) {
+    if (snap_to[v] >= 0) continue;
+    if (t.vertex_on_boundary[v] || is_break[v])
+      vertex_node[v] = add_node(t.vertices[v], vertex_tag(v), !sep_at[v].empty());
+  }
+  for (std::int64_t v = 0; v < nv; ++v)
+    if (snap_to[v] >= 0) {
+      vertex_node[v] = vertex_node[snap_to[v]];
+      out.node_on_separator[vertex_node[v]] = 1;
+    }
+
+  // Samples of every curve, from its first vertex to its last: 2⌈l / 2h⌉ equal segments.
+  std::vector<std::vector<std::int64_t>> curve_nodes(curve_vertices.size());
+  for (std::size_t c = 0; c < curve_vertices.size(); ++c) {
+    const auto& vs = curve_vertices[c];
+    std::vector<Point> pts;
+    for (const auto v : vs) pts.push_back(t.vertices[canonical(v)]);
+    std::vector<double> along(pts.size(), 0.0);
+    for (std::size_t k = 1; k < pts.size(); ++k) along[k] = along[k - 1] + distance(pts[k - 1], pts[k]);
+    const double length = along.back();
+    const auto n = 2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
+    auto& nodes = curve_nodes[c];
+    nodes.push_back(vertex_node[vs.front()]);
+    std::size_t seg = 1;
+    for (std::int64_t j = 1; j < n; ++j) {
+      const double s = length * static_cast<double>(j) / static_cast<double>(n);
+      while (seg + 1 < pts.size() && along[seg] < s) ++seg;
+      const double l = along[seg] - along[seg - 1];
+      const double f = l > 0 ? (s - along[seg - 1]) / l : 0.0;
+      nodes.push_back(add_node(pts[seg - 1] + f * (pts[seg] - pts[seg - 1]), 0, true));
+    }
+    nodes.push_back(vertex_node[vs.back()]);
+  }
+
+  // Each part's rings.
+  const PartPolygons polys = part_polygons(t, partition);
+  const auto k = partition.k;
+  out.part_region.resize(k);
+  out.part_node.resize(k);
+  out.part_segment_on_boundary.resize(k);
+  out.part_segment_ring.resize(k);
+  auto region_ring_of_point = [&](std::int64_t rp) {
+    auto it = std::upper_bound(region.ring_start.begin(), region.ring_start.end(), rp);
+    return static_cast<std::int32_t>(it - region.ring_start.begin() - 1);
+  };
+  for (std::int32_t p = 0; p < k; ++p) {
+    Region& sub = out.part_region[p];
+    sub.source = region.source + " part " + std::to_string(p);
+    sub.crs = region.crs;
+    auto& node_ids = out.part_node[p];
+    auto& on_boundary = out.part_segment_on_boundary[p];
+    auto& seg_ring = out.part_segment_ring[p];
+    for (auto q = polys.part_polygon_start[p]; q < polys.part_polygon_start[p + 1]; ++q) {
+      const std::size_t polygon_first_point = node_ids.size();
+      for (auto r = polys.polygon_ring_start[q]; r < polys.polygon_ring_start[q + 1]; ++r) {
+        const bool hole = r != polys.polygon_ring_start[q];
+        std::vector<std::int64_t> ring_nodes;
+        std::vector<std::uint8_t> ring_bnd;
+        std::vector<std::int32_t> ring_rr;
+        const auto b0 = polys.ring_start[r], len = polys.ring_start[r + 1] - b0;
+        for (std::int64_t j = 0; j < len; ++j) {
+          const auto u = polys.ring_vertex[b0 + j], w = polys.ring_vertex[b0 + (j + 1) % len];
+          const auto it = edge_of.find(edge_key(u, w));
+          if (it == edge_of.end()) throw InternalError("subregions: a part ring edge is not a tessellation edge");
+          const auto e = it->second;
+          if (is_separator(e)) {
+            const auto c = edge_curve[e];
+            const auto& cv = curve_vertices[c];
+            // Emit the curve once, when the ring enters it at one of its ends.
+            const bool forward = cv.front() == u && cv[1] == w;
+            const bool backward = cv.back() == u && cv[cv.size() - 2] == w;
+            if (!forward && !backward) continue;
+            const auto& cn = curve_nodes[c];
+            for (std::size_t s = 0; s + 1 < cn.size(); ++s) {
+              ring_nodes.push_back(forward ? cn[s] : cn[cn.size() - 1 - s]);
+              ring_bnd.push_back(0);
+              ring_rr.push_back(-1);
+            }
+          } else {
+            ring_nodes.push_back(vertex_node[u]);
+            ring_bnd.push_back(1);
+            const auto rp = vertex_region_point[u] >= 0 ? vertex_region_point[u] : vertex_region_point[w];
+            ring_rr.push_back(rp >= 0 ? region_ring_of_point(rp) : -1);
+          }
+        }
+        // Snapping can make two consecutive nodes equal: drop the repeat (and its segment).
+        std::vector<std::int64_t> nodes2;
+        std::vector<std::uint8_t> bnd2;
+        std::vector<std::int32_t> rr2;
+        for (std::size_t j = 0; j < ring_nodes.size(); ++j) {
+          if (!nodes2.empty() && nodes2.back() == ring_nodes[j]) {
+            bnd2.back() = ring_bnd[j];
+            rr2.back() = ring_rr[j];
+            continue;
+          }
+          nodes2.push_back(ring_nodes[j]);
+          bnd2.push_back(ring_bnd[j]);
+          rr2.push_back(ring_rr[j]);
+        }
+        while (nodes2.size() > 1 && nodes2.back() == nodes2.front()) {
+          nodes2.pop_back();
+          bnd2.pop_back();
+          rr2.pop_back();
+        }
+        // A boundary stretch between two crossings has no region vertex of its own: it lies
+        // on the same region ring as its neighbours along the same stretch.
+        for (bool changed = true; changed;) {
+          changed = false;
+          for (std::size_t i = 0; i < rr2.size(); ++i) {
+            if (!bnd2[i] || rr2[i] >= 0) continue;
+            for (const std::size_t n : {(i + 1) % rr2.size(), (i + rr2.size() - 1) % rr2.size()})
+              if (bnd2[n] && rr2[n] >= 0) {
+                rr2[i] = rr2[n];
+                changed = true;
+                break;
+              }
+          }
+        }
+        if (nodes2.size() < 3) throw InternalError("subregions: part " + std::to_string(p) + " has a degenerate ring");
+        sub.begin_ring(hole, RingSource{p, static_cast<std::int32_t>(q), static_cast<std::int32_t>(r)});
+        for (std::size_t j = 0; j < nodes2.size(); ++j) {
+          sub.add_point(out.node[nodes2[j]], std::max(1, out.node_tag[nodes2[j]]));
+          node_ids.push_back(nodes2[j]);
+          on_boundary.push_back(bnd2[j]);
+          seg_ring.push_back(rr2[j]);
+        }
+        sub.end_ring();
+      }
+      // Parity of the polygon: split its longest region-boundary segment when odd.
+      const std::size_t count = node_ids.size() - polygon_first_point;
+      if (count % 2 == 1) {
+        std::int64_t best = -1;
+        double best_len = -1;
+        for (std::int64_t r = 0; r < sub.n_rings(); ++r) {
+          if (static_cast<std::size_t>(sub.ring_start[r]) < polygon_first_point) continue;
+          for (auto i = sub.ring_start[r]; i < sub.ring_start[r + 1]; ++i)
+            if (on_boundary[i]) {
+              const double l = distance(sub.points[i], sub.points[sub.next_in_ring(r, i)]);
+              if (l > best_len) best_len = l, best = i;
+            }
+        }
+        if (best < 0) throw InternalError("subregions: part " + std::to_string(p) + " has an odd boundary without a region segment");
+        std::int64_t r = 0;
+        while (sub.ring_start[r + 1] <= best) ++r;
+        const auto nb = sub.next_in_ring(r, best);
+        const Point mid = 0.5 * (sub.points[best] + sub.points[nb]);
+        const auto id = add_node(mid, out.node_tag[node_ids[best]] > 0 ? out.node_tag[node_ids[best]] : 1, false);
+        ++out.parity_splits;
+        // Insert after `best` in every per-point array and shift the later ring starts.
+        const auto at = best + 1;
+        sub.points.insert(sub.points.begin() + at, mid);
+        sub.segment_tag.insert(sub.segment_tag.begin() + at, sub.segment_tag[best]);
+        sub.vertex_source.insert(sub.vertex_source.begin() + at, -1);
+        node_ids.insert(node_ids.begin() + at, id);
+        on_boundary.insert(on_boundary.begin() + at, 1);
+        seg_ring.insert(seg_ring.begin() + at, seg_ring[best]);
+        for (auto rr = r + 1; rr < static_cast<std::int64_t>(sub.ring_start.size()); ++rr) ++sub.ring_start[rr];
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace paraquad

@@ -1,0 +1,46 @@
+// paraquad — the subregions of a partition (SPEC §1.5): every part's boundary loops, with
+// its share of the region's boundary (the region's own vertices) and the separator curves
+// it shares with its neighbours, each curve sampled once so that both neighbours hold
+// bitwise-identical vertices.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cvt/tessellation.hpp"
+#include "partition/partition.hpp"
+#include "region/region.hpp"
+
+namespace paraquad {
+
+/// Every subregion boundary vertex of the whole partition ("node"), once, and every
+/// part's subregion as a Region whose points are nodes.
+struct Subregions {
+  std::vector<Point> node;                 ///< node coordinates
+  std::vector<std::int32_t> node_tag;      ///< boundary tag (> 0) on the region boundary, 0 on separators
+  std::vector<std::uint8_t> node_on_separator;  ///< 1 for nodes of a separator curve (junctions included)
+  std::vector<Region> part_region;         ///< per part (k): rings of node coordinates
+  std::vector<std::vector<std::int64_t>> part_node;  ///< per part: node id of each region point
+  /// per part, per point i: 1 when segment i (point i → next) lies on the region's boundary
+  std::vector<std::vector<std::uint8_t>> part_segment_on_boundary;
+  /// per part, per point i: the ring of the prepared region that segment i lies on (or -1)
+  std::vector<std::vector<std::int32_t>> part_segment_ring;
+  std::int64_t n_curves = 0;               ///< separator curves
+  std::int64_t parity_splits = 0;          ///< region-boundary segments split for parity
+  std::int64_t snapped_endpoints = 0;      ///< separator ends moved onto a nearby boundary vertex
+};
+
+/// Builds the subregions of `partition` of `tessellation`, a tessellation of `region` (the
+/// prepared boundary: its vertices are tessellation vertices) at target size h.
+///  - A separator curve is a maximal chain of separator edges between the same two parts;
+///    it ends where three parts meet or at the region boundary. A curve of length l gets
+///    2·⌈l / (2h)⌉ equal segments along its polyline.
+///  - A curve that ends on the region boundary within h/3 of a region vertex ends at that
+///    vertex instead (no sliver segment).
+///  - Each part's rings are its polygons' rings (outer counter-clockwise, holes clockwise);
+///    a polygon whose segment count is odd has its longest region-boundary segment split.
+/// Throws InternalError when the part geometry is inconsistent.
+Subregions build_subregions(const Region& region, const Tessellation& tessellation,
+                            const Partition& partition, double h);
+
+}  // namespace paraquad

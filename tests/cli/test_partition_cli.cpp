@@ -1,0 +1,103 @@
+// paraquad partition: the report's figures against the independent checker
+// (tests/tools/check.py partition) on the parts GeoJSON, for the direct CVT and for cvt-gp;
+// the CVT block of the report; usage errors.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run.hpp"
+
+namespace paraquad::test {
+namespace {
+
+const std::string kBinary = PARAQUAD_BINARY;
+const std::string kTests = PARAQUAD_TESTS_ROOT;
+
+// Runs partition with `args` writing parts and report into `dir`, runs the checker on the
+// parts, and compares every figure.
+nlohmann::json partition_agrees_with_checker(const TempDir& dir, const std::string& input,
+                                             const std::string& args) {
+  const auto parts = (dir / "parts.geojson").string();
+  const auto report = (dir / "r.json").string();
+  const auto region = (dir / "region.geojson").string();
+  const auto info = run(kBinary + " info " + input + " -o '" + region + "'");
+  EXPECT_EQ(info.status, 0) << info.err;
+  const auto r = run(kBinary + " partition " + input + " " + args + " -o '" + parts +
+                     "' --report '" + report + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  const auto checker = run(std::string(PARAQUAD_PYTHON) + " '" + kTests +
+                           "/tools/check.py' partition '" + parts + "' --region '" + region + "'");
+  EXPECT_EQ(checker.status, 0) << checker.out << checker.err;
+  const auto rep = nlohmann::json::parse(slurp(report));
+  const auto c = nlohmann::json::parse(checker.out);
+  const auto& p = rep["partition"];
+  EXPECT_EQ(p["k"], c["k"]);
+  EXPECT_EQ(p["N_C"], c["N_C"]);
+  EXPECT_EQ(p["connected"], c["connected"]);
+  for (const char* key : {"R_W", "R_C", "L_S", "delta_theta", "delta_theta_std"})
+    EXPECT_NEAR(p[key].get<double>(), c[key].get<double>(), 1e-9 * std::fabs(c[key].get<double>()))
+        << args << " " << key;
+  EXPECT_LT(c["area_rel_diff"].get<double>(), 1e-9);
+  return rep;
+}
+
+TEST(PartitionCli, DirectCvtOfTheKeyAgreesWithTheChecker) {
+  TempDir dir;
+  const auto rep = partition_agrees_with_checker(dir, "builtin:key", "-k 32 --method cvt");
+  EXPECT_GE(rep["partition"]["k"].get<int>(), 32);
+  EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
+  const auto& cvt = rep["cvt"];
+  EXPECT_EQ(cvt["cells"], 32);
+  EXPECT_LT(cvt["energy_final"].get<double>(), cvt["energy_initial"].get<double>());
+  EXPECT_GT(cvt["iterations"].get<int>(), 0);
+  EXPECT_GE(rep["timing_s"]["cvt"].get<double>(), 0.0);
+  EXPECT_EQ(rep["params"]["method"], "cvt");
+}
+
+TEST(PartitionCli, CvtGpOfThePipeAgreesWithTheCheckerAndIsConnected) {
+  TempDir dir;
+  const auto rep = partition_agrees_with_checker(dir, "builtin:pipe", "-k 16 --cells 2000");
+  EXPECT_EQ(rep["partition"]["k"], 16);
+  EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
+  EXPECT_EQ(rep["params"]["method"], "cvt-gp");
+  // The pipe is round: axis-aligned squares fit it less well than the key (0.84).
+  EXPECT_GE(rep["cvt"]["squareness"].get<double>(), 0.55);
+}
+
+TEST(PartitionCli, PictureIsAPng) {
+  TempDir dir;
+  const auto png = dir / "p.png";
+  const auto r = run(kBinary + " partition builtin:key -k 8 --cells 500 --picture '" +
+                     png.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+  EXPECT_NE(r.out.find("connected            yes"), std::string::npos) << r.out;
+}
+
+TEST(PartitionCli, MorePartsThanCellsIsExitTwo) {
+  TempDir dir;
+  const auto out = dir / "p.geojson";
+  const auto r = run(kBinary + " partition builtin:key -k 50 --cells 20 -o '" + out.string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("exceeds the number of CVT cells"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(run(kBinary + " partition builtin:key --method nonsense").status, 2);
+}
+
+TEST(PartitionCli, OutputDoesNotDependOnTheThreadCount) {
+  TempDir dir;
+  std::string first;
+  for (int threads : {1, 2, 3}) {
+    const auto out = dir / ("p" + std::to_string(threads) + ".geojson");
+    const auto r = run(kBinary + " partition builtin:key -k 16 --cells 1500 --threads " +
+                       std::to_string(threads) + " -o '" + out.string() + "'");
+    ASSERT_EQ(r.status, 0) << r.err;
+    if (first.empty())
+      first = slurp(out);
+    else
+      EXPECT_EQ(slurp(out), first) << threads << " threads";
+  }
+}
+
+}  // namespace
+}  // namespace paraquad::test

@@ -1,0 +1,1 @@
+paraquad_add_gtest(test_pipeline SOURCES test_pipeline.cpp LIBS paraquad_pipeline paraquad_io)
