@@ -41,6 +41,7 @@ int run_mesh(const Options& options, Session& session) {
     po.partition.method = options.method;
     po.partition.k = options.k;
     po.partition.imbalance = options.imbalance;
+    po.partition.angle_weight = options.angle_weight;
     po.partition.cvt.cells = options.cells;
     po.partition.cvt.iterations = options.cvt_iterations;
     session.progress.update("meshing subregions");

@@ -55,6 +55,8 @@ int run_partition(const Options& options, Session& session) {
   po.method = options.method;
   po.k = options.k;
   po.imbalance = options.imbalance;
+  po.angle_weight = options.angle_weight;
+  po.size = options.size;
   po.cvt.cells = options.cells;
   po.cvt.iterations = options.cvt_iterations;
   session.progress.update("partitioning");

@@ -64,7 +64,8 @@ const std::vector<OptionSpec>& option_table() {
                     "", {"info", "mesh", "partition"}));
     t.push_back(row(&Options::method, "--method", "M",
                     "Partition method: cvt-gp (the L_p-CVT's dual graph cut by recursive "
-                    "bisection), cvt (k CVT cells, each a part); mesh also takes none (the "
+                    "bisection), cvt (k CVT cells, each a part), metis (a triangulation at size h "
+                    "cut by METIS k-way); mesh also takes none (the "
                     "whole region meshed by one front, the sequential algorithm).",
                     "cvt-gp", {"mesh", "partition"}, "method"));
     t.push_back(row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition", "mesh"},
@@ -79,6 +80,10 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::imbalance, "--imbalance", "E",
                     "Every part's area within (1 ± E) × its target.", "0.10", {"partition", "mesh"},
                     "imbalance"));
+    t.push_back(row(&Options::angle_weight, "--angle-weight", "L",
+                    "cvt-gp: weight of the separator-angle term (0: off), in units of the mean "
+                    "shared edge length per radian.",
+                    "0", {"partition", "mesh"}, "angle_weight"));
     t.push_back(row(&Options::seed, "--seed", "S",
                     "Seed of every random choice (the CVT grid's jitter, METIS).", "0",
                     {"partition", "mesh"}, "seed"));
@@ -86,8 +91,9 @@ const std::vector<OptionSpec>& option_table() {
                     "Worker threads (0: every core). The output does not depend on it.", "0",
                     {"partition", "mesh"}, "threads"));
     t.push_back(row(&Options::size, "--size", "H",
-                    "Target quad edge length h (default: the mean input boundary segment length).",
-                    "mean segment", {"mesh"}, "size"));
+                    "Target quad edge length h (default: the mean input boundary segment length); "
+                    "partition --method metis: the triangles' size.",
+                    "mean segment", {"mesh", "partition"}, "size"));
     t.push_back(row(&Options::resample, "--resample", "",
                     "Resample every boundary ring at spacing h, even where its segments lie "
                     "within [h/2, 2h].",
@@ -133,6 +139,7 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
     if (spec.flags == "--cells") opt->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 28));
     if (spec.flags == "--cvt-iterations") opt->check(CLI::Range(0, 100000));
     if (spec.flags == "--imbalance") opt->check(CLI::Range(0.0, 1.0));
+    if (spec.flags == "--angle-weight") opt->check(CLI::Range(0.0, 100.0));
     if (spec.flags == "--threads") opt->check(CLI::Range(0, 4096));
     if (spec.flags == "--msh-version") opt->check(CLI::IsMember({"4.1", "2.2"}));
     if (spec.flags == "--size") opt->check(CLI::NonNegativeNumber);

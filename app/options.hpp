@@ -25,6 +25,7 @@ struct Options {
   std::int64_t cells = 4000;
   int cvt_iterations = 100;
   double imbalance = 0.10;
+  double angle_weight = 0.0;
   std::uint64_t seed = 0;
   int threads = 0;  ///< 0: every core
   double size = 0.0;

@@ -164,7 +164,9 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
   out.size = prep.size;
   out.seconds_prepare = seconds_since(t0);
 
-  out.partition = partition_region(out.prepared, options.partition, ctx);
+  PartitionOptions partition_options = options.partition;
+  partition_options.size = out.size;
+  out.partition = partition_region(out.prepared, partition_options, ctx);
 
   t0 = std::chrono::steady_clock::now();
   out.subregions = build_subregions(out.prepared, out.partition.tessellation, out.partition.partition,

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "partition/triangle_tessellation.hpp"
 
 namespace paraquad {
 namespace {
@@ -15,7 +16,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 const std::vector<std::string>& partition_methods() {
-  static const std::vector<std::string> methods = {"cvt-gp", "cvt"};
+  static const std::vector<std::string> methods = {"cvt-gp", "cvt", "metis"};
   return methods;
 }
 
@@ -27,6 +28,21 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
   if (options.k < 1) throw InputError("-k must be at least 1");
   RegionPartition out;
   auto start = std::chrono::steady_clock::now();
+  if (options.method == "metis") {
+    out.tessellation = triangle_tessellation(region, options.size);
+    out.seconds_cvt = 0.0;
+    if (options.k > out.tessellation.n_cells())
+      throw InputError("-k " + std::to_string(options.k) + " exceeds the number of triangles (" +
+                       std::to_string(out.tessellation.n_cells()) + ")");
+    const double t_tri = seconds_since(start);
+    out.graph = build_dual_graph(out.tessellation);
+    out.partition = partition_metis_kway(out.graph, options.k, options.imbalance, &out.report, ctx.seed);
+    for (const auto& note : out.report.notes) ctx.log("metis: " + note);
+    out.figures = partition_figures(out.tessellation, out.partition);
+    out.seconds_partition = seconds_since(start);
+    (void)t_tri;
+    return out;
+  }
   CvtOptions cvt = options.cvt;
   if (options.method == "cvt") cvt.cells = options.k;
   if (options.method == "cvt-gp" && options.k > cvt.cells)
@@ -50,8 +66,12 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
               " Voronoi cells into pieces: " + std::to_string(out.partition.k) + " parts");
     measure_partition(out.graph, out.partition, options.imbalance, out.report);
   } else {
-    out.partition =
-        partition_recursive_bisection(out.graph, options.k, options.imbalance, ctx, &out.report);
+    out.partition = options.angle_weight > 0
+                        ? partition_recursive_bisection_angle(out.graph, out.tessellation, options.k,
+                                                              options.imbalance,
+                                                              options.angle_weight, ctx, &out.report)
+                        : partition_recursive_bisection(out.graph, options.k, options.imbalance,
+                                                        ctx, &out.report);
   }
   out.figures = partition_figures(out.tessellation, out.partition);
   out.seconds_partition = seconds_since(start);

@@ -20,6 +20,8 @@ struct PartitionOptions {
   int k = 16;                     ///< parts
   CvtOptions cvt;                 ///< the tessellation (cells = n for cvt-gp, k for cvt)
   double imbalance = 0.10;        ///< ±imbalance around each part's target area
+  double angle_weight = 0.0;      ///< cvt-gp: weight λ of the separator-angle term (0: off)
+  double size = 0.0;              ///< metis: triangle size h (<= 0: mean boundary segment)
 };
 
 /// The methods partition_region accepts.
@@ -40,7 +42,10 @@ struct RegionPartition {
 ///  - cvt: the L_p-CVT with k sites; every cell (a connected piece of a clipped Voronoi
 ///    cell) is a part, so a region that cuts cells in pieces gets more than k parts.
 ///  - cvt-gp: the L_p-CVT with options.cvt.cells sites, its dual graph cut into k connected
-///    parts by recursive bisection (partition/graph_partition.hpp).
+///    parts by recursive bisection (partition/graph_partition.hpp), with the angle term
+///    when options.angle_weight > 0.
+///  - metis: a boundary-conforming Delaunay triangulation at size h, its dual graph cut by
+///    METIS k-way (contiguity requested, repaired by region growing where METIS fails).
 /// Throws InputError for an unknown method or k outside [1, cells].
 RegionPartition partition_region(const Region& region, const PartitionOptions& options,
                                  const Context& ctx);

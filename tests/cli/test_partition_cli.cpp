@@ -101,3 +101,27 @@ TEST(PartitionCli, OutputDoesNotDependOnTheThreadCount) {
 
 }  // namespace
 }  // namespace paraquad::test
+
+namespace paraquad::test {
+namespace {
+
+TEST(PartitionCli, MetisOnATriangulationAgreesWithTheCheckerAndIsConnected) {
+  TempDir dir;
+  const auto rep = partition_agrees_with_checker(dir, "builtin:pipe:800", "-k 8 --method metis");
+  EXPECT_EQ(rep["partition"]["k"], 8);
+  EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
+  EXPECT_FALSE(rep.contains("cvt"));
+}
+
+TEST(PartitionCli, AngleTermLowersTheAngleDeviation) {
+  TempDir dir;
+  const auto plain = partition_agrees_with_checker(dir, "builtin:key", "-k 16 --cells 1500");
+  const auto angled =
+      partition_agrees_with_checker(dir, "builtin:key", "-k 16 --cells 1500 --angle-weight 1");
+  EXPECT_LE(angled["partition"]["delta_theta"].get<double>(),
+            plain["partition"]["delta_theta"].get<double>());
+  EXPECT_TRUE(angled["partition"]["connected"].get<bool>());
+}
+
+}  // namespace
+}  // namespace paraquad::test
