@@ -104,6 +104,7 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
   std::vector<std::uint8_t> moved_ever(nv, 0);
   int done = 0;
   std::vector<Point> next = mesh.coords;
+  std::vector<std::uint8_t> is_moving(nv, 0);
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Point>& x = mesh.coords;
     // Proposed positions: the mean of the edge neighbours (previous positions).
@@ -125,27 +126,38 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
       moving.push_back(v);
     }
     if (moving.empty()) break;
-    // Undo moves around quads that would fall below min(0.2, SJ before), until none does.
-    std::vector<std::uint8_t> is_moving(nv, 0);
+    // Undo moves around quads that would fall below min(0.2, SJ before), until none does:
+    // a worklist of quads to check, refilled only around the vertices put back.
     for (auto v : moving) is_moving[v] = 1;
-    for (bool again = true; again;) {
-      again = false;
-      for (auto v : moving) {
-        if (!is_moving[v]) continue;
-        for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) {
-          const auto& q = mesh.quads[vq[k]];
-          const double before = quad_sj(q, x);
-          if (quad_sj(q, next) < std::min(0.2, before)) {
-            for (auto w : q)
-              if (is_moving[w]) is_moving[w] = 0, next[w] = x[w], again = true;
+    std::vector<std::int64_t> check;
+    for (auto v : moving)
+      for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) check.push_back(vq[k]);
+    std::sort(check.begin(), check.end());
+    check.erase(std::unique(check.begin(), check.end()), check.end());
+    while (!check.empty()) {
+      std::vector<std::int64_t> again;
+      for (const auto qi : check) {
+        const auto& q = mesh.quads[qi];
+        if (quad_sj(q, next) >= std::min(0.2, quad_sj(q, x))) continue;
+        for (auto w : q)
+          if (is_moving[w]) {
+            is_moving[w] = 0;
+            next[w] = x[w];
+            for (auto k = vq_start[w]; k < vq_start[w + 1]; ++k) again.push_back(vq[k]);
           }
-        }
       }
+      std::sort(again.begin(), again.end());
+      again.erase(std::unique(again.begin(), again.end()), again.end());
+      check.swap(again);
     }
     std::int64_t kept = 0;
     for (auto v : moving)
-      if (is_moving[v]) ++kept, moved_ever[v] = 1;
-    mesh.coords = next;
+      if (is_moving[v]) {
+        ++kept;
+        moved_ever[v] = 1;
+        mesh.coords[v] = next[v];
+        is_moving[v] = 0;
+      }
     ++done;
     if (kept == 0) break;
   }
