@@ -24,6 +24,7 @@ find_package(GDAL CONFIG REQUIRED)
 find_package(Boost REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(TBB REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
 # Debian ships liblbfgs and METIS without CMake packages: find them by hand.
 find_path(LBFGS_INCLUDE_DIR lbfgs.h REQUIRED)
 find_library(LBFGS_LIBRARY lbfgs REQUIRED)

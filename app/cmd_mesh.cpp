@@ -45,7 +45,18 @@ int run_mesh(const Options& options, Session& session) {
     po.partition.cvt.cells = options.cells;
     po.partition.cvt.iterations = options.cvt_iterations;
     session.progress.update("meshing subregions");
-    PipelineResult r = mesh_partitioned(region, po, session.ctx);
+    PipelineResult r;
+    std::vector<RankTiming> ranks;
+    if (session.world.size > 1) {
+      // Every process plans the same partition, meshes its parts, sends them to rank 0.
+      r = plan_partitioned(region, po, session.ctx);
+      std::vector<QuadMesh> meshes(r.per_part.size());
+      ranks = mesh_parts_distributed(session.world, r, po, session.ctx, meshes);
+      if (session.world.rank != 0) return 0;
+      finish_partitioned(r, meshes, po);
+    } else {
+      r = mesh_partitioned(region, po, session.ctx);
+    }
     mesh = std::move(r.mesh);
     prepared = std::move(r.prepared);
     stats.size = r.size;
@@ -65,6 +76,7 @@ int run_mesh(const Options& options, Session& session) {
     timing["partition"] = r.partition.seconds_partition;
     timing["subregions"] = r.seconds_subregions;
     timing["mesh"] = r.seconds_mesh;
+    for (const auto& t : ranks) timing["mesh"] = std::max(timing["mesh"].get<double>(), t.mesh_s);
     timing["merge"] = r.seconds_merge;
     timing["relax"] = r.seconds_relax;
     partition_block = partition_json(r.partition.figures);
@@ -75,6 +87,12 @@ int run_mesh(const Options& options, Session& session) {
                       {"relax_band_vertices", r.relax_band_vertices},
                       {"relaxed_vertices", r.relaxed_vertices},
                       {"relax_iterations", r.relax_iterations_done}};
+    auto per_rank = nlohmann::json::array();
+    for (const auto& t : ranks)
+      per_rank.push_back({{"rank", t.rank}, {"parts", t.parts}, {"mesh_s", t.mesh_s}});
+    if (ranks.empty())
+      per_rank.push_back({{"rank", 0}, {"parts", r.per_part.size()}, {"mesh_s", r.seconds_mesh}});
+    pipeline_block["per_rank"] = per_rank;
     if (r.partition.cvt) pipeline_block["cvt"] = cvt_json(*r.partition.cvt, r.partition.tessellation.n_cells());
   }
 
@@ -111,7 +129,7 @@ int run_mesh(const Options& options, Session& session) {
   nlohmann::json params = params_json("mesh", options);
   params["size"] = stats.size;
   params["threads"] = session.ctx.threads;
-  params["ranks"] = 1;
+  params["ranks"] = session.world.size;
   auto mesh_block = mesh_json(quality);
   mesh_block["fallback_fronts"] = stats.fallback_fronts;
   nlohmann::json report = {{"command", "mesh"},

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/context.hpp"
+#include "mpi_driver.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 #include "quadmesh/quality.hpp"
@@ -21,6 +22,7 @@ struct Session {
   Context ctx;
   ProgressDisplay progress;
   std::vector<std::string> notes;
+  MpiWorld world;  ///< the processes of an mpirun job (inactive without mpirun)
   Session();
 };
 

@@ -16,9 +16,8 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The whole command line; under mpirun every process runs it, rank 0 alone speaks.
+int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
   using namespace paraquad;
   CLI::App app{"paraquad — parallel all-quadrilateral meshing of large 2D regions"};
   app.set_version_flag("--version", std::string("paraquad ") + PARAQUAD_VERSION);
@@ -58,6 +57,13 @@ int main(int argc, char** argv) {
 
   try {
     cli::Session session;
+    session.world = world;
+    if (world.rank != 0) {
+      session.ctx.log = [](std::string_view) {};
+      session.ctx.progress = [](std::string_view, double) {};
+      // Only a partitioned mesh job needs the other processes.
+      if (!(mesh->parsed() && options.method != "none")) return 0;
+    }
     session.ctx.threads =
         options.threads > 0 ? options.threads
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -67,14 +73,23 @@ int main(int argc, char** argv) {
     if (quality->parsed()) return cli::run_quality(options, session);
     if (mesh->parsed()) return cli::run_mesh(options, session);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "paraquad: %s\n", e.what());
+    if (world.rank == 0) std::fprintf(stderr, "paraquad: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "paraquad: out of memory\n");
     return kExitInternal;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "paraquad: internal error: %s\n", e.what());
+    if (world.rank == 0) std::fprintf(stderr, "paraquad: internal error: %s\n", e.what());
     return kExitInternal;
   }
   return kExitInternal;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const paraquad::cli::MpiWorld world = paraquad::cli::mpi_start(&argc, &argv);
+  const int status = run(argc, argv, world);
+  paraquad::cli::mpi_stop(world);
+  return status;
 }

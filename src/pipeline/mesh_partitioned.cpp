@@ -167,7 +167,7 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
   return moved;
 }
 
-PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& options,
+PipelineResult plan_partitioned(const Region& region, const PipelineOptions& options,
                                 const Context& ctx) {
   PipelineResult out;
   auto t0 = std::chrono::steady_clock::now();
@@ -184,19 +184,21 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
   out.subregions = build_subregions(out.prepared, out.partition.tessellation, out.partition.partition,
                                     out.size);
   out.seconds_subregions = seconds_since(t0);
-
-  // Mesh every part: largest estimated work (area / h²) first, each task keyed by part id.
-  t0 = std::chrono::steady_clock::now();
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);
-  std::vector<QuadMesh> meshes(k);
-  std::vector<std::int32_t> order(k);
   for (std::int32_t p = 0; p < k; ++p) {
-    order[p] = p;
     out.per_part[p].part = p;
     out.per_part[p].area = out.partition.figures.areas[p];
     out.per_part[p].n_boundary_vertices = out.subregions.part_region[p].n_points();
   }
+  return out;
+}
+
+void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
+                const PipelineOptions& options, const Context& ctx, std::vector<QuadMesh>& meshes) {
+  // Largest estimated work (area / h²) first; each task keyed by part id.
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::int32_t> order = parts;
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) {
     return out.per_part[a].area > out.per_part[b].area;
   });
@@ -226,16 +228,20 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
       rep.seconds = seconds_since(start);
     });
   });
-  out.seconds_mesh = seconds_since(t0);
+  out.seconds_mesh += seconds_since(t0);
+}
+
+void finish_partitioned(PipelineResult& out, std::vector<QuadMesh>& meshes,
+                        const PipelineOptions& options) {
   std::string failed;
   for (const auto& rep : out.per_part)
     if (!rep.error.empty()) failed += "\n  part " + std::to_string(rep.part) + ": " + rep.error;
   if (!failed.empty())
-    throw InternalError(region.source + ": subregions could not be meshed:" + failed);
+    throw InternalError(out.prepared.source + ": subregions could not be meshed:" + failed);
 
-  t0 = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
   out.mesh = merge_part_meshes(out.subregions, meshes);
-  out.mesh.crs = region.crs;
+  out.mesh.crs = out.prepared.crs;
   meshes.clear();
   out.seconds_merge = seconds_since(t0);
 
@@ -246,6 +252,34 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
   out.relaxed_vertices = relax_separators(out.mesh, seed, options.relax_rings, options.relax_iterations,
                                           &out.relax_band_vertices, &out.relax_iterations_done);
   out.seconds_relax = seconds_since(t0);
+}
+
+std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, int ranks) {
+  const auto k = static_cast<std::int32_t>(plan.per_part.size());
+  std::vector<std::int32_t> order(k);
+  for (std::int32_t p = 0; p < k; ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) {
+    return plan.per_part[a].area > plan.per_part[b].area;
+  });
+  std::vector<std::vector<std::int32_t>> out(std::max(1, ranks));
+  std::vector<double> load(out.size(), 0.0);
+  for (const auto p : order) {
+    const auto r = std::min_element(load.begin(), load.end()) - load.begin();
+    load[r] += plan.per_part[p].area;
+    out[r].push_back(p);
+  }
+  for (auto& v : out) std::sort(v.begin(), v.end());
+  return out;
+}
+
+PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& options,
+                                const Context& ctx) {
+  PipelineResult out = plan_partitioned(region, options, ctx);
+  std::vector<QuadMesh> meshes(out.per_part.size());
+  std::vector<std::int32_t> all(out.per_part.size());
+  for (std::size_t p = 0; p < all.size(); ++p) all[p] = static_cast<std::int32_t>(p);
+  mesh_parts(out, all, options, ctx, meshes);
+  finish_partitioned(out, meshes, options);
   return out;
 }
 

@@ -44,7 +44,27 @@ struct PipelineResult {
   int relax_iterations_done = 0;
 };
 
-/// Runs the pipeline on a validated region. Parts are meshed in parallel (ctx.threads
+/// Stage 1 of the pipeline (identical on every process): the prepared boundary, the
+/// partition, the subregions, and per_part filled with areas (n_quads and times still 0).
+PipelineResult plan_partitioned(const Region& region, const PipelineOptions& options,
+                                const Context& ctx);
+
+/// Stage 2: meshes the listed parts of `plan` (ctx.threads oneTBB workers, the largest
+/// first), into meshes[p] (meshes must have one slot per part), filling per_part[p].
+/// Failures are recorded in per_part[p].error, never thrown.
+void mesh_parts(PipelineResult& plan, const std::vector<std::int32_t>& parts,
+                const PipelineOptions& options, const Context& ctx, std::vector<QuadMesh>& meshes);
+
+/// Stage 3: throws InternalError naming every failed part; else merges the meshes of all
+/// parts and relaxes near the separators, into plan.mesh.
+void finish_partitioned(PipelineResult& plan, std::vector<QuadMesh>& meshes,
+                        const PipelineOptions& options);
+
+/// Parts assigned to `ranks` processes by estimated work (area), longest first, each to the
+/// least loaded process (ties: the lowest rank). Result: per rank, its parts ascending.
+std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, int ranks);
+
+/// Runs the whole pipeline on a validated region (stages 1–3 in one process). Parts are meshed in parallel (ctx.threads
 /// oneTBB workers, largest estimated work first); the result depends only on the input and
 /// the options. A part that fails is reported by id in per_part and the call throws
 /// InternalError naming every failed part (after all parts were tried).
