@@ -169,6 +169,83 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     nodes.push_back(vertex_node[vs.back()]);
   }
 
+  // Separators should leave the region's boundary at right angles (a quad mesher meets an
+  // acute separator with a sliver). Near each boundary end, the samples within 3h are
+  // pulled toward the inward normal line — fully up to h, fading out by 3h — unless that
+  // brings a sample within h/2 of a node of another curve or of the boundary. Samples are
+  // per curve, so both neighbours still see the same vertices.
+  {
+    std::vector<std::int64_t> bprev(nv, -1), bnext(nv, -1);
+    for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+      const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
+      if (t.edge_cells[e][0] >= 0 && t.edge_cells[e][1] < 0) bnext[a] = b, bprev[b] = a;
+      if (t.edge_cells[e][1] >= 0 && t.edge_cells[e][0] < 0) bnext[b] = a, bprev[a] = b;
+    }
+    // Nodes in a grid of cell h, for the clearance test.
+    std::unordered_map<std::uint64_t, std::vector<std::int64_t>> grid;
+    auto cell_of = [&](Point p) {
+      const auto ix = static_cast<std::int64_t>(std::floor(p.x / h)) + (1 << 30);
+      const auto iy = static_cast<std::int64_t>(std::floor(p.y / h)) + (1 << 30);
+      return std::pair{ix, iy};
+    };
+    auto key_of = [](std::int64_t ix, std::int64_t iy) {
+      return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy);
+    };
+    std::vector<std::int64_t> node_curve(out.node.size(), -1);
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+      for (const auto id : curve_nodes[c]) node_curve[id] = static_cast<std::int64_t>(c);
+    for (std::size_t id = 0; id < out.node.size(); ++id) {
+      const auto [ix, iy] = cell_of(out.node[id]);
+      grid[key_of(ix, iy)].push_back(static_cast<std::int64_t>(id));
+    }
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
+      auto& nodes = curve_nodes[c];
+      if (nodes.size() < 3) continue;
+      for (int end = 0; end < 2; ++end) {
+        const auto tv = canonical(end == 0 ? curve_vertices[c].front() : curve_vertices[c].back());
+        if (!t.vertex_on_boundary[tv] || bprev[tv] < 0 || bnext[tv] < 0) continue;
+        const Point e = t.vertices[tv];
+        const Point tangent = t.vertices[bnext[tv]] - t.vertices[bprev[tv]];
+        const double tl = norm(tangent);
+        if (!(tl > 0)) continue;
+        const Point normal{-tangent.y / tl, tangent.x / tl};
+        const std::size_t m = nodes.size();
+        auto at = [&](std::size_t j) -> std::int64_t& { return end == 0 ? nodes[j] : nodes[m - 1 - j]; };
+        const Point first = out.node[at(1)] - e;
+        // Only separators that leave the boundary inward, not along it.
+        if (dot(first, normal) < 0.25 * norm(first)) continue;
+        std::vector<std::pair<std::int64_t, Point>> moved;
+        double s = 0.0;
+        bool clear = true;
+        for (std::size_t j = 1; j + 1 < m && clear; ++j) {
+          s += distance(out.node[at(j - 1)], out.node[at(j)]);
+          if (s >= 3 * h) break;
+          const double w = std::clamp((3 * h - s) / (2 * h), 0.0, 1.0);
+          const Point target = e + s * normal;
+          const Point p = (1 - w) * out.node[at(j)] + w * target;
+          const auto [ix, iy] = cell_of(p);
+          for (std::int64_t dx = -1; dx <= 1 && clear; ++dx)
+            for (std::int64_t dy = -1; dy <= 1 && clear; ++dy) {
+              auto it = grid.find(key_of(ix + dx, iy + dy));
+              if (it == grid.end()) continue;
+              for (const auto id : it->second) {
+                if (node_curve[id] == static_cast<std::int64_t>(c) && out.node_tag[id] == 0) continue;
+                if (id == at(0)) continue;
+                if (distance(out.node[id], p) < 0.5 * h) {
+                  clear = false;
+                  break;
+                }
+              }
+            }
+          moved.emplace_back(at(j), p);
+        }
+        if (!clear) continue;
+        for (const auto& [id, p] : moved) out.node[id] = p;
+        if (!moved.empty()) ++out.orthogonalised_ends;
+      }
+    }
+  }
+
   // Each part's rings.
   const PartPolygons polys = part_polygons(t, partition);
   const auto k = partition.k;

@@ -28,6 +28,7 @@ struct Subregions {
   std::int64_t n_curves = 0;               ///< separator curves
   std::int64_t parity_splits = 0;          ///< region-boundary segments split for parity
   std::int64_t snapped_endpoints = 0;      ///< separator ends moved onto a nearby boundary vertex
+  std::int64_t orthogonalised_ends = 0;    ///< separator ends turned to leave the boundary at right angles
 };
 
 /// Builds the subregions of `partition` of `tessellation`, a tessellation of `region` (the
