@@ -53,7 +53,7 @@ int run_mesh(const Options& options, Session& session) {
       std::vector<QuadMesh> meshes(r.per_part.size());
       ranks = mesh_parts_distributed(session.world, r, po, session.ctx, meshes);
       if (session.world.rank != 0) return 0;
-      finish_partitioned(r, meshes, po);
+      finish_partitioned(r, meshes, po, session.ctx);
     } else {
       r = mesh_partitioned(region, po, session.ctx);
     }

@@ -1,10 +1,13 @@
 #include "pipeline/mesh_partitioned.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_for_each.h>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -73,7 +76,8 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
                               int rings, int iterations, std::int64_t* band_size,
                               int* iterations_done) {
   const auto nv = mesh.n_vertices();
-  // Vertex → quads, and edge neighbours.
+  const auto nq = mesh.n_quads();
+  // Vertex → quads.
   std::vector<std::int64_t> vq_start(nv + 1, 0), vq;
   for (const auto& q : mesh.quads)
     for (auto v : q) ++vq_start[v + 1];
@@ -81,10 +85,10 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
   vq.resize(vq_start[nv]);
   {
     auto fill = vq_start;
-    for (std::int64_t q = 0; q < mesh.n_quads(); ++q)
+    for (std::int64_t q = 0; q < nq; ++q)
       for (auto v : mesh.quads[q]) vq[fill[v]++] = q;
   }
-  // The band: BFS over quads from the seed vertices, `rings` rings deep.
+  // The band: `rings` rings of quads around the seed vertices (breadth-first).
   std::vector<int> depth(nv, -1);
   std::vector<std::int64_t> frontier;
   for (std::int64_t v = 0; v < nv && v < static_cast<std::int64_t>(seed_vertex.size()); ++v)
@@ -101,63 +105,79 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
   for (std::int64_t v = 0; v < nv; ++v)
     if (depth[v] >= 0 && mesh.vertex_tag[v] == 0) band.push_back(v);
   if (band_size) *band_size = static_cast<std::int64_t>(band.size());
-  std::vector<std::uint8_t> moved_ever(nv, 0);
-  int done = 0;
+  // The quads the band touches (only they can change).
+  std::vector<std::int64_t> band_quads;
+  {
+    std::vector<std::uint8_t> touched(nq, 0);
+    for (auto v : band)
+      for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) touched[vq[k]] = 1;
+    for (std::int64_t q = 0; q < nq; ++q)
+      if (touched[q]) band_quads.push_back(q);
+  }
+  // Every step below is a function of the previous positions evaluated element by element,
+  // so the result does not depend on the number of threads or on any order.
   std::vector<Point> next = mesh.coords;
-  std::vector<std::uint8_t> is_moving(nv, 0);
+  std::vector<std::uint8_t> moving(nv, 0), moved_ever(nv, 0), bad(band_quads.size(), 0);
+  std::vector<double> sj_before(band_quads.size(), 0.0);
+  int done = 0;
+  // A band converged when no vertex moves more than this (relative to its edge lengths).
+  constexpr double kStill = 1e-3;
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Point>& x = mesh.coords;
-    // Proposed positions: the mean of the edge neighbours (previous positions).
-    std::vector<std::int64_t> moving;
-    for (auto v : band) {
-      Point sum{0, 0};
-      int n = 0;
-      for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) {
-        const auto& q = mesh.quads[vq[k]];
-        int i = 0;
-        while (q[i] != v) ++i;
-        sum = sum + x[q[(i + 1) % 4]] + x[q[(i + 3) % 4]];
-        n += 2;
+    std::atomic<std::int64_t> n_moving{0};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, band.size(), 1024), [&](const auto& r) {
+      std::int64_t local = 0;
+      for (auto b = r.begin(); b != r.end(); ++b) {
+        const auto v = band[b];
+        Point sum{0, 0};
+        double len = 0;
+        int n = 0;
+        for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) {
+          const auto& q = mesh.quads[vq[k]];
+          int i = 0;
+          while (q[i] != v) ++i;
+          sum = sum + x[q[(i + 1) % 4]] + x[q[(i + 3) % 4]];
+          len += distance(x[v], x[q[(i + 1) % 4]]);
+          n += 2;
+        }
+        moving[v] = 0;
+        next[v] = x[v];
+        if (n == 0) continue;
+        const Point p = (1.0 / n) * sum;
+        if (distance(p, x[v]) <= kStill * len / (n / 2)) continue;
+        next[v] = p;
+        moving[v] = 1;
+        ++local;
       }
-      if (n == 0) continue;
-      const Point p = (1.0 / n) * sum;
-      if (p == x[v]) continue;
-      next[v] = p;
-      moving.push_back(v);
-    }
-    if (moving.empty()) break;
-    // Undo moves around quads that would fall below min(0.2, SJ before), until none does:
-    // a worklist of quads to check, refilled only around the vertices put back.
-    for (auto v : moving) is_moving[v] = 1;
-    std::vector<std::int64_t> check;
-    for (auto v : moving)
-      for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) check.push_back(vq[k]);
-    std::sort(check.begin(), check.end());
-    check.erase(std::unique(check.begin(), check.end()), check.end());
-    while (!check.empty()) {
-      std::vector<std::int64_t> again;
-      for (const auto qi : check) {
-        const auto& q = mesh.quads[qi];
-        if (quad_sj(q, next) >= std::min(0.2, quad_sj(q, x))) continue;
-        for (auto w : q)
-          if (is_moving[w]) {
-            is_moving[w] = 0;
-            next[w] = x[w];
-            for (auto k = vq_start[w]; k < vq_start[w + 1]; ++k) again.push_back(vq[k]);
-          }
-      }
-      std::sort(again.begin(), again.end());
-      again.erase(std::unique(again.begin(), again.end()), again.end());
-      check.swap(again);
+      n_moving += local;
+    });
+    if (n_moving == 0) break;
+    // Put back every vertex of a quad that would fall below min(0.2, its SJ before), until
+    // no quad does (each round: mark the bad quads, then undo their moving vertices).
+    for (int round = 0;; ++round) {
+      std::atomic<bool> any{false};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, band_quads.size(), 1024), [&](const auto& r) {
+        for (auto j = r.begin(); j != r.end(); ++j) {
+          const auto& q = mesh.quads[band_quads[j]];
+          bad[j] = 0;
+          if (round == 0) sj_before[j] = quad_sj(q, x);
+          if (!(moving[q[0]] || moving[q[1]] || moving[q[2]] || moving[q[3]])) continue;
+          if (quad_sj(q, next) < std::min(0.2, sj_before[j])) bad[j] = 1, any = true;
+        }
+      });
+      if (!any) break;
+      for (std::size_t j = 0; j < band_quads.size(); ++j)
+        if (bad[j])
+          for (auto w : mesh.quads[band_quads[j]])
+            if (moving[w]) moving[w] = 0, next[w] = x[w];
     }
     std::int64_t kept = 0;
-    for (auto v : moving)
-      if (is_moving[v]) {
+    for (auto v : band)
+      if (moving[v]) {
         ++kept;
         moved_ever[v] = 1;
-        mesh.coords[v] = next[v];
-        is_moving[v] = 0;
       }
+    for (auto v : band) mesh.coords[v] = next[v];
     ++done;
     if (kept == 0) break;
   }
@@ -232,7 +252,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
 }
 
 void finish_partitioned(PipelineResult& out, std::vector<QuadMesh>& meshes,
-                        const PipelineOptions& options) {
+                        const PipelineOptions& options, const Context& ctx) {
   std::string failed;
   for (const auto& rep : out.per_part)
     if (!rep.error.empty()) failed += "\n  part " + std::to_string(rep.part) + ": " + rep.error;
@@ -249,8 +269,12 @@ void finish_partitioned(PipelineResult& out, std::vector<QuadMesh>& meshes,
   std::vector<std::uint8_t> seed(out.mesh.n_vertices(), 0);
   for (std::size_t v = 0; v < out.subregions.node.size(); ++v)
     seed[v] = out.subregions.node_on_separator[v];
-  out.relaxed_vertices = relax_separators(out.mesh, seed, options.relax_rings, options.relax_iterations,
-                                          &out.relax_band_vertices, &out.relax_iterations_done);
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  arena.execute([&] {
+    out.relaxed_vertices =
+        relax_separators(out.mesh, seed, options.relax_rings, options.relax_iterations,
+                         &out.relax_band_vertices, &out.relax_iterations_done);
+  });
   out.seconds_relax = seconds_since(t0);
 }
 
@@ -279,7 +303,7 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
   std::vector<std::int32_t> all(out.per_part.size());
   for (std::size_t p = 0; p < all.size(); ++p) all[p] = static_cast<std::int32_t>(p);
   mesh_parts(out, all, options, ctx, meshes);
-  finish_partitioned(out, meshes, options);
+  finish_partitioned(out, meshes, options, ctx);
   return out;
 }
 

@@ -58,7 +58,7 @@ void mesh_parts(PipelineResult& plan, const std::vector<std::int32_t>& parts,
 /// Stage 3: throws InternalError naming every failed part; else merges the meshes of all
 /// parts and relaxes near the separators, into plan.mesh.
 void finish_partitioned(PipelineResult& plan, std::vector<QuadMesh>& meshes,
-                        const PipelineOptions& options);
+                        const PipelineOptions& options, const Context& ctx);
 
 /// Parts assigned to `ranks` processes by estimated work (area), longest first, each to the
 /// least loaded process (ties: the lowest rank). Result: per rank, its parts ascending.
@@ -77,9 +77,11 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
 QuadMesh merge_part_meshes(const Subregions& subregions, const std::vector<QuadMesh>& parts);
 
 /// Jacobi–Laplacian relaxation of the vertices within `rings` rings of a separator node:
-/// up to `iterations` iterations, each reading the previous positions (so the result does
-/// not depend on the order); a move is undone when any quad it touches would end below
-/// min(0.2, its SJ before the iteration). Vertices with a boundary tag never move.
+/// up to `iterations` iterations (fewer when no vertex moves more than 1e-3 of its mean
+/// edge length), each reading the previous positions (so the result depends neither on an
+/// order nor on the number of threads: it runs in parallel in the current oneTBB arena);
+/// the moves of every quad that would end below min(0.2, its SJ before the iteration) are
+/// undone. Vertices with a boundary tag never move.
 /// Returns the number of vertices that moved; band size through `band`.
 std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& seed_vertex,
                               int rings, int iterations, std::int64_t* band, int* iterations_done);
