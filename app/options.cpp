@@ -78,8 +78,9 @@ const std::vector<OptionSpec>& option_table() {
                     "has fallen by 1e-6).",
                     "100", {"partition", "mesh"}, "cvt_iterations"));
     t.push_back(row(&Options::imbalance, "--imbalance", "E",
-                    "Every part's area within (1 ± E) × its target.", "0.10", {"partition", "mesh"},
-                    "imbalance"));
+                    "Every part's area within (1 ± E) × its target. The default keeps R_W "
+                    "below 1.10, well inside SPEC's ±10 % (E = 0.10 allows R_W up to 1.22).",
+                    "0.045", {"partition", "mesh"}, "imbalance"));
     t.push_back(row(&Options::angle_weight, "--angle-weight", "L",
                     "cvt-gp: weight of the separator-angle term (0: off), in units of the mean "
                     "shared edge length per radian.",

@@ -24,7 +24,7 @@ struct Options {
   int k = 16;
   std::int64_t cells = 4000;
   int cvt_iterations = 100;
-  double imbalance = 0.10;
+  double imbalance = 0.045;
   double angle_weight = 0.0;
   std::uint64_t seed = 0;
   int threads = 0;  ///< 0: every core

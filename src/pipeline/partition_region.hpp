@@ -19,7 +19,7 @@ struct PartitionOptions {
   std::string method = "cvt-gp";  ///< cvt-gp | cvt (see partition_methods())
   int k = 16;                     ///< parts
   CvtOptions cvt;                 ///< the tessellation (cells = n for cvt-gp, k for cvt)
-  double imbalance = 0.10;        ///< ±imbalance around each part's target area
+  double imbalance = 0.045;       ///< ±imbalance around each part's target area (R_W ≤ 1.094)
   double angle_weight = 0.0;      ///< cvt-gp: weight λ of the separator-angle term (0: off)
   double size = 0.0;              ///< metis: triangle size h (<= 0: mean boundary segment)
 };
