@@ -114,6 +114,7 @@ int run_mesh(const Options& options, Session& session) {
                         : options.binary             ? MshFormat::v41_binary
                                                      : MshFormat::v41_ascii;
     write_mesh(mesh, options.output, format);
+    if (options.split) write_mesh_parts(mesh, options.output, format);
   }
   if (!options.picture.empty()) {
     PictureOptions picture{

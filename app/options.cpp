@@ -65,7 +65,8 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::method, "--method", "M",
                     "Partition method: cvt-gp (the L_p-CVT's dual graph cut by recursive "
                     "bisection), cvt (k CVT cells, each a part), metis (a triangulation at size h "
-                    "cut by METIS k-way); mesh also takes none (the "
+                    "cut by METIS k-way), madd (medial-axis domain decomposition); mesh also "
+                    "takes none (the "
                     "whole region meshed by one front, the sequential algorithm).",
                     "cvt-gp", {"mesh", "partition"}, "method"));
     t.push_back(row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition", "mesh"},
@@ -106,6 +107,9 @@ const std::vector<OptionSpec>& option_table() {
                     "Gmsh MSH version of the output: 4.1 or 2.2 (for older readers).", "4.1",
                     {"mesh"}));
     t.push_back(row(&Options::binary, "--binary", "", "Write MSH 4.1 in binary.", "off", {"mesh"}));
+    t.push_back(row(&Options::split, "--split", "",
+                    "Also write one file per part, OUT_N.msh|.vtu (and OUT.pvtu for .vtu).", "off",
+                    {"mesh"}));
     t.push_back(row(&Options::region, "--region", "INPUT",
                     "Check the mesh against this region (boundary on it, one loop per ring, "
                     "same area).",

@@ -33,6 +33,7 @@ struct Options {
   double feature_angle = 20.0;
   std::string msh_version = "4.1";
   bool binary = false;
+  bool split = false;
 };
 
 /// One row of the table.

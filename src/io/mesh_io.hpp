@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <vector>
 
 #include "quadmesh/quad_mesh.hpp"
 
@@ -33,6 +34,17 @@ void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path);
 /// Writes by extension: .msh (as `format`) or .vtu. Throws InputError for another extension.
 void write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
                 MshFormat format = MshFormat::v41_ascii);
+
+/// The quads of one part (quad_part == part) as a mesh of their own: vertices renumbered
+/// in increasing global order, region-boundary edges of the part kept.
+QuadMesh extract_part(const QuadMesh& mesh, std::int32_t part);
+
+/// --split: one file per part, STEM_N.EXT for part N-1 (Gmsh's convention for partitioned
+/// meshes), written as write_mesh writes; for .vtu also STEM.pvtu listing the pieces.
+/// Returns the files written.
+std::vector<std::filesystem::path> write_mesh_parts(const QuadMesh& mesh,
+                                                    const std::filesystem::path& path,
+                                                    MshFormat format = MshFormat::v41_ascii);
 
 /// Reads a Gmsh MSH file (4.1 or 2.x, ASCII or binary, either byte order): its 4-node
 /// quads become quads, other 2D elements are counted in n_non_quad_elements, 2-node line

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "partition/madd.hpp"
 #include "partition/triangle_tessellation.hpp"
 
 namespace paraquad {
@@ -16,7 +17,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 const std::vector<std::string>& partition_methods() {
-  static const std::vector<std::string> methods = {"cvt-gp", "cvt", "metis"};
+  static const std::vector<std::string> methods = {"cvt-gp", "cvt", "metis", "madd"};
   return methods;
 }
 
@@ -28,6 +29,16 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
   if (options.k < 1) throw InputError("-k must be at least 1");
   RegionPartition out;
   auto start = std::chrono::steady_clock::now();
+  if (options.method == "madd") {
+    MaddResult madd = partition_madd(region, options.k, options.size, options.imbalance, ctx);
+    out.tessellation = std::move(madd.tessellation);
+    out.partition = std::move(madd.partition);
+    out.report = std::move(madd.report);
+    out.graph = build_dual_graph(out.tessellation);
+    out.figures = partition_figures(out.tessellation, out.partition);
+    out.seconds_partition = seconds_since(start);
+    return out;
+  }
   if (options.method == "metis") {
     out.tessellation = triangle_tessellation(region, options.size);
     out.seconds_cvt = 0.0;

@@ -46,6 +46,7 @@ struct RegionPartition {
 ///    when options.angle_weight > 0.
 ///  - metis: a boundary-conforming Delaunay triangulation at size h, its dual graph cut by
 ///    METIS k-way (contiguity requested, repaired by region growing where METIS fails).
+///  - madd: medial-axis domain decomposition (partition/madd.hpp).
 /// Throws InputError for an unknown method or k outside [1, cells].
 RegionPartition partition_region(const Region& region, const PartitionOptions& options,
                                  const Context& ctx);

@@ -2,6 +2,8 @@
 // independent checker read with the figures of the report.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "support/run.hpp"
@@ -86,6 +88,37 @@ TEST(MeshCli, BadOutputExtensionLeavesNothing) {
   const auto r = run(kBinary + " mesh builtin:key:200 -o '" + (dir / "k.stl").string() + "'");
   EXPECT_EQ(r.status, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "k.stl"));
+}
+
+}  // namespace
+}  // namespace paraquad::test
+
+namespace paraquad::test {
+namespace {
+
+TEST(MeshCliSplit, OnePartFilePerPartAndAPvtuIndex) {
+  TempDir dir;
+  const auto out = dir / "m.vtu";
+  const auto r = run(std::string(PARAQUAD_BINARY) + " mesh builtin:key:1500 -k 4 --cells 600 -o '" +
+                     out.string() + "' --split");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto index = slurp(dir / "m.pvtu");
+  for (int p = 1; p <= 4; ++p) {
+    EXPECT_TRUE(std::filesystem::exists(dir / ("m_" + std::to_string(p) + ".vtu"))) << p;
+    EXPECT_NE(index.find("m_" + std::to_string(p) + ".vtu"), std::string::npos) << index;
+  }
+  // meshio reads every piece; the pieces' quads add up to the whole mesh's.
+  const auto count = run(std::string(PARAQUAD_PYTHON) +
+                         " -c \"import meshio,sys; d=sys.argv[1]; "
+                         "print(sum(sum(len(c.data) for c in meshio.read(f'{d}/m_{i}.vtu').cells) "
+                         "for i in range(1,5)), sum(len(c.data) for c in meshio.read(f'{d}/m.vtu').cells))\" '" +
+                         dir.path().string() + "'");
+  ASSERT_EQ(count.status, 0) << count.err;
+  std::istringstream in(count.out);
+  long parts = 0, whole = -1;
+  in >> parts >> whole;
+  EXPECT_EQ(parts, whole);
+  EXPECT_GT(whole, 1000);
 }
 
 }  // namespace

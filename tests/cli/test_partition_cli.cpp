@@ -34,8 +34,14 @@ nlohmann::json partition_agrees_with_checker(const TempDir& dir, const std::stri
   EXPECT_EQ(p["k"], c["k"]);
   EXPECT_EQ(p["N_C"], c["N_C"]);
   EXPECT_EQ(p["connected"], c["connected"]);
-  for (const char* key : {"R_W", "R_C", "L_S", "delta_theta", "delta_theta_std"})
+  for (const char* key : {"R_W", "R_C", "L_S"})
     EXPECT_NEAR(p[key].get<double>(), c[key].get<double>(), 1e-9 * std::fabs(c[key].get<double>()))
+        << args << " " << key;
+  // The checker takes θ = acos(cos θ), which loses half the digits near 0 and π (about
+  // 1e-8 rad per nearly straight pair); ours uses atan2. Hence an absolute bound for δθ.
+  for (const char* key : {"delta_theta", "delta_theta_std"})
+    EXPECT_NEAR(p[key].get<double>(), c[key].get<double>(),
+                1e-9 * std::fabs(c[key].get<double>()) + 1e-7)
         << args << " " << key;
   EXPECT_LT(c["area_rel_diff"].get<double>(), 1e-9);
   return rep;
@@ -111,6 +117,14 @@ TEST(PartitionCli, MetisOnATriangulationAgreesWithTheCheckerAndIsConnected) {
   EXPECT_EQ(rep["partition"]["k"], 8);
   EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
   EXPECT_FALSE(rep.contains("cvt"));
+}
+
+TEST(PartitionCli, MaddAgreesWithTheCheckerAndIsConnected) {
+  TempDir dir;
+  const auto rep = partition_agrees_with_checker(dir, "builtin:key", "-k 16 --method madd");
+  EXPECT_EQ(rep["partition"]["k"], 16);
+  EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
+  EXPECT_LT(rep["partition"]["R_W"].get<double>(), 1.35);
 }
 
 TEST(PartitionCli, AngleTermLowersTheAngleDeviation) {

@@ -149,7 +149,7 @@ TEST(UsageCli, HelpAndVersionExitZero) {
   EXPECT_EQ(v.status, 0);
   EXPECT_NE(v.out.find("paraquad"), std::string::npos);
   // Methods of later stages are refused, not stubbed.
-  EXPECT_EQ(run(kBinary + " partition builtin:key --method madd").status, 2);
+  EXPECT_EQ(run(kBinary + " partition builtin:key --method nonsense").status, 2);
   EXPECT_EQ(run(kBinary + " mesh builtin:key:200 --method exact").status, 2);
 }
 
