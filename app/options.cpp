@@ -65,7 +65,8 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::method, "--method", "M",
                     "Partition method: cvt-gp (the L_p-CVT's dual graph cut by recursive "
                     "bisection), cvt (k CVT cells, each a part), metis (a triangulation at size h "
-                    "cut by METIS k-way), madd (medial-axis domain decomposition); mesh also "
+                    "cut by METIS k-way), madd (medial-axis domain decomposition), exact (the "
+                    "geometry-integrated model solved by CBC, --cells 200 at most); mesh also "
                     "takes none (the "
                     "whole region meshed by one front, the sequential algorithm).",
                     "cvt-gp", {"mesh", "partition"}, "method"));
@@ -84,7 +85,7 @@ const std::vector<OptionSpec>& option_table() {
                     "0.045", {"partition", "mesh"}, "imbalance"));
     t.push_back(row(&Options::angle_weight, "--angle-weight", "L",
                     "cvt-gp: weight of the separator-angle term (0: off), in units of the mean "
-                    "shared edge length per radian.",
+                    "shared edge length per radian; exact: the same (0 means 1).",
                     "0", {"partition", "mesh"}, "angle_weight"));
     t.push_back(row(&Options::seed, "--seed", "S",
                     "Seed of every random choice (the CVT grid's jitter, METIS).", "0",

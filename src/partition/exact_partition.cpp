@@ -3,23 +3,19 @@
 #include "partition/exact_partition.hpp"
 
 // CBC / CGL / OSI (Debian coinor-lib*-dev; include directory from pkg-config).
-#include <CbcCutGenerator.hpp>
+#include <CbcModel.hpp>  // first: the other Cbc headers rely on its declarations
+// clang-format off
 #include <CbcHeuristic.hpp>
 #include <CbcHeuristicLocal.hpp>
-#include <CbcModel.hpp>
-#include <CglClique.hpp>
+// clang-format on
+#include <fmt/format.h>
+
 #include <CglCutGenerator.hpp>
-#include <CglGomory.hpp>
-#include <CglKnapsackCover.hpp>
-#include <CglMixedIntegerRounding2.hpp>
-#include <CglProbing.hpp>
 #include <CoinMessageHandler.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <OsiCuts.hpp>
 #include <OsiRowCut.hpp>
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -143,19 +139,19 @@ struct Band {
 
 struct Model {
   const LocalGraph* g = nullptr;
-  std::int32_t n = 0, m = 0;                   ///< nodes, undirected arcs
+  std::int32_t n = 0, m = 0;                     ///< nodes, undirected arcs
   std::vector<std::array<std::int32_t, 2>> arc;  ///< (u < v), local ids
-  std::vector<std::int32_t> csr_arc;           ///< per CSR entry of g: its undirected arc
-  std::vector<double> length;                  ///< per arc: shared length (cut cost)
-  std::vector<double> angle;                   ///< per arc: Σ φ of the pairs priced on it
+  std::vector<std::int32_t> csr_arc;             ///< per CSR entry of g: its undirected arc
+  std::vector<double> length;                    ///< per arc: shared length (cut cost)
+  std::vector<double> angle;                     ///< per arc: Σ φ of the pairs priced on it
   struct Product {
     std::int32_t e, f, g;  ///< arcs of the two edges; arc between the outer cells or -1
     double phi;
   };
-  std::vector<Product> products;                     ///< pair terms φ·y_e·y_f
+  std::vector<Product> products;                       ///< pair terms φ·y_e·y_f
   std::vector<std::array<std::int32_t, 3>> triangles;  ///< arcs of 3-cliques
   double lambda = 0.0;
-  double total = 0.0;               ///< W
+  double total = 0.0;                 ///< W
   double side1_lo = 0, side1_hi = 0;  ///< allowed weight of side 1 (tolerance included)
   std::int32_t count1_lo = 0, count1_hi = 0;
   bool symmetric = false;  ///< sides interchangeable: node 0 fixed to side 0
@@ -187,7 +183,7 @@ struct Model {
     return w >= side1_lo && w <= side1_hi && c >= count1_lo && c <= count1_hi &&
            !(symmetric && side[0]);
   }
-  /// The full column vector of a labelling and its scaled objective.
+  /// The full column vector (x, y, z) of a labelling.
   std::vector<double> columns(const std::vector<char>& side) const {
     std::vector<double> x(n_cols(), 0.0);
     for (std::int32_t v = 0; v < n; ++v) x[v] = side[v];
@@ -260,6 +256,14 @@ Model build_model(const LocalGraph& g, const std::vector<std::int32_t>& nodes,
           if (la == lc || la == ld) o1 = lb, o2 = la == lc ? ld : lc;
           if (lb == lc || lb == ld) o1 = la, o2 = lb == lc ? ld : lc;
           const std::int32_t ag = o1 >= 0 ? md.find_arc(o1, o2) : -1;
+          if (ag >= 0) {
+            // [o1 ≠ s][s ≠ o2] = (y_e + y_f − y_g)/2 for two labels: linear, and with the
+            // triangle rows of (e, f, g) as tight as the product's own linearisation.
+            md.angle[ae] += p.phi / 2;
+            md.angle[af] += p.phi / 2;
+            md.angle[ag] -= p.phi / 2;
+            continue;
+          }
           const auto key = std::minmax(ae, af);
           const auto [it, inserted] = product_of.try_emplace(key, md.products.size());
           if (inserted)
@@ -394,6 +398,7 @@ struct Counters {
   std::int64_t lazy_cuts = 0;  ///< connectivity rows (in the tree and in the outer loop)
   std::int64_t tree_cuts = 0;  ///< knapsack-tree cuts
   std::int64_t calls = 0;
+  double seconds = 0.0;  ///< time spent separating
 };
 
 class BisectionCuts : public CglCutGenerator {
@@ -403,6 +408,14 @@ class BisectionCuts : public CglCutGenerator {
 
   void generateCuts(const OsiSolverInterface& si, OsiCuts& cs,
                     const CglTreeInfo info = CglTreeInfo()) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    struct Timer {
+      std::chrono::steady_clock::time_point t0;
+      Counters* c;
+      ~Timer() {
+        c->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+    } timer{t0, counters_};
     const Model& md = *md_;
     const double* sol = si.getColSolution();
     ++counters_->calls;
@@ -411,8 +424,9 @@ class BisectionCuts : public CglCutGenerator {
     for (std::int32_t v = 0; v < md.n && integral; ++v)
       integral = std::abs(sol[v] - std::round(sol[v])) < 1e-6;
     if (integral) {
-      std::vector<char> side(md.n);
-      for (std::int32_t v = 0; v < md.n; ++v) side[v] = sol[v] > 0.5;
+      std::vector<char> side;
+      side.reserve(md.n);
+      for (std::int32_t v = 0; v < md.n; ++v) side.push_back(sol[v] > 0.5);
       std::vector<Row> rows;
       connectivity_rows(*md.g, side, rows);
       for (Row& r : rows) insert(r, cs);
@@ -487,8 +501,9 @@ class BisectionCuts : public CglCutGenerator {
       }
       if (lhs < rhs - 1e-6) found.push_back({rhs - lhs, std::move(row)});
     }
-    std::stable_sort(found.begin(), found.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.violation > b.violation; });
+    std::stable_sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+      return a.violation > b.violation;
+    });
     const std::size_t keep = std::min<std::size_t>(found.size(), 8);
     for (std::size_t i = 0; i < keep; ++i) insert(found[i].row, cs);
     counters_->tree_cuts += static_cast<std::int64_t>(keep);
@@ -501,16 +516,68 @@ class BisectionCuts : public CglCutGenerator {
 // ---------------------------------------------------------------------------------------
 // The incumbent: greedy connected growth from every seed
 
+/// Local search from a feasible labelling: single-node moves, then swaps of two boundary
+/// nodes of different sides, first improvement, while the labelling stays balanced with
+/// both sides connected; until no move improves the objective.
+void improve(const Model& md, std::vector<char>& side) {
+  const LocalGraph& g = *md.g;
+  double obj = md.objective(side);
+  const auto better = [&](std::vector<char>& lab) {
+    if (!md.balanced(lab)) return false;
+    const double o = md.objective(lab);
+    if (!(o < obj - 1e-12 * std::max(1.0, std::abs(obj))) || !both_sides_connected(g, lab))
+      return false;
+    obj = o;
+    return true;
+  };
+  std::vector<std::int32_t> border[2];
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (std::int32_t v = 0; v < md.n; ++v) {
+      side[v] = !side[v];
+      if (better(side))
+        improved = true;
+      else
+        side[v] = !side[v];
+    }
+    if (improved) continue;
+    border[0].clear();
+    border[1].clear();
+    for (std::int32_t v = 0; v < md.n; ++v)
+      for (std::int32_t i = g.start[v]; i < g.start[v + 1]; ++i)
+        if (side[g.adj[i]] != side[v]) {
+          border[static_cast<int>(side[v])].push_back(v);
+          break;
+        }
+    for (const std::int32_t u : border[0]) {
+      for (const std::int32_t v : border[1]) {
+        if (side[u] != 0 || side[v] != 1) continue;
+        side[u] = 1;
+        side[v] = 0;
+        if (better(side)) {
+          improved = true;
+        } else {
+          side[u] = 0;
+          side[v] = 1;
+        }
+      }
+    }
+  }
+}
+
 /// The best labelling found by growing a side from every node (each time adding the
 /// frontier node most attached to the side), among the prefixes that are balanced with
-/// both sides connected. Empty when none is.
+/// both sides connected, the best few of them improved by local search. Empty when none is.
 std::vector<char> greedy_start(const Model& md) {
   const LocalGraph& g = *md.g;
   std::vector<char> best, side(md.n);
   double best_obj = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, std::vector<char>>> starts;  // best prefix of every seed
   std::vector<double> attach(md.n);
   std::vector<char> frontier(md.n);
   for (std::int32_t s = 0; s < md.n; ++s) {
+    best_obj = std::numeric_limits<double>::infinity();
+    best.clear();
     std::fill(side.begin(), side.end(), 0);
     std::fill(attach.begin(), attach.end(), 0.0);
     std::fill(frontier.begin(), frontier.end(), 0);
@@ -548,6 +615,19 @@ std::vector<char> greedy_start(const Model& md) {
         if (v < 0 || score > best_attach) v = u, best_attach = score;
       }
     }
+    if (!best.empty()) starts.emplace_back(best_obj, best);
+  }
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  starts.erase(std::unique(starts.begin(), starts.end(),
+                           [](const auto& a, const auto& b) { return a.second == b.second; }),
+               starts.end());
+  best.clear();
+  best_obj = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < starts.size() && i < 4; ++i) {
+    std::vector<char> lab = starts[i].second;
+    improve(md, lab);
+    if (const double o = md.objective(lab); o < best_obj) best_obj = o, best = lab;
   }
   return best;
 }
@@ -586,10 +666,8 @@ bool solve_bisection(const Model& md, std::vector<char>& side, SolveStats& stats
   }
   for (const auto& t : md.triangles) {
     for (int i = 0; i < 3; ++i)
-      rows.push_back({{Y(t[i]), Y(t[(i + 1) % 3]), Y(t[(i + 2) % 3])},
-                      {1.0, -1.0, -1.0},
-                      -COIN_DBL_MAX,
-                      0.0});
+      rows.push_back(
+          {{Y(t[i]), Y(t[(i + 1) % 3]), Y(t[(i + 2) % 3])}, {1.0, -1.0, -1.0}, -COIN_DBL_MAX, 0.0});
     rows.push_back({{Y(t[0]), Y(t[1]), Y(t[2])}, {1.0, 1.0, 1.0}, -COIN_DBL_MAX, 2.0});
   }
   {
@@ -640,7 +718,10 @@ bool solve_bisection(const Model& md, std::vector<char>& side, SolveStats& stats
 
   std::vector<char> incumbent = greedy_start(md);
   bool solved = false, feasible = false;
-  while (!solved) {
+  for (int round = 0; !solved; ++round) {
+    // Every round cuts off the labelling it found, so this ends; the cap is a safety net.
+    if (round == 10000)
+      throw InternalError("exact partition: 10000 re-solves without a connected optimum");
     CbcModel model(base);
     model.setLogLevel(0);
     model.messageHandler()->setLogLevel(0);
@@ -650,24 +731,12 @@ bool solve_bisection(const Model& md, std::vector<char>& side, SolveStats& stats
     model.setAllowableFractionGap(0.0);
     model.setAllowablePercentageGap(0.0);
     model.setCutoffIncrement(1e-9);
-    CglProbing probing;
-    probing.setUsingObjective(true);
-    probing.setMaxPass(3);
-    probing.setMaxProbe(100);
-    probing.setMaxLook(50);
-    probing.setRowCuts(3);
-    CglGomory gomory;
-    gomory.setLimit(300);
-    CglKnapsackCover knapsack;
-    CglClique clique;
-    CglMixedIntegerRounding2 mir;
+    // Only our own cuts (CGL's generic ones did not pay for themselves on these models),
+    // no strong branching, one cut pass per node: the LP with dense tree cuts is what costs.
     BisectionCuts own(md, &stats.counters);
     model.addCutGenerator(&own, 1, "paraquad", true, true);
-    model.addCutGenerator(&probing, -1, "Probing");
-    model.addCutGenerator(&gomory, -1, "Gomory");
-    model.addCutGenerator(&knapsack, -1, "Knapsack");
-    model.addCutGenerator(&clique, -1, "Clique");
-    model.addCutGenerator(&mir, -1, "MIR2");
+    model.setNumberStrong(0);
+    model.setMaximumCutPasses(1);
     CbcRounding rounding(model);
     model.addHeuristic(&rounding);
     CbcHeuristicLocal local(model);
@@ -685,9 +754,9 @@ bool solve_bisection(const Model& md, std::vector<char>& side, SolveStats& stats
       break;
     }
     if (!model.isProvenOptimal() || model.bestSolution() == nullptr)
-      throw InternalError(fmt::format(
-          "exact partition: CBC stopped without a proven optimum (status {}, {} nodes)",
-          model.status(), model.getNodeCount()));
+      throw InternalError(
+          fmt::format("exact partition: CBC stopped without a proven optimum (status {}, {} nodes)",
+                      model.status(), model.getNodeCount()));
     const double* sol = model.bestSolution();
     std::vector<char> lab(n);
     for (std::int32_t v = 0; v < n; ++v) lab[v] = sol[v] > 0.5;
@@ -697,7 +766,7 @@ bool solve_bisection(const Model& md, std::vector<char>& side, SolveStats& stats
       stats.counters.lazy_cuts += static_cast<std::int64_t>(more.size());
     } else if (!md.balanced(lab)) {
       // Within CBC's tolerance but outside the band: cut off exactly this labelling.
-      Row r{{}, {}, 1.0 - n, COIN_DBL_MAX};
+      Row r{{}, {}, 0.0, COIN_DBL_MAX};
       double ones = 0;
       for (std::int32_t v = 0; v < n; ++v) {
         r.index.push_back(v);
@@ -715,8 +784,7 @@ bool solve_bisection(const Model& md, std::vector<char>& side, SolveStats& stats
     for (const Row& r : more)
       base.addRow(static_cast<int>(r.index.size()), r.index.data(), r.coef.data(), r.lo, r.hi);
   }
-  stats.seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return feasible;
 }
 
@@ -741,7 +809,9 @@ struct Run {
   std::vector<std::int32_t> scratch;
   SolveStats stats;
   std::int64_t bisections = 0, widened = 0;
-  double objective = 0.0;  ///< Σ of the bisections' optimal objectives
+  Run(const LocalGraph& graph, const AnglePairs& p, double eps, double lam, int l, double mean,
+      std::vector<std::int32_t>& out)
+      : g(graph), pairs(p), imbalance(eps), lambda(lam), levels(l), mean_part(mean), part(out) {}
 
   void split(const std::vector<std::int32_t>& nodes, int k_s, std::int32_t offset) {
     if (k_s == 1) {
@@ -766,14 +836,11 @@ struct Run {
       const Model md = build_model(sub, nodes, scratch, subset, pairs, lambda, band, k_a == k_b);
       for (const std::int32_t v : nodes) scratch[v] = -1;
       ok = solve_bisection(md, side, stats);
-      if (ok) {
-        objective += md.objective(side);
-        widened += attempt;
-      }
+      if (ok) widened += attempt;
     }
     if (!ok)
       throw InputError(fmt::format(
-          "exact partition: no bisection of {} cells into {} + {} parts keeps both sides "
+          "--method exact: no bisection of {} cells into {} + {} parts keeps both sides "
           "connected and within ±{}% of their target weights",
           nodes.size(), k_a, k_b, 100 * imbalance));
     ++bisections;
@@ -815,8 +882,8 @@ Partition partition_exact(const DualGraph& graph, const Tessellation& tessellati
   Partition result{k, std::vector<std::int32_t>(n, 0)};
   const AnglePairs pairs(tessellation);
 
-  Run run{g, pairs, imbalance, angle_weight, std::max(1, ceil_log2(k)), g.total_node_weight() / k,
-          result.part};
+  Run run(g, pairs, imbalance, angle_weight, std::max(1, ceil_log2(k)), g.total_node_weight() / k,
+          result.part);
   if (k > 1) {
     std::vector<std::int32_t> comp;
     const std::int32_t ncomp = gp_detail::components(g, nullptr, comp);
@@ -842,9 +909,10 @@ Partition partition_exact(const DualGraph& graph, const Tessellation& tessellati
       k > 2 ? " (recursive bisection: each cut optimal given the cuts above it)" : ""));
   rep.notes.push_back(fmt::format(
       "exact: CBC {} branch-and-bound nodes over {} solves, {} connectivity cuts added lazily, "
-      "{} knapsack-tree cuts, {:.3f} s",
+      "{} knapsack-tree cuts, {:.3f} s ({} separation calls, {:.3f} s)",
       run.stats.bb_nodes, run.stats.resolves, run.stats.counters.lazy_cuts,
-      run.stats.counters.tree_cuts, run.stats.seconds));
+      run.stats.counters.tree_cuts, run.stats.seconds, run.stats.counters.calls,
+      run.stats.counters.seconds));
   if (run.widened > 0)
     rep.notes.push_back(fmt::format(
         "exact: {} bisection(s) had no connected solution in their per-level window and were "

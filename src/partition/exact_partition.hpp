@@ -10,22 +10,26 @@
 //   subject to each side's weight within [1 − ε, 1 + ε] × W/2 (to 1e-12·W),
 //              each side non-empty and connected.
 //
-// y_a is pinned to x_u XOR x_v by four rows, so every pair term is linear or a product:
+// y_a is pinned to x_u XOR x_v by four rows (so arc costs may be negative), and every pair
+// term φ·[e sep][f sep] is exact:
 // - both edges between the same two cells: φ·y_a;
-// - the two edges share a cell (every pair at a vertex of three cells, consecutive pairs
-//   elsewhere): z ≥ y_e + y_f − 1, and when the two outer cells are neighbours also
-//   z ≥ (y_e + y_f − y_g)/2, which is exact for two labels (ALGORITHMS.md's fold);
-// - four distinct cells (opposite edges at a vertex of ≥ 4 cells): z ≥ y_e + y_f − 1.
-// z ≥ 0 carries cost λ·φ, so at the optimum z = y_e·y_f: vertices of any degree are
-// handled exactly (no pair is left out). Connectivity: x_u ≤ Σ_{v∈N(u)} x_v per node and
-// side up front; node-cut constraints x_a + x_b − Σ_{s∈S} x_s ≤ 1 (and the complement
-// version 2 − x_a − x_b − Σ_{s∈S}(1 − x_s) ≤ 1), S a minimal separator of two pieces a, b
-// of a side, are added lazily — inside the branch and bound at integral LP solutions, and in
-// an outer loop that re-solves until the optimum returned has both sides connected. Valid
-// knapsack-tree inequalities (Σ_{e∈T} min(W(T_e), W − H) y_e ≥ W − H for shortest-path trees
-// T of the LP's y, H the heaviest side allowed) and triangle inequalities tighten the LP
-// bound. Solved with COIN-OR CBC (single thread, no time limit: deterministic), with a
-// greedy connected start as incumbent; objective scaled by the mean arc length, gap 0.
+// - the edges share a cell s, e = (o1, s), f = (s, o2), and o1, o2 are neighbours (every pair
+//   at a vertex of three cells): φ·(y_e + y_f − y_g)/2, linear and exact for two labels
+//   (ALGORITHMS.md's fold); with the triangle rows of (e, f, g) as tight in the LP as the
+//   product's own linearisation;
+// - otherwise (opposite edges at a vertex of ≥ 4 cells, outer cells not neighbours):
+//   an auxiliary z ≥ y_e + y_f − 1, z ≥ 0 with cost φ, which is y_e·y_f at the optimum.
+// So vertices of any degree are handled exactly; no pair is left out. Connectivity:
+// x_u ≤ Σ_{v∈N(u)} x_v per node and side up front; node-cut constraints
+// x_a + x_b − Σ_{s∈S} x_s ≤ 1 and their complements 2 − x_a − x_b − Σ_{s∈S}(1 − x_s) ≤ 1,
+// S a minimal separator of two pieces a, b of a side, added lazily — in the branch and bound
+// at integral LP solutions, and in an outer loop that re-solves until the optimum returned
+// has both sides connected. Valid knapsack-tree inequalities
+// Σ_{e∈T} min(W(T_e), W − H)·y_e ≥ W − H (T a shortest-path tree of the LP's y, W(T_e) the
+// weight below e, H the heaviest side allowed) and triangle inequalities on 3-cliques
+// tighten the LP bound. Solved with COIN-OR CBC (one thread, no time or node limit, so
+// deterministic), a greedy connected start improved by local search as incumbent, objective
+// scaled by the mean arc length, gap 0 (1e-9 of that unit).
 //
 // k > 2: recursive bisection, each bisection solved exactly with the model above (so each
 // cut is optimal given the cuts above it; the k-way result is not a proven k-way optimum).
@@ -34,7 +38,8 @@
 // within ±ε·(L − r)/L of W/k (L = ⌈log2 k⌉); when that window admits no connected
 // bisection the bisection is solved again in the full ±ε window (noted). Angle pairs with
 // one edge already a separator (cells in different subsets) cost λ·φ·y of the other;
-// pairs with an edge inside a subset not split yet count when that subset is split.
+// pairs with an edge inside a subset not split yet count when that subset is split. No
+// backtracking: a bisection with no connected solution even in the full window throws.
 #pragma once
 
 #include <cstdint>

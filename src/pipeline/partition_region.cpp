@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "partition/exact_partition.hpp"
 #include "partition/madd.hpp"
 #include "partition/triangle_tessellation.hpp"
 
@@ -17,7 +18,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 const std::vector<std::string>& partition_methods() {
-  static const std::vector<std::string> methods = {"cvt-gp", "cvt", "metis", "madd"};
+  static const std::vector<std::string> methods = {"cvt-gp", "cvt", "metis", "madd", "exact"};
   return methods;
 }
 
@@ -56,7 +57,10 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
   }
   CvtOptions cvt = options.cvt;
   if (options.method == "cvt") cvt.cells = options.k;
-  if (options.method == "cvt-gp" && options.k > cvt.cells)
+  if (options.method == "exact" && cvt.cells > kExactMaxNodes)
+    throw InputError("--method exact solves graphs of at most " + std::to_string(kExactMaxNodes) +
+                     " cells: use --cells " + std::to_string(kExactMaxNodes) + " or fewer");
+  if ((options.method == "cvt-gp" || options.method == "exact") && options.k > cvt.cells)
     throw InputError("-k " + std::to_string(options.k) + " exceeds the number of CVT cells (" +
                      std::to_string(cvt.cells) + "): raise --cells");
   CvtResult result = compute_cvt(region, cvt, ctx);
@@ -76,6 +80,16 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
       ctx.log("cvt: the region cuts some of the " + std::to_string(options.k) +
               " Voronoi cells into pieces: " + std::to_string(out.partition.k) + " parts");
     measure_partition(out.graph, out.partition, options.imbalance, out.report);
+  } else if (options.method == "exact") {
+    // The angle term in the same scale-free units as cvt-gp's (λ × mean shared length);
+    // the paper's model weighs it as much as the length: λ = 1 unless given.
+    double mean_arc = 0.0;
+    for (const double w : out.graph.arc_weight) mean_arc += w;
+    mean_arc /= std::max<std::int64_t>(1, out.graph.n_arcs());
+    const double lambda = options.angle_weight > 0 ? options.angle_weight : 1.0;
+    out.partition = partition_exact(out.graph, out.tessellation, options.k, options.imbalance,
+                                    lambda * mean_arc, &out.report);
+    for (const auto& note : out.report.notes) ctx.log(note);
   } else {
     out.partition = options.angle_weight > 0
                         ? partition_recursive_bisection_angle(out.graph, out.tessellation, options.k,

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <queue>
 
 #include "core/error.hpp"
@@ -63,6 +64,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   auto& link = mesh.link;
   const auto n = static_cast<std::int64_t>(cells.size());
   constexpr double kStraight = 1.0, kTurn = 3.0, kThroughTriangle = 4.0;
+  constexpr std::int64_t kMaxPops = 1 << 15;
   constexpr double kMergeSj = 0.05;  // two triangles merge when their quad is at least this good
 
   std::vector<std::uint8_t> paired(n, 0), removed(n, 0);
@@ -116,7 +118,13 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   std::int64_t search = 0;
   // Cheapest path from triangle `t` (not leaving through edge `skip`) to a cell that
   // `is_target(cell, state)` accepts; returns the target state or -1.
-  auto shortest_path = [&](std::int64_t t, int skip, auto&& is_target) -> std::int64_t {
+  // With `cycle`, the path may come back into t (through an edge other than `skip`): a
+  // cycle through t.
+  // With `quads_only`, the path crosses no triangle (it may end in one): crossing a
+  // triangle changes its split count by two, which can make a new facing pair.
+  // With `exit_only` >= 0 the path leaves t by that edge alone.
+  auto shortest_path = [&](std::int64_t t, int skip, auto&& is_target, bool cycle = false,
+                           bool quads_only = false, int exit_only = -1) -> std::int64_t {
     heap = {};
     ++search;
     auto relax = [&](std::int64_t s1, double c1, std::int64_t from) {
@@ -128,10 +136,13 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     };
     for (int k = 0; k < 3; ++k) {
       const auto [d, dk] = link[t][k];
-      if (k == skip || d < 0 || removed[d]) continue;
+      if (k == skip || d < 0 || removed[d] || (exit_only >= 0 && k != exit_only)) continue;
       relax(d * 4 + dk, size_of(cells[d]) == 4 ? kStraight : kThroughTriangle, -1 - k);
     }
-    while (!heap.empty()) {
+    // Bounded: a search that finds nothing nearby gives up (the T-join below, or the
+    // caller's next option, takes over) instead of sweeping the whole mesh each time.
+    std::int64_t pops = 0;
+    while (!heap.empty() && ++pops <= kMaxPops) {
       const auto [c0, state] = heap.top();
       heap.pop();
       if (c0 > cost[state]) continue;
@@ -139,10 +150,12 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       const int in = static_cast<int>(state % 4);
       const int s = size_of(cells[c]);
       if (is_target(c, state)) return state;
+      if (c == t) continue;  // back in t (a cycle search) by the wrong edge
+      if (quads_only && s == 3) continue;
       for (int k = 0; k < s; ++k) {
         if (k == in) continue;
         const auto [d, dk] = link[c][k];
-        if (d < 0 || d == t || removed[d]) continue;
+        if (d < 0 || removed[d] || (d == t && (!cycle || dk == skip))) continue;
         const double step = size_of(cells[d]) == 3        ? kThroughTriangle
                             : s == 4 && k == (in + 2) % 4 ? kStraight
                                                           : kTurn;
@@ -165,6 +178,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     }
   };
   bool ok = true;
+  std::vector<std::int64_t> unmatched;
   for (std::int64_t t = 0; t < n; ++t) {
     if (size_of(cells[t]) != 3 || paired[t]) continue;
     // A leftover triangle ends the path, unless it is t's direct neighbour: the two would
@@ -173,14 +187,56 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       return size_of(cells[c]) == 3 && !paired[c] && came_from[state] >= 0;
     });
     if (target_state < 0) {
-      trouble.push_back(centroid(mesh, t));
-      ok = false;
-      paired[t] = 1;  // go on, to collect every trouble spot in one pass
+      unmatched.push_back(t);  // joined below, by a T-join over a spanning forest
+      paired[t] = 1;
       continue;
     }
     paired[t] = paired[target_state / 4] = 1;
     toggle_path(t, target_state);
     ++closures;
+  }
+  // The triangles that found no partner (an ear whose only neighbour is the last leftover,
+  // partners cut off by paired triangles): a T-join over a spanning forest of the cells —
+  // the edge from a cell to its parent is split when the cell's subtree holds an odd number
+  // of them. By parity (an even number per connected component) this always exists, and
+  // XOR-ed with the paths it keeps every triangle odd and every quad even.
+  if (!unmatched.empty()) {
+    std::vector<std::uint8_t> odd(n, 0);
+    for (auto t : unmatched) odd[t] = 1;
+    std::vector<std::int64_t> order, parent(n, -2);
+    std::vector<std::int8_t> parent_edge(n, -1);
+    order.reserve(n);
+    for (std::int64_t root = 0; root < n; ++root) {
+      if (removed[root] || parent[root] != -2) continue;
+      parent[root] = -1;
+      std::size_t head = order.size();
+      order.push_back(root);
+      while (head < order.size()) {
+        const auto c = order[head++];
+        for (int k = 0; k < size_of(cells[c]); ++k) {
+          const auto d = link[c][k].cell;
+          if (d < 0 || removed[d] || parent[d] != -2) continue;
+          parent[d] = c;
+          parent_edge[d] = static_cast<std::int8_t>(link[c][k].edge);
+          order.push_back(d);
+        }
+      }
+    }
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      const auto c = *it;
+      if (!odd[c]) continue;
+      if (parent[c] < 0) {  // an odd component: impossible by parity
+        trouble.push_back(centroid(mesh, c));
+        ok = false;
+        continue;
+      }
+      const int k = parent_edge[c];
+      const auto [p, pk] = link[c][k];
+      split[c][k] ^= 1;
+      split[p][pk] ^= 1;
+      odd[p] ^= 1;
+    }
+    closures += static_cast<std::int64_t>(unmatched.size() / 2);
   }
   if (!ok) return false;
 
@@ -192,7 +248,8 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     for (int k = 0; k < size_of(cells[c]); ++k) m += split[c][k];
     return m;
   };
-  for (int round = 0; round < 8; ++round) {
+  constexpr int kRounds = 16;
+  for (int round = 0; round < kRounds; ++round) {
     bool conflict = false;
     for (std::int64_t t = 0; t < n; ++t) {
       if (removed[t] || size_of(cells[t]) != 3 || splits_of(t) != 1) continue;
@@ -207,24 +264,60 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
         merge(t, k, d);  // their other edges are not split: the quad has no split edge
         continue;
       }
-      const auto to_d = shortest_path(t, k, [&](std::int64_t c, std::int64_t) { return c == d; });
-      if (to_d < 0) {
+      // A cycle through edge (t, d), or one through the other two edges of d (or of t),
+      // which then has three split edges (three quads). Crossing no triangle first: that
+      // can make a new facing pair, and the rounds would not converge.
+      const auto is_d = [&](std::int64_t c, std::int64_t) { return c == d; };
+      // Out of triangle c by one of its edges other than `e`, back in by the third.
+      const auto cycle_through = [&](std::int64_t c, int e, bool quads_only) -> std::int64_t {
+        const int e1 = (e + 1) % 3, e2 = (e + 2) % 3;
+        return shortest_path(
+            c, e, [&](std::int64_t x, std::int64_t st) { return x == c && st % 4 == e2; }, true,
+            quads_only, e1);
+      };
+      bool done = false;
+      // Odd rounds from the third on try the three-split cycles first: conflicts that recreate
+      // each other by cycles through their shared edges is broken that way.
+      auto try_to_d = [&](bool quads_only) {
+        const auto to_d = shortest_path(t, k, is_d, false, quads_only);
+        if (to_d < 0) return false;
+        split[t][k] ^= 1;
+        split[d][dk] ^= 1;
+        toggle_path(t, to_d);
+        return true;
+      };
+      auto try_around = [&](bool quads_only) {
+        for (const auto& [c, e] : {std::pair{d, dk}, std::pair{t, k}})
+          if (const auto around = cycle_through(c, e, quads_only); around >= 0) {
+            toggle_path(c, around);
+            return true;
+          }
+        return false;
+      };
+      for (const bool quads_only : {true, false}) {
+        done = round < 2 || round % 2 == 0 ? try_to_d(quads_only) || try_around(quads_only)
+                                           : try_around(quads_only) || try_to_d(quads_only);
+        if (done) break;
+      }
+      if (!done) {
         trouble.push_back(centroid(mesh, t));
         trouble.push_back(centroid(mesh, d));
         ok = false;
-        continue;
       }
-      split[t][k] ^= 1;
-      split[d][dk] ^= 1;
-      toggle_path(t, to_d);
     }
     if (!ok) return false;
     if (!conflict) break;
-    if (round == 7) {
+    if (round == kRounds - 1) {
+      // Still facing pairs: those are the trouble spots (not every one-split triangle).
       ok = false;
-      for (std::int64_t t = 0; t < n; ++t)
-        if (!removed[t] && size_of(cells[t]) == 3 && splits_of(t) == 1)
+      for (std::int64_t t = 0; t < n; ++t) {
+        if (removed[t] || size_of(cells[t]) != 3 || splits_of(t) != 1) continue;
+        int k = 0;
+        while (!split[t][k]) ++k;
+        const auto d = link[t][k].cell;
+        if (d >= 0 && size_of(cells[d]) == 3 && splits_of(d) == 1)
           trouble.push_back(centroid(mesh, t));
+      }
     }
   }
   if (!ok) return false;

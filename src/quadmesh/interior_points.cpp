@@ -103,6 +103,73 @@ bool PointGrid::any_within(Point q, double r) const {
   return false;
 }
 
+SizeField::SizeField(const Region& boundary, double h) : h_(h) {
+  std::vector<std::pair<Point, double>> fine;
+  for (std::int64_t r = 0; r < boundary.n_rings(); ++r) {
+    const auto b = boundary.ring_start[r], e = boundary.ring_start[r + 1];
+    for (auto i = b; i < e; ++i) {
+      const Point p = boundary.points[i];
+      const double l = 0.5 * (distance(boundary.points[i == b ? e - 1 : i - 1], p) +
+                              distance(p, boundary.points[boundary.next_in_ring(r, i)]));
+      if (l < 0.5 * h) fine.emplace_back(p, l);
+    }
+  }
+  if (fine.empty()) return;
+  l_min_ = INFINITY;
+  for (const auto& [p, l] : fine) box_.add(p), l_min_ = std::min(l_min_, l);
+  cell_ = 0.25 * h;
+  // Never more cells than about four per fine vertex.
+  const double area = std::max(box_.width(), cell_) * std::max(box_.height(), cell_);
+  const double max_cells = 4.0 * static_cast<double>(std::max<std::size_t>(fine.size(), 1024));
+  if (area / (cell_ * cell_) > max_cells) cell_ = std::sqrt(area / max_cells);
+  nx_ = static_cast<std::int64_t>(std::floor(box_.width() / cell_)) + 1;
+  ny_ = static_cast<std::int64_t>(std::floor(box_.height() / cell_)) + 1;
+  auto cell_of = [&](Point p) {
+    const auto ix =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((p.x - box_.xmin) / cell_), 0, nx_ - 1);
+    const auto iy =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y - box_.ymin) / cell_), 0, ny_ - 1);
+    return iy * nx_ + ix;
+  };
+  start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
+  for (const auto& f : fine) ++start_[cell_of(f.first) + 1];
+  for (std::int64_t c = 0; c < nx_ * ny_; ++c) start_[c + 1] += start_[c];
+  fine_.resize(fine.size());
+  auto fill = start_;
+  for (const auto& f : fine) fine_[fill[cell_of(f.first)]++] = f;
+}
+
+double SizeField::operator()(Point p) const {
+  if (fine_.empty()) return h_;
+  // Rings of cells around p's (clamped) cell; a vertex in ring k is at least (k - 1) cells
+  // away, so the search stops when that alone cannot beat the best size found.
+  const double fx = (p.x - box_.xmin) / cell_, fy = (p.y - box_.ymin) / cell_;
+  // Distance from p to the grid's box, in cells: no vertex is nearer.
+  const double outside = std::hypot(std::max({-fx, fx - static_cast<double>(nx_), 0.0}),
+                                    std::max({-fy, fy - static_cast<double>(ny_), 0.0}));
+  if (l_min_ + growth_ * outside * cell_ >= h_) return h_;
+  const auto cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fx)), 0, nx_ - 1);
+  const auto cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fy)), 0, ny_ - 1);
+  double best = h_;
+  for (std::int64_t k = 0;; ++k) {
+    if (l_min_ + growth_ * cell_ * std::max(static_cast<double>(k) - 1.0, outside) >= best) break;
+    if (cx - k < 0 && cy - k < 0 && cx + k >= nx_ && cy + k >= ny_) break;
+    for (auto iy = cy - k; iy <= cy + k; ++iy) {
+      if (iy < 0 || iy >= ny_) continue;
+      const bool edge_row = iy == cy - k || iy == cy + k;
+      for (auto ix = cx - k; ix <= cx + k; ix += (edge_row || k == 0) ? 1 : 2 * k) {
+        if (ix < 0 || ix >= nx_) continue;
+        const auto c = iy * nx_ + ix;
+        for (auto i = start_[c]; i < start_[c + 1]; ++i) {
+          const auto& [v, l] = fine_[i];
+          best = std::min(best, l + growth_ * distance(p, v));
+        }
+      }
+    }
+  }
+  return best;
+}
+
 namespace {
 
 /// The dominant boundary direction modulo 90°, weighted by length: the lattice is laid
@@ -173,7 +240,9 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
 }  // namespace
 
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
-                                         const BoundaryIndex& index) {
+                                         const BoundaryIndex& index, const SizeField& size) {
+  // Rows and lattice only where the size field is h; the graded zone is refined later.
+  auto coarse = [&](Point q) { return size.uniform() || size(q) >= h; };
   const double spacing = 0.7 * h;  // no two points closer than this
   const Box bounds = region_bounds(boundary);
   const auto expected =
@@ -186,6 +255,17 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   for (const Point& p : boundary.points) near_boundary.insert(p);
   std::vector<Point> interior;
   std::vector<Candidate> candidates;
+  // Whether q lies in the domain's wedge at boundary point i of ring r (the crossing test
+  // skips i's own segments, so a point outside that wedge would pass it).
+  auto into_domain = [&](std::int64_t r, std::int64_t i, Point q) {
+    const auto s = boundary.ring_start[r], e = boundary.ring_start[r + 1];
+    const Point p = boundary.points[i];
+    const Point d1 = p - boundary.points[i == s ? e - 1 : i - 1];
+    const Point d2 = boundary.points[boundary.next_in_ring(r, i)] - p;
+    const Point v = q - p;
+    const bool left1 = cross(d1, v) > 0, left2 = cross(d2, v) > 0;
+    return cross(d1, d2) >= 0 ? left1 && left2 : left1 || left2;
+  };
 
   for (int k = 1; k <= rows; ++k) {
     std::int64_t accepted = 0;
@@ -194,7 +274,9 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
       row_candidates(boundary, r, k, h, candidates);
       for (const auto& c : candidates) {
         if (placed.any_within(c.q, spacing)) continue;      // collision with another front
+        if (!coarse(c.q)) continue;                         // the graded zone
         if (!index.clear_of(c.q, (k - 0.4) * h)) continue;  // too near the boundary
+        if (!into_domain(r, c.origin, c.q)) continue;       // leaves its origin outward
         if (index.crosses(boundary.points[c.origin], c.q, c.origin)) continue;  // left the domain
         placed.insert(c.q);
         interior.push_back(c.q);
@@ -237,6 +319,7 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
       for (auto i = i0; u0 + i * h < xs[t + 1]; ++i) {
         const Point q = from_frame({u0 + i * h, v});
         if (placed.any_within(q, 0.75 * h)) continue;
+        if (!coarse(q)) continue;
         if (near_boundary.any_within(q, 2.0 * h) && !index.clear_of(q, 0.5 * h)) continue;
         placed.insert(q);
         interior.push_back(q);

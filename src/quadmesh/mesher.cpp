@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 
 #include "core/error.hpp"
 #include "core/resources.hpp"
@@ -38,7 +39,8 @@ QuadMesh assemble(const Region& prepared, std::vector<Point> xy,
 /// Centroids of the triangles with a corner within `radius` of one of `spots`: where to
 /// refine after a failed check.
 std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vector<Point>& spots,
-                                  double radius) {
+                                  const detail::SizeField& size) {
+  const double radius = 2.0 * size.h();
   Box box;
   for (const auto& p : spots) box.add(p);
   detail::PointGrid grid(
@@ -49,7 +51,13 @@ std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vec
   for (const auto& v : t.tri) {
     bool near = false;
     for (auto i : v) near = near || grid.any_within(t.xy[i], radius);
-    if (near) out.push_back((1.0 / 3.0) * (t.xy[v[0]] + t.xy[v[1]] + t.xy[v[2]]));
+    if (!near) continue;
+    // Within twice the local size (graded zones refine locally, not by h).
+    const Point c = (1.0 / 3.0) * (t.xy[v[0]] + t.xy[v[1]] + t.xy[v[2]]);
+    const double r = size.uniform() ? radius : 2.0 * size(c);
+    near = false;
+    for (auto i : v) near = near || grid.any_within(t.xy[i], r);
+    if (near) out.push_back(c);
   }
   return out;
 }
@@ -66,9 +74,28 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   const detail::BoundaryIndex index(prepared);
   Stopwatch clock;
   ctx.progress("meshing: points", 0.0);
-  const auto interior = options.force_fallback ? std::vector<Point>{}
-                                               : detail::place_interior_points(
-                                                     prepared, h, options.boundary_rows, index);
+  const detail::SizeField size(prepared, h);
+  // The smallest SJ accepted: 1e-3, or less where the boundary itself has a sharper corner
+  // (a quad at a 0.05° tip cannot do better than sin 0.05°).
+  double sj_floor = 1e-3;
+  for (std::int64_t r = 0; r < prepared.n_rings(); ++r) {
+    const auto b = prepared.ring_start[r], e = prepared.ring_start[r + 1];
+    for (auto i = b; i < e; ++i) {
+      const Point p = prepared.points[i];
+      const Point u = prepared.points[prepared.next_in_ring(r, i)] - p;
+      const Point w = prepared.points[i == b ? e - 1 : i - 1] - p;
+      const double c = cross(u, w) / (norm(u) * norm(w));  // sin of the interior angle
+      if (c > 0 && dot(u, w) > 0) sj_floor = std::min(sj_floor, 0.5 * c);
+    }
+  }
+  sj_floor = std::max(sj_floor, 1e-12);
+  auto interior = options.force_fallback ? std::vector<Point>{}
+                                         : detail::place_interior_points(
+                                               prepared, h, options.boundary_rows, index, size);
+  if (!options.force_fallback) {
+    const auto graded = detail::refine_points(prepared, interior, size, index);
+    interior.insert(interior.end(), graded.begin(), graded.end());
+  }
   stats.interior_points = static_cast<std::int64_t>(interior.size());
   stats.t_points = clock.seconds();
   // Triangulate, pair, close; where the closure or the final check fails, refine the
@@ -106,10 +133,10 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       // The guarantee: no quad with SJ <= 0 leaves the mesher.
       const auto sj = scaled_jacobians(mesh);
       for (std::size_t q = 0; q < sj.size(); ++q)
-        if (!(sj[q] > 1e-3))
+        if (!(sj[q] > sj_floor))
           for (auto v : mesh.quads[q]) trouble.push_back(mesh.coords[v]);
       if (trouble.empty()) break;
-      trouble = triangles_near(triangulation, trouble, 2.0 * h);
+      trouble = triangles_near(triangulation, trouble, size);
     }
     if (attempt == kMaxRefinements)
       throw InternalError(fmt::format("mesher: {} could not be closed after {} refinements",

@@ -51,9 +51,39 @@ class PointGrid {
   std::vector<Point> points_;
 };
 
-/// Step 2: interior points (rows of the front, then the lattice core).
+/// The local target size, graded from the boundary spacing: s(p) = min(h, min_v (l_v +
+/// g |p - v|)) over the boundary vertices v whose local spacing l_v (the mean of their two
+/// segments) is below h/2, with growth g = 0.5 (rows of spacing s, s 1.5, s 1.5^2 ... toward
+/// h). Uniform (h everywhere) when the boundary has no such vertex.
+class SizeField {
+ public:
+  SizeField(const Region& boundary, double h);
+  double operator()(Point p) const;
+  bool uniform() const { return fine_.empty(); }
+  double h() const { return h_; }
+
+ private:
+  double h_;
+  double growth_ = 0.5;
+  double l_min_ = 0;
+  Box box_;
+  double cell_ = 1;
+  std::int64_t nx_ = 0, ny_ = 0;
+  std::vector<std::int64_t> start_;             // CSR over cells
+  std::vector<std::pair<Point, double>> fine_;  // (vertex, spacing), grouped by cell
+};
+
+/// Step 2: interior points (rows of the front, then the lattice core), only where the size
+/// field is h; then, where it is finer, graded points (refine_points).
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
-                                         const BoundaryIndex& index);
+                                         const BoundaryIndex& index, const SizeField& size);
+
+/// Graded points where the size field is below h: Delaunay refinement of the constrained
+/// triangulation of the boundary and `points` (circumcentres, else centroids, of triangles
+/// whose circumradius exceeds 0.75 s), never on or near a boundary segment and never
+/// closer than about s/2 to another point, so that it terminates. Returns the points added.
+std::vector<Point> refine_points(const Region& boundary, const std::vector<Point>& points,
+                                 const SizeField& size, const BoundaryIndex& index);
 
 /// A triangulation of the domain: boundary points first (region point i is vertex i), then
 /// the interior points. nbr[t][i] is the triangle across edge (v[i], v[i+1]) or -1 on the

@@ -5,6 +5,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <deque>
 
 #include "core/error.hpp"
@@ -99,6 +100,98 @@ Triangulation triangulate(const Region& boundary, const std::vector<Point>& inte
     }
   }
   return out;
+}
+
+std::vector<Point> refine_points(const Region& boundary, const std::vector<Point>& points,
+                                 const SizeField& size, const BoundaryIndex& index) {
+  std::vector<Point> added;
+  if (size.uniform()) return added;
+  const double h = size.h();
+  Cdt cdt;
+  {
+    std::vector<Kernel::Point_2> all;
+    all.reserve(boundary.points.size() + points.size());
+    for (const Point& p : boundary.points) all.emplace_back(p.x, p.y);
+    for (const Point& p : points) all.emplace_back(p.x, p.y);
+    std::vector<std::pair<Kernel::Point_2, std::int64_t>> input;
+    input.reserve(all.size());
+    for (std::size_t i = 0; i < all.size(); ++i)
+      input.emplace_back(all[i], static_cast<std::int64_t>(i));
+    cdt.insert(input.begin(), input.end());
+    std::vector<Cdt::Vertex_handle> handle(all.size());
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+      handle[v->info()] = v;
+    for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+      for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
+        if (handle[i] != Cdt::Vertex_handle() &&
+            handle[boundary.next_in_ring(r, i)] != Cdt::Vertex_handle())
+          cdt.insert_constraint(handle[i], handle[boundary.next_in_ring(r, i)]);
+  }
+  // From here a vertex's info is the round in which its faces are to be looked at (again):
+  // 0 for every vertex, r + 1 for the points added in round r and the corners of triangles
+  // whose candidate lost to a nearby one (only faces with such a corner can change).
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = 0;
+  const Box bounds = region_bounds(boundary);
+  // Every point, against which a candidate is checked: a circumcircle may reach across a
+  // narrow feature of the boundary, where the Delaunay property says nothing.
+  PointGrid all_points(bounds, 0.25 * h,
+                       static_cast<std::int64_t>(boundary.points.size() + 2 * points.size()));
+  for (const Point& p : boundary.points) all_points.insert(p);
+  for (const Point& p : points) all_points.insert(p);
+  constexpr int kMaxRounds = 200;
+  std::vector<Point> round_points;
+  std::vector<Cdt::Vertex_handle> deferred;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
+    mark_nesting(cdt);
+    // Candidates of this round, kept apart from each other by the local size.
+    PointGrid taken(bounds, 0.25 * h, static_cast<std::int64_t>(cdt.number_of_faces() / 8 + 16));
+    round_points.clear();
+    deferred.clear();
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (f->info().nesting % 2 != 1) continue;
+      if (f->vertex(0)->info() != round && f->vertex(1)->info() != round &&
+          f->vertex(2)->info() != round)
+        continue;
+      const auto &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+      const Point pa{a.x(), a.y()}, pb{b.x(), b.y()}, pc{c.x(), c.y()};
+      const auto cc = CGAL::circumcenter(a, b, c);
+      const Point q{cc.x(), cc.y()};
+      const double radius = distance(q, pa);
+      const double s = size(q);
+      if (!(radius > 0.75 * s) || s >= h) continue;
+      // The circumcentre when it lies in the domain clear of the boundary, else the centroid
+      // when it is far enough from the triangle's corners.
+      Point x = q;
+      bool ok = std::isfinite(q.x) && std::isfinite(q.y);
+      if (ok) {
+        const auto located = cdt.locate(cc, f);
+        ok = !cdt.is_infinite(located) && located->info().nesting % 2 == 1 &&
+             index.clear_of(q, 0.35 * s);
+      }
+      if (!ok) {
+        x = (1.0 / 3.0) * (pa + pb + pc);
+        const double sx = size(x);
+        ok = std::min({distance(x, pa), distance(x, pb), distance(x, pc)}) > 0.45 * sx &&
+             index.clear_of(x, 0.3 * sx);
+      }
+      if (!ok) continue;
+      const double sx = size(x);
+      if (all_points.any_within(x, 0.45 * sx)) continue;
+      if (taken.any_within(x, 0.5 * sx)) {
+        for (int i = 0; i < 3; ++i) deferred.push_back(f->vertex(i));
+        continue;
+      }
+      taken.insert(x);
+      round_points.push_back(x);
+    }
+    if (round_points.empty()) break;
+    for (auto v : deferred) v->info() = round + 1;
+    for (const Point& p : round_points) all_points.insert(p);
+    for (const Point& p : round_points) cdt.insert(Kernel::Point_2(p.x, p.y))->info() = round + 1;
+    added.insert(added.end(), round_points.begin(), round_points.end());
+  }
+  return added;
 }
 
 }  // namespace paraquad::detail

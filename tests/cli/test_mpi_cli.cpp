@@ -1,6 +1,9 @@
 // paraquad mesh under mpirun (Open MPI): the same bytes as one process, for 1, 2 and 3
 // processes (--oversubscribe: this machine may have fewer cores), the report's ranks and
 // per-rank times, and a bad input refused once with exit 2.
+// GCC 12 warns falsely on chains of std::string operator+ (GCC bug 105329).
+#pragma GCC diagnostic ignored "-Wrestrict"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

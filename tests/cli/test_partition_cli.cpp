@@ -1,6 +1,9 @@
 // paraquad partition: the report's figures against the independent checker
 // (tests/tools/check.py partition) on the parts GeoJSON, for the direct CVT and for cvt-gp;
 // the CVT block of the report; usage errors.
+// GCC 12 warns falsely on chains of std::string operator+ (GCC bug 105329).
+#pragma GCC diagnostic ignored "-Wrestrict"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -125,6 +128,16 @@ TEST(PartitionCli, MaddAgreesWithTheCheckerAndIsConnected) {
   EXPECT_EQ(rep["partition"]["k"], 16);
   EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
   EXPECT_LT(rep["partition"]["R_W"].get<double>(), 1.35);
+}
+
+TEST(PartitionCli, ExactOnTwoHundredCellsOrFewerAgreesWithTheChecker) {
+  TempDir dir;
+  const auto rep = partition_agrees_with_checker(dir, "builtin:key", "-k 2 --cells 80 --method exact");
+  EXPECT_EQ(rep["partition"]["k"], 2);
+  EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
+  const auto big = run(kBinary + " partition builtin:key -k 2 --cells 400 --method exact");
+  EXPECT_EQ(big.status, 2);
+  EXPECT_NE(big.err.find("at most 200"), std::string::npos) << big.err;
 }
 
 TEST(PartitionCli, AngleTermLowersTheAngleDeviation) {

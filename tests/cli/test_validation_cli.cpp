@@ -150,7 +150,7 @@ TEST(UsageCli, HelpAndVersionExitZero) {
   EXPECT_NE(v.out.find("paraquad"), std::string::npos);
   // Methods of later stages are refused, not stubbed.
   EXPECT_EQ(run(kBinary + " partition builtin:key --method nonsense").status, 2);
-  EXPECT_EQ(run(kBinary + " mesh builtin:key:200 --method exact").status, 2);
+  EXPECT_EQ(run(kBinary + " mesh builtin:key:200 --method exact").status, 2);  // 4000 cells
 }
 
 }  // namespace

@@ -36,6 +36,7 @@
 
 #include "core/context.hpp"
 #include "core/error.hpp"
+#include "poly_reader.hpp"
 #include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/builtin.hpp"
@@ -607,7 +608,8 @@ TEST(MesherRandom, StarPolygonsWithHoles) {
   for (const auto& [kind, seeds] : failures_by_kind)
     if (kind.find("could not be closed after") != std::string::npos)
       refused += static_cast<int>(seeds.size());
-  const int kMaxRefusals = n_cases * 16 / 100;
+  // 58 of 400 before the size field and the closure fixes (issue 3), 5 after.
+  const int kMaxRefusals = (n_cases * 5 + 399) / 400;
   EXPECT_EQ(passed + refused, n_cases)
       << n_cases - passed - refused << " random cases gave an invalid mesh or another error";
   EXPECT_LE(refused, kMaxRefusals) << "refusals rose above the ceiling";
@@ -1055,6 +1057,99 @@ TEST(MesherRegression, ForcedFallbackSquareHasNoPartner) {
   if (out.ok()) {
     EXPECT_GT(out.stats.fallback_fronts, 0);
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// Real coastlines (issue 3: "the mesher refuses real coastlines").
+
+/// Meshes a prepared region as given (mesh_prepared_region, as the parallel pipeline does)
+/// and checks every property; returns the outcome.
+Outcome expect_valid_as_given(const Region& prepared, const MeshOptions& options) {
+  Outcome o;
+  o.prepared = prepared;
+  o.failures = check_prepared(prepared);
+  try {
+    o.mesh = mesh_prepared_region(prepared, options, Context{}, o.stats);
+    for (auto& f : check_mesh(o.mesh, prepared)) o.failures.push_back(std::move(f));
+  } catch (const std::exception& e) {
+    o.failures.push_back(std::string("exception: ") + e.what());
+  }
+  EXPECT_TRUE(o.failures.empty()) << prepared.source << ":" << joined(o.failures);
+  return o;
+}
+
+/// Gulf of Mexico subregions as the pipeline (cvt-gp, k = 64) hands them to the mesher:
+/// coastline sampled at about 150 m, h = 2 km, kept exactly as given. They were refused
+/// ("could not be closed after 8 refinements"): slivers between the fine coast and the
+/// coarse interior, a row point placed outside the domain (a gap-filling point whose origin
+/// wedge faces away), closure rounds oscillating on facing one-split triangles.
+TEST(MesherRegression, GulfSubregionsMeshAsGiven) {
+  for (const char* name : {"gulf64_part9.rings", "gulf64_part3.rings"}) {
+    SCOPED_TRACE(name);
+    Region region = testing::read_rings_file(std::string(PARAQUAD_TEST_DIR) + "/data/" + name);
+    validate_region(region, Context{});
+    MeshOptions options;
+    options.size = 2000;
+    const auto o = expect_valid_as_given(region, options);
+    if (o.failures.empty()) {
+      const auto q = assess_quality(o.mesh, &region);
+      std::cout << name << ": " << o.mesh.n_quads() << " quads, SJ mean " << q.sj_mean << " min "
+                << q.sj_min << ", " << o.stats.refinements << " refinements\n";
+    }
+  }
+}
+
+/// A wiggly closed coastline (a circle of radius 40 h with a 2 % wiggle every few vertices,
+/// 2 000 vertices: spacing about h / 8) and a few tiny islands, meshed as given: the size
+/// field grades from the boundary spacing up to h.
+Shape wiggly_coast() {
+  Shape s{"wiggly-coast", {}};
+  std::vector<Point> outer;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * i / n;
+    const double r = 40.0 * (1.0 + 0.02 * std::sin(37.0 * a) + 0.01 * std::sin(301.0 * a));
+    outer.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  s.rings.push_back({outer, false, 0});
+  for (int k = 0; k < 4; ++k) {
+    auto c = circle({-20.0 + 12.0 * k, 5.0}, 0.1 + 0.3 * k, 10 + 2 * k);
+    std::reverse(c.begin(), c.end());
+    s.rings.push_back({c, true, 0});
+  }
+  return s;
+}
+
+TEST(MesherRegression, FineCoastMeshesAsGiven) {
+  const Region region = validated(wiggly_coast());
+  MeshOptions options;
+  options.size = 1.0;
+  const auto o = expect_valid_as_given(region, options);
+  EXPECT_EQ(o.stats.refinements, 0);
+}
+
+TEST(MesherPrepare, WigglyCoastIsResampledNearH) {
+  // Every wiggle turns by more than 20°, but features closer than h/2 are not kept: the
+  // prepared ring has about perimeter / h points, and the tiny islands keep 6 (or fewer
+  // if they had fewer).
+  const Region region = validated(wiggly_coast());
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(2.0), stats);
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  const double perimeter = region_perimeter(region) - [&] {
+    double islands = 0;
+    for (std::int64_t r = 1; r < region.n_rings(); ++r)
+      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
+        islands += distance(region.points[i], region.points[region.next_in_ring(r, i)]);
+    return islands;
+  }();
+  EXPECT_LT(prepared.ring_size(0), 2.0 * perimeter / 2.0);
+  EXPECT_GT(prepared.ring_size(0), 0.5 * perimeter / 2.0);
+  for (std::int64_t r = 1; r < prepared.n_rings(); ++r) {
+    EXPECT_GE(prepared.ring_size(r), 6) << "island " << r;
+    EXPECT_LE(prepared.ring_size(r), 7) << "island " << r;  // 6, or 7 after the parity split
+  }
+  expect_valid(wiggly_coast(), with_size(2.0));
 }
 
 }  // namespace

@@ -1,0 +1,63 @@
+// mesher_probe FILE.poly|FILE.rings SIZE [prepared]: meshes a Triangle .poly (or test .rings)
+// region with the quad mesher and prints time, quads and SJ figures. With "prepared" the boundary
+// is meshed as given (mesh_prepared_region, as the parallel pipeline does), otherwise it goes
+// through prepare_boundary first (paraquad mesh --method none). A development tool, not a test.
+#include <chrono>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <vector>
+
+#include "core/context.hpp"
+#include "core/error.hpp"
+#include "poly_reader.hpp"
+#include "quadmesh/mesher.hpp"
+#include "quadmesh/quality.hpp"
+#include "region/builtin.hpp"
+#include "region/validate.hpp"
+
+int main(int argc, char** argv) {
+  using namespace paraquad;
+  if (argc < 3) {
+    std::cerr << "usage: mesher_probe FILE.poly SIZE [prepared]\n";
+    return 2;
+  }
+  try {
+    const std::string file = argv[1];
+    Region region = file.rfind("builtin:", 0) == 0 ? make_builtin(file)
+                    : file.size() > 6 && file.substr(file.size() - 6) == ".rings"
+                        ? testing::read_rings_file(file)
+                        : testing::read_poly_file(file);
+    validate_region(region, Context{});
+    MeshOptions options;
+    options.size = std::atof(argv[2]);
+    const bool as_given = argc > 3 && std::string(argv[3]) == "prepared";
+    const auto t0 = std::chrono::steady_clock::now();
+    MeshStats stats;
+    const Region prepared = as_given ? region : prepare_boundary(region, options, stats);
+    const auto t1 = std::chrono::steady_clock::now();
+    const QuadMesh mesh = mesh_prepared_region(prepared, options, Context{}, stats);
+    const auto t2 = std::chrono::steady_clock::now();
+    const auto q = assess_quality(mesh, &prepared, 1e-6);
+    std::cout << argv[1] << ": input " << region.n_points() << " points, prepared "
+              << prepared.n_points() << "; prepare "
+              << std::chrono::duration<double>(t1 - t0).count() << " s, mesh "
+              << std::chrono::duration<double>(t2 - t1).count() << " s; " << mesh.n_quads()
+              << " quads, SJ mean " << q.sj_mean << " min " << q.sj_min << ", singular "
+              << q.singularities << ", valid " << q.valid << ", refinements " << stats.refinements
+              << ", leftovers " << stats.leftover_triangles << ", interior points "
+              << stats.interior_points << "\n";
+    for (const auto& p : q.problems) std::cout << "  problem: " << p << "\n";
+    std::vector<int> used(mesh.coords.size(), 0);
+    for (const auto& quad : mesh.quads)
+      for (auto v : quad) used[v] = 1;
+    for (std::size_t v = 0; v < used.size(); ++v)
+      if (!used[v])
+        std::cout << std::setprecision(17) << "  unused vertex " << v << " (" << mesh.coords[v].x
+                  << ", " << mesh.coords[v].y << ")\n";
+    return q.valid ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cout << argv[1] << ": " << e.what() << "\n";
+    return 1;
+  }
+}
