@@ -19,9 +19,9 @@ build: configure
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)
 
-# The main job on the built-in key model: the region described and drawn, then meshed
-# into quads by one advancing front (--method none, the sequential algorithm). The
-# parallel pipeline replaces the second step when it lands (issue 6).
+# The main job on the built-in key model: the region described and drawn, then meshed by
+# the full pipeline (L_p-CVT, cvt-gp partition into 16 parts, parallel meshing, merge,
+# relaxation), and the mesh checked against the region.
 demo: build
 	@mkdir -p out
 	$(BUILD)/paraquad info builtin:key -o out/key.geojson --picture out/key-region.png
