@@ -93,7 +93,8 @@ int run_mesh(const Options& options, Session& session) {
     if (ranks.empty())
       per_rank.push_back({{"rank", 0}, {"parts", r.per_part.size()}, {"mesh_s", r.seconds_mesh}});
     pipeline_block["per_rank"] = per_rank;
-    if (r.partition.cvt) pipeline_block["cvt"] = cvt_json(*r.partition.cvt, r.partition.tessellation.n_cells());
+    if (r.partition.cvt)
+      pipeline_block["cvt"] = cvt_json(*r.partition.cvt, r.partition.tessellation.n_cells());
   }
 
   clock = Stopwatch();

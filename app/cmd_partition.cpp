@@ -15,20 +15,17 @@ namespace paraquad::cli {
 namespace {
 
 // JSON has no infinity: an empty part's R_W is reported as null.
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 }  // namespace
 
 nlohmann::json partition_json(const PartitionFigures& f) {
-  return {{"k", f.areas.size()},
-          {"R_W", finite_or_null(f.R_W)},
-          {"R_C", f.R_C},
-          {"L_S", f.L_S},
-          {"delta_theta", f.delta_theta},
-          {"delta_theta_std", f.delta_theta_std},
-          {"N_C", f.N_C},
-          {"connected", f.connected},
-          {"areas", f.areas}};
+  return {
+      {"k", f.areas.size()}, {"R_W", finite_or_null(f.R_W)}, {"R_C", f.R_C},
+      {"L_S", f.L_S},        {"delta_theta", f.delta_theta}, {"delta_theta_std", f.delta_theta_std},
+      {"N_C", f.N_C},        {"connected", f.connected},     {"areas", f.areas}};
 }
 
 nlohmann::json cvt_json(const CvtResult& c, std::int64_t pieces) {
@@ -71,11 +68,10 @@ int run_partition(const Options& options, Session& session) {
     if (!options.output.empty())
       write_parts_geojson(rp.tessellation, rp.partition, polygons, region.crs, options.output);
     if (!options.picture.empty()) {
-      PictureOptions picture{
-          options.picture_size,
-          fmt::format("{} — {}, k = {}, R_W {:.3f}, R_C {:.4g}, δθ {:.3f}", region.source,
-                      options.method, rp.partition.k, rp.figures.R_W, rp.figures.R_C,
-                      rp.figures.delta_theta)};
+      PictureOptions picture{options.picture_size,
+                             fmt::format("{} — {}, k = {}, R_W {:.3f}, R_C {:.4g}, δθ {:.3f}",
+                                         region.source, options.method, rp.partition.k,
+                                         rp.figures.R_W, rp.figures.R_C, rp.figures.delta_theta)};
       draw_partition(rp.tessellation, rp.partition, polygons, options.picture, picture);
     }
   }
@@ -105,11 +101,14 @@ int run_partition(const Options& options, Session& session) {
   fmt::print("{}\n", region.source);
   fmt::print("  method / parts       {} / {}\n", options.method, rp.partition.k);
   if (rp.cvt)
-    fmt::print("  CVT                  {} cells, {} iterations, energy {:.4g} → {:.4g}, squareness {:.3f}\n",
-               rp.cvt->sites.size(), rp.cvt->iterations, rp.cvt->energy_initial,
-               rp.cvt->energy_final, rp.cvt->squareness);
+    fmt::print(
+        "  CVT                  {} cells, {} iterations, energy {:.4g} → {:.4g}, squareness "
+        "{:.3f}\n",
+        rp.cvt->sites.size(), rp.cvt->iterations, rp.cvt->energy_initial, rp.cvt->energy_final,
+        rp.cvt->squareness);
   fmt::print("  R_W / R_C / L_S      {:.4f} / {:.6g} / {:.6g}\n", f.R_W, f.R_C, f.L_S);
-  fmt::print("  δθ mean / std (N_C)  {:.4f} / {:.4f} ({})\n", f.delta_theta, f.delta_theta_std, f.N_C);
+  fmt::print("  δθ mean / std (N_C)  {:.4f} / {:.4f} ({})\n", f.delta_theta, f.delta_theta_std,
+             f.N_C);
   fmt::print("  connected            {}\n", f.connected ? "yes" : "no");
   fmt::print("  time                 {:.3f} s CVT, {:.3f} s partition, {:.3f} s total\n",
              rp.seconds_cvt, rp.seconds_partition, timing["total"].get<double>());

@@ -64,9 +64,9 @@ int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
       // Only a partitioned mesh job needs the other processes.
       if (!(mesh->parsed() && options.method != "none")) return 0;
     }
-    session.ctx.threads =
-        options.threads > 0 ? options.threads
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    session.ctx.threads = options.threads > 0
+                              ? options.threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     session.ctx.seed = options.seed;
     if (partition->parsed()) return cli::run_partition(options, session);
     if (info->parsed()) return cli::run_info(options, session);

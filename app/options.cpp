@@ -70,8 +70,8 @@ const std::vector<OptionSpec>& option_table() {
                     "takes none (the "
                     "whole region meshed by one front, the sequential algorithm).",
                     "cvt-gp", {"mesh", "partition"}, "method"));
-    t.push_back(row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition", "mesh"},
-                    "k"));
+    t.push_back(
+        row(&Options::k, "-k,--parts", "K", "Number of parts.", "16", {"partition", "mesh"}, "k"));
     t.push_back(row(&Options::cells, "--cells", "N",
                     "CVT cells for cvt-gp (the dual graph's nodes).", "4000", {"partition", "mesh"},
                     "cells"));
@@ -116,8 +116,8 @@ const std::vector<OptionSpec>& option_table() {
                     "same area).",
                     "", {"quality"}, "region"));
     t.push_back(row(&Options::layer, "--layer", "NAME",
-                    "The OGR layer to read (default: the first).", "", {"info", "quality", "mesh", "partition"},
-                    "layer"));
+                    "The OGR layer to read (default: the first).", "",
+                    {"info", "quality", "mesh", "partition"}, "layer"));
     t.push_back(row(&Options::crs, "--crs", "CRS",
                     "Project the input to this CRS (e.g. EPSG:32615) instead of the automatic "
                     "local equal-area one used for lon/lat input.",
@@ -128,7 +128,8 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::picture, "--picture", "FILE", "Draw a picture: .png, .svg or .pdf.",
                     "", {"info", "quality", "mesh", "partition"}));
     t.push_back(row(&Options::picture_size, "--picture-size", "PX",
-                    "Long side of the picture in pixels.", "1600", {"info", "quality", "mesh", "partition"}));
+                    "Long side of the picture in pixels.", "1600",
+                    {"info", "quality", "mesh", "partition"}));
     return t;
   }();
   return table;

@@ -19,9 +19,10 @@ const Region& region_named(const std::string& name) {
   static std::map<std::string, Region> cache;
   auto it = cache.find(name);
   if (it == cache.end()) {
-    Region r = name == "gulf" ? read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz",
-                                            {}, Context{})
-                              : make_builtin("builtin:" + name);
+    Region r =
+        name == "gulf"
+            ? read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, Context{})
+            : make_builtin("builtin:" + name);
     validate_region(r, Context{});
     it = cache.emplace(name, std::move(r)).first;
   }
@@ -37,11 +38,14 @@ void BM_ClipAndEnergy(benchmark::State& state, const char* name) {
   Context ctx;
   ctx.threads = threads;
   std::vector<Point> g;
-  for (auto _ : state) benchmark::DoNotOptimize(cvt_detail::lp_cvt_energy(clipper, sites, 8, ctx, &g));
-  state.counters["cells/s"] = benchmark::Counter(double(n) * state.iterations(), benchmark::Counter::kIsRate);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(cvt_detail::lp_cvt_energy(clipper, sites, 8, ctx, &g));
+  state.counters["cells/s"] =
+      benchmark::Counter(double(n) * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["segments"] = double(region.n_points());
 }
-#define CLIP_ARGS ->Args({4000, 1})->Args({40000, 1})->Args({40000, 2})->Unit(benchmark::kMillisecond)
+#define CLIP_ARGS \
+  ->Args({4000, 1})->Args({40000, 1})->Args({40000, 2})->Unit(benchmark::kMillisecond)
 BENCHMARK_CAPTURE(BM_ClipAndEnergy, key, "key") CLIP_ARGS;
 BENCHMARK_CAPTURE(BM_ClipAndEnergy, pipe, "pipe") CLIP_ARGS;
 BENCHMARK_CAPTURE(BM_ClipAndEnergy, gulf, "gulf") CLIP_ARGS;

@@ -3,17 +3,16 @@
 // Loop vertices get global ids from their canonical keys (so neighbouring cells share
 // them); tiny Voronoi edges are collapsed (CvtOptions::collapse_tolerance); every loop of
 // positive area becomes a cell, each hole loop joins the outer loop that contains it.
-#include <algorithm>
+#include "cvt/build_cvt_tessellation.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <map>
 #include <numeric>
-
-#include "cvt/build_cvt_tessellation.hpp"
 
 namespace paraquad::cvt_detail {
 namespace {
@@ -52,7 +51,8 @@ Tessellation build_cvt_tessellation(const RegionClipper& clipper, const std::vec
   tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& range) {
-      for (std::int64_t i = range.begin(); i != range.end(); ++i) cells[i] = clip_cell(clipper, d, i);
+      for (std::int64_t i = range.begin(); i != range.end(); ++i)
+        cells[i] = clip_cell(clipper, d, i);
     });
   });
 
@@ -67,7 +67,8 @@ Tessellation build_cvt_tessellation(const RegionClipper& clipper, const std::vec
     for (std::int64_t l = 0; l < c.n_loops(); ++l) {
       std::vector<std::int64_t> ids;
       for (std::int64_t v = c.loop_start[l]; v < c.loop_start[l + 1]; ++v) {
-        auto [it, fresh] = id_of.emplace(c.vertices[v].key, static_cast<std::int64_t>(position.size()));
+        auto [it, fresh] =
+            id_of.emplace(c.vertices[v].key, static_cast<std::int64_t>(position.size()));
         if (fresh) {
           position.push_back(c.vertices[v].p);
           key_of.push_back(c.vertices[v].key);

@@ -83,8 +83,8 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
 
   // Segments near the cell (the box padded so that a boundary vertex lying on the cell's
   // edge is found whatever the rounding of the circumcentres).
-  const double pad = 1e-9 * (1.0 + box.width() + box.height() + std::fabs(box.xmin) +
-                              std::fabs(box.ymin));
+  const double pad =
+      1e-9 * (1.0 + box.width() + box.height() + std::fabs(box.xmin) + std::fabs(box.ymin));
   Box query{box.xmin - pad, box.ymin - pad, box.xmax + pad, box.ymax + pad};
   thread_local std::vector<std::int64_t> near;
   clipper.segments_near(query, near);
@@ -163,9 +163,8 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
       const Point a = region.points[pc.segment], b = region.points[nb];
       if (pc.exit_plane >= 0) {
         const Point x = at(a, b, pc.t1);
-        const VertexKey key = pc.t1 == 0.0
-                                  ? VertexKey{VertexKey::region_vertex, pc.segment, 0, 0}
-                                  : crossing_key(pc.segment, pc.exit_plane);
+        const VertexKey key = pc.t1 == 0.0 ? VertexKey{VertexKey::region_vertex, pc.segment, 0, 0}
+                                           : crossing_key(pc.segment, pc.exit_plane);
         push_unique(chain.vertices, {x, key});
         chain.exit = position(pc.exit_plane, x);
         break;
@@ -188,8 +187,8 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
       const Piece& pc = pieces[q];
       if (pc.enter_plane >= 0 || pc.exit_plane >= 0) fail("a ring inside the cell leaves it");
       used[q] = 1;
-      out.vertices.push_back({region.points[pc.segment],
-                              {VertexKey::region_vertex, pc.segment, 0, 0}});
+      out.vertices.push_back(
+          {region.points[pc.segment], {VertexKey::region_vertex, pc.segment, 0, 0}});
       q = piece_of(next_segment(pc.segment));
       if (q < 0) fail("a ring inside the cell breaks off");
       if (used[q]) break;
@@ -207,16 +206,14 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
   const std::size_t nc = chains.size();
   std::vector<std::size_t> by_entry(nc);
   for (std::size_t c = 0; c < nc; ++c) by_entry[c] = c;
-  std::sort(by_entry.begin(), by_entry.end(), [&](std::size_t a, std::size_t b) {
-    return chains[a].entry < chains[b].entry;
-  });
+  std::sort(by_entry.begin(), by_entry.end(),
+            [&](std::size_t a, std::size_t b) { return chains[a].entry < chains[b].entry; });
   std::vector<std::size_t> next_chain(nc);
   std::vector<char> taken(nc, 0);
   for (std::size_t c = 0; c < nc; ++c) {
-    auto it = std::upper_bound(by_entry.begin(), by_entry.end(), chains[c].exit,
-                               [&](const PerimeterPosition& x, std::size_t e) {
-                                 return x < chains[e].entry;
-                               });
+    auto it = std::upper_bound(
+        by_entry.begin(), by_entry.end(), chains[c].exit,
+        [&](const PerimeterPosition& x, std::size_t e) { return x < chains[e].entry; });
     const std::size_t n = it == by_entry.end() ? by_entry.front() : *it;
     if (taken[n]) fail("boundary crossings do not alternate along the cell");
     taken[n] = 1;

@@ -37,9 +37,9 @@ struct VertexKey {
 /// The Voronoi diagram of the sites (plus a far frame of fixed sites that bounds every
 /// real cell): Delaunay triangles' circumcentres and, per site, its cell counter-clockwise.
 struct VoronoiDiagram {
-  std::int64_t n_sites = 0;                        ///< real sites: 0 .. n_sites-1
-  std::vector<Point> all_sites;                    ///< real sites, then the frame
-  std::vector<Point> face_center;                  ///< circumcentre of each Delaunay face
+  std::int64_t n_sites = 0;                             ///< real sites: 0 .. n_sites-1
+  std::vector<Point> all_sites;                         ///< real sites, then the frame
+  std::vector<Point> face_center;                       ///< circumcentre of each Delaunay face
   std::vector<std::array<std::int64_t, 3>> face_sites;  ///< its three sites
   /// Cell of site i: faces cell_face[cell_start[i] .. cell_start[i+1]) counter-clockwise;
   /// cell_neighbor[k] is the site across the cell edge from face k to face k+1. A site that
@@ -101,8 +101,8 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& diagra
 /// respect to every site it depends on, appended as (site, ∂F/∂x, ∂F/∂y) to `gradient`
 /// (frame sites omitted) when `gradient` is not null. Also returns the cell's area and
 /// first moments through `area` and `moment` (for Lloyd steps), when not null.
-double cell_lp_energy(const VoronoiDiagram& diagram, const RegionClipper& clipper,
-                      std::int64_t i, const ClippedCell& cell, int p,
+double cell_lp_energy(const VoronoiDiagram& diagram, const RegionClipper& clipper, std::int64_t i,
+                      const ClippedCell& cell, int p,
                       std::vector<std::pair<std::int64_t, Point>>* gradient, double* area,
                       Point* moment);
 

@@ -71,14 +71,22 @@ int progress(void* instance, const lbfgsfloatval_t*, const lbfgsfloatval_t*,
 
 std::string lbfgs_reason(int code) {
   switch (code) {
-    case LBFGS_SUCCESS: return "converged (liblbfgs)";
-    case LBFGS_STOP: return "gradient fell by the requested factor";
-    case LBFGS_ALREADY_MINIMIZED: return "already minimal";
-    case LBFGSERR_MAXIMUMITERATION: return "iteration limit";
-    case LBFGSERR_ROUNDING_ERROR: return "line search: rounding errors";
-    case LBFGSERR_MINIMUMSTEP: return "line search: step below minimum";
-    case LBFGSERR_MAXIMUMLINESEARCH: return "line search: too many evaluations";
-    default: return "line search stopped (liblbfgs code " + std::to_string(code) + ")";
+    case LBFGS_SUCCESS:
+      return "converged (liblbfgs)";
+    case LBFGS_STOP:
+      return "gradient fell by the requested factor";
+    case LBFGS_ALREADY_MINIMIZED:
+      return "already minimal";
+    case LBFGSERR_MAXIMUMITERATION:
+      return "iteration limit";
+    case LBFGSERR_ROUNDING_ERROR:
+      return "line search: rounding errors";
+    case LBFGSERR_MINIMUMSTEP:
+      return "line search: step below minimum";
+    case LBFGSERR_MAXIMUMLINESEARCH:
+      return "line search: too many evaluations";
+    default:
+      return "line search stopped (liblbfgs code " + std::to_string(code) + ")";
   }
 }
 
@@ -100,7 +108,8 @@ CvtResult optimize_cvt(const Region& region, std::vector<Point> sites, const Cvt
   const double energy_unit = std::pow(nz.scale, options.p + 2);
 
   CvtResult result;
-  result.energy_initial = cvt_detail::lp_cvt_energy(clipper, sites, options.p, ctx, nullptr) * energy_unit;
+  result.energy_initial =
+      cvt_detail::lp_cvt_energy(clipper, sites, options.p, ctx, nullptr) * energy_unit;
   // Lloyd steps (the p = 2 optimum moves each site to its cell's centroid).
   for (int it = 0; it < options.lloyd_iterations; ++it) {
     std::vector<double> areas;
@@ -155,8 +164,8 @@ CvtResult optimize_cvt(const Region& region, std::vector<Point> sites, const Cvt
   for (double a : areas) result.empty_cells += a <= 0 ? 1 : 0;
   for (double& e : result.energy_history) e *= energy_unit;
 
-  result.tessellation = cvt_detail::build_cvt_tessellation(
-      clipper, sites, nz.origin, nz.scale, region, options.collapse_tolerance, ctx);
+  result.tessellation = cvt_detail::build_cvt_tessellation(clipper, sites, nz.origin, nz.scale,
+                                                           region, options.collapse_tolerance, ctx);
   result.sites = result.tessellation.sites;
   result.squareness = cvt_squareness(result.tessellation);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

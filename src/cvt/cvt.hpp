@@ -19,12 +19,12 @@
 namespace paraquad {
 
 struct CvtOptions {
-  std::int64_t cells = 4000;   ///< number of sites n
-  int p = 8;                   ///< the energy's exponent (even, 2..32)
-  int iterations = 100;        ///< L-BFGS iterations at most (--cvt-iterations)
-  int lloyd_iterations = 5;    ///< Lloyd (p = 2) steps before L-BFGS
-  double jitter = 0.0;         ///< random offset of the initial grid, in grid spacings (±jitter/2)
-  double gradient_drop = 1e-6; ///< stop when ‖∇F‖ ≤ gradient_drop · ‖∇F‖ at the start of L-BFGS
+  std::int64_t cells = 4000;  ///< number of sites n
+  int p = 8;                  ///< the energy's exponent (even, 2..32)
+  int iterations = 100;       ///< L-BFGS iterations at most (--cvt-iterations)
+  int lloyd_iterations = 5;   ///< Lloyd (p = 2) steps before L-BFGS
+  double jitter = 0.0;        ///< random offset of the initial grid, in grid spacings (±jitter/2)
+  double gradient_drop = 1e-6;  ///< stop when ‖∇F‖ ≤ gradient_drop · ‖∇F‖ at the start of L-BFGS
   /// Voronoi edges shorter than this many cell sizes are collapsed to a point in the output
   /// tessellation: near-square cells meet four at a corner, which a Voronoi diagram
   /// represents as two vertices joined by a tiny edge of arbitrary direction.
@@ -33,17 +33,18 @@ struct CvtOptions {
 
 struct CvtResult {
   Tessellation tessellation;
-  std::vector<Point> sites;          ///< final sites (== tessellation.sites)
-  double energy_initial = 0.0;       ///< F at the initial sites (region units^(p+2))
-  double energy_final = 0.0;         ///< F at the final sites
-  int iterations = 0;                ///< L-BFGS iterations done
-  int evaluations = 0;               ///< energy evaluations (Lloyd steps included)
-  std::vector<double> energy_history;  ///< F after the Lloyd steps, then after each L-BFGS iteration
+  std::vector<Point> sites;     ///< final sites (== tessellation.sites)
+  double energy_initial = 0.0;  ///< F at the initial sites (region units^(p+2))
+  double energy_final = 0.0;    ///< F at the final sites
+  int iterations = 0;           ///< L-BFGS iterations done
+  int evaluations = 0;          ///< energy evaluations (Lloyd steps included)
+  std::vector<double>
+      energy_history;  ///< F after the Lloyd steps, then after each L-BFGS iteration
   double gradient_norm_initial = 0.0;  ///< ‖∇F‖ at the start of L-BFGS (normalised units)
   double gradient_norm_final = 0.0;
-  std::string stop_reason;           ///< why L-BFGS stopped (converged, iteration limit, ...)
-  std::int64_t empty_cells = 0;      ///< sites whose cell misses the region
-  double squareness = 0.0;           ///< cvt_squareness of the tessellation
+  std::string stop_reason;       ///< why L-BFGS stopped (converged, iteration limit, ...)
+  std::int64_t empty_cells = 0;  ///< sites whose cell misses the region
+  double squareness = 0.0;       ///< cvt_squareness of the tessellation
   double seconds = 0.0;
 };
 

@@ -8,13 +8,12 @@
 // (the site moving with C fixed), every loop vertex's motion: Voronoi vertices move with
 // their three sites, bisector–boundary crossings with their two; region vertices are fixed.
 // For p ≠ 2 these boundary terms do not cancel (ALGORITHMS.md).
-#include <algorithm>
-
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <array>
 
 #include "cvt/clipped_voronoi.hpp"
@@ -103,7 +102,8 @@ double cell_lp_energy(const VoronoiDiagram& d, const RegionClipper& clipper, std
       // C on the bisector of (i, j) and on the segment's line n·C = n·a.
       const std::int64_t j = key.b == i ? key.c : key.b;
       const std::int64_t s = key.a;
-      const Point a = region.points[s], b = region.points[region.next_in_ring(clipper.ring_of(s), s)];
+      const Point a = region.points[s],
+                  b = region.points[region.next_in_ring(clipper.ring_of(s), s)];
       const Point n{-(b.y - a.y), b.x - a.x};
       const Point r1 = d.all_sites[j] - xi;
       const double det = cross(r1, n);

@@ -65,8 +65,8 @@ VoronoiDiagram voronoi_diagram(const std::vector<Point>& sites, const Box& regio
     auto f = faces[k].second;
     f->info() = static_cast<std::int64_t>(k);
     d.face_sites[k] = faces[k].first;
-    const auto c = CGAL::circumcenter(f->vertex(0)->point(), f->vertex(1)->point(),
-                                      f->vertex(2)->point());
+    const auto c =
+        CGAL::circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
     d.face_center[k] = {c.x(), c.y()};
   }
 

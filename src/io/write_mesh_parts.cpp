@@ -59,15 +59,18 @@ std::vector<std::filesystem::path> write_mesh_parts(const QuadMesh& mesh,
   if (ext == ".vtu") {
     std::string x =
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
-        "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PUnstructuredGrid GhostLevel=\"0\">\n"
+        "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PUnstructuredGrid "
+        "GhostLevel=\"0\">\n"
         "    <PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n"
         "    <PCellData><PDataArray type=\"Float64\" Name=\"scaled_jacobian\"/>"
         "<PDataArray type=\"Int32\" Name=\"part\"/></PCellData>\n"
         "    <PPointData><PDataArray type=\"Int32\" Name=\"boundary_tag\"/></PPointData>\n";
-    for (const auto& f : files) x += fmt::format("    <Piece Source=\"{}\"/>\n", f.filename().string());
+    for (const auto& f : files)
+      x += fmt::format("    <Piece Source=\"{}\"/>\n", f.filename().string());
     x += "  </PUnstructuredGrid>\n</VTKFile>\n";
     const std::filesystem::path index = stem.string() + ".pvtu";
-    write_file_atomically(index, [&](std::ostream& os) { os << x; }, false);
+    write_file_atomically(
+        index, [&](std::ostream& os) { os << x; }, false);
     files.push_back(index);
   }
   return files;

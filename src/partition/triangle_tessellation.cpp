@@ -33,7 +33,8 @@ Tessellation triangle_tessellation(const Region& region, double h) {
     std::vector<CDT::Vertex_handle> vs;
     for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
       vs.push_back(cdt.insert(K::Point_2(region.points[i].x, region.points[i].y)));
-    for (std::size_t j = 0; j < vs.size(); ++j) cdt.insert_constraint(vs[j], vs[(j + 1) % vs.size()]);
+    for (std::size_t j = 0; j < vs.size(); ++j)
+      cdt.insert_constraint(vs[j], vs[(j + 1) % vs.size()]);
   }
   std::vector<K::Point_2> seeds;
   for (std::int64_t r = 0; r < region.n_rings(); ++r)

@@ -1,9 +1,9 @@
 #include "pipeline/mesh_partitioned.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_for_each.h>
-#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -156,15 +156,18 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
     // no quad does (each round: mark the bad quads, then undo their moving vertices).
     for (int round = 0;; ++round) {
       std::atomic<bool> any{false};
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, band_quads.size(), 1024), [&](const auto& r) {
-        for (auto j = r.begin(); j != r.end(); ++j) {
-          const auto& q = mesh.quads[band_quads[j]];
-          bad[j] = 0;
-          if (round == 0) sj_before[j] = quad_sj(q, x);
-          if (!(moving[q[0]] || moving[q[1]] || moving[q[2]] || moving[q[3]])) continue;
-          if (quad_sj(q, next) < std::min(0.2, sj_before[j])) bad[j] = 1, any = true;
-        }
-      });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, band_quads.size(), 1024),
+                        [&](const auto& r) {
+                          for (auto j = r.begin(); j != r.end(); ++j) {
+                            const auto& q = mesh.quads[band_quads[j]];
+                            bad[j] = 0;
+                            if (round == 0) sj_before[j] = quad_sj(q, x);
+                            if (!(moving[q[0]] || moving[q[1]] || moving[q[2]] || moving[q[3]]))
+                              continue;
+                            if (quad_sj(q, next) < std::min(0.2, sj_before[j]))
+                              bad[j] = 1, any = true;
+                          }
+                        });
       if (!any) break;
       for (std::size_t j = 0; j < band_quads.size(); ++j)
         if (bad[j])
@@ -201,8 +204,8 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   out.partition = partition_region(out.prepared, partition_options, ctx);
 
   t0 = std::chrono::steady_clock::now();
-  out.subregions = build_subregions(out.prepared, out.partition.tessellation, out.partition.partition,
-                                    out.size);
+  out.subregions =
+      build_subregions(out.prepared, out.partition.tessellation, out.partition.partition, out.size);
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);
@@ -219,9 +222,8 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
   // Largest estimated work (area / h²) first; each task keyed by part id.
   auto t0 = std::chrono::steady_clock::now();
   std::vector<std::int32_t> order = parts;
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) {
-    return out.per_part[a].area > out.per_part[b].area;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](auto a, auto b) { return out.per_part[a].area > out.per_part[b].area; });
   MeshOptions mesh_options = options.mesh;
   mesh_options.size = out.size;
   // More threads than cores would only oversubscribe (and make TBB warn).
@@ -282,9 +284,8 @@ std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, 
   const auto k = static_cast<std::int32_t>(plan.per_part.size());
   std::vector<std::int32_t> order(k);
   for (std::int32_t p = 0; p < k; ++p) order[p] = p;
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) {
-    return plan.per_part[a].area > plan.per_part[b].area;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](auto a, auto b) { return plan.per_part[a].area > plan.per_part[b].area; });
   std::vector<std::vector<std::int32_t>> out(std::max(1, ranks));
   std::vector<double> load(out.size(), 0.0);
   for (const auto p : order) {

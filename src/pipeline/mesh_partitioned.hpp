@@ -16,8 +16,8 @@ namespace paraquad {
 struct PipelineOptions {
   PartitionOptions partition;
   MeshOptions mesh;
-  int relax_rings = 5;         ///< band around the separators (rings of quads)
-  int relax_iterations = 50;   ///< Jacobi iterations at most
+  int relax_rings = 5;        ///< band around the separators (rings of quads)
+  int relax_iterations = 50;  ///< Jacobi iterations at most
 };
 
 struct PartMeshReport {
@@ -37,8 +37,8 @@ struct PipelineResult {
   Subregions subregions;
   std::vector<PartMeshReport> per_part;
   double size = 0.0;
-  double seconds_prepare = 0.0, seconds_subregions = 0.0, seconds_mesh = 0.0,
-         seconds_merge = 0.0, seconds_relax = 0.0;
+  double seconds_prepare = 0.0, seconds_subregions = 0.0, seconds_mesh = 0.0, seconds_merge = 0.0,
+         seconds_relax = 0.0;
   std::int64_t relax_band_vertices = 0;  ///< vertices in the band
   std::int64_t relaxed_vertices = 0;     ///< vertices that moved
   int relax_iterations_done = 0;
@@ -64,9 +64,9 @@ void finish_partitioned(PipelineResult& plan, std::vector<QuadMesh>& meshes,
 /// least loaded process (ties: the lowest rank). Result: per rank, its parts ascending.
 std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, int ranks);
 
-/// Runs the whole pipeline on a validated region (stages 1–3 in one process). Parts are meshed in parallel (ctx.threads
-/// oneTBB workers, largest estimated work first); the result depends only on the input and
-/// the options. A part that fails is reported by id in per_part and the call throws
+/// Runs the whole pipeline on a validated region (stages 1–3 in one process). Parts are meshed in
+/// parallel (ctx.threads oneTBB workers, largest estimated work first); the result depends only on
+/// the input and the options. A part that fails is reported by id in per_part and the call throws
 /// InternalError naming every failed part (after all parts were tried).
 PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& options,
                                 const Context& ctx);

@@ -48,7 +48,8 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
                        std::to_string(out.tessellation.n_cells()) + ")");
     const double t_tri = seconds_since(start);
     out.graph = build_dual_graph(out.tessellation);
-    out.partition = partition_metis_kway(out.graph, options.k, options.imbalance, &out.report, ctx.seed);
+    out.partition =
+        partition_metis_kway(out.graph, options.k, options.imbalance, &out.report, ctx.seed);
     for (const auto& note : out.report.notes) ctx.log("metis: " + note);
     out.figures = partition_figures(out.tessellation, out.partition);
     out.seconds_partition = seconds_since(start);
@@ -92,9 +93,9 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
     for (const auto& note : out.report.notes) ctx.log(note);
   } else {
     out.partition = options.angle_weight > 0
-                        ? partition_recursive_bisection_angle(out.graph, out.tessellation, options.k,
-                                                              options.imbalance,
-                                                              options.angle_weight, ctx, &out.report)
+                        ? partition_recursive_bisection_angle(
+                              out.graph, out.tessellation, options.k, options.imbalance,
+                              options.angle_weight, ctx, &out.report)
                         : partition_recursive_bisection(out.graph, options.k, options.imbalance,
                                                         ctx, &out.report);
   }

@@ -1,8 +1,8 @@
 #include "pipeline/subregions.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <map>
 #include <unordered_map>
 
@@ -13,7 +13,8 @@ namespace paraquad {
 namespace {
 
 std::uint64_t edge_key(std::int64_t a, std::int64_t b) {
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) ^ static_cast<std::uint64_t>(std::max(a, b));
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) ^
+         static_cast<std::uint64_t>(std::max(a, b));
 }
 
 }  // namespace
@@ -126,7 +127,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       std::int64_t best = -1;
       double best_d = h / 3.0;
       for (const auto w : bnbr[v])
-        if (w >= 0 && vertex_region_point[w] >= 0 && snap_to[w] < 0 && distance(t.vertices[v], t.vertices[w]) < best_d)
+        if (w >= 0 && vertex_region_point[w] >= 0 && snap_to[w] < 0 &&
+            distance(t.vertices[v], t.vertices[w]) < best_d)
           best = w, best_d = distance(t.vertices[v], t.vertices[w]);
       if (best >= 0) {
         snap_to[v] = best;
@@ -153,9 +155,11 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     std::vector<Point> pts;
     for (const auto v : vs) pts.push_back(t.vertices[canonical(v)]);
     std::vector<double> along(pts.size(), 0.0);
-    for (std::size_t k = 1; k < pts.size(); ++k) along[k] = along[k - 1] + distance(pts[k - 1], pts[k]);
+    for (std::size_t k = 1; k < pts.size(); ++k)
+      along[k] = along[k - 1] + distance(pts[k - 1], pts[k]);
     const double length = along.back();
-    const auto n = 2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
+    const auto n =
+        2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
     auto& nodes = curve_nodes[c];
     nodes.push_back(vertex_node[vs.front()]);
     std::size_t seg = 1;
@@ -210,7 +214,9 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
         if (!(tl > 0)) continue;
         const Point normal{-tangent.y / tl, tangent.x / tl};
         const std::size_t m = nodes.size();
-        auto at = [&](std::size_t j) -> std::int64_t& { return end == 0 ? nodes[j] : nodes[m - 1 - j]; };
+        auto at = [&](std::size_t j) -> std::int64_t& {
+          return end == 0 ? nodes[j] : nodes[m - 1 - j];
+        };
         const Point first = out.node[at(1)] - e;
         // Only separators that leave the boundary inward, not along it.
         if (dot(first, normal) < 0.25 * norm(first)) continue;
@@ -229,7 +235,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
               auto it = grid.find(key_of(ix + dx, iy + dy));
               if (it == grid.end()) continue;
               for (const auto id : it->second) {
-                if (node_curve[id] == static_cast<std::int64_t>(c) && out.node_tag[id] == 0) continue;
+                if (node_curve[id] == static_cast<std::int64_t>(c) && out.node_tag[id] == 0)
+                  continue;
                 if (id == at(0)) continue;
                 if (distance(out.node[id], p) < 0.5 * h) {
                   clear = false;
@@ -275,7 +282,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
         for (std::int64_t j = 0; j < len; ++j) {
           const auto u = polys.ring_vertex[b0 + j], w = polys.ring_vertex[b0 + (j + 1) % len];
           const auto it = edge_of.find(edge_key(u, w));
-          if (it == edge_of.end()) throw InternalError("subregions: a part ring edge is not a tessellation edge");
+          if (it == edge_of.end())
+            throw InternalError("subregions: a part ring edge is not a tessellation edge");
           const auto e = it->second;
           if (is_separator(e)) {
             const auto c = edge_curve[e];
@@ -293,7 +301,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
           } else {
             ring_nodes.push_back(vertex_node[u]);
             ring_bnd.push_back(1);
-            const auto rp = vertex_region_point[u] >= 0 ? vertex_region_point[u] : vertex_region_point[w];
+            const auto rp =
+                vertex_region_point[u] >= 0 ? vertex_region_point[u] : vertex_region_point[w];
             ring_rr.push_back(rp >= 0 ? region_ring_of_point(rp) : -1);
           }
         }
@@ -330,8 +339,10 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
               }
           }
         }
-        if (nodes2.size() < 3) throw InternalError("subregions: part " + std::to_string(p) + " has a degenerate ring");
-        sub.begin_ring(hole, RingSource{p, static_cast<std::int32_t>(q), static_cast<std::int32_t>(r)});
+        if (nodes2.size() < 3)
+          throw InternalError("subregions: part " + std::to_string(p) + " has a degenerate ring");
+        sub.begin_ring(hole,
+                       RingSource{p, static_cast<std::int32_t>(q), static_cast<std::int32_t>(r)});
         for (std::size_t j = 0; j < nodes2.size(); ++j) {
           sub.add_point(out.node[nodes2[j]], std::max(1, out.node_tag[nodes2[j]]));
           node_ids.push_back(nodes2[j]);
@@ -353,12 +364,15 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
               if (l > best_len) best_len = l, best = i;
             }
         }
-        if (best < 0) throw InternalError("subregions: part " + std::to_string(p) + " has an odd boundary without a region segment");
+        if (best < 0)
+          throw InternalError("subregions: part " + std::to_string(p) +
+                              " has an odd boundary without a region segment");
         std::int64_t r = 0;
         while (sub.ring_start[r + 1] <= best) ++r;
         const auto nb = sub.next_in_ring(r, best);
         const Point mid = 0.5 * (sub.points[best] + sub.points[nb]);
-        const auto id = add_node(mid, out.node_tag[node_ids[best]] > 0 ? out.node_tag[node_ids[best]] : 1, false);
+        const auto id = add_node(
+            mid, out.node_tag[node_ids[best]] > 0 ? out.node_tag[node_ids[best]] : 1, false);
         ++out.parity_splits;
         // Insert after `best` in every per-point array and shift the later ring starts.
         const auto at = best + 1;
@@ -368,7 +382,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
         node_ids.insert(node_ids.begin() + at, id);
         on_boundary.insert(on_boundary.begin() + at, 1);
         seg_ring.insert(seg_ring.begin() + at, seg_ring[best]);
-        for (auto rr = r + 1; rr < static_cast<std::int64_t>(sub.ring_start.size()); ++rr) ++sub.ring_start[rr];
+        for (auto rr = r + 1; rr < static_cast<std::int64_t>(sub.ring_start.size()); ++rr)
+          ++sub.ring_start[rr];
       }
     }
   }

@@ -16,19 +16,22 @@ namespace paraquad {
 /// Every subregion boundary vertex of the whole partition ("node"), once, and every
 /// part's subregion as a Region whose points are nodes.
 struct Subregions {
-  std::vector<Point> node;                 ///< node coordinates
-  std::vector<std::int32_t> node_tag;      ///< boundary tag (> 0) on the region boundary, 0 on separators
-  std::vector<std::uint8_t> node_on_separator;  ///< 1 for nodes of a separator curve (junctions included)
-  std::vector<Region> part_region;         ///< per part (k): rings of node coordinates
+  std::vector<Point> node;  ///< node coordinates
+  std::vector<std::int32_t>
+      node_tag;  ///< boundary tag (> 0) on the region boundary, 0 on separators
+  std::vector<std::uint8_t>
+      node_on_separator;            ///< 1 for nodes of a separator curve (junctions included)
+  std::vector<Region> part_region;  ///< per part (k): rings of node coordinates
   std::vector<std::vector<std::int64_t>> part_node;  ///< per part: node id of each region point
   /// per part, per point i: 1 when segment i (point i → next) lies on the region's boundary
   std::vector<std::vector<std::uint8_t>> part_segment_on_boundary;
   /// per part, per point i: the ring of the prepared region that segment i lies on (or -1)
   std::vector<std::vector<std::int32_t>> part_segment_ring;
-  std::int64_t n_curves = 0;               ///< separator curves
-  std::int64_t parity_splits = 0;          ///< region-boundary segments split for parity
-  std::int64_t snapped_endpoints = 0;      ///< separator ends moved onto a nearby boundary vertex
-  std::int64_t orthogonalised_ends = 0;    ///< separator ends turned to leave the boundary at right angles
+  std::int64_t n_curves = 0;           ///< separator curves
+  std::int64_t parity_splits = 0;      ///< region-boundary segments split for parity
+  std::int64_t snapped_endpoints = 0;  ///< separator ends moved onto a nearby boundary vertex
+  std::int64_t orthogonalised_ends =
+      0;  ///< separator ends turned to leave the boundary at right angles
 };
 
 /// Builds the subregions of `partition` of `tessellation`, a tessellation of `region` (the

@@ -2,9 +2,8 @@
 // independent checker read with the figures of the report.
 #include <gtest/gtest.h>
 
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/run.hpp"
 
@@ -108,11 +107,12 @@ TEST(MeshCliSplit, OnePartFilePerPartAndAPvtuIndex) {
     EXPECT_NE(index.find("m_" + std::to_string(p) + ".vtu"), std::string::npos) << index;
   }
   // meshio reads every piece; the pieces' quads add up to the whole mesh's.
-  const auto count = run(std::string(PARAQUAD_PYTHON) +
-                         " -c \"import meshio,sys; d=sys.argv[1]; "
-                         "print(sum(sum(len(c.data) for c in meshio.read(f'{d}/m_{i}.vtu').cells) "
-                         "for i in range(1,5)), sum(len(c.data) for c in meshio.read(f'{d}/m.vtu').cells))\" '" +
-                         dir.path().string() + "'");
+  const auto count =
+      run(std::string(PARAQUAD_PYTHON) +
+          " -c \"import meshio,sys; d=sys.argv[1]; "
+          "print(sum(sum(len(c.data) for c in meshio.read(f'{d}/m_{i}.vtu').cells) "
+          "for i in range(1,5)), sum(len(c.data) for c in meshio.read(f'{d}/m.vtu').cells))\" '" +
+          dir.path().string() + "'");
   ASSERT_EQ(count.status, 0) << count.err;
   std::istringstream in(count.out);
   long parts = 0, whole = -1;

@@ -76,8 +76,8 @@ TEST(PartitionCli, CvtGpOfThePipeAgreesWithTheCheckerAndIsConnected) {
 TEST(PartitionCli, PictureIsAPng) {
   TempDir dir;
   const auto png = dir / "p.png";
-  const auto r = run(kBinary + " partition builtin:key -k 8 --cells 500 --picture '" +
-                     png.string() + "'");
+  const auto r =
+      run(kBinary + " partition builtin:key -k 8 --cells 500 --picture '" + png.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
   EXPECT_NE(r.out.find("connected            yes"), std::string::npos) << r.out;
@@ -132,7 +132,8 @@ TEST(PartitionCli, MaddAgreesWithTheCheckerAndIsConnected) {
 
 TEST(PartitionCli, ExactOnTwoHundredCellsOrFewerAgreesWithTheChecker) {
   TempDir dir;
-  const auto rep = partition_agrees_with_checker(dir, "builtin:key", "-k 2 --cells 80 --method exact");
+  const auto rep =
+      partition_agrees_with_checker(dir, "builtin:key", "-k 2 --cells 80 --method exact");
   EXPECT_EQ(rep["partition"]["k"], 2);
   EXPECT_TRUE(rep["partition"]["connected"].get<bool>());
   const auto big = run(kBinary + " partition builtin:key -k 2 --cells 400 --method exact");

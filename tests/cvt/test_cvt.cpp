@@ -128,13 +128,15 @@ void expect_gradient_matches(const Region& region, const std::vector<Point>& sit
 TEST(LpEnergy, GradientMatchesFiniteDifferencesOnASquare) {
   const Region region = square(4.0);
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
-    expect_gradient_matches(region, random_sites(region, 16, seed), 8, "seed " + std::to_string(seed));
+    expect_gradient_matches(region, random_sites(region, 16, seed), 8,
+                            "seed " + std::to_string(seed));
 }
 
 TEST(LpEnergy, GradientMatchesFiniteDifferencesWithHolesIslandsAndCutCells) {
   const Region region = holed_region();
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
-    expect_gradient_matches(region, random_sites(region, 36, seed), 8, "seed " + std::to_string(seed));
+    expect_gradient_matches(region, random_sites(region, 36, seed), 8,
+                            "seed " + std::to_string(seed));
 }
 
 TEST(LpEnergy, GradientMatchesFiniteDifferencesOnTheKey) {
@@ -165,7 +167,8 @@ TEST(LpEnergy, EnergyOfOneSquareCellIsExact) {
   EXPECT_NEAR(lp_cvt_energy(clipper, {{1.0, 1.0}}, 8, Context{}, nullptr), 8.0 / 9.0, 1e-14);
   // Off-centre site (0.5, 1): ∫_{-0.5}^{1.5} t^8 dt · 2 + 2 · 2/9.
   const double ix = (std::pow(1.5, 9) + std::pow(0.5, 9)) / 9.0;
-  EXPECT_NEAR(lp_cvt_energy(clipper, {{0.5, 1.0}}, 8, Context{}, nullptr), 2 * ix + 4.0 / 9.0, 1e-12);
+  EXPECT_NEAR(lp_cvt_energy(clipper, {{0.5, 1.0}}, 8, Context{}, nullptr), 2 * ix + 4.0 / 9.0,
+              1e-12);
 }
 
 TEST(Cvt, PerturbedGridOnASquareConvergesToTheRegularGrid) {

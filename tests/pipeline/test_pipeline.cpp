@@ -117,8 +117,8 @@ TEST(Pipeline, SeparatorVerticesAreSharedNotDuplicated) {
 }
 
 std::string msh_bytes(const QuadMesh& mesh) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("pq-det-" + std::to_string(::getpid()) + ".msh");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("pq-det-" + std::to_string(::getpid()) + ".msh");
   write_mesh(mesh, path, MshFormat::v41_binary);
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
