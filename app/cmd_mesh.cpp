@@ -13,9 +13,6 @@
 
 namespace paraquad::cli {
 
-nlohmann::json partition_json(const PartitionFigures& f);
-nlohmann::json cvt_json(const CvtResult& c, std::int64_t pieces);
-
 int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;

@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "core/context.hpp"
+#include "cvt/cvt.hpp"
 #include "mpi_driver.hpp"
 #include "options.hpp"
+#include "partition/partition.hpp"
 #include "progress.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
@@ -40,6 +42,10 @@ Region load_region(const std::string& input, const Options& options, Session& se
 nlohmann::json input_json(const Region& region);
 /// The report's "mesh" block (SPEC §4 keys, then validity).
 nlohmann::json mesh_json(const MeshQuality& quality);
+/// The report's "partition" block (SPEC §2 figures; R_W null when infinite).
+nlohmann::json partition_json(const PartitionFigures& figures);
+/// The report's "cvt" block; `pieces` = cells of the tessellation.
+nlohmann::json cvt_json(const CvtResult& cvt, std::int64_t pieces);
 /// Writes the report atomically (or to stdout for "-").
 void write_report(const std::string& path, const nlohmann::json& report);
 

@@ -21,6 +21,15 @@ struct Normalisation {
   Point to_unit(Point p) const { return {(p.x - origin.x) / scale, (p.y - origin.y) / scale}; }
 };
 
+/// The normalisation for n sites on the region: centre of its box, cell size √(A/n).
+Normalisation normalisation_for(const Region& region, std::size_t n) {
+  const Box box = region_bounds(region);
+  Normalisation nz;
+  nz.origin = {0.5 * (box.xmin + box.xmax), 0.5 * (box.ymin + box.ymax)};
+  nz.scale = std::sqrt(region_area(region) / static_cast<double>(n));
+  return nz;
+}
+
 Region normalised_region(const Region& region, const Normalisation& nz) {
   Region r = region;
   for (Point& p : r.points) p = nz.to_unit(p);
@@ -98,10 +107,7 @@ CvtResult optimize_cvt(const Region& region, std::vector<Point> sites, const Cvt
   if (sites.empty()) throw InputError("the CVT needs at least one site");
   if (options.p < 2 || options.p > 32 || options.p % 2 != 0)
     throw InputError("the CVT exponent p must be even, between 2 and 32");
-  const Box box = region_bounds(region);
-  Normalisation nz;
-  nz.origin = {0.5 * (box.xmin + box.xmax), 0.5 * (box.ymin + box.ymax)};
-  nz.scale = std::sqrt(region_area(region) / static_cast<double>(sites.size()));
+  const Normalisation nz = normalisation_for(region, sites.size());
   const Region unit = normalised_region(region, nz);
   const cvt_detail::RegionClipper clipper(unit);
   for (Point& s : sites) s = nz.to_unit(s);
@@ -158,15 +164,17 @@ CvtResult optimize_cvt(const Region& region, std::vector<Point> sites, const Cvt
   for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = {x[2 * i], x[2 * i + 1]};
   lbfgs_free(x);
   result.stop_reason = lbfgs_reason(code);
-  std::vector<double> areas;
-  result.energy_final =
-      cvt_detail::lp_cvt_energy(clipper, sites, options.p, ctx, nullptr, &areas) * energy_unit;
-  for (double a : areas) result.empty_cells += a <= 0 ? 1 : 0;
+  // x is the last accepted iterate (liblbfgs reverts a failed line search), whose energy
+  // is the last of the history: no extra evaluation.
   for (double& e : result.energy_history) e *= energy_unit;
+  result.energy_final = result.energy_history.back();
 
   result.tessellation = cvt_detail::build_cvt_tessellation(clipper, sites, nz.origin, nz.scale,
                                                            region, options.collapse_tolerance, ctx);
   result.sites = result.tessellation.sites;
+  std::vector<std::uint8_t> has_cell(sites.size(), 0);
+  for (const auto site : result.tessellation.cell_site) has_cell[site] = 1;
+  for (const auto h : has_cell) result.empty_cells += h ? 0 : 1;
   result.squareness = cvt_squareness(result.tessellation);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -179,10 +187,7 @@ CvtResult compute_cvt(const Region& region, const CvtOptions& options, const Con
 
 Tessellation clipped_voronoi_tessellation(const Region& region, const std::vector<Point>& sites,
                                           double collapse_tolerance, const Context& ctx) {
-  const Box box = region_bounds(region);
-  Normalisation nz;
-  nz.origin = {0.5 * (box.xmin + box.xmax), 0.5 * (box.ymin + box.ymax)};
-  nz.scale = std::sqrt(region_area(region) / static_cast<double>(sites.size()));
+  const Normalisation nz = normalisation_for(region, sites.size());
   const Region unit = normalised_region(region, nz);
   const cvt_detail::RegionClipper clipper(unit);
   std::vector<Point> unit_sites;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "partition/graph_partition_detail.hpp"
 
 namespace paraquad {
 
@@ -22,27 +23,8 @@ void check_labels(const DualGraph& graph, const Partition& partition) {
 /// when `label` is null). Returns the number of components; `component` gets the ids.
 std::int32_t label_components(const DualGraph& graph, const std::int32_t* label,
                               std::vector<std::int32_t>& component) {
-  const std::int64_t n = graph.n_nodes();
-  component.assign(n, -1);
-  std::vector<std::int64_t> stack;
-  std::int32_t count = 0;
-  for (std::int64_t s = 0; s < n; ++s) {
-    if (component[s] >= 0) continue;
-    component[s] = count;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const std::int64_t u = stack.back();
-      stack.pop_back();
-      for (std::int64_t a = graph.arc_start[u]; a < graph.arc_start[u + 1]; ++a) {
-        const std::int64_t w = graph.adjacency[a];
-        if (component[w] >= 0 || (label && label[w] != label[u])) continue;
-        component[w] = count;
-        stack.push_back(w);
-      }
-    }
-    ++count;
-  }
-  return count;
+  return gp_detail::csr_label_components(graph.arc_start, graph.adjacency, graph.n_nodes(), label,
+                                         component);
 }
 
 }  // namespace

@@ -108,27 +108,7 @@ LocalGraph induced_subgraph(const LocalGraph& g, const std::vector<std::int32_t>
 
 std::int32_t components(const LocalGraph& g, const std::int32_t* label,
                         std::vector<std::int32_t>& component) {
-  const std::int32_t n = g.n();
-  component.assign(n, -1);
-  std::vector<std::int32_t> stack;
-  std::int32_t count = 0;
-  for (std::int32_t s = 0; s < n; ++s) {
-    if (component[s] >= 0) continue;
-    component[s] = count;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const std::int32_t u = stack.back();
-      stack.pop_back();
-      for (std::int32_t a = g.start[u]; a < g.start[u + 1]; ++a) {
-        const std::int32_t v = g.adj[a];
-        if (component[v] >= 0 || (label && label[v] != label[u])) continue;
-        component[v] = count;
-        stack.push_back(v);
-      }
-    }
-    ++count;
-  }
-  return count;
+  return csr_label_components(g.start, g.adj, g.n(), label, component);
 }
 
 void scale_for_metis(const LocalGraph& g, std::vector<std::int32_t>& node_weight,

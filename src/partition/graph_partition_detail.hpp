@@ -12,6 +12,35 @@
 
 namespace paraquad::gp_detail {
 
+/// Components of a CSR graph (offsets `start`, neighbours `adj`, n nodes) keeping only the
+/// arcs whose ends share a label (all arcs when `label` is null). Returns the number of
+/// components; `component` gets each node's. Shared by DualGraph and LocalGraph users.
+template <class Index>
+std::int32_t csr_label_components(const std::vector<Index>& start, const std::vector<Index>& adj,
+                                  Index n, const std::int32_t* label,
+                                  std::vector<std::int32_t>& component) {
+  component.assign(static_cast<std::size_t>(n), -1);
+  std::vector<Index> stack;
+  std::int32_t count = 0;
+  for (Index s = 0; s < n; ++s) {
+    if (component[s] >= 0) continue;
+    component[s] = count;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const Index u = stack.back();
+      stack.pop_back();
+      for (Index a = start[u]; a < start[u + 1]; ++a) {
+        const Index w = adj[a];
+        if (component[w] >= 0 || (label && label[w] != label[u])) continue;
+        component[w] = count;
+        stack.push_back(w);
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
 /// A compact copy of a DualGraph (32-bit indices, as METIS wants them) or of a subgraph of
 /// one. Arcs of a node are sorted by neighbour; both directions carry the same weight.
 struct LocalGraph {

@@ -23,14 +23,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 double quad_sj(const std::array<std::int64_t, 4>& q, const std::vector<Point>& x) {
-  double sj = 1.0;
-  for (int i = 0; i < 4; ++i) {
-    const Point c = x[q[i]], n = x[q[(i + 1) % 4]], p = x[q[(i + 3) % 4]];
-    const Point a = n - c, b = p - c;
-    const double l = norm(a) * norm(b);
-    sj = std::min(sj, l > 0 ? cross(a, b) / l : -1.0);
-  }
-  return sj;
+  return scaled_jacobian(x[q[0]], x[q[1]], x[q[2]], x[q[3]]);
 }
 
 }  // namespace

@@ -46,14 +46,12 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
     if (options.k > out.tessellation.n_cells())
       throw InputError("-k " + std::to_string(options.k) + " exceeds the number of triangles (" +
                        std::to_string(out.tessellation.n_cells()) + ")");
-    const double t_tri = seconds_since(start);
     out.graph = build_dual_graph(out.tessellation);
     out.partition =
         partition_metis_kway(out.graph, options.k, options.imbalance, &out.report, ctx.seed);
     for (const auto& note : out.report.notes) ctx.log("metis: " + note);
     out.figures = partition_figures(out.tessellation, out.partition);
     out.seconds_partition = seconds_since(start);
-    (void)t_tri;
     return out;
   }
   CvtOptions cvt = options.cvt;

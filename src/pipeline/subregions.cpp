@@ -113,20 +113,20 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   // end vertex is a crossing on a region segment; its neighbours along the boundary are the
   // segment's end points.
   std::vector<std::int64_t> snap_to(nv, -1);
+  // Boundary neighbours of each boundary vertex, along the boundary with the region on
+  // the left: bprev → v → bnext.
+  std::vector<std::int64_t> bprev(nv, -1), bnext(nv, -1);
+  for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+    const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
+    if (t.edge_cells[e][0] >= 0 && t.edge_cells[e][1] < 0) bnext[a] = b, bprev[b] = a;
+    if (t.edge_cells[e][1] >= 0 && t.edge_cells[e][0] < 0) bnext[b] = a, bprev[a] = b;
+  }
   {
-    // Boundary edges around each boundary vertex.
-    std::vector<std::array<std::int64_t, 2>> bnbr(nv, {-1, -1});
-    for (std::int64_t e = 0; e < t.n_edges(); ++e)
-      if (t.edge_cells[e][0] < 0 || t.edge_cells[e][1] < 0) {
-        const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
-        (bnbr[a][0] < 0 ? bnbr[a][0] : bnbr[a][1]) = b;
-        (bnbr[b][0] < 0 ? bnbr[b][0] : bnbr[b][1]) = a;
-      }
     for (std::int64_t v = 0; v < nv; ++v) {
       if (!t.vertex_on_boundary[v] || vertex_region_point[v] >= 0 || sep_at[v].empty()) continue;
       std::int64_t best = -1;
       double best_d = h / 3.0;
-      for (const auto w : bnbr[v])
+      for (const auto w : {bprev[v], bnext[v]})
         if (w >= 0 && vertex_region_point[w] >= 0 && snap_to[w] < 0 &&
             distance(t.vertices[v], t.vertices[w]) < best_d)
           best = w, best_d = distance(t.vertices[v], t.vertices[w]);
@@ -179,12 +179,6 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   // brings a sample within h/2 of a node of another curve or of the boundary. Samples are
   // per curve, so both neighbours still see the same vertices.
   {
-    std::vector<std::int64_t> bprev(nv, -1), bnext(nv, -1);
-    for (std::int64_t e = 0; e < t.n_edges(); ++e) {
-      const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
-      if (t.edge_cells[e][0] >= 0 && t.edge_cells[e][1] < 0) bnext[a] = b, bprev[b] = a;
-      if (t.edge_cells[e][1] >= 0 && t.edge_cells[e][0] < 0) bnext[b] = a, bprev[a] = b;
-    }
     // Nodes in a grid of cell h, for the clearance test.
     std::unordered_map<std::uint64_t, std::vector<std::int64_t>> grid;
     auto cell_of = [&](Point p) {
