@@ -12,6 +12,21 @@
 #include "render/render.hpp"
 
 namespace paraquad::cli {
+namespace {
+
+MshFormat msh_format(const Options& options) {
+  return options.msh_version == "2.2" ? MshFormat::v22_ascii
+         : options.binary             ? MshFormat::v41_binary
+                                      : MshFormat::v41_ascii;
+}
+
+[[noreturn]] void throw_invalid(const std::string& input, const MeshQuality& quality) {
+  std::string why;
+  for (const auto& p : quality.problems) why += "\n  " + p;
+  throw InternalError(fmt::format("{}: the mesher produced an invalid mesh:{}", input, why));
+}
+
+}  // namespace
 
 int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
@@ -27,6 +42,9 @@ int run_mesh(const Options& options, Session& session) {
   MeshStats stats;
   Region prepared;
   QuadMesh mesh;
+  MeshQuality quality;
+  bool distributed = false;        // meshed, measured and written by every process (mpirun)
+  std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   if (options.method == "none") {
     prepared = prepare_boundary(region, mesh_options, stats);
@@ -45,25 +63,42 @@ int run_mesh(const Options& options, Session& session) {
     PipelineResult r;
     std::vector<RankTiming> ranks;
     if (session.world.size > 1) {
-      // Every process plans the same partition, meshes its parts, sends them to rank 0.
+      // Every process plans the same partition and meshes, relaxes, measures and writes its
+      // parts; rank 0 reports.
       r = plan_partitioned(region, po, session.ctx);
-      std::vector<QuadMesh> meshes(r.per_part.size());
-      ranks = mesh_parts_distributed(session.world, r, po, session.ctx, meshes);
+      DistributedMesh dm = mesh_parts_distributed(session.world, r, po, session.ctx);
+      relax_distributed(session.world, r, po, session.ctx, dm);
+      clock = Stopwatch();
+      quality = assess_quality_distributed(session.world, r, dm);
+      timing["quality"] = clock.seconds();
+      if (!quality.valid) throw_invalid(options.input, quality);
+      clock = Stopwatch();
+      if (!options.output.empty())
+        write_mesh_distributed(session.world, r, dm, options.output, msh_format(options),
+                               options.split);
+      timing["write"] = clock.seconds();
+      if (!options.picture.empty()) mesh = gather_mesh(session.world, r, dm);
+      ranks = gather_timings(session.world, dm.own);
       if (session.world.rank != 0) return 0;
-      finish_partitioned(r, meshes, po, session.ctx);
+      distributed = true;
+      for (const auto& t : ranks) halo_vertices += t.halo_vertices;
     } else {
       r = mesh_partitioned(region, po, session.ctx);
+      mesh = std::move(r.mesh);
     }
-    mesh = std::move(r.mesh);
     prepared = std::move(r.prepared);
     stats.size = r.size;
     stats.n_boundary_segments = prepared.n_points();
     for (const auto& p : r.per_part) {
       stats.fallback_fronts += p.stats.fallback_fronts;
       stats.refinements += p.stats.refinements;
+      // Holes of the subregion: islands of the region (or other parts) inside the part.
+      std::int64_t holes = 0;
+      for (const auto h : r.subregions.part_region[p.part].ring_is_hole) holes += h;
       per_part.push_back({{"part", p.part},
                           {"area", p.area},
                           {"n_boundary_vertices", p.n_boundary_vertices},
+                          {"n_holes", holes},
                           {"n_quads", p.n_quads},
                           {"mesh_s", p.seconds},
                           {"fallback_fronts", p.stats.fallback_fronts}});
@@ -73,9 +108,12 @@ int run_mesh(const Options& options, Session& session) {
     timing["partition"] = r.partition.seconds_partition;
     timing["subregions"] = r.seconds_subregions;
     timing["mesh"] = r.seconds_mesh;
-    for (const auto& t : ranks) timing["mesh"] = std::max(timing["mesh"].get<double>(), t.mesh_s);
     timing["merge"] = r.seconds_merge;
     timing["relax"] = r.seconds_relax;
+    for (const auto& t : ranks) {
+      timing["mesh"] = std::max(timing["mesh"].get<double>(), t.mesh_s);
+      timing["relax"] = std::max(timing["relax"].get<double>(), t.relax_s);
+    }
     partition_block = partition_json(r.partition.figures);
     pipeline_block = {{"separator_curves", r.subregions.n_curves},
                       {"subregion_vertices", r.subregions.node.size()},
@@ -86,43 +124,51 @@ int run_mesh(const Options& options, Session& session) {
                       {"relax_iterations", r.relax_iterations_done}};
     auto per_rank = nlohmann::json::array();
     for (const auto& t : ranks)
-      per_rank.push_back({{"rank", t.rank}, {"parts", t.parts}, {"mesh_s", t.mesh_s}});
+      per_rank.push_back({{"rank", t.rank},
+                          {"parts", t.parts},
+                          {"mesh_s", t.mesh_s},
+                          {"relax_s", t.relax_s},
+                          {"halo_vertices", t.halo_vertices},
+                          {"bytes_written", t.bytes_written}});
     if (ranks.empty())
-      per_rank.push_back({{"rank", 0}, {"parts", r.per_part.size()}, {"mesh_s", r.seconds_mesh}});
+      per_rank.push_back({{"rank", 0},
+                          {"parts", r.per_part.size()},
+                          {"mesh_s", r.seconds_mesh},
+                          {"relax_s", r.seconds_relax}});
     pipeline_block["per_rank"] = per_rank;
+    pipeline_block["halo_vertices"] = halo_vertices;
     if (r.partition.cvt)
       pipeline_block["cvt"] = cvt_json(*r.partition.cvt, r.partition.tessellation.n_cells());
   }
 
-  clock = Stopwatch();
-  session.progress.update("measuring");
-  const MeshQuality quality = assess_quality(mesh, &prepared);
-  timing["quality"] = clock.seconds();
+  if (!distributed) {
+    clock = Stopwatch();
+    session.progress.update("measuring");
+    quality = assess_quality(mesh, &prepared);
+    timing["quality"] = clock.seconds();
+    session.progress.finish();
+    if (!quality.valid) throw_invalid(options.input, quality);
+    clock = Stopwatch();
+    if (!options.output.empty()) {
+      write_mesh(mesh, options.output, msh_format(options));
+      if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
+    }
+  }
   session.progress.finish();
-  if (!quality.valid) {
-    std::string why;
-    for (const auto& p : quality.problems) why += "\n  " + p;
-    throw InternalError(
-        fmt::format("{}: the mesher produced an invalid mesh:{}", options.input, why));
-  }
-
-  clock = Stopwatch();
-  if (!options.output.empty()) {
-    const auto format = options.msh_version == "2.2" ? MshFormat::v22_ascii
-                        : options.binary             ? MshFormat::v41_binary
-                                                     : MshFormat::v41_ascii;
-    write_mesh(mesh, options.output, format);
-    if (options.split) write_mesh_parts(mesh, options.output, format);
-  }
+  const Stopwatch picture_clock;
   if (!options.picture.empty()) {
     PictureOptions picture{
         options.picture_size,
         fmt::format("{} — {} quads, h = {:.4g}, SJ mean {:.3f} min {:.3f}, {} singular vertices",
                     region.source, quality.n_quads, stats.size, quality.sj_mean, quality.sj_min,
                     quality.singularities)};
-    draw_mesh(mesh, quality, options.picture, picture);
+    // A distributed run keeps no per-quad figures: measure the gathered mesh for the picture.
+    draw_mesh(mesh, distributed ? assess_quality(mesh, &prepared) : quality, options.picture,
+              picture);
   }
-  timing["write"] = clock.seconds();
+  // The picture counts as output (in a one-process run `clock` runs since the write began).
+  timing["write"] =
+      distributed ? timing["write"].get<double>() + picture_clock.seconds() : clock.seconds();
   timing["total"] = total.seconds();
 
   nlohmann::json params = params_json("mesh", options);

@@ -4,69 +4,13 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
+#include "mpi_util.hpp"
 
 namespace paraquad::cli {
 namespace {
-
-// A byte buffer of plain values.
-struct Writer {
-  std::vector<char> bytes;
-  template <class T>
-  void put(const T& v) {
-    const char* p = reinterpret_cast<const char*>(&v);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
-  }
-  template <class T>
-  void put_array(const std::vector<T>& v) {
-    put<std::uint64_t>(v.size());
-    const char* p = reinterpret_cast<const char*>(v.data());
-    bytes.insert(bytes.end(), p, p + v.size() * sizeof(T));
-  }
-};
-struct Reader {
-  const std::vector<char>& bytes;
-  std::size_t at = 0;
-  template <class T>
-  T get() {
-    T v;
-    std::memcpy(&v, bytes.data() + at, sizeof(T));
-    at += sizeof(T);
-    return v;
-  }
-  template <class T>
-  std::vector<T> get_array() {
-    const auto n = get<std::uint64_t>();
-    std::vector<T> v(n);
-    std::memcpy(v.data(), bytes.data() + at, n * sizeof(T));
-    at += n * sizeof(T);
-    return v;
-  }
-};
-
-// Messages larger than 2^31 bytes go in chunks (MPI counts are int).
-constexpr std::size_t kChunk = std::size_t{1} << 30;
-
-void send_bytes(const std::vector<char>& b, int to) {
-  const std::uint64_t n = b.size();
-  MPI_Send(&n, 1, MPI_UINT64_T, to, 0, MPI_COMM_WORLD);
-  for (std::size_t off = 0; off < n; off += kChunk)
-    MPI_Send(b.data() + off, static_cast<int>(std::min(kChunk, n - off)), MPI_BYTE, to, 1,
-             MPI_COMM_WORLD);
-}
-
-std::vector<char> receive_bytes(int from) {
-  std::uint64_t n = 0;
-  MPI_Recv(&n, 1, MPI_UINT64_T, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  std::vector<char> b(n);
-  for (std::size_t off = 0; off < n; off += kChunk)
-    MPI_Recv(b.data() + off, static_cast<int>(std::min(kChunk, n - off)), MPI_BYTE, from, 1,
-             MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return b;
-}
 
 bool launched_by_mpirun() {
   for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
@@ -91,20 +35,25 @@ void mpi_stop(const MpiWorld& w) {
   if (w.active) MPI_Finalize();
 }
 
-std::vector<RankTiming> mesh_parts_distributed(const MpiWorld& world, PipelineResult& plan,
-                                               const PipelineOptions& options, const Context& ctx,
-                                               std::vector<QuadMesh>& meshes) {
-  const auto assignment = assign_parts(plan, world.size);
-  const auto& mine = assignment[world.rank];
+DistributedMesh mesh_parts_distributed(const MpiWorld& world, PipelineResult& plan,
+                                       const PipelineOptions& options, const Context& ctx) {
+  DistributedMesh dm;
+  const auto k = static_cast<std::int32_t>(plan.per_part.size());
+  dm.assignment = assign_parts(plan, world.size);
+  dm.part_rank.assign(k, 0);
+  for (int r = 0; r < world.size; ++r)
+    for (const auto p : dm.assignment[r]) dm.part_rank[p] = r;
+  const auto& mine = dm.assignment[world.rank];
+  dm.meshes.resize(k);
   const auto start = std::chrono::steady_clock::now();
-  mesh_parts(plan, mine, options, ctx, meshes);
-  RankTiming own{world.rank, static_cast<std::int64_t>(mine.size()),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-  std::vector<RankTiming> timings;
+  mesh_parts(plan, mine, options, ctx, dm.meshes);
+  dm.own.rank = world.rank;
+  dm.own.parts = static_cast<std::int64_t>(mine.size());
+  dm.own.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Every part's report on rank 0.
   if (world.rank != 0) {
-    Writer w;
-    w.put(own.mesh_s);
-    w.put<std::uint64_t>(mine.size());
+    mpi::Writer w;
     for (const auto p : mine) {
       const auto& rep = plan.per_part[p];
       w.put(p);
@@ -113,35 +62,108 @@ std::vector<RankTiming> mesh_parts_distributed(const MpiWorld& world, PipelineRe
       w.put(rep.stats.fallback_fronts);
       w.put(rep.stats.refinements);
       w.put_array(std::vector<char>(rep.error.begin(), rep.error.end()));
-      w.put_array(meshes[p].coords);
-      w.put_array(meshes[p].quads);
-      meshes[p] = QuadMesh{};
     }
-    send_bytes(w.bytes, 0);
-    return timings;
+    mpi::send_bytes(w.bytes, 0);
+  } else {
+    for (int r = 1; r < world.size; ++r) {
+      const auto bytes = mpi::receive_bytes(r);
+      mpi::Reader in{bytes};
+      for (std::size_t j = 0; j < dm.assignment[r].size(); ++j) {
+        auto& rep = plan.per_part.at(in.get<std::int32_t>());
+        rep.seconds = in.get<double>();
+        rep.n_quads = in.get<std::int64_t>();
+        rep.stats.fallback_fronts = in.get<std::int64_t>();
+        rep.stats.refinements = in.get<std::int64_t>();
+        const auto err = in.get_array<char>();
+        rep.error.assign(err.begin(), err.end());
+      }
+    }
   }
-  timings.push_back(own);
+  std::string failed;
+  for (const auto p : mine)
+    if (!plan.per_part[p].error.empty()) failed = "x";
+  if (mpi::any(!failed.empty())) {
+    if (world.rank != 0) throw InternalError("a subregion could not be meshed");
+    for (const auto& rep : plan.per_part)
+      if (!rep.error.empty()) failed += "\n  part " + std::to_string(rep.part) + ": " + rep.error;
+    throw InternalError(plan.prepared.source +
+                        ": subregions could not be meshed:" + failed.substr(1));
+  }
+
+  // Every part's counts on every rank, and the global numbering.
+  dm.n_nodes = static_cast<std::int64_t>(plan.subregions.node.size());
+  dm.part_interior.assign(k, 0);
+  dm.part_quads.assign(k, 0);
+  for (const auto p : mine) {
+    dm.part_interior[p] =
+        dm.meshes[p].n_vertices() - static_cast<std::int64_t>(plan.subregions.part_node[p].size());
+    dm.part_quads[p] = dm.meshes[p].n_quads();
+  }
+  mpi::allreduce(dm.part_interior, MPI_INT64_T, MPI_SUM);
+  mpi::allreduce(dm.part_quads, MPI_INT64_T, MPI_SUM);
+  dm.vertex_offset.assign(k, 0);
+  dm.quad_offset.assign(k, 0);
+  std::int64_t nv = dm.n_nodes, nq = 0;
+  for (std::int32_t p = 0; p < k; ++p) {
+    dm.vertex_offset[p] = nv;
+    dm.quad_offset[p] = nq;
+    nv += dm.part_interior[p];
+    nq += dm.part_quads[p];
+  }
+  dm.n_vertices = nv;
+  dm.n_quads = nq;
+  if (world.rank == 0)
+    for (std::int32_t p = 0; p < k; ++p) plan.per_part[p].n_quads = dm.part_quads[p];
+  dm.boundary.coords = plan.subregions.node;
+  add_merged_boundary(plan.subregions, dm.boundary);
+  dm.boundary.crs = plan.prepared.crs;
+  return dm;
+}
+
+std::vector<RankTiming> gather_timings(const MpiWorld& world, const RankTiming& own) {
+  const double mine[6] = {static_cast<double>(own.rank),
+                          static_cast<double>(own.parts),
+                          own.mesh_s,
+                          own.relax_s,
+                          static_cast<double>(own.halo_vertices),
+                          static_cast<double>(own.bytes_written)};
+  std::vector<double> all(world.rank == 0 ? 6 * world.size : 6);
+  MPI_Gather(mine, 6, MPI_DOUBLE, all.data(), 6, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::vector<RankTiming> out;
+  if (world.rank != 0) return out;
+  for (int r = 0; r < world.size; ++r) {
+    const double* t = all.data() + 6 * r;
+    out.push_back({static_cast<int>(t[0]), static_cast<std::int64_t>(t[1]), t[2], t[3],
+                   static_cast<std::int64_t>(t[4]), static_cast<std::int64_t>(t[5])});
+  }
+  return out;
+}
+
+QuadMesh gather_mesh(const MpiWorld& world, const PipelineResult& plan, const DistributedMesh& dm) {
+  const auto k = plan.per_part.size();
+  if (world.rank != 0) {
+    mpi::Writer w;
+    for (const auto p : dm.assignment[world.rank]) {
+      w.put_array(dm.meshes[p].coords);
+      w.put_array(dm.meshes[p].quads);
+    }
+    mpi::send_bytes(w.bytes, 0);
+    return {};
+  }
+  std::vector<QuadMesh> parts(k);
+  for (const auto p : dm.assignment[0]) parts[p] = dm.meshes[p];
   for (int r = 1; r < world.size; ++r) {
-    const auto bytes = receive_bytes(r);
-    Reader in{bytes};
-    RankTiming t{r, 0, in.get<double>()};
-    const auto n = in.get<std::uint64_t>();
-    t.parts = static_cast<std::int64_t>(n);
-    for (std::uint64_t j = 0; j < n; ++j) {
-      const auto p = in.get<std::int32_t>();
-      auto& rep = plan.per_part.at(p);
-      rep.seconds = in.get<double>();
-      rep.n_quads = in.get<std::int64_t>();
-      rep.stats.fallback_fronts = in.get<std::int64_t>();
-      rep.stats.refinements = in.get<std::int64_t>();
-      const auto err = in.get_array<char>();
-      rep.error.assign(err.begin(), err.end());
-      meshes[p].coords = in.get_array<Point>();
-      meshes[p].quads = in.get_array<std::array<std::int64_t, 4>>();
+    const auto bytes = mpi::receive_bytes(r);
+    mpi::Reader in{bytes};
+    for (const auto p : dm.assignment[r]) {
+      parts[p].coords = in.get_array<Point>();
+      parts[p].quads = in.get_array<std::array<std::int64_t, 4>>();
     }
-    timings.push_back(t);
   }
-  return timings;
+  QuadMesh mesh = merge_part_meshes(plan.subregions, parts);
+  for (std::int64_t v = 0; v < dm.n_nodes; ++v) mesh.coords[v] = dm.node_coords[v];
+  mesh.crs = plan.prepared.crs;
+  return mesh;
 }
 
 }  // namespace paraquad::cli

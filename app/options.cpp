@@ -84,9 +84,11 @@ const std::vector<OptionSpec>& option_table() {
                     "below 1.10, well inside SPEC's ±10 % (E = 0.10 allows R_W up to 1.22).",
                     "0.045", {"partition", "mesh"}, "imbalance"));
     t.push_back(row(&Options::angle_weight, "--angle-weight", "L",
-                    "cvt-gp: weight of the separator-angle term (0: off), in units of the mean "
-                    "shared edge length per radian; exact: the same (0 means 1).",
-                    "0", {"partition", "mesh"}, "angle_weight"));
+                    "cvt-gp and exact: weight of the separator-angle term (0: off), in units of "
+                    "the mean shared edge length per radian. The default lowers δθ by 2-35 % on "
+                    "the key, the pipe and the Gulf (k = 16-128) with R_W and R_C within 2 % "
+                    "(bench/RESULTS.md).",
+                    "0.2", {"partition", "mesh"}, "angle_weight"));
     t.push_back(row(&Options::seed, "--seed", "S",
                     "Seed of every random choice (the CVT grid's jitter, METIS).", "0",
                     {"partition", "mesh"}, "seed"));

@@ -25,7 +25,7 @@ struct Options {
   std::int64_t cells = 4000;
   int cvt_iterations = 100;
   double imbalance = 0.045;
-  double angle_weight = 0.0;
+  double angle_weight = 0.2;
   std::uint64_t seed = 0;
   int threads = 0;  ///< 0: every core
   double size = 0.0;

@@ -6,7 +6,7 @@
 # A method "cvt-gp:L" is cvt-gp with --angle-weight L.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/release/paraquad
+BIN=${BIN:-build/release/paraquad}
 KS=${KS:-"16 32 128 1024"}
 METHODS=${METHODS:-"cvt metis cvt-gp cvt-gp:0.5"}
 EXTRA=${EXTRA:-}

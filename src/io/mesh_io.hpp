@@ -46,6 +46,12 @@ std::vector<std::filesystem::path> write_mesh_parts(const QuadMesh& mesh,
                                                     const std::filesystem::path& path,
                                                     MshFormat format = MshFormat::v41_ascii);
 
+/// The file of part `part` for --split: STEM_N.EXT with N = part + 1.
+std::filesystem::path part_file_name(const std::filesystem::path& path, std::int32_t part);
+
+/// Writes STEM.pvtu listing the pieces STEM_1.vtu .. STEM_k.vtu (atomically); returns it.
+std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::int32_t k);
+
 /// Reads a Gmsh MSH file (4.1 or 2.x, ASCII or binary, either byte order): its 4-node
 /// quads become quads, other 2D elements are counted in n_non_quad_elements, 2-node line
 /// elements become boundary_edges (tag: the first physical tag of their entity in 4.1, the

@@ -26,90 +26,16 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/mesh_io.hpp"
+#include "io/mesh_sections.hpp"
+#include "io/mesh_sections_detail.hpp"
 
 namespace paraquad {
 
 namespace {
 
 // ---------------------------------------------------------------------------------------
-// Writing
+// Writing (as sections: see io/mesh_sections.hpp)
 // ---------------------------------------------------------------------------------------
-
-/// Output staged in a memory buffer and handed to the stream in large chunks: formatting
-/// 10^7 elements through iostream operators would dominate the run time.
-class ChunkedOut {
- public:
-  explicit ChunkedOut(std::ostream& out) : out_(out) {}
-  ChunkedOut(const ChunkedOut&) = delete;
-  ChunkedOut& operator=(const ChunkedOut&) = delete;
-
-  template <typename... Args>
-  void text(fmt::format_string<Args...> f, Args&&... args) {
-    fmt::format_to(fmt::appender(buf_), f, std::forward<Args>(args)...);
-    maybe_flush();
-  }
-  /// For the per-node and per-element lines: a FMT_COMPILE format is parsed at compile
-  /// time, which matters at 10^7 lines.
-  template <typename S, typename... Args>
-  void line(const S& compiled, const Args&... args) {
-    fmt::format_to(fmt::appender(buf_), compiled, args...);
-    maybe_flush();
-  }
-  void raw(std::string_view s) {
-    buf_.append(s.data(), s.data() + s.size());
-    maybe_flush();
-  }
-  /// Native byte order: the MSH binary header's int 1 lets readers detect it.
-  template <typename T>
-  void bin(T v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const char* p = reinterpret_cast<const char*>(&v);
-    buf_.append(p, p + sizeof(T));
-    maybe_flush();
-  }
-  void flush() {
-    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
-    buf_.clear();
-  }
-
- private:
-  void maybe_flush() {
-    if (buf_.size() >= kChunk) flush();
-  }
-  static constexpr std::size_t kChunk = std::size_t{1} << 20;
-  std::ostream& out_;
-  fmt::memory_buffer buf_;
-};
-
-/// The boundary edges a writer emits: the mesh's own, or derived from the quads.
-struct Boundary {
-  std::span<const std::array<std::int64_t, 2>> edges;
-  std::vector<std::int32_t> tag;                     // per edge
-  std::vector<std::int32_t> ring;                    // per edge
-  std::vector<std::array<std::int64_t, 2>> derived;  // storage when derived
-};
-
-void check_mesh(const QuadMesh& mesh) {
-  const auto n = mesh.n_vertices();
-  for (std::size_t q = 0; q < mesh.quads.size(); ++q)
-    for (auto v : mesh.quads[q])
-      if (v < 0 || v >= n)
-        throw InternalError(fmt::format(
-            "mesh writer: quad {} references vertex {}, but the mesh has {} vertices", q, v, n));
-  for (std::size_t e = 0; e < mesh.boundary_edges.size(); ++e)
-    for (auto v : mesh.boundary_edges[e])
-      if (v < 0 || v >= n)
-        throw InternalError(fmt::format(
-            "mesh writer: boundary edge {} references vertex {}, but the mesh has {} vertices", e,
-            v, n));
-  auto sized = [&](std::size_t got, std::size_t want, const char* what) {
-    if (got != 0 && got != want)
-      throw InternalError(
-          fmt::format("mesh writer: {} has {} entries, expected {}", what, got, want));
-  };
-  sized(mesh.boundary_edge_tag.size(), mesh.boundary_edges.size(), "boundary_edge_tag");
-  sized(mesh.boundary_edge_ring.size(), mesh.boundary_edges.size(), "boundary_edge_ring");
-}
 
 /// Edges used by exactly one quad, in that quad's orientation and in quad order. Linear
 /// time: half-edges are bucketed by their smaller vertex (a counting sort), so that each
@@ -143,72 +69,43 @@ std::vector<std::array<std::int64_t, 2>> derive_boundary_edges(const QuadMesh& m
   return edges;
 }
 
-Boundary boundary_of(const QuadMesh& mesh) {
-  Boundary b;
-  if (mesh.boundary_edges.empty() && !mesh.quads.empty()) {
-    b.derived = derive_boundary_edges(mesh);
-    b.edges = b.derived;
-  } else {
-    b.edges = mesh.boundary_edges;
-  }
-  b.tag = mesh.boundary_edges.empty() || mesh.boundary_edge_tag.empty()
-              ? std::vector<std::int32_t>(b.edges.size(), 1)
-              : mesh.boundary_edge_tag;
-  b.ring = mesh.boundary_edges.empty() || mesh.boundary_edge_ring.empty()
-               ? std::vector<std::int32_t>(b.edges.size(), 0)
-               : mesh.boundary_edge_ring;
-  for (std::size_t e = 0; e < b.tag.size(); ++e)
-    if (b.tag[e] <= 0)
-      throw InternalError(fmt::format(
-          "mesh writer: boundary edge {} has tag {}; MSH physical tags must be > 0", e, b.tag[e]));
-  return b;
-}
-
-/// One curve entity: the edges [first, first + count) of `order`.
-struct Curve {
-  std::int32_t tag = 0;
-  std::size_t first = 0, count = 0;
-  Box box;
-};
-
 /// Splits the boundary into curves: one per (ring, maximal run of equal tag) in edge order.
 /// When a ring is contiguous and closed and its last run has the tag of its first run, the
 /// two are one run across the ring's start: they become one curve (last run's edges first,
-/// so the curve's edges still follow each other). `order` receives the edge ids curve by
+/// so the curve's edges still follow each other). `o.order` receives the edge ids curve by
 /// curve.
-std::vector<Curve> curves_of(const QuadMesh& mesh, const Boundary& b,
-                             std::vector<std::size_t>& order) {
+void make_curves(const QuadMesh& mesh, MeshOutline& o) {
   struct Run {
     std::int32_t ring, tag;
     std::size_t first, count;
   };
   std::vector<Run> runs;
-  for (std::size_t e = 0; e < b.edges.size(); ++e) {
-    if (!runs.empty() && runs.back().ring == b.ring[e] && runs.back().tag == b.tag[e])
+  for (std::size_t e = 0; e < o.edges.size(); ++e) {
+    if (!runs.empty() && runs.back().ring == o.ring[e] && runs.back().tag == o.tag[e])
       ++runs.back().count;
     else
-      runs.push_back({b.ring[e], b.tag[e], e, 1});
+      runs.push_back({o.ring[e], o.tag[e], e, 1});
   }
   // Which rings appear in one contiguous stretch of runs: only those may wrap around.
   std::map<std::int32_t, int> stretches;
   for (std::size_t r = 0; r < runs.size(); ++r)
     if (r == 0 || runs[r - 1].ring != runs[r].ring) ++stretches[runs[r].ring];
 
-  std::vector<Curve> curves;
+  auto& order = o.order;
   order.clear();
-  order.reserve(b.edges.size());
+  order.reserve(o.edges.size());
   std::vector<bool> absorbed(runs.size(), false);
   for (std::size_t r = 0; r < runs.size(); ++r) {
     if (absorbed[r]) continue;
-    Curve c;
+    MeshCurve c;
     c.tag = runs[r].tag;
     c.first = order.size();
     const bool ring_start = r == 0 || runs[r - 1].ring != runs[r].ring;
     if (ring_start && stretches[runs[r].ring] == 1) {
       std::size_t last = r;
       while (last + 1 < runs.size() && runs[last + 1].ring == runs[r].ring) ++last;
-      const auto first_edge = b.edges[runs[r].first];
-      const auto last_edge = b.edges[runs[last].first + runs[last].count - 1];
+      const auto first_edge = o.edges[runs[r].first];
+      const auto last_edge = o.edges[runs[last].first + runs[last].count - 1];
       if (last != r && runs[last].tag == runs[r].tag && last_edge[1] == first_edge[0]) {
         for (std::size_t k = 0; k < runs[last].count; ++k) order.push_back(runs[last].first + k);
         absorbed[last] = true;
@@ -217,30 +114,28 @@ std::vector<Curve> curves_of(const QuadMesh& mesh, const Boundary& b,
     for (std::size_t k = 0; k < runs[r].count; ++k) order.push_back(runs[r].first + k);
     c.count = order.size() - c.first;
     for (std::size_t k = c.first; k < c.first + c.count; ++k)
-      for (auto v : b.edges[order[k]]) c.box.add(mesh.coords[static_cast<std::size_t>(v)]);
-    curves.push_back(c);
+      for (auto v : o.edges[order[k]]) c.box.add(mesh.coords[static_cast<std::size_t>(v)]);
+    o.curves.push_back(c);
   }
-  return curves;
 }
 
-std::vector<std::int32_t> distinct_tags(const Boundary& b) {
-  std::vector<std::int32_t> tags = b.tag;
+std::vector<std::int32_t> distinct_tags(const MeshOutline& o) {
+  std::vector<std::int32_t> tags = o.tag;
   std::sort(tags.begin(), tags.end());
   tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
   return tags;
 }
 
-Box box_of(const QuadMesh& mesh) {
-  Box box;
-  for (const auto& p : mesh.coords) box.add(p);
-  if (box.empty()) box = Box{0, 0, 0, 0};
-  return box;
-}
-
-void check_finite(const QuadMesh& mesh, std::size_t v) {
-  const auto& p = mesh.coords[v];
+void check_finite(std::int64_t v, Point p) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y))
     throw InternalError(fmt::format("mesh writer: vertex {} has a non-finite coordinate", v));
+}
+
+void check_quad(std::int64_t q, const std::array<std::int64_t, 4>& quad, std::int64_t n) {
+  for (auto v : quad)
+    if (v < 0 || v >= n)
+      throw InternalError(fmt::format(
+          "mesh writer: quad {} references vertex {}, but the mesh has {} vertices", q, v, n));
 }
 
 void write_physical_names(ChunkedOut& o, const std::vector<std::int32_t>& tags) {
@@ -249,149 +144,176 @@ void write_physical_names(ChunkedOut& o, const std::vector<std::int32_t>& tags) 
   o.raw("2 1 \"domain\"\n$EndPhysicalNames\n");
 }
 
-void write_msh41(std::ostream& out, const QuadMesh& mesh, bool binary) {
-  check_mesh(mesh);
-  const Boundary b = boundary_of(mesh);
-  std::vector<std::size_t> order;
-  const auto curves = curves_of(mesh, b, order);
-  const std::size_t nv = mesh.coords.size(), nq = mesh.quads.size(), ne = b.edges.size();
-  ChunkedOut o(out);
-  const auto sz = [&](std::size_t v) {
+/// The number formatting of the MSH 4.1 headers, ASCII or binary.
+struct Msh41Fields {
+  ChunkedOut& o;
+  bool binary;
+  void sz(std::size_t v) {
     if (binary)
       o.bin<std::uint64_t>(v);
     else
       o.text("{} ", v);
-  };
-  const auto in = [&](std::int32_t v) {
+  }
+  void in(std::int32_t v) {
     if (binary)
       o.bin<std::int32_t>(v);
     else
       o.text("{} ", v);
-  };
-  const auto dbl = [&](double v) {
+  }
+  void dbl(double v) {
     if (binary)
       o.bin<double>(v);
     else
       o.text("{} ", v);
-  };
-  const auto eol = [&] {
+  }
+  void eol() {
     if (!binary) o.raw("\n");
-  };
+  }
   // Binary payloads are followed by a newline before the $End line, as Gmsh writes them.
-  const auto end_section = [&](std::string_view name) {
-    o.text("{}$End{}\n", binary ? "\n" : "", name);
-  };
+  void end_section(std::string_view name) { o.text("{}$End{}\n", binary ? "\n" : "", name); }
+};
 
-  o.raw("$MeshFormat\n");
-  if (binary) {
-    o.raw("4.1 1 8\n");
-    o.bin<std::int32_t>(1);
-    o.raw("\n");
+void msh41_header(int id, const MeshOutline& ol, bool binary, ChunkedOut& o) {
+  Msh41Fields f{o, binary};
+  const auto nv = static_cast<std::size_t>(ol.n_vertices);
+  const auto nq = static_cast<std::size_t>(ol.n_quads);
+  const auto ne = ol.edges.size();
+  const auto& curves = ol.curves;
+  if (id == 0) {
+    o.raw("$MeshFormat\n");
+    if (binary) {
+      o.raw("4.1 1 8\n");
+      o.bin<std::int32_t>(1);
+      o.raw("\n");
+    } else {
+      o.raw("4.1 0 8\n");
+    }
+    o.raw("$EndMeshFormat\n");
+    write_physical_names(o, distinct_tags(ol));
+
+    o.raw("$Entities\n");
+    f.sz(0), f.sz(curves.size()), f.sz(1), f.sz(0), f.eol();
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+      const auto& k = curves[c];
+      f.in(static_cast<std::int32_t>(c + 1));
+      f.dbl(k.box.xmin), f.dbl(k.box.ymin), f.dbl(0), f.dbl(k.box.xmax), f.dbl(k.box.ymax),
+          f.dbl(0);
+      f.sz(1), f.in(k.tag), f.sz(0), f.eol();
+    }
+    const Box& box = ol.box;
+    f.in(1);
+    f.dbl(box.xmin), f.dbl(box.ymin), f.dbl(0), f.dbl(box.xmax), f.dbl(box.ymax), f.dbl(0);
+    f.sz(1), f.in(1), f.sz(curves.size());
+    for (std::size_t c = 0; c < curves.size(); ++c) f.in(static_cast<std::int32_t>(c + 1));
+    f.eol();
+    f.end_section("Entities");
+
+    // Every node on the surface entity: simpler than splitting them among curves, and both
+    // Gmsh and meshio look nodes up by tag regardless of their entity.
+    o.raw("$Nodes\n");
+    f.sz(nv > 0 ? 1 : 0), f.sz(nv), f.sz(nv > 0 ? 1 : 0), f.sz(nv), f.eol();
+    if (nv > 0) f.in(2), f.in(1), f.in(0), f.sz(nv), f.eol();
+  } else if (id == 1) {
+    f.end_section("Nodes");
+    o.raw("$Elements\n");
+    const std::size_t n_blocks = curves.size() + (nq > 0 ? 1 : 0);
+    f.sz(n_blocks), f.sz(ne + nq), f.sz(ne + nq > 0 ? 1 : 0), f.sz(ne + nq), f.eol();
+    std::uint64_t tag = 1;
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+      f.in(1), f.in(static_cast<std::int32_t>(c + 1)), f.in(1), f.sz(curves[c].count), f.eol();
+      for (std::size_t k = curves[c].first; k < curves[c].first + curves[c].count; ++k) {
+        const auto& e = ol.edges[ol.order[k]];
+        const auto a = static_cast<std::uint64_t>(e[0]) + 1,
+                   z = static_cast<std::uint64_t>(e[1]) + 1;
+        if (binary) {
+          o.bin(tag++), o.bin(a), o.bin(z);
+        } else {
+          o.line(FMT_COMPILE("{} {} {}\n"), tag++, a, z);
+        }
+      }
+    }
+    if (nq > 0) f.in(2), f.in(1), f.in(3), f.sz(nq), f.eol();
   } else {
-    o.raw("4.1 0 8\n");
+    f.end_section("Elements");
   }
-  o.raw("$EndMeshFormat\n");
-  write_physical_names(o, distinct_tags(b));
+}
 
-  o.raw("$Entities\n");
-  sz(0), sz(curves.size()), sz(1), sz(0), eol();
-  for (std::size_t c = 0; c < curves.size(); ++c) {
-    const auto& k = curves[c];
-    in(static_cast<std::int32_t>(c + 1));
-    dbl(k.box.xmin), dbl(k.box.ymin), dbl(0), dbl(k.box.xmax), dbl(k.box.ymax), dbl(0);
-    sz(1), in(k.tag), sz(0), eol();
-  }
-  const Box box = box_of(mesh);
-  in(1);
-  dbl(box.xmin), dbl(box.ymin), dbl(0), dbl(box.xmax), dbl(box.ymax), dbl(0);
-  sz(1), in(1), sz(curves.size());
-  for (std::size_t c = 0; c < curves.size(); ++c) in(static_cast<std::int32_t>(c + 1));
-  eol();
-  end_section("Entities");
-
-  // Every node on the surface entity: simpler than splitting them among curves, and both
-  // Gmsh and meshio look nodes up by tag regardless of their entity.
-  o.raw("$Nodes\n");
-  sz(nv > 0 ? 1 : 0), sz(nv), sz(nv > 0 ? 1 : 0), sz(nv), eol();
-  if (nv > 0) {
-    in(2), in(1), in(0), sz(nv), eol();
-    for (std::size_t v = 0; v < nv; ++v) {
+void msh41_vertices(int id, bool binary, std::int64_t first, std::span<const Point> coords,
+                    ChunkedOut& o) {
+  if (id == 0) {
+    for (std::size_t i = 0; i < coords.size(); ++i) {
+      const auto v = static_cast<std::uint64_t>(first) + i;
       if (binary)
         o.bin<std::uint64_t>(v + 1);
       else
         o.line(FMT_COMPILE("{}\n"), v + 1);
     }
-    for (std::size_t v = 0; v < nv; ++v) {
-      check_finite(mesh, v);
-      const auto& p = mesh.coords[v];
-      if (binary) {
-        o.bin(p.x), o.bin(p.y), o.bin(0.0);
-      } else {
-        o.line(FMT_COMPILE("{} {} 0\n"), p.x, p.y);  // shortest round-trip form: bitwise on reading
-      }
+    return;
+  }
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    const auto& p = coords[i];
+    check_finite(first + static_cast<std::int64_t>(i), p);
+    if (binary) {
+      o.bin(p.x), o.bin(p.y), o.bin(0.0);
+    } else {
+      o.line(FMT_COMPILE("{} {} 0\n"), p.x, p.y);  // shortest round-trip form: bitwise on reading
     }
   }
-  end_section("Nodes");
-
-  o.raw("$Elements\n");
-  const std::size_t n_blocks = curves.size() + (nq > 0 ? 1 : 0);
-  sz(n_blocks), sz(ne + nq), sz(ne + nq > 0 ? 1 : 0), sz(ne + nq), eol();
-  std::uint64_t tag = 1;
-  for (std::size_t c = 0; c < curves.size(); ++c) {
-    in(1), in(static_cast<std::int32_t>(c + 1)), in(1), sz(curves[c].count), eol();
-    for (std::size_t k = curves[c].first; k < curves[c].first + curves[c].count; ++k) {
-      const auto& e = b.edges[order[k]];
-      const auto a = static_cast<std::uint64_t>(e[0]) + 1, z = static_cast<std::uint64_t>(e[1]) + 1;
-      if (binary) {
-        o.bin(tag++), o.bin(a), o.bin(z);
-      } else {
-        o.line(FMT_COMPILE("{} {} {}\n"), tag++, a, z);
-      }
-    }
-  }
-  if (nq > 0) {
-    in(2), in(1), in(3), sz(nq), eol();
-    for (const auto& q : mesh.quads) {
-      const auto a = static_cast<std::uint64_t>(q[0]) + 1,
-                 bb = static_cast<std::uint64_t>(q[1]) + 1,
-                 c = static_cast<std::uint64_t>(q[2]) + 1, d = static_cast<std::uint64_t>(q[3]) + 1;
-      if (binary) {
-        o.bin(tag++), o.bin(a), o.bin(bb), o.bin(c), o.bin(d);
-      } else {
-        o.line(FMT_COMPILE("{} {} {} {} {}\n"), tag++, a, bb, c, d);
-      }
-    }
-  }
-  end_section("Elements");
-  o.flush();
 }
 
-void write_msh22(std::ostream& out, const QuadMesh& mesh) {
-  check_mesh(mesh);
-  const Boundary b = boundary_of(mesh);
-  std::vector<std::size_t> order;
-  const auto curves = curves_of(mesh, b, order);
-  ChunkedOut o(out);
-  o.raw("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
-  write_physical_names(o, distinct_tags(b));
-  o.text("$Nodes\n{}\n", mesh.coords.size());
-  for (std::size_t v = 0; v < mesh.coords.size(); ++v) {
-    check_finite(mesh, v);
-    o.line(FMT_COMPILE("{} {} {} 0\n"), v + 1, mesh.coords[v].x, mesh.coords[v].y);
-  }
-  o.raw("$EndNodes\n");
-  // Tags: physical, then elementary (the curve entity, as in the 4.1 files).
-  o.text("$Elements\n{}\n", b.edges.size() + mesh.quads.size());
-  std::uint64_t tag = 1;
-  for (std::size_t c = 0; c < curves.size(); ++c)
-    for (std::size_t k = curves[c].first; k < curves[c].first + curves[c].count; ++k) {
-      const auto& e = b.edges[order[k]];
-      o.line(FMT_COMPILE("{} 1 2 {} {} {} {}\n"), tag++, curves[c].tag, c + 1, e[0] + 1, e[1] + 1);
+void msh41_quads(const MeshOutline& ol, bool binary, std::int64_t first,
+                 std::span<const std::array<std::int64_t, 4>> quads, ChunkedOut& o) {
+  std::uint64_t tag = ol.edges.size() + static_cast<std::uint64_t>(first) + 1;
+  for (std::size_t i = 0; i < quads.size(); ++i) {
+    const auto& q = quads[i];
+    check_quad(first + static_cast<std::int64_t>(i), q, ol.n_vertices);
+    const auto a = static_cast<std::uint64_t>(q[0]) + 1, b = static_cast<std::uint64_t>(q[1]) + 1,
+               c = static_cast<std::uint64_t>(q[2]) + 1, d = static_cast<std::uint64_t>(q[3]) + 1;
+    if (binary) {
+      o.bin(tag++), o.bin(a), o.bin(b), o.bin(c), o.bin(d);
+    } else {
+      o.line(FMT_COMPILE("{} {} {} {} {}\n"), tag++, a, b, c, d);
     }
-  for (const auto& q : mesh.quads)
+  }
+}
+
+void msh22_header(int id, const MeshOutline& ol, ChunkedOut& o) {
+  if (id == 0) {
+    o.raw("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
+    write_physical_names(o, distinct_tags(ol));
+    o.text("$Nodes\n{}\n", ol.n_vertices);
+  } else if (id == 1) {
+    o.raw("$EndNodes\n");
+    // Tags: physical, then elementary (the curve entity, as in the 4.1 files).
+    o.text("$Elements\n{}\n", ol.edges.size() + static_cast<std::size_t>(ol.n_quads));
+    std::uint64_t tag = 1;
+    for (std::size_t c = 0; c < ol.curves.size(); ++c)
+      for (std::size_t k = ol.curves[c].first; k < ol.curves[c].first + ol.curves[c].count; ++k) {
+        const auto& e = ol.edges[ol.order[k]];
+        o.line(FMT_COMPILE("{} 1 2 {} {} {} {}\n"), tag++, ol.curves[c].tag, c + 1, e[0] + 1,
+               e[1] + 1);
+      }
+  } else {
+    o.raw("$EndElements\n");
+  }
+}
+
+void msh22_vertices(std::int64_t first, std::span<const Point> coords, ChunkedOut& o) {
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    const auto v = first + static_cast<std::int64_t>(i);
+    check_finite(v, coords[i]);
+    o.line(FMT_COMPILE("{} {} {} 0\n"), v + 1, coords[i].x, coords[i].y);
+  }
+}
+
+void msh22_quads(const MeshOutline& ol, std::int64_t first,
+                 std::span<const std::array<std::int64_t, 4>> quads, ChunkedOut& o) {
+  std::uint64_t tag = ol.edges.size() + static_cast<std::uint64_t>(first) + 1;
+  for (std::size_t i = 0; i < quads.size(); ++i) {
+    const auto& q = quads[i];
+    check_quad(first + static_cast<std::int64_t>(i), q, ol.n_vertices);
     o.line(FMT_COMPILE("{} 3 2 1 1 {} {} {} {}\n"), tag++, q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
-  o.raw("$EndElements\n");
-  o.flush();
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1035,19 +957,75 @@ class MshReader {
 
 }  // namespace
 
+MeshOutline mesh_outline(const QuadMesh& mesh, std::int64_t n_vertices, std::int64_t n_quads,
+                         Box box) {
+  MeshOutline o;
+  o.n_vertices = n_vertices;
+  o.n_quads = n_quads;
+  o.box = box.empty() ? Box{0, 0, 0, 0} : box;
+  for (std::size_t e = 0; e < mesh.boundary_edges.size(); ++e)
+    for (auto v : mesh.boundary_edges[e])
+      if (v < 0 || v >= n_vertices || v >= mesh.n_vertices())
+        throw InternalError(fmt::format(
+            "mesh writer: boundary edge {} references vertex {}, but the mesh has {} vertices", e,
+            v, n_vertices));
+  auto sized = [&](std::size_t got, std::size_t want, const char* what) {
+    if (got != 0 && got != want)
+      throw InternalError(
+          fmt::format("mesh writer: {} has {} entries, expected {}", what, got, want));
+  };
+  sized(mesh.boundary_edge_tag.size(), mesh.boundary_edges.size(), "boundary_edge_tag");
+  sized(mesh.boundary_edge_ring.size(), mesh.boundary_edges.size(), "boundary_edge_ring");
+  const bool derived = mesh.boundary_edges.empty();
+  o.edges = derived && !mesh.quads.empty() ? derive_boundary_edges(mesh) : mesh.boundary_edges;
+  o.tag = derived || mesh.boundary_edge_tag.empty() ? std::vector<std::int32_t>(o.edges.size(), 1)
+                                                    : mesh.boundary_edge_tag;
+  o.ring = derived || mesh.boundary_edge_ring.empty() ? std::vector<std::int32_t>(o.edges.size(), 0)
+                                                      : mesh.boundary_edge_ring;
+  for (std::size_t e = 0; e < o.tag.size(); ++e)
+    if (o.tag[e] <= 0)
+      throw InternalError(fmt::format(
+          "mesh writer: boundary edge {} has tag {}; MSH physical tags must be > 0", e, o.tag[e]));
+  make_curves(mesh, o);
+  return o;
+}
+
+namespace detail {
+
+void msh_header_section(MeshFileFormat format, int id, const MeshOutline& outline,
+                        ChunkedOut& out) {
+  if (format == MeshFileFormat::msh22_ascii)
+    msh22_header(id, outline, out);
+  else
+    msh41_header(id, outline, format == MeshFileFormat::msh41_binary, out);
+}
+
+void msh_vertex_section(MeshFileFormat format, int id, std::int64_t first,
+                        std::span<const Point> coords, ChunkedOut& out) {
+  if (format == MeshFileFormat::msh22_ascii)
+    msh22_vertices(first, coords, out);
+  else
+    msh41_vertices(id, format == MeshFileFormat::msh41_binary, first, coords, out);
+}
+
+void msh_quad_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,
+                      std::span<const std::array<std::int64_t, 4>> quads, ChunkedOut& out) {
+  if (format == MeshFileFormat::msh22_ascii)
+    msh22_quads(outline, first, quads, out);
+  else
+    msh41_quads(outline, format == MeshFileFormat::msh41_binary, first, quads, out);
+}
+
+}  // namespace detail
+
 void write_msh(const QuadMesh& mesh, const std::filesystem::path& path, MshFormat format) {
+  const MeshFileFormat f = format == MshFormat::v41_ascii    ? MeshFileFormat::msh41_ascii
+                           : format == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
+                                                             : MeshFileFormat::msh22_ascii;
   write_file_atomically(path, [&](std::ostream& out) {
-    switch (format) {
-      case MshFormat::v41_ascii:
-        write_msh41(out, mesh, false);
-        break;
-      case MshFormat::v41_binary:
-        write_msh41(out, mesh, true);
-        break;
-      case MshFormat::v22_ascii:
-        write_msh22(out, mesh);
-        break;
-    }
+    ChunkedOut o(
+        [&](const char* p, std::size_t n) { out.write(p, static_cast<std::streamsize>(n)); });
+    format_mesh_file(f, mesh, o);
   });
 }
 

@@ -1,5 +1,6 @@
 // paraquad — VTK XML UnstructuredGrid (.vtu) writer: appended raw binary with UInt64
 // block headers, which ParaView, VTK and meshio read without base64 or compression costs.
+// Written as sections (io/mesh_sections.hpp): each appended array is one section.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,36 +13,25 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/mesh_io.hpp"
-#include "quadmesh/quality.hpp"
+#include "io/mesh_sections.hpp"
+#include "io/mesh_sections_detail.hpp"
 
 namespace paraquad {
 
 namespace {
 
 constexpr std::uint8_t kVtkQuad = 9;
-constexpr std::size_t kChunk = std::size_t{1} << 20;
 
-/// Writes `n` values produced by `value(i)` as raw bytes, through a bounded buffer so that
-/// converting a 10^7-element array never needs a second full-size copy.
-template <typename T, typename F>
-void write_array(std::ostream& out, std::size_t n, F value) {
-  const std::uint64_t bytes = n * sizeof(T);
-  out.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-  std::vector<T> buf;
-  buf.reserve(std::min(n, kChunk / sizeof(T) + 1));
-  for (std::size_t i = 0; i < n; ++i) {
-    buf.push_back(value(i));
-    if (buf.size() * sizeof(T) >= kChunk || i + 1 == n) {
-      out.write(reinterpret_cast<const char*>(buf.data()),
-                static_cast<std::streamsize>(buf.size() * sizeof(T)));
-      buf.clear();
-    }
-  }
+/// Byte sizes of the appended arrays, in file order.
+std::array<std::uint64_t, 7> array_sizes(const MeshOutline& ol) {
+  const auto nv = static_cast<std::uint64_t>(ol.n_vertices);
+  const auto nq = static_cast<std::uint64_t>(ol.n_quads);
+  return {nv * 4, nq * 8, nq * 4, nv * 24, nq * 32, nq * 8, nq * 1};
 }
 
-/// Per-vertex boundary tag: the mesh's vertex_tag, else one derived from its boundary
-/// edges (edge tag on both end vertices), else 0 everywhere.
-std::vector<std::int32_t> vertex_tags(const QuadMesh& mesh) {
+}  // namespace
+
+std::vector<std::int32_t> vtu_vertex_tags(const QuadMesh& mesh) {
   const auto nv = mesh.coords.size();
   if (mesh.vertex_tag.size() == nv) return mesh.vertex_tag;
   if (!mesh.vertex_tag.empty())
@@ -58,99 +48,126 @@ std::vector<std::int32_t> vertex_tags(const QuadMesh& mesh) {
   return tag;
 }
 
-void write_vtu_stream(std::ostream& out, const QuadMesh& mesh) {
-  const std::size_t nv = mesh.coords.size(), nq = mesh.quads.size();
-  for (std::size_t q = 0; q < nq; ++q)
-    for (auto v : mesh.quads[q])
-      if (v < 0 || static_cast<std::size_t>(v) >= nv)
-        throw InternalError(fmt::format(
-            "vtu writer: quad {} references vertex {}, but the mesh has {} vertices", q, v, nv));
-  if (!mesh.quad_part.empty() && mesh.quad_part.size() != nq)
-    throw InternalError(fmt::format("vtu writer: quad_part has {} entries, expected {}",
-                                    mesh.quad_part.size(), nq));
-  for (std::size_t v = 0; v < nv; ++v)
-    if (!std::isfinite(mesh.coords[v].x) || !std::isfinite(mesh.coords[v].y))
-      throw InternalError(fmt::format("vtu writer: vertex {} has a non-finite coordinate", v));
-  const auto tags = vertex_tags(mesh);
-  const auto sj = scaled_jacobians(mesh);
+namespace detail {
 
+void vtu_header_section(int id, const MeshOutline& ol, ChunkedOut& out) {
+  const auto sizes = array_sizes(ol);
+  if (id >= 1 && id <= 6) {
+    out.bin<std::uint64_t>(sizes[static_cast<std::size_t>(id)]);
+    return;
+  }
+  if (id == 7) {
+    // The newline before </AppendedData> matters: meshio 5.0 strips the data at the last
+    // newline before that tag.
+    out.raw("\n  </AppendedData>\n</VTKFile>\n");
+    return;
+  }
   // Appended blocks in this order; each offset counts from the byte after '_'.
   const std::uint64_t header = sizeof(std::uint64_t);
-  const std::uint64_t sizes[] = {nv * 4, nq * 8, nq * 4, nv * 24, nq * 32, nq * 8, nq * 1};
   std::uint64_t off[7];
   off[0] = 0;
   for (int i = 1; i < 7; ++i) off[i] = off[i - 1] + header + sizes[i - 1];
-
   const char* order = std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
-  fmt::memory_buffer xml;
-  auto o = fmt::appender(xml);
-  fmt::format_to(o,
-                 "<?xml version=\"1.0\"?>\n"
-                 "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"{}\" "
-                 "header_type=\"UInt64\">\n"
-                 "  <UnstructuredGrid>\n"
-                 "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
-                 order, nv, nq);
-  fmt::format_to(o,
-                 "      <PointData Scalars=\"boundary_tag\">\n"
-                 "        <DataArray type=\"Int32\" Name=\"boundary_tag\" format=\"appended\" "
-                 "offset=\"{}\"/>\n"
-                 "      </PointData>\n"
-                 "      <CellData Scalars=\"scaled_jacobian\">\n"
-                 "        <DataArray type=\"Float64\" Name=\"scaled_jacobian\" "
-                 "format=\"appended\" offset=\"{}\"/>\n"
-                 "        <DataArray type=\"Int32\" Name=\"part\" format=\"appended\" "
-                 "offset=\"{}\"/>\n"
-                 "      </CellData>\n",
-                 off[0], off[1], off[2]);
-  fmt::format_to(o,
-                 "      <Points>\n"
-                 "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
-                 "format=\"appended\" offset=\"{}\"/>\n"
-                 "      </Points>\n"
-                 "      <Cells>\n"
-                 "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" "
-                 "offset=\"{}\"/>\n"
-                 "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" "
-                 "offset=\"{}\"/>\n"
-                 "        <DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" "
-                 "offset=\"{}\"/>\n"
-                 "      </Cells>\n"
-                 "    </Piece>\n"
-                 "  </UnstructuredGrid>\n"
-                 "  <AppendedData encoding=\"raw\">\n   _",
-                 off[3], off[4], off[5], off[6]);
-  out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
-
-  write_array<std::int32_t>(out, nv, [&](std::size_t i) { return tags[i]; });
-  write_array<double>(out, nq, [&](std::size_t i) { return sj[i]; });
-  write_array<std::int32_t>(out, nq, [&](std::size_t i) {
-    return mesh.quad_part.empty() ? std::int32_t{0} : mesh.quad_part[i];
-  });
-  write_array<double>(out, 3 * nv, [&](std::size_t i) {
-    const auto& p = mesh.coords[i / 3];
-    return i % 3 == 0 ? p.x : i % 3 == 1 ? p.y : 0.0;
-  });
-  static_assert(sizeof(mesh.quads[0]) == 4 * sizeof(std::int64_t));
-  {
-    // The quads are already the connectivity array: write them in one go.
-    const std::uint64_t bytes = nq * 32;
-    out.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-    out.write(reinterpret_cast<const char*>(mesh.quads.data()),
-              static_cast<std::streamsize>(bytes));
-  }
-  write_array<std::int64_t>(out, nq,
-                            [](std::size_t i) { return static_cast<std::int64_t>(4 * (i + 1)); });
-  write_array<std::uint8_t>(out, nq, [](std::size_t) { return kVtkQuad; });
-  // The newline before </AppendedData> matters: meshio 5.0 strips the data at the last
-  // newline before that tag.
-  out << "\n  </AppendedData>\n</VTKFile>\n";
+  out.text(
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"{}\" "
+      "header_type=\"UInt64\">\n"
+      "  <UnstructuredGrid>\n"
+      "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
+      order, ol.n_vertices, ol.n_quads);
+  out.text(
+      "      <PointData Scalars=\"boundary_tag\">\n"
+      "        <DataArray type=\"Int32\" Name=\"boundary_tag\" format=\"appended\" "
+      "offset=\"{}\"/>\n"
+      "      </PointData>\n"
+      "      <CellData Scalars=\"scaled_jacobian\">\n"
+      "        <DataArray type=\"Float64\" Name=\"scaled_jacobian\" "
+      "format=\"appended\" offset=\"{}\"/>\n"
+      "        <DataArray type=\"Int32\" Name=\"part\" format=\"appended\" "
+      "offset=\"{}\"/>\n"
+      "      </CellData>\n",
+      off[0], off[1], off[2]);
+  out.text(
+      "      <Points>\n"
+      "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
+      "format=\"appended\" offset=\"{}\"/>\n"
+      "      </Points>\n"
+      "      <Cells>\n"
+      "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" "
+      "offset=\"{}\"/>\n"
+      "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" "
+      "offset=\"{}\"/>\n"
+      "        <DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" "
+      "offset=\"{}\"/>\n"
+      "      </Cells>\n"
+      "    </Piece>\n"
+      "  </UnstructuredGrid>\n"
+      "  <AppendedData encoding=\"raw\">\n   _",
+      off[3], off[4], off[5], off[6]);
+  out.bin<std::uint64_t>(sizes[0]);
 }
 
-}  // namespace
+void vtu_vertex_section(int id, std::int64_t first, std::span<const Point> coords,
+                        std::span<const std::int32_t> tags, ChunkedOut& out) {
+  if (id == 0) {
+    if (tags.size() != coords.size())
+      throw InternalError(
+          fmt::format("vtu writer: {} vertex tags for {} vertices", tags.size(), coords.size()));
+    for (auto t : tags) out.bin<std::int32_t>(t);
+    return;
+  }
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    const auto& p = coords[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      throw InternalError(fmt::format("vtu writer: vertex {} has a non-finite coordinate",
+                                      first + static_cast<std::int64_t>(i)));
+    out.bin(p.x), out.bin(p.y), out.bin(0.0);
+  }
+}
+
+void vtu_quad_section(int id, const MeshOutline& ol, std::int64_t first,
+                      std::span<const std::array<std::int64_t, 4>> quads,
+                      std::span<const std::int32_t> part, std::span<const double> sj,
+                      ChunkedOut& out) {
+  switch (id) {
+    case 0:
+      if (sj.size() != quads.size())
+        throw InternalError(
+            fmt::format("vtu writer: {} scaled Jacobians for {} quads", sj.size(), quads.size()));
+      for (auto s : sj) out.bin<double>(s);
+      break;
+    case 1:
+      for (std::size_t i = 0; i < quads.size(); ++i)
+        out.bin<std::int32_t>(part.empty() ? std::int32_t{0} : part[i]);
+      break;
+    case 2:
+      for (std::size_t i = 0; i < quads.size(); ++i) {
+        for (auto v : quads[i])
+          if (v < 0 || v >= ol.n_vertices)
+            throw InternalError(fmt::format(
+                "vtu writer: quad {} references vertex {}, but the mesh has {} vertices",
+                first + static_cast<std::int64_t>(i), v, ol.n_vertices));
+        for (auto v : quads[i]) out.bin<std::int64_t>(v);
+      }
+      break;
+    case 3:
+      for (std::size_t i = 0; i < quads.size(); ++i)
+        out.bin<std::int64_t>(4 * (first + static_cast<std::int64_t>(i) + 1));
+      break;
+    default:
+      for (std::size_t i = 0; i < quads.size(); ++i) out.bin<std::uint8_t>(kVtkQuad);
+      break;
+  }
+}
+
+}  // namespace detail
 
 void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path) {
-  write_file_atomically(path, [&](std::ostream& out) { write_vtu_stream(out, mesh); });
+  write_file_atomically(path, [&](std::ostream& out) {
+    ChunkedOut o(
+        [&](const char* p, std::size_t n) { out.write(p, static_cast<std::streamsize>(n)); });
+    format_mesh_file(MeshFileFormat::vtu, mesh, o);
+  });
 }
 
 }  // namespace paraquad

@@ -43,36 +43,41 @@ QuadMesh extract_part(const QuadMesh& mesh, std::int32_t part) {
   return out;
 }
 
+std::filesystem::path part_file_name(const std::filesystem::path& path, std::int32_t part) {
+  const auto stem = path.parent_path() / path.stem();
+  return stem.string() + "_" + std::to_string(part + 1) + path.extension().string();
+}
+
+std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::int32_t k) {
+  std::string x =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PUnstructuredGrid "
+      "GhostLevel=\"0\">\n"
+      "    <PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n"
+      "    <PCellData><PDataArray type=\"Float64\" Name=\"scaled_jacobian\"/>"
+      "<PDataArray type=\"Int32\" Name=\"part\"/></PCellData>\n"
+      "    <PPointData><PDataArray type=\"Int32\" Name=\"boundary_tag\"/></PPointData>\n";
+  for (std::int32_t p = 0; p < k; ++p)
+    x += fmt::format("    <Piece Source=\"{}\"/>\n", part_file_name(path, p).filename().string());
+  x += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  const std::filesystem::path index = (path.parent_path() / path.stem()).string() + ".pvtu";
+  write_file_atomically(
+      index, [&](std::ostream& os) { os << x; }, false);
+  return index;
+}
+
 std::vector<std::filesystem::path> write_mesh_parts(const QuadMesh& mesh,
                                                     const std::filesystem::path& path,
                                                     MshFormat format) {
   std::int32_t k = 0;
   for (const auto p : mesh.quad_part) k = std::max(k, p + 1);
-  const auto stem = path.parent_path() / path.stem();
-  const auto ext = path.extension().string();
   std::vector<std::filesystem::path> files;
   for (std::int32_t p = 0; p < k; ++p) {
-    const std::filesystem::path file = stem.string() + "_" + std::to_string(p + 1) + ext;
+    const auto file = part_file_name(path, p);
     write_mesh(extract_part(mesh, p), file, format);
     files.push_back(file);
   }
-  if (ext == ".vtu") {
-    std::string x =
-        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
-        "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PUnstructuredGrid "
-        "GhostLevel=\"0\">\n"
-        "    <PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n"
-        "    <PCellData><PDataArray type=\"Float64\" Name=\"scaled_jacobian\"/>"
-        "<PDataArray type=\"Int32\" Name=\"part\"/></PCellData>\n"
-        "    <PPointData><PDataArray type=\"Int32\" Name=\"boundary_tag\"/></PPointData>\n";
-    for (const auto& f : files)
-      x += fmt::format("    <Piece Source=\"{}\"/>\n", f.filename().string());
-    x += "  </PUnstructuredGrid>\n</VTKFile>\n";
-    const std::filesystem::path index = stem.string() + ".pvtu";
-    write_file_atomically(
-        index, [&](std::ostream& os) { os << x; }, false);
-    files.push_back(index);
-  }
+  if (path.extension().string() == ".vtu") files.push_back(write_pvtu_index(path, k));
   return files;
 }
 

@@ -573,9 +573,12 @@ std::int64_t refine_kway(const LocalGraph& g, std::vector<std::int32_t>& part, i
   return moved;
 }
 
-/// Both public entry points: recursive bisection, with the angle term when `angle` is set.
+/// Both public entry points: recursive bisection, with the angle term folded into the
+/// bisections' arc weights when `fold_angle` is set and in the final k-way refinement's
+/// gains when `refine_angle` is set.
 Partition recursive_bisection(const DualGraph& graph, const LocalGraph& g, int k, double imbalance,
-                              const Context& ctx, PartitionReport* report, const AngleTerm* angle) {
+                              const Context& ctx, PartitionReport* report,
+                              const AngleTerm* fold_angle, const AngleTerm* refine_angle) {
   if (k < 1) throw InternalError(fmt::format("partition_recursive_bisection: k = {} < 1", k));
   if (!(imbalance >= 0.0) || imbalance >= 1.0)
     throw InternalError(fmt::format("partition_recursive_bisection: imbalance {}", imbalance));
@@ -584,7 +587,7 @@ Partition recursive_bisection(const DualGraph& graph, const LocalGraph& g, int k
   const std::size_t first_note = rep.notes.size();
   Partition result{k, std::vector<std::int32_t>(g.n(), 0)};
   Run run(g, imbalance, ctx.seed, rep, result.part);
-  run.angle = angle;
+  run.angle = fold_angle;
   const std::int32_t ncomp =
       g.n() == 0 ? 0 : *std::max_element(run.comp.begin(), run.comp.end()) + 1;
   const double total = g.total_node_weight();
@@ -626,7 +629,7 @@ Partition recursive_bisection(const DualGraph& graph, const LocalGraph& g, int k
       lo[p] = ideal[p] * (1 - imbalance);
       hi[p] = ideal[p] * (1 + imbalance);
     }
-    rep.kway_moves += refine_kway(g, result.part, k, lo, hi, run.check, angle);
+    rep.kway_moves += refine_kway(g, result.part, k, lo, hi, run.check, refine_angle);
     if (run.out_of_band > 0)
       rep.notes.push_back(fmt::format(
           "{} bisections could not meet their balance window (cells too coarse or too heavy)",
@@ -641,7 +644,7 @@ Partition recursive_bisection(const DualGraph& graph, const LocalGraph& g, int k
     }
   }
   measure_partition(graph, result, imbalance, rep);
-  if (angle) rep.angle_penalty = angle->penalty(result.part.data(), &rep.angle_pairs);
+  if (refine_angle) rep.angle_penalty = refine_angle->penalty(result.part.data(), &rep.angle_pairs);
   for (std::size_t i = first_note; i < rep.notes.size(); ++i) ctx.log(rep.notes[i]);
   return result;
 }
@@ -650,7 +653,8 @@ Partition recursive_bisection(const DualGraph& graph, const LocalGraph& g, int k
 
 Partition partition_recursive_bisection(const DualGraph& graph, int k, double imbalance,
                                         const Context& ctx, PartitionReport* report) {
-  return recursive_bisection(graph, local_graph(graph), k, imbalance, ctx, report, nullptr);
+  return recursive_bisection(graph, local_graph(graph), k, imbalance, ctx, report, nullptr,
+                             nullptr);
 }
 
 Partition partition_recursive_bisection_angle(const DualGraph& graph,
@@ -664,7 +668,31 @@ Partition partition_recursive_bisection_angle(const DualGraph& graph,
   // λ is scale-free: the term is measured in mean shared lengths (arc weights).
   const double mean_arc = g.adj.empty() ? 0.0 : g.total_arc_weight() / g.adj.size();
   const AngleTerm angle(tessellation, g, angle_weight * mean_arc);
-  return recursive_bisection(graph, g, k, imbalance, ctx, report, &angle);
+  PartitionReport folded;
+  Partition result = recursive_bisection(graph, g, k, imbalance, ctx, &folded, &angle, &angle);
+  if (!folded.balanced) {
+    // The folded weights can steer an early bisection to subsets whose own bisections
+    // cannot meet their windows (found by RandomRegions.*). Then the plain bisections,
+    // with the term only in the k-way refinement (which never leaves a window), are kept
+    // when they balance better: the term never costs balance the plain partition meets.
+    PartitionReport plain;
+    Partition second = recursive_bisection(graph, g, k, imbalance, ctx, &plain, nullptr, &angle);
+    if (plain.balanced || plain.max_imbalance < folded.max_imbalance) {
+      plain.metis_calls += folded.metis_calls;
+      plain.notes.push_back(
+          "angle term: the folded bisections missed their balance window; kept the plain "
+          "bisections with the term in the k-way refinement only");
+      ctx.log(plain.notes.back());
+      folded = std::move(plain);
+      result = std::move(second);
+    }
+  }
+  if (report) {
+    for (std::string& n : folded.notes) report->notes.push_back(std::move(n));
+    folded.notes = std::move(report->notes);
+    *report = std::move(folded);
+  }
+  return result;
 }
 
 }  // namespace paraquad

@@ -51,8 +51,16 @@ QuadMesh merge_part_meshes(const Subregions& sub, const std::vector<QuadMesh>& p
       out.quads.push_back({global[q[0]], global[q[1]], global[q[2]], global[q[3]]});
       out.quad_part.push_back(static_cast<std::int32_t>(p));
     }
-    // Region-boundary edges of the part: its subregion segments that lie on the region's
-    // boundary (separator segments become interior edges of the merged mesh).
+  }
+  add_merged_boundary(sub, out);
+  return out;
+}
+
+void add_merged_boundary(const Subregions& sub, QuadMesh& out) {
+  // Region-boundary edges of each part: its subregion segments that lie on the region's
+  // boundary (separator segments become interior edges of the merged mesh).
+  for (std::size_t p = 0; p < sub.part_region.size(); ++p) {
+    const auto& nodes = sub.part_node[p];
     const Region& r = sub.part_region[p];
     for (std::int64_t ring = 0; ring < r.n_rings(); ++ring)
       for (auto i = r.ring_start[ring]; i < r.ring_start[ring + 1]; ++i)
@@ -62,7 +70,6 @@ QuadMesh merge_part_meshes(const Subregions& sub, const std::vector<QuadMesh>& p
           out.boundary_edge_ring.push_back(std::max(0, sub.part_segment_ring[p][i]));
         }
   }
-  return out;
 }
 
 std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& seed_vertex,

@@ -76,6 +76,10 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
 /// part order. Quads keep their part in quad_part.
 QuadMesh merge_part_meshes(const Subregions& subregions, const std::vector<QuadMesh>& parts);
 
+/// Appends the region-boundary edges of the merged mesh (node ids, with tag and ring), part
+/// by part, exactly as merge_part_meshes lists them.
+void add_merged_boundary(const Subregions& subregions, QuadMesh& out);
+
 /// Jacobi–Laplacian relaxation of the vertices within `rings` rings of a separator node:
 /// up to `iterations` iterations (fewer when no vertex moves more than 1e-3 of its mean
 /// edge length), each reading the previous positions (so the result depends neither on an

@@ -81,11 +81,11 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
     measure_partition(out.graph, out.partition, options.imbalance, out.report);
   } else if (options.method == "exact") {
     // The angle term in the same scale-free units as cvt-gp's (λ × mean shared length);
-    // the paper's model weighs it as much as the length: λ = 1 unless given.
+    // the paper's model weighs it as much as the length: --angle-weight 1.
     double mean_arc = 0.0;
     for (const double w : out.graph.arc_weight) mean_arc += w;
     mean_arc /= std::max<std::int64_t>(1, out.graph.n_arcs());
-    const double lambda = options.angle_weight > 0 ? options.angle_weight : 1.0;
+    const double lambda = options.angle_weight;
     out.partition = partition_exact(out.graph, out.tessellation, options.k, options.imbalance,
                                     lambda * mean_arc, &out.report);
     for (const auto& note : out.report.notes) ctx.log(note);

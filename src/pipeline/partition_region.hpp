@@ -20,7 +20,7 @@ struct PartitionOptions {
   int k = 16;                     ///< parts
   CvtOptions cvt;                 ///< the tessellation (cells = n for cvt-gp, k for cvt)
   double imbalance = 0.045;       ///< ±imbalance around each part's target area (R_W ≤ 1.094)
-  double angle_weight = 0.0;      ///< cvt-gp: weight λ of the separator-angle term (0: off)
+  double angle_weight = 0.2;      ///< cvt-gp, exact: weight λ of the separator-angle term (0: off)
   double size = 0.0;              ///< metis: triangle size h (<= 0: mean boundary segment)
 };
 

@@ -15,6 +15,7 @@ namespace {
 
 const std::string kBinary = PARAQUAD_BINARY;
 const std::string kTests = PARAQUAD_TESTS_ROOT;
+const std::string kData = PARAQUAD_DATA_DIR;
 
 // Runs partition with `args` writing parts and report into `dir`, runs the checker on the
 // parts, and compares every figure.
@@ -122,6 +123,27 @@ TEST(PartitionCli, MetisOnATriangulationAgreesWithTheCheckerAndIsConnected) {
   EXPECT_FALSE(rep.contains("cvt"));
 }
 
+// The Gulf of Mexico in metres: triangles from ~10^3 m² at the 156 m shoreline segments to
+// ~10^9 m² offshore, 2 840 islands (holes). The weights must scale to METIS's 32-bit
+// integers without overflow and without flattening the small ones to zero.
+TEST(PartitionCli, MetisOnTheGulfScalesItsWeightsWithoutOverflow) {
+  TempDir dir;
+  const auto report = (dir / "r.json").string();
+  // (The checker agrees on this run too — 16 parts, R_W 1.0187 — but needs ≈ 45 s here.)
+  const auto r =
+      run(kBinary + " partition '" + kData +
+          "/gulf_of_mexico.poly.gz' -k 16 --method metis --size 40000 --report '" + report + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rep = nlohmann::json::parse(slurp(report));
+  const auto& p = rep["partition"];
+  EXPECT_EQ(p["k"], 16);
+  EXPECT_TRUE(p["connected"].get<bool>());
+  EXPECT_LT(p["R_W"].get<double>(), 1.10);  // METIS's own tolerance, not only positive areas
+  double total = 0.0;
+  for (const auto& a : p["areas"]) total += a.get<double>();
+  EXPECT_NEAR(total, 1.5339e12, 1e-4 * 1.5339e12);  // every triangle in some part
+}
+
 TEST(PartitionCli, MaddAgreesWithTheCheckerAndIsConnected) {
   TempDir dir;
   const auto rep = partition_agrees_with_checker(dir, "builtin:key", "-k 16 --method madd");
@@ -143,7 +165,8 @@ TEST(PartitionCli, ExactOnTwoHundredCellsOrFewerAgreesWithTheChecker) {
 
 TEST(PartitionCli, AngleTermLowersTheAngleDeviation) {
   TempDir dir;
-  const auto plain = partition_agrees_with_checker(dir, "builtin:key", "-k 16 --cells 1500");
+  const auto plain =
+      partition_agrees_with_checker(dir, "builtin:key", "-k 16 --cells 1500 --angle-weight 0");
   const auto angled =
       partition_agrees_with_checker(dir, "builtin:key", "-k 16 --cells 1500 --angle-weight 1");
   EXPECT_LE(angled["partition"]["delta_theta"].get<double>(),

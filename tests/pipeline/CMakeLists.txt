@@ -1,1 +1,2 @@
 paraquad_add_gtest(test_pipeline SOURCES test_pipeline.cpp LIBS paraquad_pipeline paraquad_io)
+paraquad_add_gtest(test_partition_random SOURCES test_partition_random.cpp LIBS paraquad_pipeline paraquad_io)

@@ -1,7 +1,8 @@
 // Tests of the pipeline (pipeline/mesh_partitioned.hpp): every mesh valid (SPEC §2) for
 // several methods and k, on a region with holes, islands and parts touching the boundary
 // several times; separators shared bitwise; the same bytes for any thread count; a failing
-// subregion reported by its id.
+// subregion reported by its id; the file writers' sections, cut into blocks anywhere, give
+// the whole file (what the MPI writer relies on).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "io/mesh_io.hpp"
+#include "io/mesh_sections.hpp"
 #include "pipeline/mesh_partitioned.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/builtin.hpp"
@@ -155,6 +157,63 @@ TEST(Pipeline, RelaxationNeverDropsAQuadBelowItsBound) {
     if (relaxed.mesh.vertex_tag[v] > 0) {
       EXPECT_EQ(relaxed.mesh.coords[v], unrelaxed.mesh.coords[v]);
     }
+}
+
+// The pieces the collective writer puts together: every section, with the vertex and quad
+// sections cut into uneven blocks, end to end, are the bytes write_msh / write_vtu write.
+TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
+  const Region key = key_region();
+  const QuadMesh mesh = run(key, "cvt-gp", 6, 2).mesh;
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto sj = scaled_jacobians(mesh);
+  const auto tags = vtu_vertex_tags(mesh);
+  Box box;
+  for (const auto& p : mesh.coords) box.add(p);
+  const MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
+  const auto cuts = [](std::int64_t n) {
+    return std::vector<std::int64_t>{0, 1, n / 3, n / 3, n / 2 + 7, n - 1, n};
+  };
+  const std::pair<MeshFileFormat, MshFormat> formats[] = {
+      {MeshFileFormat::msh41_ascii, MshFormat::v41_ascii},
+      {MeshFileFormat::msh41_binary, MshFormat::v41_binary},
+      {MeshFileFormat::msh22_ascii, MshFormat::v22_ascii},
+      {MeshFileFormat::vtu, MshFormat::v41_ascii}};
+  for (const auto& [format, msh] : formats) {
+    std::string pieces;
+    ChunkedOut out([&](const char* b, std::size_t n) { pieces.append(b, n); });
+    int blocks = 0;
+    for (const auto& s : mesh_file_sections(format)) {
+      if (s.kind == SectionKind::header) {
+        format_header_section(format, s.id, outline, out);
+        continue;
+      }
+      const bool vertices = s.kind == SectionKind::vertices;
+      const auto c = cuts(vertices ? mesh.n_vertices() : mesh.n_quads());
+      for (std::size_t i = 0; i + 1 < c.size(); ++i) {
+        const auto a = static_cast<std::size_t>(c[i]), n = static_cast<std::size_t>(c[i + 1]) - a;
+        if (vertices)
+          format_vertex_section(format, s.id, outline, c[i], std::span(mesh.coords).subspan(a, n),
+                                std::span(tags).subspan(a, n), out);
+        else
+          format_quad_section(format, s.id, outline, c[i], std::span(mesh.quads).subspan(a, n),
+                              std::span(mesh.quad_part).subspan(a, n), std::span(sj).subspan(a, n),
+                              out);
+        out.flush();
+        ++blocks;
+      }
+    }
+    out.flush();
+    const auto path = dir / ("pq-sections-" + std::to_string(::getpid()) +
+                             (format == MeshFileFormat::vtu ? ".vtu" : ".msh"));
+    write_mesh(mesh, path, msh);
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream whole;
+    whole << in.rdbuf();
+    std::filesystem::remove(path);
+    EXPECT_GT(blocks, 6);
+    EXPECT_GT(whole.str().size(), 1000u);
+    EXPECT_TRUE(pieces == whole.str()) << "format " << static_cast<int>(format);
+  }
 }
 
 }  // namespace

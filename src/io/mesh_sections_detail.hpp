@@ -1,0 +1,33 @@
+// paraquad — the per-format halves of io/mesh_sections.hpp (MSH in mesh_msh.cpp, VTU in
+// mesh_vtu.cpp), dispatched by mesh_sections.cpp.
+#pragma once
+
+#include "io/mesh_sections.hpp"
+
+namespace paraquad::detail {
+
+/// MSH 4.1 (ASCII/binary) and 2.2 sections: headers 0..2, vertex sections 0 (4.1: node
+/// tags) and 1 (4.1: coordinates; 2.2: node lines), quad section 0.
+void msh_header_section(MeshFileFormat format, int id, const MeshOutline& outline, ChunkedOut& out);
+/// See msh_header_section.
+void msh_vertex_section(MeshFileFormat format, int id, std::int64_t first,
+                        std::span<const Point> coords, ChunkedOut& out);
+/// See msh_header_section.
+void msh_quad_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,
+                      std::span<const std::array<std::int64_t, 4>> quads, ChunkedOut& out);
+
+/// VTU sections: header 0 (the XML and the first array's size), headers 1..6 (the next
+/// array's size), header 7 (the closing tags); vertex sections 0 (boundary_tag) and 1
+/// (points); quad sections 0 (scaled_jacobian), 1 (part), 2 (connectivity), 3 (offsets),
+/// 4 (types).
+void vtu_header_section(int id, const MeshOutline& outline, ChunkedOut& out);
+/// See vtu_header_section.
+void vtu_vertex_section(int id, std::int64_t first, std::span<const Point> coords,
+                        std::span<const std::int32_t> tags, ChunkedOut& out);
+/// See vtu_header_section.
+void vtu_quad_section(int id, const MeshOutline& outline, std::int64_t first,
+                      std::span<const std::array<std::int64_t, 4>> quads,
+                      std::span<const std::int32_t> part, std::span<const double> sj,
+                      ChunkedOut& out);
+
+}  // namespace paraquad::detail
