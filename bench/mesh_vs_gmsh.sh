@@ -5,12 +5,16 @@
 # CrossFieldClosestPoint 0), one thread each, in the same run. Quality of both meshes is
 # measured by `paraquad quality` (the SPEC §2 figures).
 #   CASES="builtin:key:4000 builtin:pipe:4000"   inputs (Gmsh is skipped for GMSH=0)
+#   GMSH_ALGS="8 6"   Gmsh algorithms: 8 frontal-Delaunay for quads, 6 Delaunay (+ blossom)
+#   GMSH_TIMEOUT=1800 seconds before a Gmsh run is stopped (its row then says so)
 # Prints one Markdown table row per mesher and input.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/release/paraquad
+BIN=${BIN:-build/release/paraquad}
 CASES=${CASES:-"builtin:key:4000 builtin:pipe:4000"}
 GMSH=${GMSH:-1}
+GMSH_ALGS=${GMSH_ALGS:-8}
+GMSH_TIMEOUT=${GMSH_TIMEOUT:-1800}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -41,9 +45,15 @@ for input in $CASES; do
   row "$name" "paraquad" "$WALL" "$RSS" "$base.pq.json"
   h=$(/usr/bin/python3 -c "import json; print(json.load(open('$base.pq.json'))['params']['size'])")
   if [[ $GMSH == 1 ]]; then
-    /usr/bin/python3 bench/gmsh_geo.py "$base.poly" "$base.geo" "$h" 8
-    timed "$base.gm" gmsh "$base.geo" -2 -o "$base.gm.msh"
-    $BIN quality "$base.gm.msh" --report "$base.gm.json" 2> /dev/null || true
-    row "$name" "Gmsh 4.8 alg. 8 + blossom" "$WALL" "$RSS" "$base.gm.json"
+    for alg in $GMSH_ALGS; do
+      label="Gmsh 4.8 alg. $alg + blossom"
+      /usr/bin/python3 bench/gmsh_geo.py "$base.poly" "$base.$alg.geo" "$h" "$alg"
+      if ! timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "$base.$alg.geo" -2 -o "$base.gm$alg.msh"; then
+        echo "| $name | $label | stopped after ${GMSH_TIMEOUT} s (or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')) |"
+        continue
+      fi
+      $BIN quality "$base.gm$alg.msh" --report "$base.gm$alg.json" 2> /dev/null || true
+      row "$name" "$label" "$WALL" "$RSS" "$base.gm$alg.json"
+    done
   fi
 done
