@@ -4,10 +4,12 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 #include "core/error.hpp"
 #include "partition/part_geometry.hpp"
+#include "quadmesh/mesher_detail.hpp"
 
 namespace paraquad {
 namespace {
@@ -20,8 +22,15 @@ std::uint64_t edge_key(std::int64_t a, std::int64_t b) {
 }  // namespace
 
 Subregions build_subregions(const Region& region, const Tessellation& t, const Partition& partition,
-                            double h) {
+                            double h, const Region* input) {
   Subregions out;
+  std::optional<detail::BoundaryIndex> input_index;
+  double on_input_tolerance = 0.0;
+  if (input) {
+    input_index.emplace(*input);
+    const Box b = region_bounds(*input);
+    on_input_tolerance = 1e-9 * std::hypot(b.width(), b.height());
+  }
   const std::int64_t nv = t.n_vertices();
   // Tessellation edges by vertex pair.
   std::unordered_map<std::uint64_t, std::int64_t> edge_of;
@@ -350,13 +359,19 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       if (count % 2 == 1) {
         std::int64_t best = -1;
         double best_len = -1;
-        for (std::int64_t r = 0; r < sub.n_rings(); ++r) {
-          if (static_cast<std::size_t>(sub.ring_start[r]) < polygon_first_point) continue;
-          for (auto i = sub.ring_start[r]; i < sub.ring_start[r + 1]; ++i)
-            if (on_boundary[i]) {
-              const double l = distance(sub.points[i], sub.points[sub.next_in_ring(r, i)]);
-              if (l > best_len) best_len = l, best = i;
+        for (const bool on_input : {input_index.has_value(), false}) {
+          for (std::int64_t r = 0; r < sub.n_rings(); ++r) {
+            if (static_cast<std::size_t>(sub.ring_start[r]) < polygon_first_point) continue;
+            for (auto i = sub.ring_start[r]; i < sub.ring_start[r + 1]; ++i) {
+              if (!on_boundary[i]) continue;
+              const Point a = sub.points[i], c = sub.points[sub.next_in_ring(r, i)];
+              const double l = distance(a, c);
+              if (!(l > best_len)) continue;
+              if (on_input && input_index->clear_of(0.5 * (a + c), on_input_tolerance)) continue;
+              best_len = l, best = i;
             }
+          }
+          if (best >= 0) break;
         }
         if (best < 0)
           throw InternalError("subregions: part " + std::to_string(p) +

@@ -42,9 +42,11 @@ struct Subregions {
 ///  - A curve that ends on the region boundary within h/3 of a region vertex ends at that
 ///    vertex instead (no sliver segment).
 ///  - Each part's rings are its polygons' rings (outer counter-clockwise, holes clockwise);
-///    a polygon whose segment count is odd has its longest region-boundary segment split.
+///    a polygon whose segment count is odd has its longest region-boundary segment split —
+///    the longest whose midpoint lies on `input` when given (the region before its boundary
+///    was resampled: a chord's midpoint would put a mesh vertex off the input boundary).
 /// Throws InternalError when the part geometry is inconsistent.
 Subregions build_subregions(const Region& region, const Tessellation& tessellation,
-                            const Partition& partition, double h);
+                            const Partition& partition, double h, const Region* input = nullptr);
 
 }  // namespace paraquad

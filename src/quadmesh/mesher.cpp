@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
+#include <string>
+#include <unordered_map>
 
 #include "core/error.hpp"
 #include "core/resources.hpp"
@@ -36,28 +39,68 @@ QuadMesh assemble(const Region& prepared, std::vector<Point> xy,
   return mesh;
 }
 
-/// Centroids of the triangles with a corner within `radius` of one of `spots`: where to
-/// refine after a failed check.
+/// Centroids of the triangles near the spots where a check failed: where to refine. A
+/// triangle is near a spot when one of its corners is within twice the local size of it;
+/// each spot takes at most its kPerSpot nearest such triangles, so that repeated rounds at
+/// one stubborn spot (a thin wedge full of slivers) cannot make the point count explode.
 std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vector<Point>& spots,
                                   const detail::SizeField& size) {
+  constexpr std::size_t kPerSpot = 24;
   const double radius = 2.0 * size.h();
-  Box box;
-  for (const auto& p : spots) box.add(p);
-  detail::PointGrid grid(
-      Box{box.xmin - radius, box.ymin - radius, box.xmax + radius, box.ymax + radius}, radius,
-      static_cast<std::int64_t>(spots.size()));
-  for (const auto& p : spots) grid.insert(p);
-  std::vector<Point> out;
-  for (const auto& v : t.tri) {
-    bool near = false;
-    for (auto i : v) near = near || grid.any_within(t.xy[i], radius);
-    if (!near) continue;
-    // Within twice the local size (graded zones refine locally, not by h).
+  // Spots in a hash of cells of size `radius`.
+  std::unordered_map<std::int64_t, std::vector<std::int32_t>> cells;
+  auto key = [&](std::int64_t ix, std::int64_t iy) { return ix * 73856093LL ^ iy * 19349663LL; };
+  auto cell = [&](double x) { return static_cast<std::int64_t>(std::floor(x / radius)); };
+  for (std::size_t s = 0; s < spots.size(); ++s)
+    cells[key(cell(spots[s].x), cell(spots[s].y))].push_back(static_cast<std::int32_t>(s));
+  // (spot, distance, triangle) for every triangle near a spot.
+  struct Near {
+    std::int32_t spot;
+    double d;
+    std::int64_t tri;
+  };
+  std::vector<Near> near;
+  for (std::int64_t f = 0; f < static_cast<std::int64_t>(t.tri.size()); ++f) {
+    const auto& v = t.tri[f];
     const Point c = (1.0 / 3.0) * (t.xy[v[0]] + t.xy[v[1]] + t.xy[v[2]]);
-    const double r = size.uniform() ? radius : 2.0 * size(c);
-    near = false;
-    for (auto i : v) near = near || grid.any_within(t.xy[i], r);
-    if (near) out.push_back(c);
+    const auto cx = cell(c.x), cy = cell(c.y);
+    const auto it0 = cells.find(key(cx, cy));
+    bool any = it0 != cells.end();
+    for (std::int64_t dy = -1; dy <= 1 && !any; ++dy)
+      for (std::int64_t dx = -1; dx <= 1 && !any; ++dx) any = cells.count(key(cx + dx, cy + dy));
+    if (!any) continue;
+    // Within twice the local size (graded zones refine locally, not by h).
+    const double r = size.uniform() ? radius : std::min(radius, 2.0 * size(c));
+    for (std::int64_t dy = -2; dy <= 2; ++dy)
+      for (std::int64_t dx = -2; dx <= 2; ++dx) {
+        const auto it = cells.find(key(cx + dx, cy + dy));
+        if (it == cells.end()) continue;
+        for (auto s : it->second) {
+          double d = INFINITY;
+          for (auto i : v) d = std::min(d, distance(t.xy[i], spots[s]));
+          if (d < r) near.push_back({s, d, f});
+        }
+      }
+  }
+  std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) {
+    return a.spot != b.spot ? a.spot < b.spot : a.d != b.d ? a.d < b.d : a.tri < b.tri;
+  });
+  std::vector<std::int64_t> chosen;
+  for (std::size_t i = 0; i < near.size();) {
+    std::size_t j = i;
+    while (j < near.size() && near[j].spot == near[i].spot) {
+      if (j - i < kPerSpot) chosen.push_back(near[j].tri);
+      ++j;
+    }
+    i = j;
+  }
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  std::vector<Point> out;
+  out.reserve(chosen.size());
+  for (auto f : chosen) {
+    const auto& v = t.tri[f];
+    out.push_back((1.0 / 3.0) * (t.xy[v[0]] + t.xy[v[1]] + t.xy[v[2]]));
   }
   return out;
 }
@@ -78,6 +121,10 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   // The smallest SJ accepted: 1e-3, or less where the boundary itself has a sharper corner
   // (a quad at a 0.05° tip cannot do better than sin 0.05°).
   double sj_floor = 1e-3;
+  // Boundary corners too sharp for the soft target (below): no refinement can lift a quad
+  // there above it.
+  constexpr double kSoftSj = 0.2;
+  std::vector<std::uint8_t> sharp(prepared.points.size(), 0);
   for (std::int64_t r = 0; r < prepared.n_rings(); ++r) {
     const auto b = prepared.ring_start[r], e = prepared.ring_start[r + 1];
     for (auto i = b; i < e; ++i) {
@@ -86,6 +133,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       const Point w = prepared.points[i == b ? e - 1 : i - 1] - p;
       const double c = cross(u, w) / (norm(u) * norm(w));  // sin of the interior angle
       if (c > 0 && dot(u, w) > 0) sj_floor = std::min(sj_floor, 0.5 * c);
+      sharp[i] = c < kSoftSj && dot(u, w) > 0;
     }
   }
   sj_floor = std::max(sj_floor, 1e-12);
@@ -99,12 +147,18 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   stats.interior_points = static_cast<std::int64_t>(interior.size());
   stats.t_points = clock.seconds();
   // Triangulate, pair, close; where the closure or the final check fails, refine the
-  // triangulation there (centroids of the cells at fault) and go again.
+  // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
+  // quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and up
+  // to kSoftRounds rounds refine around those quads; the best valid mesh (by its minimum
+  // SJ) is the result, so the soft rounds can never make a region fail.
   std::vector<Point> points = interior;
   std::vector<std::array<std::int64_t, 4>> quads;
   detail::MixedMesh mixed;
-  QuadMesh mesh;
-  constexpr int kMaxRefinements = 8;
+  QuadMesh mesh, best;
+  double best_min = -INFINITY;
+  bool have_best = false;
+  constexpr int kMaxRefinements = 8, kSoftRounds = 2;
+  int soft_rounds = 0;
   for (int attempt = 0;; ++attempt) {
     clock = Stopwatch();
     ctx.progress("meshing: triangulation", 0.2);
@@ -122,32 +176,79 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     std::int64_t closed = 0;
     const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble);
     stats.t_close += clock.seconds();
+    std::vector<Point> spots = trouble;  // where it failed (for the log)
+    std::string why = "closure failed";
     if (closed_all) {
-      stats.fallback_fronts += closed;
       mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
       ctx.progress("meshing: smoothing", 0.8);
       clock = Stopwatch();
+      // The guarantee: no quad with SJ <= 0 leaves the mesher. Checked before the global
+      // smoothing (which never lowers the minimum below min(it, 0.5)), so that a round that
+      // must refine again does not pay for it.
       stats.edge_rotations = rotate_edges(mesh, 6);
-      stats.smoothing_moves = smooth_mesh(mesh, options.smoothing_iterations);
-      stats.t_smooth += clock.seconds();
-      // The guarantee: no quad with SJ <= 0 leaves the mesher.
-      const auto sj = scaled_jacobians(mesh);
+      stats.smoothing_moves = optimize_quads(mesh, 0.5, 4);
+      auto sj = scaled_jacobians(mesh);
       for (std::size_t q = 0; q < sj.size(); ++q)
         if (!(sj[q] > sj_floor))
           for (auto v : mesh.quads[q]) trouble.push_back(mesh.coords[v]);
-      if (trouble.empty()) break;
-      trouble = triangles_near(triangulation, trouble, size);
+      double sj_min = INFINITY;
+      if (trouble.empty()) {
+        stats.smoothing_moves += smooth_mesh(mesh, options.smoothing_iterations);
+        stats.smoothing_moves += optimize_quads(mesh, 0.5, 4);
+        sj = scaled_jacobians(mesh);
+        for (const double x : sj) sj_min = std::min(sj_min, x);
+      }
+      stats.t_smooth += clock.seconds();
+      why = "a quad below the SJ floor";
+      if (trouble.empty()) {
+        if (soft_rounds < kSoftRounds && !options.force_fallback)
+          for (std::size_t q = 0; q < sj.size(); ++q) {
+            if (!(sj[q] < kSoftSj)) continue;
+            bool forced = false;
+            for (auto i : mesh.quads[q])
+              forced = forced || (i < static_cast<std::int64_t>(sharp.size()) && sharp[i]);
+            if (forced) continue;
+            // One point inside the quad: a boundary vertex that the quad alone covers (a
+            // flat corner, a strip one quad wide) gets a second quad.
+            Point c{};
+            for (auto i : mesh.quads[q]) c = c + 0.25 * mesh.coords[i];
+            trouble.push_back(c);
+          }
+        if (!have_best || sj_min > best_min) {
+          best = std::move(mesh);
+          best_min = sj_min;
+          have_best = true;
+          stats.fallback_fronts = closed;
+        }
+        if (trouble.empty()) break;
+        ++soft_rounds;
+        why = fmt::format("quads below the soft target (a valid mesh, SJ min {:.4f}{})", sj_min,
+                          sj_min >= best_min ? ", the best so far" : "");
+        spots = trouble;
+      } else {
+        spots = trouble;
+        trouble = triangles_near(triangulation, trouble, size);
+      }
     }
-    if (attempt == kMaxRefinements)
+    if (attempt == kMaxRefinements + soft_rounds) {
+      if (have_best) break;
       throw InternalError(fmt::format("mesher: {} could not be closed after {} refinements",
                                       prepared.source, kMaxRefinements));
+    }
     ++stats.refinements;
     // A spot may be reported twice in one round.
     std::sort(trouble.begin(), trouble.end(),
               [](Point a, Point b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
     trouble.erase(std::unique(trouble.begin(), trouble.end()), trouble.end());
+    ctx.log(fmt::format(
+        "mesher: {}: {} at {} spots{} with {} interior points; refinement {} adds {}",
+        prepared.source, why, spots.size(),
+        spots.empty() ? std::string()
+                      : fmt::format(" (first ({:.2f}, {:.2f}))", spots[0].x, spots[0].y),
+        points.size(), attempt + 1, trouble.size()));
     points.insert(points.end(), trouble.begin(), trouble.end());
   }
+  mesh = std::move(best);
   stats.t_check = clock.seconds();
   ctx.progress("meshing", 1.0);
   return mesh;

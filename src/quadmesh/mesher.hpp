@@ -86,4 +86,10 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps);
 /// minimum never falls. Returns the number of moves kept. Deterministic.
 std::int64_t smooth_mesh(QuadMesh& mesh, int iterations);
 
+/// Optimisation of the worst quads (after smoothing): every free vertex of a quad with SJ
+/// below `below` moves, by pattern search, to where the smallest SJ of its quads is largest,
+/// in vertex order, for up to `sweeps` sweeps. No vertex's local minimum falls, so neither
+/// does the mesh's; boundary vertices never move. Returns the moves kept. Deterministic.
+std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps);
+
 }  // namespace paraquad

@@ -32,6 +32,17 @@ class BoundaryIndex {
   mutable std::vector<Value> hits_;
 };
 
+/// The spacing to resample the boundary at, per region point: h, or less where the region
+/// is thinner than h there — the distance to the nearest segment of another ring, or of
+/// its own ring much farther along it than across (a fold, a pinch, a narrow inlet) — graded
+/// along the ring (growth 0.5 per unit length) so that it changes gently.
+std::vector<double> boundary_spacing(const Region& region, double h);
+
+/// The region with, on every segment, the foot of each vertex that comes much nearer to it
+/// than the segment is long (a pinch: a vertex 0.25 m from a 200 m segment) inserted as a
+/// new point. The geometry is the same; boundary_spacing then sees the pinch from both sides.
+Region with_pinch_points(const Region& region, double h);
+
 /// Points in a dense uniform grid over a box: "is any point within r of q?" by scanning the
 /// few cells around q. The cell grows when the box is large for the points expected, so
 /// memory stays proportional to the points.

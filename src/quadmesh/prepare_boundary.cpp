@@ -7,9 +7,10 @@
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "core/error.hpp"
-#include "quadmesh/mesher.hpp"
+#include "quadmesh/mesher_detail.hpp"
 #include "region/validate.hpp"
 
 namespace paraquad {
@@ -33,56 +34,82 @@ bool ring_fits(const Region& region, std::int64_t r, double h) {
   return true;
 }
 
-/// Appends ring r of `in` to `out` resampled at spacing about h: the ring is cut at its
-/// feature vertices (turning more than `feature` radians) and each piece is divided into
-/// equal arc-length parts. Tags follow the input segment each new point falls on.
-void resample_ring(const Region& in, std::int64_t r, double h, double feature, Region& out) {
+/// The number of spacings along a segment of length l whose spacing goes linearly from s0
+/// to s1: the integral of 1 / s.
+double spacings_along(double l, double s0, double s1) {
+  const double ds = s1 - s0;
+  return std::abs(ds) <= 1e-9 * s0 ? l / s0 : l * std::log(s1 / s0) / ds;
+}
+
+/// Where, as a fraction of the segment, `f` spacings are reached from its start.
+double fraction_at(double f, double l, double s0, double s1) {
+  if (l <= 0) return 0.0;
+  const double ds = s1 - s0;
+  const double x = std::abs(ds) <= 1e-9 * s0 ? f * s0 : s0 * std::expm1(f * ds / l) * l / ds;
+  return std::clamp(x / l, 0.0, 1.0);
+}
+
+/// Appends ring r of `in` to `out` resampled at the local spacing (`spacing`, per input
+/// point: about h, less where the region is thin): the ring is cut at its feature vertices
+/// (turning more than `feature` radians) and each piece is divided into parts of equal
+/// spacing count. Tags follow the input segment each new point falls on.
+void resample_ring(const Region& in, std::int64_t r, double feature,
+                   const std::vector<double>& spacing, Region& out) {
   const auto b = in.ring_start[r], e = in.ring_start[r + 1], n = e - b;
-  // Arc length at every point of the ring.
-  std::vector<double> arc(static_cast<std::size_t>(n) + 1, 0.0);
-  for (auto i = b; i < e; ++i)
-    arc[i - b + 1] = arc[i - b] + distance(in.points[i], in.points[in.next_in_ring(r, i)]);
-  const double perimeter = arc[n];
-  // A small ring (an island much smaller than h) keeps a minimum of points: equal arc-length
-  // parts, no feature (or the ring as given when it has no more points than that).
+  // Spacings counted from the ring's first point.
+  std::vector<double> phi(static_cast<std::size_t>(n) + 1, 0.0);
+  for (auto i = b; i < e; ++i) {
+    const auto j = in.next_in_ring(r, i);
+    phi[i - b + 1] =
+        phi[i - b] + spacings_along(distance(in.points[i], in.points[j]), spacing[i], spacing[j]);
+  }
+  const double total = phi[n];
+  // The point `f` spacings along the ring from its first point (in [0, total)).
+  auto point_at = [&](double f, std::int64_t& k, Point& at) {
+    while (k + 1 < n && phi[k + 1] <= f) ++k;
+    const auto i = b + k, j = in.next_in_ring(r, i);
+    const double t =
+        fraction_at(f - phi[k], distance(in.points[i], in.points[j]), spacing[i], spacing[j]);
+    at = in.points[i] + t * (in.points[j] - in.points[i]);
+    return t;
+  };
+  // A small ring (an island much smaller than its spacing) keeps a minimum of points, no
+  // feature (or the ring as given when it has no more points than that).
   constexpr std::int64_t kMinRingPoints = 6;
-  if (perimeter < kMinRingPoints * h) {
-    const auto parts = std::max<std::int64_t>(kMinRingPoints, std::llround(perimeter / h));
+  if (total < kMinRingPoints) {
     out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
-    if (n <= parts) {
+    if (n <= kMinRingPoints) {
       for (auto i = b; i < e; ++i)
         out.add_point(in.points[i], in.segment_tag[i], in.vertex_source[i]);
     } else {
       std::int64_t k = 0;
-      for (std::int64_t j = 0; j < parts; ++j) {
-        const double s = perimeter * static_cast<double>(j) / static_cast<double>(parts);
-        while (k + 1 < n && arc[k + 1] <= s) ++k;
-        const double t = (s - arc[k]) / std::max(arc[k + 1] - arc[k], 1e-300);
-        const Point a = in.points[b + k], c = in.points[in.next_in_ring(r, b + k)];
+      for (std::int64_t j = 0; j < kMinRingPoints; ++j) {
+        Point at;
+        const double t = point_at(total * static_cast<double>(j) / kMinRingPoints, k, at);
         if (t == 0.0)
-          out.add_point(a, in.segment_tag[b + k], in.vertex_source[b + k]);
+          out.add_point(in.points[b + k], in.segment_tag[b + k], in.vertex_source[b + k]);
         else
-          out.add_point(a + t * (c - a), in.segment_tag[b + k], -1);
+          out.add_point(at, in.segment_tag[b + k], -1);
       }
     }
     out.end_ring();
     return;
   }
-  // Features: vertices turning more than `feature`, but none closer than h/2 (along the
-  // ring) to the feature kept before it, unless it turns very sharply (more than 120°):
-  // a wiggly coastline must not keep every wiggle.
+  // Features: vertices turning more than `feature`, but none closer than half a spacing
+  // (along the ring) to the feature kept before it, unless it turns very sharply (more
+  // than 120°): a wiggly coastline must not keep every wiggle.
   constexpr double kSharp = 2.0 * std::numbers::pi / 3.0;
   std::vector<std::int64_t> features;
   for (auto i = b; i < e; ++i) {
     const double turn = std::abs(turning_angle(in, r, i));
     if (turn <= feature) continue;
-    if (turn <= kSharp && !features.empty() && arc[i - b] - arc[features.back() - b] < 0.5 * h)
+    if (turn <= kSharp && !features.empty() && phi[i - b] - phi[features.back() - b] < 0.5)
       continue;
     features.push_back(i);
   }
   // The last feature against the first (round the ring).
   while (features.size() > 1 && std::abs(turning_angle(in, r, features.back())) <= kSharp &&
-         perimeter - arc[features.back() - b] + arc[features.front() - b] < 0.5 * h)
+         total - phi[features.back() - b] + phi[features.front() - b] < 0.5)
     features.pop_back();
   // A smooth closed ring (a circle) has no feature: cut it at its first point.
   if (features.empty()) features.push_back(b);
@@ -92,28 +119,26 @@ void resample_ring(const Region& in, std::int64_t r, double h, double feature, R
     const auto start = features[f];
     const auto stop = features[(f + 1) % nf];
     // The piece from `start` to `stop` along the ring (the whole ring when nf == 1).
-    std::vector<std::int64_t> piece{start};
-    for (auto i = in.next_in_ring(r, start);; i = in.next_in_ring(r, i)) {
-      piece.push_back(i);
-      if (i == stop) break;
-    }
-    std::vector<double> cum{0.0};
-    for (std::size_t k = 1; k < piece.size(); ++k)
-      cum.push_back(cum.back() + distance(in.points[piece[k - 1]], in.points[piece[k]]));
-    const double length = cum.back();
-    const auto parts = std::max<std::int64_t>(1, std::llround(length / h));
+    const double f0 = phi[start - b];
+    double f1 = phi[stop - b];
+    if (f1 <= f0) f1 += total;
+    const double length = f1 - f0;
+    const auto parts = std::max<std::int64_t>(1, std::llround(length));
     out.add_point(in.points[start], in.segment_tag[start], in.vertex_source[start]);
-    std::size_t k = 1;
+    std::int64_t k = start - b;
+    double lap = 0;  // total once the piece passes the ring's first point
     for (std::int64_t j = 1; j < parts; ++j) {
-      const double s = length * static_cast<double>(j) / static_cast<double>(parts);
-      while (k + 1 < cum.size() && cum[k] < s) ++k;
-      const double t = (s - cum[k - 1]) / std::max(cum[k] - cum[k - 1], 1e-300);
-      const Point a = in.points[piece[k - 1]], c = in.points[piece[k]];
-      out.add_point(a + t * (c - a), in.segment_tag[piece[k - 1]], -1);
+      double g = f0 + length * static_cast<double>(j) / static_cast<double>(parts);
+      if (g >= total) {
+        if (lap == 0) lap = total, k = 0;
+        g -= total;
+      }
+      Point at;
+      point_at(g, k, at);
+      out.add_point(at, in.segment_tag[b + k], -1);
     }
   }
   out.end_ring();
-  (void)n;
 }
 
 /// Appends ring r of `in` to `out` with every input vertex kept and every segment longer
@@ -198,18 +223,22 @@ std::vector<std::int64_t> rings_in_trouble(const Region& p) {
   return bad;
 }
 
-Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats,
-               const std::vector<std::uint8_t>& subdivide_only);
+Region prepare(const Region& region, double h, const MeshOptions& options, MeshStats& stats,
+               const std::vector<std::uint8_t>& subdivide_only, const std::vector<double>& spacing);
 
 }  // namespace
 
-Region prepare_boundary(const Region& region, const MeshOptions& options, MeshStats& stats) {
+Region prepare_boundary(const Region& input, const MeshOptions& options, MeshStats& stats) {
   // Resampling replaces pieces of a ring by chords, which can cut across a narrow feature
   // or a nearby ring: such rings (and those they cross) are kept with every input vertex
-  // instead, ring by ring, until no ring crosses another.
+  // instead, ring by ring, until no ring crosses another. The spacing follows the local
+  // width of the region (boundary_spacing), with the feet of pinches inserted first.
+  const double h = options.size > 0 ? options.size : mean_segment_length(input);
+  const Region region = detail::with_pinch_points(input, h);
   std::vector<std::uint8_t> subdivide(region.n_rings(), 0);
   const MeshStats before = stats;
-  Region out = prepare(region, options, stats, subdivide);
+  const auto spacing = detail::boundary_spacing(region, h);
+  Region out = prepare(region, h, options, stats, subdivide, spacing);
   for (int round = 0; round < 16 && stats.rings_resampled > 0; ++round) {
     const auto bad = rings_in_trouble(out);
     bool changed = false;
@@ -218,20 +247,21 @@ Region prepare_boundary(const Region& region, const MeshOptions& options, MeshSt
         subdivide[r] = 1, changed = true;
     if (bad.empty() || !changed) break;
     stats = before;
-    out = prepare(region, options, stats, subdivide);
+    out = prepare(region, h, options, stats, subdivide, spacing);
   }
   if (stats.rings_resampled > 0 && !still_valid(out)) {
     stats = before;
-    out = prepare(region, options, stats, std::vector<std::uint8_t>(region.n_rings(), 1));
+    out =
+        prepare(region, h, options, stats, std::vector<std::uint8_t>(region.n_rings(), 1), spacing);
   }
   return out;
 }
 
 namespace {
 
-Region prepare(const Region& region, const MeshOptions& options, MeshStats& stats,
-               const std::vector<std::uint8_t>& subdivide_only) {
-  const double h = options.size > 0 ? options.size : mean_segment_length(region);
+Region prepare(const Region& region, double h, const MeshOptions& options, MeshStats& stats,
+               const std::vector<std::uint8_t>& subdivide_only,
+               const std::vector<double>& spacing) {
   stats.size = h;
   const double feature = options.feature_angle_deg * std::numbers::pi / 180.0;
   Region out;
@@ -247,7 +277,7 @@ Region prepare(const Region& region, const MeshOptions& options, MeshStats& stat
       if (subdivide_only[r])
         subdivide_ring(region, r, h, out);
       else
-        resample_ring(region, r, h, feature, out);
+        resample_ring(region, r, feature, spacing, out);
       ++stats.rings_resampled;
     }
     // A resampled ring keeps at least a triangle.
@@ -274,17 +304,29 @@ Region prepare(const Region& region, const MeshOptions& options, MeshStats& stat
     const auto owner = out.ring_is_hole[r] ? out.ring_parent[r] : r;
     count[owner] += out.ring_size(r);
   }
+  std::optional<detail::BoundaryIndex> input_index;
   for (std::int64_t o = 0; o < n; ++o) {
     if (out.ring_is_hole[o] || count[o] % 2 == 0) continue;
-    // The longest segment of the component, split at its midpoint.
+    // The longest segment of the component whose midpoint lies on the input boundary (a
+    // resampled chord's midpoint would not: the mesh's boundary vertices must), split at
+    // its midpoint; the longest of all when none does.
+    if (!input_index) input_index.emplace(region);
+    const Box bounds = region_bounds(region);
+    const double on = 1e-9 * std::hypot(bounds.width(), bounds.height());
     std::int64_t best = -1, best_ring = -1;
     double best_len = -1;
-    for (std::int64_t r = 0; r < n; ++r) {
-      if (r != o && !(out.ring_is_hole[r] && out.ring_parent[r] == o)) continue;
-      for (auto i = out.ring_start[r]; i < out.ring_start[r + 1]; ++i) {
-        const double l = distance(out.points[i], out.points[out.next_in_ring(r, i)]);
-        if (l > best_len) best_len = l, best = i, best_ring = r;
+    for (const bool on_input : {true, false}) {
+      for (std::int64_t r = 0; r < n; ++r) {
+        if (r != o && !(out.ring_is_hole[r] && out.ring_parent[r] == o)) continue;
+        for (auto i = out.ring_start[r]; i < out.ring_start[r + 1]; ++i) {
+          const Point a = out.points[i], c = out.points[out.next_in_ring(r, i)];
+          const double l = distance(a, c);
+          if (!(l > best_len)) continue;
+          if (on_input && input_index->clear_of(0.5 * (a + c), on)) continue;
+          best_len = l, best = i, best_ring = r;
+        }
       }
+      if (best >= 0) break;
     }
     const Point a = out.points[best], c = out.points[out.next_in_ring(best_ring, best)];
     out.points.insert(out.points.begin() + best + 1, 0.5 * (a + c));

@@ -23,12 +23,6 @@ namespace bgi = boost::geometry::index;
 
 KPoint kp(Point p) { return {p.x, p.y}; }
 
-double corner_sj(Point prev, Point v, Point next) {
-  const Point e1 = next - v, e2 = prev - v;
-  const double l = norm(e1) * norm(e2);
-  return l > 0 ? cross(e1, e2) / l : -1.0;
-}
-
 /// One directed quad edge, keyed by its unordered vertex pair.
 struct HalfEdge {
   std::int64_t lo, hi;
@@ -115,8 +109,16 @@ class BoundaryDistance {
 }  // namespace
 
 double scaled_jacobian(Point a, Point b, Point c, Point d) {
-  return std::fmin(std::fmin(corner_sj(d, a, b), corner_sj(a, b, c)),
-                   std::fmin(corner_sj(b, c, d), corner_sj(c, d, a)));
+  // The corners' SJ from the four edges (each length computed once, no hypot: this is
+  // the mesher's innermost loop).
+  const Point e0 = b - a, e1 = c - b, e2 = d - c, e3 = a - d;
+  const double l0 = dot(e0, e0), l1 = dot(e1, e1), l2 = dot(e2, e2), l3 = dot(e3, e3);
+  auto corner = [](double x, double la, double lb) {
+    const double l = la * lb;
+    return l > 0 ? x / std::sqrt(l) : -1.0;
+  };
+  return std::fmin(std::fmin(corner(cross(e3, e0), l3, l0), corner(cross(e0, e1), l0, l1)),
+                   std::fmin(corner(cross(e1, e2), l1, l2), corner(cross(e2, e3), l2, l3)));
 }
 
 std::vector<double> scaled_jacobians(const QuadMesh& mesh) {

@@ -71,12 +71,13 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps) {
       const auto c = quads[q2][(k2 + 2) % 4], d = quads[q2][(k2 + 3) % 4];
       if (a == c || a == d || b == c || b == d) continue;  // degenerate hexagon
       const double before = dev(u, 0) + dev(v, 0) + dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
-      const double old_min = std::min(sj(quads[q1]), sj(quads[q2]));
-      const double floor = std::min(old_min, 0.35);
       // Rotation A: diagonal d-b, quads (d, v, a, b), (b, u, c, d).
       // Rotation B: diagonal c-a, quads (c, d, v, a), (a, b, u, c).
       const double ea = dev(u, -1) + dev(v, -1) + dev(a, 0) + dev(b, 1) + dev(c, 0) + dev(d, 1);
       const double eb = dev(u, -1) + dev(v, -1) + dev(a, 1) + dev(b, 0) + dev(c, 1) + dev(d, 0);
+      if (!(ea < before) && !(eb < before)) continue;  // no gain: skip the quality tests
+      const double old_min = std::min(sj(quads[q1]), sj(quads[q2]));
+      const double floor = std::min(old_min, 0.35);
       const std::array<std::int64_t, 4> a1{d, v, a, b}, a2{b, u, c, d};
       const std::array<std::int64_t, 4> b1{c, d, v, a}, b2{a, b, u, c};
       const double sa = std::min(sj(a1), sj(a2)), sb = std::min(sj(b1), sj(b2));

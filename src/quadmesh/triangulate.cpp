@@ -5,6 +5,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -53,6 +54,37 @@ void mark_nesting(Cdt& cdt) {
   }
 }
 
+/// Renumbers the triangles in an order that depends only on their vertex ids (each
+/// rotated to start at its smallest vertex, then sorted), not on CGAL's memory layout: a
+/// refinement that adds a few points then changes the triangles' order only where it
+/// changes the triangles, so the pairing and the closure, which break ties by index,
+/// decide the same way everywhere else.
+void canonical_order(Triangulation& t) {
+  const auto n = static_cast<std::int64_t>(t.tri.size());
+  for (std::int64_t f = 0; f < n; ++f) {
+    auto& v = t.tri[f];
+    auto& g = t.nbr[f];
+    const int k = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
+    std::rotate(v.begin(), v.begin() + k, v.end());
+    std::rotate(g.begin(), g.begin() + k, g.end());
+  }
+  std::vector<std::int64_t> order(n), rank(n);
+  for (std::int64_t f = 0; f < n; ++f) order[f] = f;
+  std::sort(order.begin(), order.end(),
+            [&](std::int64_t a, std::int64_t b) { return t.tri[a] < t.tri[b]; });
+  for (std::int64_t i = 0; i < n; ++i) rank[order[i]] = i;
+  std::vector<std::array<std::int64_t, 3>> tri(n), nbr(n);
+  for (std::int64_t i = 0; i < n; ++i) {
+    tri[i] = t.tri[order[i]];
+    for (int j = 0; j < 3; ++j) {
+      const auto g = t.nbr[order[i]][j];
+      nbr[i][j] = g < 0 ? -1 : rank[g];
+    }
+  }
+  t.tri = std::move(tri);
+  t.nbr = std::move(nbr);
+}
+
 }  // namespace
 
 Triangulation triangulate(const Region& boundary, const std::vector<Point>& interior) {
@@ -99,6 +131,7 @@ Triangulation triangulate(const Region& boundary, const std::vector<Point>& inte
       out.nbr[t][i] = cdt.is_constrained({f, (i + 2) % 3}) ? -1 : nb->info().index;
     }
   }
+  canonical_order(out);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <string_view>
 #include <vector>
 
 #include "core/context.hpp"
@@ -36,7 +37,16 @@ int main(int argc, char** argv) {
     MeshStats stats;
     const Region prepared = as_given ? region : prepare_boundary(region, options, stats);
     const auto t1 = std::chrono::steady_clock::now();
-    const QuadMesh mesh = mesh_prepared_region(prepared, options, Context{}, stats);
+    Context ctx;
+    ctx.log = [&](std::string_view note) {
+      std::cerr << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                << " s: " << note << "\n";
+    };
+    ctx.progress = [&](std::string_view stage, double) {
+      std::cerr << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+                << " s: " << stage << "\n";
+    };
+    const QuadMesh mesh = mesh_prepared_region(prepared, options, ctx, stats);
     const auto t2 = std::chrono::steady_clock::now();
     const auto q = assess_quality(mesh, &prepared, 1e-6);
     std::cout << argv[1] << ": input " << region.n_points() << " points, prepared "
@@ -47,6 +57,10 @@ int main(int argc, char** argv) {
               << q.singularities << ", valid " << q.valid << ", refinements " << stats.refinements
               << ", leftovers " << stats.leftover_triangles << ", interior points "
               << stats.interior_points << "\n";
+    std::cout << "  times: points " << stats.t_points << " s, triangulation " << stats.t_triangulate
+              << " s, pairing " << stats.t_pair << " s, closure " << stats.t_close
+              << " s, smoothing " << stats.t_smooth << " s; fallback fronts "
+              << stats.fallback_fronts << "\n";
     for (const auto& p : q.problems) std::cout << "  problem: " << p << "\n";
     std::vector<int> used(mesh.coords.size(), 0);
     for (const auto& quad : mesh.quads)

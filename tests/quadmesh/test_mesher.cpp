@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/random_regions.hpp"
 #include "core/context.hpp"
 #include "core/error.hpp"
 #include "poly_reader.hpp"
@@ -51,36 +52,10 @@ constexpr double kPi = std::numbers::pi;
 // ---------------------------------------------------------------------------------------
 // Shapes: rings as plain point lists, turned into validated regions.
 
-struct Ring {
-  std::vector<Point> pts;
-  bool hole = false;
-  std::int32_t polygon = 0;  ///< RingSource.polygon: which outer ring a hole belongs to
-};
-
-struct Shape {
-  std::string name;
-  std::vector<Ring> rings;
-};
-
-Region to_region(const Shape& s) {
-  Region r;
-  r.source = s.name;
-  std::map<std::int32_t, std::int32_t> ring_in_polygon;
-  for (const auto& ring : s.rings) {
-    const std::int32_t k = ring_in_polygon[ring.polygon]++;
-    r.begin_ring(ring.hole, RingSource{-1, ring.polygon, k});
-    for (const Point& p : ring.pts) r.add_point(p);
-    r.end_ring();
-  }
-  return r;
-}
-
-/// The validated region of `s`; throws InputError when it is not a valid region.
-Region validated(const Shape& s) {
-  Region r = to_region(s);
-  validate_region(r, Context{});
-  return r;
-}
+using testing::Ring;  // tests/support/random_regions.hpp
+using testing::Shape;
+using testing::to_region;
+using testing::validated;
 
 /// The closed polyline through `corners`, every side cut into round(len / h) (>= 1) equal
 /// pieces; corners stay vertices.
@@ -462,34 +437,7 @@ TEST(MesherProperties, CheckerCatchesBrokenMeshes) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Random star polygons with star holes.
-
-std::vector<Point> random_star(std::mt19937_64& rng, Point c, double R, int n) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> angles(n);
-  const bool jittered = u(rng) < 0.5;
-  for (int i = 0; i < n; ++i)
-    angles[i] = jittered ? 2 * kPi * (i + 0.9 * u(rng)) / n : 2 * kPi * u(rng);
-  std::sort(angles.begin(), angles.end());
-  const int mode = static_cast<int>(u(rng) * 3);  // 0: spiky, 1: smooth harmonics, 2: mixed
-  std::vector<double> amp(4), ph(4);
-  for (int k = 0; k < 4; ++k) amp[k] = 0.25 * u(rng) / (k + 1), ph[k] = 2 * kPi * u(rng);
-  std::vector<Point> out;
-  const double phase = 2 * kPi * u(rng);
-  for (int i = 0; i < n; ++i) {
-    const double a = angles[i];
-    double r = 1.0;
-    if (mode == 0) {
-      r = 0.3 + 0.7 * u(rng);
-    } else {
-      for (int k = 0; k < 4; ++k) r += amp[k] * std::sin((k + 2) * a + ph[k]);
-      if (mode == 2) r *= 0.8 + 0.2 * u(rng);
-      r = std::max(r, 0.3);
-    }
-    out.push_back({c.x + R * r * std::cos(a + phase), c.y + R * r * std::sin(a + phase)});
-  }
-  return out;
-}
+// Random star polygons with star holes (tests/support/random_regions.hpp).
 
 struct RandomCase {
   Shape shape;
@@ -502,30 +450,8 @@ struct RandomCase {
 RandomCase random_case(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  auto uniform_int = [&](int lo, int hi) {
-    return std::uniform_int_distribution<int>(lo, hi)(rng);
-  };
   RandomCase c;
-  c.shape.name = "random:" + std::to_string(seed);
-  const double R = 10.0;
-  c.shape.rings.push_back({random_star(rng, {0, 0}, R, uniform_int(8, 200)), false, 0});
-  const int holes = uniform_int(0, 6);
-  for (int h = 0; h < holes; ++h)
-    for (int attempt = 0; attempt < 12; ++attempt) {
-      const double d = 0.6 * R * std::sqrt(u(rng)), phi = 2 * kPi * u(rng);
-      const double rh = R * (0.03 + 0.2 * u(rng));
-      Shape candidate = c.shape;
-      candidate.rings.push_back(
-          {random_star(rng, {d * std::cos(phi), d * std::sin(phi)}, rh, uniform_int(3, 40)), true,
-           0});
-      try {
-        (void)validated(candidate);
-      } catch (const InputError&) {
-        continue;
-      }
-      c.shape = candidate;
-      break;
-    }
+  c.shape = testing::random_star_shape(rng, "random:" + std::to_string(seed));
   // Where and how large.
   const double where = u(rng);
   double scale = 1.0;
@@ -608,8 +534,9 @@ TEST(MesherRandom, StarPolygonsWithHoles) {
   for (const auto& [kind, seeds] : failures_by_kind)
     if (kind.find("could not be closed after") != std::string::npos)
       refused += static_cast<int>(seeds.size());
-  // 58 of 400 before the size field and the closure fixes (issue 3), 5 after.
-  const int kMaxRefusals = (n_cases * 5 + 399) / 400;
+  // 58 of 400 before the size field and the closure fixes (issue 3), 5 after, 4 with the
+  // local feature size in boundary preparation and the canonical triangle order.
+  const int kMaxRefusals = (n_cases * 4 + 399) / 400;
   EXPECT_EQ(passed + refused, n_cases)
       << n_cases - passed - refused << " random cases gave an invalid mesh or another error";
   EXPECT_LE(refused, kMaxRefusals) << "refusals rose above the ceiling";
@@ -862,6 +789,26 @@ TEST(MesherBuiltin, KeyAndPipeValidAndDeterministic) {
     EXPECT_EQ(a.stats.smoothing_moves, b.stats.smoothing_moves);
     std::cout << name << ": " << a.mesh.n_quads() << " quads, " << a.stats.leftover_triangles
               << " leftover triangles, " << a.stats.fallback_fronts << " fallback fronts\n";
+  }
+}
+
+// The issue's quality target on the built-in shapes (SJ min 0.35 / 0.34 before the worst
+// quads were optimised, optimize_quads): min >= 0.40, mean >= 0.97 at 4 000 segments.
+TEST(MesherBuiltin, KeyAndPipeWorstQuadAtLeast040) {
+  for (const char* name :
+       {"builtin:key:1000", "builtin:pipe:1000", "builtin:key", "builtin:pipe"}) {
+    SCOPED_TRACE(name);
+    Region region = make_builtin(name);
+    validate_region(region, Context{});
+    const Outcome o = run_case(region, MeshOptions{});
+    ASSERT_TRUE(o.ok()) << joined(o.failures);
+    const auto q = assess_quality(o.mesh, &o.prepared);
+    EXPECT_GE(q.sj_min, 0.40);
+    // The mean target is for 4 000 segments and more (the :1000 shapes are coarser).
+    if (std::string(name).find(":1000") == std::string::npos) {
+      EXPECT_GE(q.sj_mean, 0.97);
+    }
+    std::cout << name << ": SJ mean " << q.sj_mean << " min " << q.sj_min << "\n";
   }
 }
 
@@ -1150,6 +1097,127 @@ TEST(MesherPrepare, WigglyCoastIsResampledNearH) {
     EXPECT_LE(prepared.ring_size(r), 7) << "island " << r;  // 6, or 7 after the parity split
   }
   expect_valid(wiggly_coast(), with_size(2.0));
+}
+
+// ---------------------------------------------------------------------------------------
+// The local feature size in boundary preparation (issue 3: the Gulf of Mexico at h = 2 km,
+// "could not be closed after 8 refinements"; a subregion with a vertex 0.25 m from a 220 m
+// segment; slivers one quad wide between coarse chords).
+
+/// A 20 x 10 box (its bottom one 20 h segment) with a triangular lake whose lowest vertex
+/// comes within `gap` of the bottom: a pinch.
+Shape pinch(double gap) {
+  Shape s{"pinch:gap=" + std::to_string(gap), {{rect(0, 0, 20, 10), false}}};
+  s.rings.push_back({{{10, gap}, {9, 3}, {11, 3}}, true});
+  return s;
+}
+
+TEST(MesherRegression, PinchFootIsInserted) {
+  // The vertex (10, 1e-4) is 1e-4 h from the bottom segment, whose end points are 10 h away:
+  // before, the bottom was resampled at h, the size field saw nothing finer than the lake's
+  // own segments and the pinch was left to slivers. Now the foot (10, 0) is inserted before
+  // resampling and the spacing on both sides of the pinch is about the gap.
+  const double gap = 1e-4;
+  const Region region = validated(pinch(gap));
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  int left = 0, right = 0;  // bottom points within 20 gaps of the foot, on either side
+  for (std::int64_t i = 0; i < prepared.ring_size(0); ++i) {
+    const Point p = prepared.points[i];
+    if (std::abs(p.y) > 1e-12 || std::abs(p.x - 10) > 20 * gap) continue;
+    (p.x < 10 ? left : right) += 1;
+  }
+  EXPECT_GE(left, 1) << "the bottom is not refined toward the pinch";
+  EXPECT_GE(right, 1) << "the bottom is not refined toward the pinch";
+  EXPECT_GE(left + right, 3);
+  const auto o = expect_valid(pinch(gap), with_size(1.0));
+  if (o.failures.empty()) {
+    const auto q = assess_quality(o.mesh, &o.prepared);
+    EXPECT_GT(q.sj_min, 0.05);
+  }
+}
+
+/// A 30 x 12 box with a 20 x 6 lake 0.2 h above its bottom: a channel 0.2 h wide and 20 h
+/// long, every segment a single long side.
+Shape thin_channel() {
+  Shape s{"thin-channel", {{rect(0, 0, 30, 12), false}}};
+  s.rings.push_back({{{5, 0.2}, {5, 6.2}, {25, 6.2}, {25, 0.2}}, true});
+  return s;
+}
+
+TEST(MesherRegression, ThinChannelIsSampledAtItsWidth) {
+  // Both sides of the channel were resampled at h: every triangle in it joined boundary
+  // points only, and the quads there had corners of 180° (SJ near 0). Now both sides are
+  // sampled at about the channel's width, and the rest of the boundary still at about h.
+  const Region region = validated(thin_channel());
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  double in_channel = 0, elsewhere = INFINITY;
+  for (std::int64_t r = 0; r < prepared.n_rings(); ++r)
+    for (auto i = prepared.ring_start[r]; i < prepared.ring_start[r + 1]; ++i) {
+      const Point a = prepared.points[i], b = prepared.points[prepared.next_in_ring(r, i)];
+      const double l = distance(a, b);
+      const Point m = 0.5 * (a + b);
+      if (m.x > 8 && m.x < 22 && m.y < 0.5) in_channel = std::max(in_channel, l);
+      if (m.y > 9) elsewhere = std::min(elsewhere, l);
+    }
+  EXPECT_LT(in_channel, 0.4) << "the channel's sides are sampled coarser than its width";
+  EXPECT_GT(elsewhere, 0.5) << "the top side is refined although the box is wide there";
+  const auto o = expect_valid(thin_channel(), with_size(1.0));
+  if (o.failures.empty()) {
+    const auto q = assess_quality(o.mesh, &o.prepared);
+    EXPECT_GT(q.sj_min, 0.2);
+  }
+}
+
+TEST(MesherPrepare, ThinIslandIsNotRefined) {
+  // The width that matters is the water's, not the land's: a long island 0.05 h thin in a
+  // wide box keeps a spacing of about h along its sides.
+  Shape s{"thin-island", {{rect(0, 0, 30, 20), false}}};
+  s.rings.push_back({{{5, 10}, {5, 10.05}, {25, 10.05}, {25, 10}}, true});
+  const Region region = validated(s);
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  ASSERT_EQ(prepared.n_rings(), 2);
+  EXPECT_LT(prepared.ring_size(1), 2 * 40 / 0.5) << "the island's sides are refined";
+  EXPECT_GT(prepared.ring_size(1), 30);
+  expect_valid(s, with_size(1.0));
+}
+
+TEST(MesherPrepare, ParitySplitStaysOnTheInputBoundary) {
+  // A half disc: the arc finely sampled (resampled into chords), the diameter one segment.
+  // When the prepared component is odd, its longest segment was split at its midpoint; on
+  // the Gulf that was a 2 km chord of the coast, its midpoint 5.9 m off the input boundary
+  // (quality --region INPUT: "1 boundary vertices are off the region boundary"). Now the
+  // split goes to a segment whose midpoint is on the input boundary.
+  std::vector<Point> ring;
+  const int n = 400;
+  for (int i = 0; i <= n; ++i) {
+    const double a = kPi * i / n;
+    ring.push_back({10 * std::cos(a), 10 * std::sin(a)});
+  }
+  const Shape s{"half-disc", {{ring, false}}};
+  const Region region = validated(s);
+  int splits = 0;
+  for (double h = 0.9; h < 2.2; h += 0.05) {
+    MeshStats stats;
+    const Region prepared = prepare_boundary(region, with_size(h), stats);
+    splits += static_cast<int>(stats.segments_split_for_parity);
+    for (const Point p : prepared.points) {
+      double d = INFINITY;
+      for (std::int64_t i = 0; i < region.n_points(); ++i) {
+        const Point a = region.points[i], b = region.points[region.next_in_ring(0, i)];
+        const Point e = b - a;
+        const double t = std::clamp(dot(p - a, e) / dot(e, e), 0.0, 1.0);
+        d = std::min(d, distance(p, a + t * e));
+      }
+      ASSERT_LT(d, 1e-9) << "h = " << h << ": prepared point (" << p.x << ", " << p.y
+                         << ") is off the input boundary";
+    }
+  }
+  EXPECT_GT(splits, 0) << "no case had an odd component: the test does not test anything";
 }
 
 }  // namespace
