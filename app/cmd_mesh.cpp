@@ -44,6 +44,7 @@ int run_mesh(const Options& options, Session& session) {
   QuadMesh mesh;
   MeshQuality quality;
   bool distributed = false;        // meshed, measured and written by every process (mpirun)
+  bool measured = false;           // quality already assessed
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   if (options.method == "none") {
@@ -85,6 +86,14 @@ int run_mesh(const Options& options, Session& session) {
     } else {
       r = mesh_partitioned(region, po, session.ctx);
       mesh = std::move(r.mesh);
+      // Part by part on the threads (the picture needs assess_quality's singular vertices).
+      if (options.picture.empty()) {
+        clock = Stopwatch();
+        session.progress.update("measuring");
+        quality = assess_quality_parts(r, mesh, session.ctx.threads);
+        timing["quality"] = clock.seconds();
+        measured = true;
+      }
     }
     prepared = std::move(r.prepared);
     stats.size = r.size;
@@ -142,10 +151,12 @@ int run_mesh(const Options& options, Session& session) {
   }
 
   if (!distributed) {
-    clock = Stopwatch();
-    session.progress.update("measuring");
-    quality = assess_quality(mesh, &prepared);
-    timing["quality"] = clock.seconds();
+    if (!measured) {
+      clock = Stopwatch();
+      session.progress.update("measuring");
+      quality = assess_quality(mesh, &prepared);
+      timing["quality"] = clock.seconds();
+    }
     session.progress.finish();
     if (!quality.valid) throw_invalid(options.input, quality);
     clock = Stopwatch();

@@ -78,6 +78,13 @@ void relax_distributed(const MpiWorld& world, PipelineResult& plan, const Pipeli
 MeshQuality assess_quality_distributed(const MpiWorld& world, const PipelineResult& plan,
                                        DistributedMesh& dm);
 
+/// The same figures for a one-process run, from the merged mesh of `plan` (layout:
+/// plan.part_vertex_at, plan.part_quad_at): each part rebuilt and measured on its own on
+/// `threads` oneTBB workers, the sums in part order (bitwise assess_quality's figures; also
+/// quad_sj, not singular_vertices). Falls back to assess_quality when a part holds a node
+/// twice or the layout is unknown.
+MeshQuality assess_quality_parts(const PipelineResult& plan, const QuadMesh& mesh, int threads);
+
 /// Writes the distributed mesh into `path` (.msh as `format`, or .vtu) collectively with
 /// MPI-IO: rank 0 writes the headers and the node block, every rank the blocks of its
 /// parts, at offsets from the byte lengths of every block (laid out by part id). Written

@@ -1,6 +1,10 @@
-// paraquad CLI — the mesh figures of a distributed mesh (see mpi_driver.hpp): per-part
-// figures reduced in part order, node valences summed over the parts.
+// paraquad CLI — the mesh figures of a partitioned mesh (see mpi_driver.hpp): per-part
+// figures reduced in part order, node valences summed over the parts; over the ranks of
+// mpirun, or over threads in one process.
 #include <fmt/format.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <numbers>
@@ -36,16 +40,17 @@ void ordered_scan(const MpiWorld& world, const DistributedMesh& dm, std::vector<
   MPI_Bcast(acc.data(), n, MPI_DOUBLE, holder, MPI_COMM_WORLD);
 }
 
-void node_figures(const PipelineResult& plan, const DistributedMesh& dm, Point origin,
+/// The figures of the nodes (separator and boundary vertices: valences summed over the
+/// parts, boundary loops along `edges`) and the validity of the whole, into `out`.
+void node_figures(const PipelineResult& plan, const std::vector<Point>& coords,
+                  const std::vector<std::array<std::int64_t, 2>>& edges, Point origin,
                   const std::vector<std::int64_t>& node_valence,
                   const std::vector<std::string>& all_problems,
                   const std::vector<std::int64_t>& valid, MeshQuality& out) {
   const auto k = static_cast<std::int32_t>(plan.per_part.size());
-  const auto N = dm.n_nodes;
+  const auto N = static_cast<std::int64_t>(plan.subregions.node.size());
 
   // Nodes: interior ones (separators) and the boundary loops, as assess_quality counts them.
-  const auto& coords = dm.node_coords;
-  const auto& edges = dm.boundary.boundary_edges;
   std::vector<std::uint8_t> on_boundary(N, 0);
   std::unordered_map<std::int64_t, std::int64_t> succ;
   for (const auto& e : edges) on_boundary[e[0]] = on_boundary[e[1]] = 1, succ.emplace(e[0], e[1]);
@@ -103,6 +108,49 @@ void node_figures(const PipelineResult& plan, const DistributedMesh& dm, Point o
   out.valid = out.problems.empty();
 }
 
+/// One part's figures on the coordinates shifted by `origin`: per quad SJ and area, the
+/// minimum SJ, inverted quads, interior singularities, the valence of each of its nodes
+/// (node_valence[i] for boundary point i), and its validity against its subregion with
+/// the separator nodes where relaxation left them.
+struct PartFigures {
+  std::vector<double> sj, area;
+  double sj_min = INFINITY;
+  std::int64_t inverted = 0, singular = 0, valid = 0;
+  std::vector<std::int32_t> node_valence;
+  std::string problems;
+};
+
+PartFigures part_figures(const Subregions& sub, std::int32_t p, const QuadMesh& m, Point origin) {
+  PartFigures f;
+  std::vector<Point> xy(m.coords.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = m.coords[i] - origin;
+  f.sj.reserve(m.quads.size());
+  f.area.reserve(m.quads.size());
+  for (const auto& v : m.quads) {
+    double twice = 0;
+    for (int i = 0; i < 4; ++i) twice += cross(xy[v[i]], xy[v[(i + 1) % 4]]);
+    f.area.push_back(0.5 * twice);
+    const double sj = scaled_jacobian(xy[v[0]], xy[v[1]], xy[v[2]], xy[v[3]]);
+    f.sj.push_back(sj);
+    f.sj_min = std::fmin(f.sj_min, sj);
+    f.inverted += sj <= 0;
+  }
+  const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
+  std::vector<std::int32_t> valence(m.n_vertices(), 0);
+  for (const auto& q : m.quads)
+    for (auto v : q) ++valence[v];
+  for (std::int64_t v = nb; v < m.n_vertices(); ++v)
+    if (valence[v] != 0 && valence[v] != 4) ++f.singular;
+  valence.resize(std::min<std::int64_t>(nb, m.n_vertices()));
+  f.node_valence = std::move(valence);
+  Region relaxed = sub.part_region[p];
+  for (std::int64_t i = 0; i < nb && i < m.n_vertices(); ++i) relaxed.points[i] = m.coords[i];
+  const MeshQuality q = assess_quality(m, &relaxed);
+  f.valid = q.valid;
+  for (const auto& why : q.problems) f.problems += fmt::format("\n  part {}: {}", p, why);
+  return f;
+}
+
 }  // namespace
 
 MeshQuality assess_quality_distributed(const MpiWorld& world, const PipelineResult& plan,
@@ -138,34 +186,16 @@ MeshQuality assess_quality_distributed(const MpiWorld& world, const PipelineResu
   std::string problems;
   for (const auto p : mine) {
     const QuadMesh& m = dm.meshes[p];
-    std::vector<Point> xy(m.coords.size());
-    for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = m.coords[i] - origin;
     dm.sj[p] = scaled_jacobians(m);  // for the .vtu writer: on the coordinates themselves
-    auto& area = quad_area[p];
-    for (const auto& v : m.quads) {
-      double twice = 0;
-      for (int i = 0; i < 4; ++i) twice += cross(xy[v[i]], xy[v[(i + 1) % 4]]);
-      area.push_back(0.5 * twice);
-      const double sj = scaled_jacobian(xy[v[0]], xy[v[1]], xy[v[2]], xy[v[3]]);
-      sj_min[p] = std::fmin(sj_min[p], sj);
-      inverted[p] += sj <= 0;
-    }
-    const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
-    std::vector<std::int32_t> valence(m.n_vertices(), 0);
-    for (const auto& q : m.quads)
-      for (auto v : q) ++valence[v];
-    for (std::int64_t v = 0; v < m.n_vertices(); ++v) {
-      if (v < nb)
-        node_valence[sub.part_node[p][v]] += valence[v];
-      else if (valence[v] != 0 && valence[v] != 4)
-        ++singular[p];
-    }
-    // The part against its subregion, with the separator nodes where relaxation left them.
-    Region relaxed = sub.part_region[p];
-    for (std::int64_t i = 0; i < nb; ++i) relaxed.points[i] = m.coords[i];
-    const MeshQuality q = assess_quality(m, &relaxed);
-    valid[p] = q.valid;
-    for (const auto& why : q.problems) problems += fmt::format("\n  part {}: {}", p, why);
+    PartFigures f = part_figures(sub, p, m, origin);
+    quad_area[p] = std::move(f.area);
+    sj_min[p] = f.sj_min;
+    inverted[p] = f.inverted;
+    singular[p] = f.singular;
+    valid[p] = f.valid;
+    for (std::size_t i = 0; i < f.node_valence.size(); ++i)
+      node_valence[sub.part_node[p][i]] += f.node_valence[i];
+    problems += f.problems;
   }
   // Sums in quad order, as one process adds them: part by part along the ranks.
   const auto shifted_sj = [&](std::int32_t p, std::size_t j) {
@@ -202,10 +232,82 @@ MeshQuality assess_quality_distributed(const MpiWorld& world, const PipelineResu
     out.singularities += singular[p];
   }
   const auto all_problems = mpi::gather_strings(problems);
-  if (world.rank == 0) node_figures(plan, dm, origin, node_valence, all_problems, valid, out);
+  if (world.rank == 0)
+    node_figures(plan, dm.node_coords, dm.boundary.boundary_edges, origin, node_valence,
+                 all_problems, valid, out);
   int ok = out.valid ? 1 : 0;
   MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
   out.valid = ok != 0;
+  return out;
+}
+
+MeshQuality assess_quality_parts(const PipelineResult& plan, const QuadMesh& mesh, int threads) {
+  const auto& sub = plan.subregions;
+  const auto k = static_cast<std::int32_t>(plan.per_part.size());
+  const auto N = static_cast<std::int64_t>(sub.node.size());
+  const auto& vertex_at = plan.part_vertex_at;
+  const auto& quad_at = plan.part_quad_at;
+  // Each part's mesh is rebuilt from the merged one; a part holding a node twice could
+  // not be, nor a mesh of another layout: those are measured whole.
+  bool by_parts = static_cast<std::int32_t>(vertex_at.size()) == k + 1 &&
+                  static_cast<std::int32_t>(quad_at.size()) == k + 1 && k > 0 &&
+                  vertex_at[k] == mesh.n_vertices() && quad_at[k] == mesh.n_quads() &&
+                  vertex_at[0] == N;
+  std::vector<std::unordered_map<std::int64_t, std::int64_t>> node_local(k);
+  for (std::int32_t p = 0; p < k && by_parts; ++p)
+    for (std::size_t i = 0; i < sub.part_node[p].size(); ++i)
+      by_parts = by_parts &&
+                 node_local[p].emplace(sub.part_node[p][i], static_cast<std::int64_t>(i)).second;
+  if (!by_parts) return assess_quality(mesh, &plan.prepared);
+
+  MeshQuality out;
+  out.n_vertices = mesh.n_vertices();
+  out.n_quads = mesh.n_quads();
+  Point origin{};
+  for (const auto& c : mesh.coords) origin = origin + c;
+  origin = (1.0 / static_cast<double>(std::max<std::int64_t>(1, out.n_vertices))) * origin;
+
+  std::vector<PartFigures> figures(k);
+  tbb::task_arena arena(std::clamp(threads, 1, tbb::info::default_concurrency()));
+  arena.execute([&] {
+    tbb::parallel_for(std::int32_t{0}, k, [&](std::int32_t p) {
+      const auto& nodes = sub.part_node[p];
+      const auto nb = static_cast<std::int64_t>(nodes.size());
+      QuadMesh m;
+      m.coords.resize(nb + vertex_at[p + 1] - vertex_at[p]);
+      for (std::int64_t i = 0; i < nb; ++i) m.coords[i] = mesh.coords[nodes[i]];
+      std::copy(mesh.coords.begin() + vertex_at[p], mesh.coords.begin() + vertex_at[p + 1],
+                m.coords.begin() + nb);
+      m.quads.assign(mesh.quads.begin() + quad_at[p], mesh.quads.begin() + quad_at[p + 1]);
+      for (auto& q : m.quads)
+        for (auto& v : q) v = v < N ? node_local[p].at(v) : v - vertex_at[p] + nb;
+      figures[p] = part_figures(sub, p, m, origin);
+    });
+  });
+
+  // Sums in quad order, as assess_quality adds them.
+  double sum = 0, sum2 = 0;
+  out.sj_min = INFINITY;
+  std::vector<std::int64_t> valid(k, 0), node_valence(N, 0);
+  std::vector<std::string> problems(1);
+  out.quad_sj.reserve(mesh.quads.size());
+  for (std::int32_t p = 0; p < k; ++p) {
+    const auto& f = figures[p];
+    for (std::size_t j = 0; j < f.sj.size(); ++j) sum += f.sj[j], out.mesh_area += f.area[j];
+    out.quad_sj.insert(out.quad_sj.end(), f.sj.begin(), f.sj.end());
+    out.sj_min = std::fmin(out.sj_min, f.sj_min);
+    out.inverted += f.inverted;
+    out.singularities += f.singular;
+    valid[p] = f.valid;
+    for (std::size_t i = 0; i < f.node_valence.size(); ++i)
+      node_valence[sub.part_node[p][i]] += f.node_valence[i];
+    problems[0] += f.problems;
+  }
+  out.sj_mean = sum / static_cast<double>(out.n_quads);
+  for (const auto sj : out.quad_sj) sum2 += (sj - out.sj_mean) * (sj - out.sj_mean);
+  out.sj_std = std::sqrt(sum2 / static_cast<double>(out.n_quads));
+  const std::vector<Point> node_coords(mesh.coords.begin(), mesh.coords.begin() + N);
+  node_figures(plan, node_coords, mesh.boundary_edges, origin, node_valence, problems, valid, out);
   return out;
 }
 

@@ -2,10 +2,10 @@
 # The pipeline comparison (issue 6's Table 3/4 analogue): mesh quality and stage times of
 # `paraquad mesh` for each input, method and k. Run from the repository root:
 #   bash bench/pipeline.sh [INPUTS...]    (default: builtin:key builtin:pipe)
-#   KS="16 64"  METHODS="none cvt metis cvt-gp"  THREADS=2  EXTRA=""
+#   KS="16 64"  METHODS="none cvt metis cvt-gp"  THREADS=2  EXTRA=""  BIN=build/release/paraquad
 set -euo pipefail
 cd "$(dirname "$0")/.."
-BIN=build/release/paraquad
+BIN=${BIN:-build/release/paraquad}
 KS=${KS:-"16 64"}
 METHODS=${METHODS:-"none cvt metis cvt-gp"}
 THREADS=${THREADS:-2}

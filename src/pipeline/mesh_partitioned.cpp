@@ -1,15 +1,22 @@
 #include "pipeline/mesh_partitioned.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_for_each.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <functional>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "core/error.hpp"
 #include "quadmesh/quality.hpp"
@@ -22,36 +29,91 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-double quad_sj(const std::array<std::int64_t, 4>& q, const std::vector<Point>& x) {
-  return scaled_jacobian(x[q[0]], x[q[1]], x[q[2]], x[q[3]]);
+/// Resizes the empty `v` to n value-initialised elements, first asking (Linux) for
+/// transparent huge pages under a large buffer: on a virtual machine every 4 KiB page
+/// fault of the first write costs ~15 µs (the merged mesh of 6·10^6 quads: ~1 s).
+template <class T>
+void resize_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#ifdef __linux__
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto at = reinterpret_cast<std::uintptr_t>(v.data());
+  const auto begin = (at + kHuge - 1) & ~(kHuge - 1), end = (at + n * sizeof(T)) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+  v.resize(n);
+}
+
+/// The indices i in [0, n) with pred(i), ascending (blocks counted and filled in parallel).
+template <class Pred>
+std::vector<std::int64_t> indices_where(std::int64_t n, const Pred& pred) {
+  constexpr std::int64_t kBlock = 1 << 14;
+  const std::int64_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::int64_t> at(blocks + 1, 0);
+  tbb::parallel_for(std::int64_t{0}, blocks, [&](std::int64_t b) {
+    std::int64_t c = 0;
+    for (auto i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i) c += pred(i) ? 1 : 0;
+    at[b + 1] = c;
+  });
+  for (std::int64_t b = 0; b < blocks; ++b) at[b + 1] += at[b];
+  std::vector<std::int64_t> out(at[blocks]);
+  tbb::parallel_for(std::int64_t{0}, blocks, [&](std::int64_t b) {
+    auto j = at[b];
+    for (auto i = b * kBlock, e = std::min(n, i + kBlock); i < e; ++i)
+      if (pred(i)) out[j++] = i;
+  });
+  return out;
+}
+
+/// The number of i in [0, n) with pred(i) (in parallel).
+template <class Pred>
+std::int64_t count_where(std::int64_t n, const Pred& pred) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::int64_t>(0, n, 4096), std::int64_t{0},
+      [&](const auto& r, std::int64_t c) {
+        for (auto i = r.begin(); i != r.end(); ++i) c += pred(i) ? 1 : 0;
+        return c;
+      },
+      std::plus<>());
 }
 
 }  // namespace
 
+void merged_layout(const Subregions& sub, const std::vector<QuadMesh>& parts,
+                   std::vector<std::int64_t>& vertex_at, std::vector<std::int64_t>& quad_at) {
+  const auto k = parts.size();
+  vertex_at.assign(k + 1, static_cast<std::int64_t>(sub.node.size()));
+  quad_at.assign(k + 1, 0);
+  for (std::size_t p = 0; p < k; ++p) {
+    const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
+    vertex_at[p + 1] = vertex_at[p] + std::max<std::int64_t>(0, parts[p].n_vertices() - nb);
+    quad_at[p + 1] = quad_at[p] + parts[p].n_quads();
+  }
+}
+
 QuadMesh merge_part_meshes(const Subregions& sub, const std::vector<QuadMesh>& parts) {
+  const auto k = static_cast<std::int64_t>(parts.size());
+  std::vector<std::int64_t> vertex_at, quad_at;
+  merged_layout(sub, parts, vertex_at, quad_at);
   QuadMesh out;
-  out.coords = sub.node;
-  out.vertex_tag.assign(sub.node.size(), 0);
-  for (std::size_t v = 0; v < sub.node.size(); ++v) out.vertex_tag[v] = sub.node_tag[v];
-  for (std::size_t p = 0; p < parts.size(); ++p) {
+  resize_huge(out.coords, vertex_at[k]);
+  resize_huge(out.vertex_tag, vertex_at[k]);
+  resize_huge(out.quads, quad_at[k]);
+  resize_huge(out.quad_part, quad_at[k]);
+  std::copy(sub.node.begin(), sub.node.end(), out.coords.begin());
+  std::copy(sub.node_tag.begin(), sub.node_tag.end(), out.vertex_tag.begin());
+  tbb::parallel_for(std::int64_t{0}, k, [&](std::int64_t p) {
     const QuadMesh& m = parts[p];
     const auto& nodes = sub.part_node[p];
     const auto nb = static_cast<std::int64_t>(nodes.size());
-    std::vector<std::int64_t> global(m.n_vertices());
-    for (std::int64_t v = 0; v < m.n_vertices(); ++v) {
-      if (v < nb) {
-        global[v] = nodes[v];
-      } else {
-        global[v] = out.n_vertices();
-        out.coords.push_back(m.coords[v]);
-        out.vertex_tag.push_back(0);
-      }
+    const auto global = [&](std::int64_t v) { return v < nb ? nodes[v] : vertex_at[p] + (v - nb); };
+    for (std::int64_t v = nb; v < m.n_vertices(); ++v) out.coords[global(v)] = m.coords[v];
+    for (std::int64_t j = 0; j < m.n_quads(); ++j) {
+      const auto& q = m.quads[j];
+      out.quads[quad_at[p] + j] = {global(q[0]), global(q[1]), global(q[2]), global(q[3])};
+      out.quad_part[quad_at[p] + j] = static_cast<std::int32_t>(p);
     }
-    for (const auto& q : m.quads) {
-      out.quads.push_back({global[q[0]], global[q[1]], global[q[2]], global[q[3]]});
-      out.quad_part.push_back(static_cast<std::int32_t>(p));
-    }
-  }
+  });
   add_merged_boundary(sub, out);
   return out;
 }
@@ -77,117 +139,197 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
                               int* iterations_done) {
   const auto nv = mesh.n_vertices();
   const auto nq = mesh.n_quads();
-  // Vertex → quads.
-  std::vector<std::int64_t> vq_start(nv + 1, 0), vq;
-  for (const auto& q : mesh.quads)
-    for (auto v : q) ++vq_start[v + 1];
-  for (std::int64_t v = 0; v < nv; ++v) vq_start[v + 1] += vq_start[v];
-  vq.resize(vq_start[nv]);
-  {
-    auto fill = vq_start;
-    for (std::int64_t q = 0; q < nq; ++q)
-      for (auto v : mesh.quads[q]) vq[fill[v]++] = q;
-  }
-  // The band: `rings` rings of quads around the seed vertices (breadth-first).
-  std::vector<int> depth(nv, -1);
-  std::vector<std::int64_t> frontier;
-  for (std::int64_t v = 0; v < nv && v < static_cast<std::int64_t>(seed_vertex.size()); ++v)
-    if (seed_vertex[v]) depth[v] = 0, frontier.push_back(v);
-  for (int d = 1; d <= rings; ++d) {
-    std::vector<std::int64_t> next;
-    for (auto v : frontier)
-      for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k)
-        for (auto w : mesh.quads[vq[k]])
-          if (depth[w] < 0) depth[w] = d, next.push_back(w);
-    frontier.swap(next);
-  }
-  std::vector<std::int64_t> band;
-  for (std::int64_t v = 0; v < nv; ++v)
-    if (depth[v] >= 0 && mesh.vertex_tag[v] == 0) band.push_back(v);
-  if (band_size) *band_size = static_cast<std::int64_t>(band.size());
-  // The quads the band touches (only they can change).
-  std::vector<std::int64_t> band_quads;
-  {
-    std::vector<std::uint8_t> touched(nq, 0);
-    for (auto v : band)
-      for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) touched[vq[k]] = 1;
-    for (std::int64_t q = 0; q < nq; ++q)
-      if (touched[q]) band_quads.push_back(q);
-  }
-  // Every step below is a function of the previous positions evaluated element by element,
-  // so the result does not depend on the number of threads or on any order.
-  std::vector<Point> next = mesh.coords;
-  std::vector<std::uint8_t> moving(nv, 0), moved_ever(nv, 0), bad(band_quads.size(), 0);
-  std::vector<double> sj_before(band_quads.size(), 0.0);
-  int done = 0;
-  // A band converged when no vertex moves more than this (relative to its edge lengths).
-  constexpr double kStill = 1e-3;
-  for (int it = 0; it < iterations; ++it) {
-    const std::vector<Point>& x = mesh.coords;
-    std::atomic<std::int64_t> n_moving{0};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, band.size(), 1024), [&](const auto& r) {
-      std::int64_t local = 0;
-      for (auto b = r.begin(); b != r.end(); ++b) {
-        const auto v = band[b];
-        Point sum{0, 0};
-        double len = 0;
-        int n = 0;
-        for (auto k = vq_start[v]; k < vq_start[v + 1]; ++k) {
-          const auto& q = mesh.quads[vq[k]];
-          int i = 0;
-          while (q[i] != v) ++i;
-          sum = sum + x[q[(i + 1) % 4]] + x[q[(i + 3) % 4]];
-          len += distance(x[v], x[q[(i + 1) % 4]]);
-          n += 2;
+  const auto& quads = mesh.quads;
+  // 1. Depth: rings of quads around the seeds, level by level (a pass over the quads per
+  //    ring; every write of a level stores the same value, so the order does not matter).
+  std::vector<std::int32_t> depth;
+  resize_huge(depth, nv);
+  const auto n_seed = std::min<std::int64_t>(nv, static_cast<std::int64_t>(seed_vertex.size()));
+  tbb::parallel_for(std::int64_t{0}, nv,
+                    [&](std::int64_t v) { depth[v] = v < n_seed && seed_vertex[v] ? 0 : -1; });
+  for (int d = 1; d <= rings; ++d)
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nq, 4096), [&](const auto& r) {
+      for (auto q = r.begin(); q != r.end(); ++q) {
+        const auto& c = quads[q];
+        bool touches = false;
+        for (auto w : c)
+          touches = touches || std::atomic_ref(depth[w]).load(std::memory_order_relaxed) == d - 1;
+        if (!touches) continue;
+        for (auto w : c) {
+          std::atomic_ref a(depth[w]);
+          if (a.load(std::memory_order_relaxed) < 0) a.store(d, std::memory_order_relaxed);
         }
-        moving[v] = 0;
-        next[v] = x[v];
-        if (n == 0) continue;
-        const Point p = (1.0 / n) * sum;
-        if (distance(p, x[v]) <= kStill * len / (n / 2)) continue;
-        next[v] = p;
-        moving[v] = 1;
-        ++local;
       }
-      n_moving += local;
     });
-    if (n_moving == 0) break;
-    // Put back every vertex of a quad that would fall below min(0.2, its SJ before), until
-    // no quad does (each round: mark the bad quads, then undo their moving vertices).
-    for (int round = 0;; ++round) {
-      std::atomic<bool> any{false};
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, band_quads.size(), 1024),
-                        [&](const auto& r) {
-                          for (auto j = r.begin(); j != r.end(); ++j) {
-                            const auto& q = mesh.quads[band_quads[j]];
-                            bad[j] = 0;
-                            if (round == 0) sj_before[j] = quad_sj(q, x);
-                            if (!(moving[q[0]] || moving[q[1]] || moving[q[2]] || moving[q[3]]))
-                              continue;
-                            if (quad_sj(q, next) < std::min(0.2, sj_before[j]))
-                              bad[j] = 1, any = true;
-                          }
-                        });
-      if (!any) break;
-      for (std::size_t j = 0; j < band_quads.size(); ++j)
-        if (bad[j])
-          for (auto w : mesh.quads[band_quads[j]])
-            if (moving[w]) moving[w] = 0, next[w] = x[w];
-    }
-    std::int64_t kept = 0;
-    for (auto v : band)
-      if (moving[v]) {
-        ++kept;
-        moved_ever[v] = 1;
+  // 2. The band (ascending vertex ids) and the quads it touches (ascending quad ids).
+  const auto band =
+      indices_where(nv, [&](std::int64_t v) { return depth[v] >= 0 && mesh.vertex_tag[v] == 0; });
+  const auto nb = static_cast<std::int64_t>(band.size());
+  if (band_size) *band_size = nb;
+  if (nb >= INT32_MAX / 2) throw InternalError("relaxation: the band is too large");
+  // depth becomes the local id: band vertex b is b, the other corners of band quads follow.
+  tbb::parallel_for(std::int64_t{0}, nv, [&](std::int64_t v) { depth[v] = -1; });
+  tbb::parallel_for(std::int64_t{0}, nb,
+                    [&](std::int64_t b) { depth[band[b]] = static_cast<std::int32_t>(b); });
+  auto& lid = depth;
+  const auto band_quads = indices_where(nq, [&](std::int64_t q) {
+    const auto& c = quads[q];
+    return lid[c[0]] >= 0 || lid[c[1]] >= 0 || lid[c[2]] >= 0 || lid[c[3]] >= 0;
+  });
+  const auto nbq = static_cast<std::int64_t>(band_quads.size());
+  std::vector<std::int64_t> gid(band.begin(), band.end());  // local → global
+  std::vector<std::array<std::int32_t, 4>> lq(nbq);
+  for (std::int64_t j = 0; j < nbq; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const auto w = quads[band_quads[j]][i];
+      if (lid[w] < 0) {
+        if (gid.size() >= INT32_MAX) throw InternalError("relaxation: the band is too large");
+        lid[w] = static_cast<std::int32_t>(gid.size());
+        gid.push_back(w);
       }
-    for (auto v : band) mesh.coords[v] = next[v];
+      lq[j][i] = lid[w];
+    }
+  const auto nl = static_cast<std::int64_t>(gid.size());
+  // Band vertex → its quads (ascending, one entry per corner occurrence, as in a full
+  // vertex → quad table), and its edge neighbours in that order.
+  std::vector<std::int64_t> start(nb + 1, 0);
+  for (const auto& c : lq)
+    for (auto w : c)
+      if (w < nb) ++start[w + 1];
+  for (std::int64_t b = 0; b < nb; ++b) start[b + 1] += start[b];
+  std::vector<std::int32_t> vq(start[nb]);
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::int64_t j = 0; j < nbq; ++j)
+      for (auto w : lq[j])
+        if (w < nb) vq[fill[w]++] = static_cast<std::int32_t>(j);
+  }
+  std::vector<std::array<std::int32_t, 2>> nbr(start[nb]);
+  tbb::parallel_for(std::int64_t{0}, nb, [&](std::int64_t b) {
+    for (auto k = start[b]; k < start[b + 1]; ++k) {
+      const auto& c = lq[vq[k]];
+      int i = 0;
+      while (c[i] != b) ++i;
+      nbr[k] = {c[(i + 1) % 4], c[(i + 3) % 4]};
+    }
+  });
+  std::vector<Point> x(nl);
+  tbb::parallel_for(std::int64_t{0}, nl, [&](std::int64_t l) { x[l] = mesh.coords[gid[l]]; });
+
+  // 3. The iterations. State kept between iterations (the active set): a band vertex's
+  //    Laplacian target and "wants to move" are recomputed only when it or an edge
+  //    neighbour moved in the last iteration, a quad's SJ only when a corner moved; every
+  //    value is the one a full recomputation from the same positions gives, bitwise.
+  std::vector<Point> target(nb), next(x);
+  std::vector<std::uint8_t> want(nb, 0), moving(nl, 0), changed(nl, 1), moved_ever(nb, 0);
+  std::vector<double> sj_before(nbq, 0.0);
+  std::vector<std::uint8_t> sj_known(nbq, 0);  // sj_before holds the SJ at the current x
+  std::vector<std::int64_t> stamp(nbq, -1);    // the last round that checked the quad
+  std::int64_t rounds = 0;
+  constexpr double kStill = 1e-3;
+  // distance(target, x) > kStill · (mean edge length), as with hypot: decided from square
+  // roots of sums of squares (a few ulp from hypot) unless the two sides are too close to
+  // tell or out of range, where hypot decides.
+  const auto moves_enough = [&](std::int64_t b, int n) {
+    const auto fast = [](Point a, Point c) {
+      const Point d = c - a;
+      return std::sqrt(d.x * d.x + d.y * d.y);
+    };
+    double len = 0;
+    for (auto k = start[b]; k < start[b + 1]; ++k) len += fast(x[b], x[nbr[k][0]]);
+    const double lhs = fast(target[b], x[b]), rhs = kStill * len / (n / 2);
+    if (lhs == 0) return false;  // at its target (hypot is 0 too)
+    if (lhs > 1e-100 && lhs < 1e100 && rhs > 1e-100 && rhs < 1e100 &&
+        std::abs(lhs - rhs) > 1e-9 * rhs)
+      return lhs > rhs;
+    len = 0;
+    for (auto k = start[b]; k < start[b + 1]; ++k) len += distance(x[b], x[nbr[k][0]]);
+    return distance(target[b], x[b]) > kStill * len / (n / 2);
+  };
+  int done = 0;
+  for (int it = 0; it < iterations; ++it) {
+    // Laplacian targets of the band vertices whose neighbourhood moved.
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nb, 1024), [&](const auto& r) {
+      for (auto b = r.begin(); b != r.end(); ++b) {
+        bool dirty = changed[b];
+        for (auto k = start[b]; k < start[b + 1] && !dirty; ++k)
+          dirty = changed[nbr[k][0]] || changed[nbr[k][1]];
+        if (dirty) {
+          Point sum{0, 0};
+          int n = 0;
+          for (auto k = start[b]; k < start[b + 1]; ++k) {
+            sum = sum + x[nbr[k][0]] + x[nbr[k][1]];
+            n += 2;
+          }
+          want[b] = 0;
+          if (n > 0) {
+            target[b] = (1.0 / n) * sum;
+            want[b] = moves_enough(b, n);
+          }
+        }
+        moving[b] = want[b];
+        next[b] = want[b] ? target[b] : x[b];
+      }
+    });
+    const auto n_moving = count_where(nb, [&](std::int64_t b) { return want[b] != 0; });
+    if (n_moving == 0) break;
+    // The quads that would fall below min(0.2, their SJ before the iteration); that SJ is
+    // only needed (and then kept until a corner moves) when the new one is below 0.2.
+    const auto falls = [&](std::int64_t j) {
+      const auto& c = lq[j];
+      const double sj = scaled_jacobian(next[c[0]], next[c[1]], next[c[2]], next[c[3]]);
+      if (!(sj < 0.2)) return false;
+      if (!sj_known[j]) {
+        sj_before[j] = scaled_jacobian(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
+        sj_known[j] = 1;
+      }
+      return sj < std::min(0.2, sj_before[j]);
+    };
+    tbb::enumerable_thread_specific<std::vector<std::int32_t>> bad_local;
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbq, 1024), [&](const auto& r) {
+      auto& bad = bad_local.local();
+      for (auto j = r.begin(); j != r.end(); ++j) {
+        const auto& c = lq[j];
+        if (changed[c[0]] || changed[c[1]] || changed[c[2]] || changed[c[3]]) sj_known[j] = 0;
+        if ((moving[c[0]] || moving[c[1]] || moving[c[2]] || moving[c[3]]) && falls(j))
+          bad.push_back(static_cast<std::int32_t>(j));
+      }
+    });
+    std::vector<std::int32_t> bad;
+    for (auto& v : bad_local) bad.insert(bad.end(), v.begin(), v.end());
+    std::sort(bad.begin(), bad.end());
+    // Put back the moving vertices of the bad quads; then only the quads around a vertex
+    // put back can change their verdict: check them, until none is bad.
+    std::vector<std::int32_t> undone;
+    while (!bad.empty()) {
+      ++rounds;
+      undone.clear();
+      for (auto j : bad)
+        for (auto w : lq[j])
+          if (moving[w]) moving[w] = 0, next[w] = x[w], undone.push_back(w);
+      bad.clear();
+      for (auto u : undone)
+        for (auto k = start[u]; k < start[u + 1]; ++k) {
+          const auto j = vq[k];
+          if (stamp[j] == rounds) continue;
+          stamp[j] = rounds;
+          const auto& c = lq[j];
+          if ((moving[c[0]] || moving[c[1]] || moving[c[2]] || moving[c[3]]) && falls(j))
+            bad.push_back(j);
+        }
+    }
+    tbb::parallel_for(std::int64_t{0}, nb, [&](std::int64_t b) {
+      changed[b] = moving[b];
+      if (moving[b]) moved_ever[b] = 1, x[b] = next[b];
+    });
+    if (it == 0) std::fill(changed.begin() + nb, changed.end(), 0);
+    const auto kept = count_where(nb, [&](std::int64_t b) { return moving[b] != 0; });
     ++done;
     if (kept == 0) break;
   }
   if (iterations_done) *iterations_done = done;
-  std::int64_t moved = 0;
-  for (auto m : moved_ever) moved += m;
-  return moved;
+  tbb::parallel_for(std::int64_t{0}, nb, [&](std::int64_t b) { mesh.coords[band[b]] = x[b]; });
+  return count_where(nb, [&](std::int64_t b) { return moved_ever[b] != 0; });
 }
 
 PipelineResult plan_partitioned(const Region& region, const PipelineOptions& options,
@@ -204,9 +346,8 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   out.partition = partition_region(out.prepared, partition_options, ctx);
 
   t0 = std::chrono::steady_clock::now();
-  out.subregions =
-      build_subregions(out.prepared, out.partition.tessellation, out.partition.partition, out.size,
-                       &region);
+  out.subregions = build_subregions(out.prepared, out.partition.tessellation,
+                                    out.partition.partition, out.size, &region);
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);
@@ -228,28 +369,39 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
   MeshOptions mesh_options = options.mesh;
   mesh_options.size = out.size;
   // More threads than cores would only oversubscribe (and make TBB warn).
-  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  const int workers = std::clamp(ctx.threads, 1, tbb::info::default_concurrency());
+  tbb::task_arena arena(workers);
+  // Each worker takes the next part in that order (a shared counter), so the parts started
+  // last are the smallest and no worker waits long at the end (a parallel_for over the
+  // order would hand the small half to the second worker from the start).
+  std::atomic<std::size_t> next{0};
+  const auto mesh_one = [&](std::int32_t p) {
+    auto start = std::chrono::steady_clock::now();
+    PartMeshReport& rep = out.per_part[p];
+    try {
+      Region sub = out.subregions.part_region[p];
+      const auto n_before = sub.n_points();
+      Context quiet;
+      const auto summary = validate_region(sub, quiet);
+      if (sub.n_points() != n_before || summary.rings_reversed != 0)
+        throw InternalError("its boundary needed repair");
+      Context part_ctx;
+      part_ctx.threads = 1;
+      part_ctx.seed = ctx.seed;
+      meshes[p] = mesh_prepared_region(sub, mesh_options, part_ctx, rep.stats);
+      rep.n_quads = meshes[p].n_quads();
+    } catch (const std::exception& e) {
+      rep.error = e.what();
+    }
+    rep.seconds = seconds_since(start);
+  };
   arena.execute([&] {
-    tbb::parallel_for_each(order.begin(), order.end(), [&](std::int32_t p) {
-      auto start = std::chrono::steady_clock::now();
-      PartMeshReport& rep = out.per_part[p];
-      try {
-        Region sub = out.subregions.part_region[p];
-        const auto n_before = sub.n_points();
-        Context quiet;
-        const auto summary = validate_region(sub, quiet);
-        if (sub.n_points() != n_before || summary.rings_reversed != 0)
-          throw InternalError("its boundary needed repair");
-        Context part_ctx;
-        part_ctx.threads = 1;
-        part_ctx.seed = ctx.seed;
-        meshes[p] = mesh_prepared_region(sub, mesh_options, part_ctx, rep.stats);
-        rep.n_quads = meshes[p].n_quads();
-      } catch (const std::exception& e) {
-        rep.error = e.what();
-      }
-      rep.seconds = seconds_since(start);
-    });
+    tbb::parallel_for(
+        0, workers,
+        [&](int) {
+          for (auto i = next++; i < order.size(); i = next++) mesh_one(order[i]);
+        },
+        tbb::simple_partitioner());
   });
   out.seconds_mesh += seconds_since(t0);
 }
@@ -262,17 +414,18 @@ void finish_partitioned(PipelineResult& out, std::vector<QuadMesh>& meshes,
   if (!failed.empty())
     throw InternalError(out.prepared.source + ": subregions could not be meshed:" + failed);
 
+  // Merge and relaxation run on ctx.threads oneTBB workers.
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   auto t0 = std::chrono::steady_clock::now();
-  out.mesh = merge_part_meshes(out.subregions, meshes);
+  merged_layout(out.subregions, meshes, out.part_vertex_at, out.part_quad_at);
+  arena.execute([&] { out.mesh = merge_part_meshes(out.subregions, meshes); });
   out.mesh.crs = out.prepared.crs;
   meshes.clear();
   out.seconds_merge = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  std::vector<std::uint8_t> seed(out.mesh.n_vertices(), 0);
-  for (std::size_t v = 0; v < out.subregions.node.size(); ++v)
-    seed[v] = out.subregions.node_on_separator[v];
-  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  std::vector<std::uint8_t> seed(out.subregions.node_on_separator.begin(),
+                                 out.subregions.node_on_separator.end());
   arena.execute([&] {
     out.relaxed_vertices =
         relax_separators(out.mesh, seed, options.relax_rings, options.relax_iterations,

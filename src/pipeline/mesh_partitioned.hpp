@@ -39,6 +39,9 @@ struct PipelineResult {
   double size = 0.0;
   double seconds_prepare = 0.0, seconds_subregions = 0.0, seconds_mesh = 0.0, seconds_merge = 0.0,
          seconds_relax = 0.0;
+  /// per part and one past the last (k + 1): the first interior vertex and the first quad
+  /// of the part in the merged mesh (set by finish_partitioned)
+  std::vector<std::int64_t> part_vertex_at, part_quad_at;
   std::int64_t relax_band_vertices = 0;  ///< vertices in the band
   std::int64_t relaxed_vertices = 0;     ///< vertices that moved
   int relax_iterations_done = 0;
@@ -73,8 +76,14 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
 
 /// Merges per-part meshes whose first vertices are their subregion's boundary points (in
 /// order) into one mesh: nodes first (by node id), then each part's interior vertices in
-/// part order. Quads keep their part in quad_part.
+/// part order. Quads keep their part in quad_part. The numbering is known from the part
+/// sizes, so parts are copied in parallel (current oneTBB arena).
 QuadMesh merge_part_meshes(const Subregions& subregions, const std::vector<QuadMesh>& parts);
+
+/// Where merge_part_meshes puts each part (k + 1 entries each): its first interior vertex
+/// (after the subregion nodes) and its first quad.
+void merged_layout(const Subregions& subregions, const std::vector<QuadMesh>& parts,
+                   std::vector<std::int64_t>& vertex_at, std::vector<std::int64_t>& quad_at);
 
 /// Appends the region-boundary edges of the merged mesh (node ids, with tag and ring), part
 /// by part, exactly as merge_part_meshes lists them.
@@ -86,6 +95,11 @@ void add_merged_boundary(const Subregions& subregions, QuadMesh& out);
 /// order nor on the number of threads: it runs in parallel in the current oneTBB arena);
 /// the moves of every quad that would end below min(0.2, its SJ before the iteration) are
 /// undone. Vertices with a boundary tag never move.
+/// Work is kept to the band and to what changed (an active set): a vertex's Laplacian
+/// target is recomputed only when it or an edge neighbour moved in the last iteration, a
+/// quad's SJ before only when a corner moved, and after a round of undoing only the quads
+/// around the vertices put back are checked again; each value equals a full recomputation
+/// from the same positions, bitwise.
 /// Returns the number of vertices that moved; band size through `band`.
 std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& seed_vertex,
                               int rings, int iterations, std::int64_t* band, int* iterations_done);
