@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "bench_inputs.hpp"
 #include "cvt/clipped_voronoi.hpp"
 #include "cvt/cvt.hpp"
 #include "io/region_io.hpp"
@@ -19,12 +20,7 @@ const Region& region_named(const std::string& name) {
   static std::map<std::string, Region> cache;
   auto it = cache.find(name);
   if (it == cache.end()) {
-    Region r =
-        name == "gulf"
-            ? read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, Context{})
-            : make_builtin("builtin:" + name);
-    validate_region(r, Context{});
-    it = cache.emplace(name, std::move(r)).first;
+    it = cache.emplace(name, bench::load_input(name)).first;
   }
   return it->second;
 }

@@ -6,6 +6,7 @@
 
 #include <map>
 
+#include "bench_inputs.hpp"
 #include "cvt/cvt.hpp"
 #include "cvt/dual_graph.hpp"
 #include "io/region_io.hpp"
@@ -26,11 +27,7 @@ const Input& input_named(const std::string& name) {
   static std::map<std::string, Input> cache;
   auto it = cache.find(name);
   if (it == cache.end()) {
-    Region r =
-        name == "gulf"
-            ? read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, Context{})
-            : make_builtin("builtin:" + name);
-    validate_region(r, Context{});
+    const Region r = bench::load_input(name);
     CvtOptions o;  // the defaults: 4000 cells, p = 8, 100 iterations
     Context ctx;
     ctx.threads = 2;
@@ -48,10 +45,9 @@ void BM_RecursiveBisection(benchmark::State& state, const char* name, double ang
   for (auto _ : state) {
     PartitionReport rep;
     const Partition p =
-        angle_weight > 0
-            ? partition_recursive_bisection_angle(in.graph, in.tessellation, k, 0.045,
-                                                  angle_weight, Context{}, &rep)
-            : partition_recursive_bisection(in.graph, k, 0.045, Context{}, &rep);
+        angle_weight > 0 ? partition_recursive_bisection_angle(in.graph, in.tessellation, k, 0.045,
+                                                               angle_weight, Context{}, &rep)
+                         : partition_recursive_bisection(in.graph, k, 0.045, Context{}, &rep);
     benchmark::DoNotOptimize(p.part.data());
     state.counters["R_W"] = rep.R_W;
   }
@@ -72,13 +68,23 @@ void BM_MetisKway(benchmark::State& state, const char* name) {
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_RecursiveBisection, key, "key", 0.0)
-    ->Arg(16)->Arg(128)->Arg(1024)->Unit(benchmark::kMillisecond);
+    ->Arg(16)
+    ->Arg(128)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecursiveBisection, key_angle, "key", 0.2)
-    ->Arg(16)->Arg(128)->Arg(1024)->Unit(benchmark::kMillisecond);
+    ->Arg(16)
+    ->Arg(128)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecursiveBisection, gulf, "gulf", 0.0)
-    ->Arg(16)->Arg(1024)->Unit(benchmark::kMillisecond);
+    ->Arg(16)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RecursiveBisection, gulf_angle, "gulf", 0.2)
-    ->Arg(16)->Arg(1024)->Unit(benchmark::kMillisecond);
+    ->Arg(16)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_MetisKway, key, "key")->Arg(16)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

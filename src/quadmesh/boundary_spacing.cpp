@@ -8,15 +8,6 @@
 
 namespace paraquad::detail {
 
-namespace {
-double point_segment_distance(Point q, Point a, Point b) {
-  const Point d = b - a;
-  const double l2 = dot(d, d);
-  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
-  return distance(q, a + t * d);
-}
-}  // namespace
-
 std::vector<double> boundary_spacing(const Region& region, double h) {
   namespace bg = boost::geometry;
   namespace bgi = boost::geometry::index;

@@ -16,12 +16,6 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 Kernel::Point_2 kp(Point p) { return {p.x, p.y}; }
 
-double point_segment_distance(Point q, Point a, Point b) {
-  const Point d = b - a;
-  const double l2 = dot(d, d);
-  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
-  return distance(q, a + t * d);
-}
 }  // namespace
 
 BoundaryIndex::BoundaryIndex(const Region& boundary) : boundary_(boundary) {

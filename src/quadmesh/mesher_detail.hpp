@@ -1,6 +1,7 @@
 // paraquad — internals of the quad mesher, shared by its steps (not a public header).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
@@ -11,6 +12,33 @@
 #include "quadmesh/mesher.hpp"
 
 namespace paraquad::detail {
+
+/// Distance from q to the segment [a, b] (a point when a == b).
+inline double point_segment_distance(Point q, Point a, Point b) {
+  const Point d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+  return distance(q, a + t * d);
+}
+
+/// The quads around every vertex (CSR): quads of v are quad[start[v] .. start[v + 1]),
+/// in ascending quad order.
+struct VertexQuads {
+  std::vector<std::int64_t> start;
+  std::vector<std::int64_t> quad;
+};
+inline VertexQuads vertex_quads(const QuadMesh& mesh) {
+  VertexQuads vq;
+  vq.start.assign(mesh.n_vertices() + 1, 0);
+  vq.quad.resize(static_cast<std::size_t>(mesh.n_quads()) * 4);
+  for (const auto& q : mesh.quads)
+    for (auto v : q) ++vq.start[v + 1];
+  for (std::int64_t v = 0; v < mesh.n_vertices(); ++v) vq.start[v + 1] += vq.start[v];
+  auto fill = vq.start;
+  for (std::int64_t q = 0; q < mesh.n_quads(); ++q)
+    for (auto v : mesh.quads[q]) vq.quad[fill[v]++] = q;
+  return vq;
+}
 
 /// The prepared boundary's segments in an R-tree: crossing and clearance queries.
 class BoundaryIndex {

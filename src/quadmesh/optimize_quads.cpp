@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "quadmesh/mesher.hpp"
+#include "quadmesh/mesher_detail.hpp"
 #include "quadmesh/quality.hpp"
 
 namespace paraquad {
@@ -13,16 +14,8 @@ namespace paraquad {
 std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps) {
   const auto nv = mesh.n_vertices();
   const auto nq = mesh.n_quads();
-  // Vertex -> quads (CSR).
-  std::vector<std::int64_t> start(nv + 1, 0), inc(static_cast<std::size_t>(nq) * 4);
-  for (const auto& q : mesh.quads)
-    for (auto v : q) ++start[v + 1];
-  for (std::int64_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  {
-    auto fill = start;
-    for (std::int64_t q = 0; q < nq; ++q)
-      for (auto v : mesh.quads[q]) inc[fill[v]++] = q;
-  }
+  const detail::VertexQuads around = detail::vertex_quads(mesh);
+  const std::vector<std::int64_t>&start = around.start, &inc = around.quad;
   std::vector<std::uint8_t> fixed(nv, 0);
   for (const auto& e : mesh.boundary_edges) fixed[e[0]] = fixed[e[1]] = 1;
   auto quad_sj = [&](std::int64_t q) {
