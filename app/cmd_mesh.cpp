@@ -128,6 +128,7 @@ int run_mesh(const Options& options, Session& session) {
                       {"subregion_vertices", r.subregions.node.size()},
                       {"parity_splits", r.subregions.parity_splits},
                       {"snapped_separator_ends", r.subregions.snapped_endpoints},
+                      {"refined_separator_curves", r.subregions.repaired_curves},
                       {"relax_band_vertices", r.relax_band_vertices},
                       {"relaxed_vertices", r.relaxed_vertices},
                       {"relax_iterations", r.relax_iterations_done}};

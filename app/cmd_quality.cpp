@@ -29,7 +29,7 @@ int run_quality(const Options& options, Session& session) {
 
   clock = Stopwatch();
   session.progress.update("measuring");
-  const MeshQuality quality = assess_quality(mesh, region ? &*region : nullptr);
+  const MeshQuality quality = assess_quality(mesh, region ? &*region : nullptr, options.area_rtol);
   timing["quality"] = clock.seconds();
   session.progress.finish();
 

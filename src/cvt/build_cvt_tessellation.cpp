@@ -44,11 +44,12 @@ std::int64_t find(std::vector<std::int64_t>& parent, std::int64_t x) {
 Tessellation build_cvt_tessellation(const RegionClipper& clipper, const std::vector<Point>& sites,
                                     const Point origin, double scale, const Region& original,
                                     double collapse_tolerance, const Context& ctx) {
-  const VoronoiDiagram d = voronoi_diagram(sites, clipper.bounds());
-  const std::int64_t n = d.n_sites;
-  std::vector<ClippedCell> cells(n);
   // More threads than cores would only oversubscribe (and make TBB warn).
   tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  const VoronoiDiagram d =
+      arena.execute([&] { return voronoi_diagram(sites, clipper.bounds()); });
+  const std::int64_t n = d.n_sites;
+  std::vector<ClippedCell> cells(n);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& range) {
       for (std::int64_t i = range.begin(); i != range.end(); ++i)

@@ -49,7 +49,8 @@ struct VoronoiDiagram {
   std::vector<std::int64_t> cell_neighbor;
 };
 
-/// Delaunay triangulation (CGAL) of the sites and its dual.
+/// Delaunay triangulation (CGAL) of the sites and its dual. Numbering and cells are filled
+/// by oneTBB loops: call it inside the caller's task arena (the thread count).
 VoronoiDiagram voronoi_diagram(const std::vector<Point>& sites, const Box& region_box);
 
 /// The region's boundary, indexed for clipping and point location. Built once per region;

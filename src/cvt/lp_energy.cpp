@@ -120,13 +120,14 @@ double cell_lp_energy(const VoronoiDiagram& d, const RegionClipper& clipper, std
 double lp_cvt_energy(const RegionClipper& clipper, const std::vector<Point>& sites, int p,
                      const Context& ctx, std::vector<Point>* gradient, std::vector<double>* areas,
                      std::vector<Point>* centroids) {
-  const VoronoiDiagram d = voronoi_diagram(sites, clipper.bounds());
+  // More threads than cores would only oversubscribe (and make TBB warn).
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  const VoronoiDiagram d =
+      arena.execute([&] { return voronoi_diagram(sites, clipper.bounds()); });
   const std::int64_t n = d.n_sites;
   std::vector<double> energy(n, 0.0), area(n, 0.0);
   std::vector<Point> moment(n, Point{0, 0});
   std::vector<std::vector<std::pair<std::int64_t, Point>>> contributions(gradient ? n : 0);
-  // More threads than cores would only oversubscribe (and make TBB warn).
-  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 64), [&](const auto& range) {
       for (std::int64_t i = range.begin(); i != range.end(); ++i) {

@@ -7,6 +7,11 @@
 #include <optional>
 #include <unordered_map>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
 #include "core/error.hpp"
 #include "partition/part_geometry.hpp"
 #include "quadmesh/mesher_detail.hpp"
@@ -17,6 +22,196 @@ namespace {
 std::uint64_t edge_key(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(std::min(a, b)) << 32) ^
          static_cast<std::uint64_t>(std::max(a, b));
+}
+
+/// The point at arc length s along the polyline pts (cumulative lengths `along`): the same
+/// interpolation as the first sampling, and exactly a polyline vertex at its own length.
+Point point_along(const std::vector<Point>& pts, const std::vector<double>& along, double s) {
+  std::size_t seg = 1;
+  while (seg + 1 < pts.size() && along[seg] < s) ++seg;
+  if (s == along[seg]) return pts[seg];
+  const double l = along[seg] - along[seg - 1];
+  const double f = l > 0 ? (s - along[seg - 1]) / l : 0.0;
+  return pts[seg - 1] + f * (pts[seg] - pts[seg - 1]);
+}
+
+/// Separator samples are joined by straight chords, and a chord can cut across the
+/// boundary or another curve where the tessellation's polyline passes close to a small
+/// island or bends around one (the Gulf of Mexico at h = 480 m: a chord through an islet's
+/// corner, gulf_1e7_part_ring_touches_itself). Every chord is tested against the region
+/// boundary (the tessellation's boundary edges) and every other chord, exactly; a curve
+/// with a crossing chord first loses its right-angle ends (back on its polyline), then the
+/// pair of segments holding the chord is cut into four, up to four times, and at last
+/// replaced by the polyline's own vertices with the midpoints between them — the polyline
+/// is inside the region, so the loop ends. Every curve keeps an even number of segments.
+/// Curves whose samples change get new nodes (the unused ones are removed, ids kept in
+/// order). Returns the number of curves changed.
+std::int64_t repair_crossing_chords(const Tessellation& t,
+                                    const std::vector<std::vector<std::int64_t>>& curve_vertices,
+                                    const std::vector<std::int64_t>& snap_to,
+                                    std::vector<std::int64_t>& vertex_node,
+                                    std::vector<std::uint8_t> curve_orthogonalised, Subregions& out,
+                                    std::vector<std::vector<std::int64_t>>& curve_nodes) {
+  namespace bg = boost::geometry;
+  namespace bgi = boost::geometry::index;
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+  using BBox = bg::model::box<BPoint>;
+  struct Segment {
+    std::int64_t a, b;   // node ids
+    std::int64_t curve;  // -1: a boundary edge
+    std::int64_t index;  // the segment's index along its curve
+  };
+  std::vector<Segment> boundary;
+  for (std::int64_t e = 0; e < t.n_edges(); ++e)
+    if ((t.edge_cells[e][0] < 0) != (t.edge_cells[e][1] < 0)) {
+      const auto a = vertex_node[t.edge_vertices[e][0]], b = vertex_node[t.edge_vertices[e][1]];
+      if (a >= 0 && b >= 0 && a != b) boundary.push_back({a, b, -1, 0});
+    }
+  constexpr std::uint8_t kMaxLevel = 4, kPolyline = 255;
+  // Per changed curve: the arc lengths of its samples and the level of each pair.
+  std::vector<std::vector<double>> params(curve_nodes.size());
+  std::vector<std::vector<std::uint8_t>> levels(curve_nodes.size());
+  auto polyline = [&](std::size_t c, std::vector<Point>& pts, std::vector<double>& along) {
+    pts.clear();
+    for (const auto v : curve_vertices[c]) pts.push_back(t.vertices[snap_to[v] >= 0 ? snap_to[v] : v]);
+    along.assign(pts.size(), 0.0);
+    for (std::size_t k = 1; k < pts.size(); ++k)
+      along[k] = along[k - 1] + distance(pts[k - 1], pts[k]);
+  };
+  std::vector<std::uint8_t> changed(curve_nodes.size(), 0);
+  bool renumber = false;
+  std::vector<Point> pts;
+  std::vector<double> along;
+  for (int round = 0; round < 12; ++round) {
+    std::vector<Segment> segs = boundary;
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+      for (std::size_t j = 0; j + 1 < curve_nodes[c].size(); ++j)
+        segs.push_back({curve_nodes[c][j], curve_nodes[c][j + 1], static_cast<std::int64_t>(c),
+                        static_cast<std::int64_t>(j)});
+    auto box_of = [&](const Segment& g) {
+      const Point p = out.node[g.a], q = out.node[g.b];
+      return BBox(BPoint(std::min(p.x, q.x), std::min(p.y, q.y)),
+                  BPoint(std::max(p.x, q.x), std::max(p.y, q.y)));
+    };
+    std::vector<std::pair<BBox, std::size_t>> values;
+    values.reserve(segs.size());
+    for (std::size_t i = 0; i < segs.size(); ++i) values.emplace_back(box_of(segs[i]), i);
+    const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(values);
+    auto kp = [&](std::int64_t id) { return K::Point_2(out.node[id].x, out.node[id].y); };
+    auto crossing = [&](const Segment& g, const Segment& o) {
+      const int shared = (g.a == o.a || g.a == o.b) + (g.b == o.a || g.b == o.b);
+      if (shared == 2) return false;
+      if (shared == 1) {  // they meet at a node: a crossing only when they overlap
+        const auto p = (g.a == o.a || g.a == o.b) ? g.a : g.b;
+        const auto q = g.a == p ? g.b : g.a, r = o.a == p ? o.b : o.a;
+        return CGAL::orientation(kp(p), kp(q), kp(r)) == CGAL::COLLINEAR &&
+               dot(out.node[q] - out.node[p], out.node[r] - out.node[p]) > 0;
+      }
+      return CGAL::do_intersect(K::Segment_2(kp(g.a), kp(g.b)), K::Segment_2(kp(o.a), kp(o.b)));
+    };
+    std::vector<std::vector<std::uint8_t>> flagged(curve_nodes.size());
+    auto flag = [&](const Segment& g) {
+      auto& f = flagged[g.curve];
+      if (f.empty()) f.assign(curve_nodes[g.curve].size() / 2, 0);
+      f[g.index / 2] = 1;
+    };
+    bool any = false;
+    std::vector<std::pair<BBox, std::size_t>> hits;
+    for (std::size_t i = boundary.size(); i < segs.size(); ++i) {
+      hits.clear();
+      tree.query(bgi::intersects(values[i].first), std::back_inserter(hits));
+      for (const auto& [box, j] : hits) {
+        if (j == i || (j >= boundary.size() && j < i)) continue;  // each pair of chords once
+        if (!crossing(segs[i], segs[j])) continue;
+        flag(segs[i]);
+        if (segs[j].curve >= 0) flag(segs[j]);
+        any = true;
+      }
+    }
+    if (!any) break;
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
+      if (flagged[c].empty()) continue;
+      changed[c] = 1;
+      auto& nodes = curve_nodes[c];
+      polyline(c, pts, along);
+      const double length = along.back();
+      if (curve_orthogonalised[c]) {
+        // Back on the polyline, at the same arc lengths (the same node ids).
+        curve_orthogonalised[c] = 0;
+        const auto n = static_cast<double>(nodes.size() - 1);
+        for (std::size_t j = 1; j + 1 < nodes.size(); ++j)
+          out.node[nodes[j]] = point_along(pts, along, length * static_cast<double>(j) / n);
+        continue;
+      }
+      auto& s = params[c];
+      auto& lv = levels[c];
+      if (s.empty()) {
+        const auto n = static_cast<double>(nodes.size() - 1);
+        for (std::size_t j = 0; j < nodes.size(); ++j)
+          s.push_back(j + 1 == nodes.size() ? length : length * static_cast<double>(j) / n);
+        lv.assign(nodes.size() / 2, 0);
+      }
+      std::vector<double> s2{0.0};
+      std::vector<std::uint8_t> lv2;
+      for (std::size_t i = 0; i < lv.size(); ++i) {
+        const double a = s[2 * i], m = s[2 * i + 1], b = s[2 * i + 2];
+        if (!flagged[c][i] || lv[i] == kPolyline) {
+          s2.insert(s2.end(), {m, b});
+          lv2.push_back(lv[i]);
+        } else if (lv[i] < kMaxLevel) {
+          for (int q = 1; q <= 4; ++q) s2.push_back(q == 4 ? b : a + (b - a) * q / 4.0);
+          lv2.insert(lv2.end(), 2, static_cast<std::uint8_t>(lv[i] + 1));
+        } else {
+          std::vector<double> corner{a};
+          for (std::size_t k = 1; k + 1 < along.size(); ++k)
+            if (along[k] > a && along[k] < b) corner.push_back(along[k]);
+          corner.push_back(b);
+          for (std::size_t k = 1; k < corner.size(); ++k) {
+            s2.insert(s2.end(), {0.5 * (corner[k - 1] + corner[k]), corner[k]});
+            lv2.push_back(kPolyline);
+          }
+        }
+      }
+      s = std::move(s2);
+      lv = std::move(lv2);
+      std::vector<std::int64_t> fresh{nodes.front()};
+      for (std::size_t j = 1; j + 1 < s.size(); ++j) {
+        out.node.push_back(point_along(pts, along, s[j]));
+        out.node_tag.push_back(0);
+        out.node_on_separator.push_back(1);
+        fresh.push_back(static_cast<std::int64_t>(out.node.size()) - 1);
+      }
+      fresh.push_back(nodes.back());
+      nodes = std::move(fresh);
+      renumber = true;
+    }
+  }
+  if (renumber) {
+    // Drop the nodes no curve or vertex uses any more; the others keep their order.
+    std::vector<std::int64_t> new_id(out.node.size(), -1);
+    for (const auto id : vertex_node)
+      if (id >= 0) new_id[id] = 0;
+    for (const auto& nodes : curve_nodes)
+      for (const auto id : nodes) new_id[id] = 0;
+    std::int64_t next = 0;
+    for (std::size_t id = 0; id < out.node.size(); ++id)
+      if (new_id[id] >= 0) {
+        new_id[id] = next;
+        out.node[next] = out.node[id];
+        out.node_tag[next] = out.node_tag[id];
+        out.node_on_separator[next] = out.node_on_separator[id];
+        ++next;
+      }
+    out.node.resize(next);
+    out.node_tag.resize(next);
+    out.node_on_separator.resize(next);
+    for (auto& id : vertex_node)
+      if (id >= 0) id = new_id[id];
+    for (auto& nodes : curve_nodes)
+      for (auto& id : nodes) id = new_id[id];
+  }
+  return std::count(changed.begin(), changed.end(), 1);
 }
 
 }  // namespace
@@ -131,16 +326,36 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     if (t.edge_cells[e][1] >= 0 && t.edge_cells[e][0] < 0) bnext[b] = a, bprev[a] = b;
   }
   {
+    // A region vertex takes at most one snapped end, and none when a separator already ends
+    // there: two crossings on either side of a small island's corner snapping to it would
+    // squeeze the part between them to a point, and the part around the island would
+    // touch itself there (gulf_1e7_part_ring_touches_itself).
+    // Nor when the separator's first edge, from the vertex instead of the crossing, would
+    // cut across the boundary (an islet's corner between them).
+    std::vector<std::uint8_t> taken(nv, 0);
+    const detail::BoundaryIndex region_index(region);
+    auto first_edges_clear = [&](std::int64_t v, std::int64_t w) {
+      for (const auto e : sep_at[v]) {
+        auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
+        if (snap_to[x] >= 0) x = snap_to[x];
+        Point to = t.vertices[x];
+        // An end on the boundary touches it: test the edge short of that end.
+        if (t.vertex_on_boundary[x]) to = to + 1e-7 * (t.vertices[w] - to);
+        if (region_index.crosses(t.vertices[w], to, vertex_region_point[w])) return false;
+      }
+      return true;
+    };
     for (std::int64_t v = 0; v < nv; ++v) {
       if (!t.vertex_on_boundary[v] || vertex_region_point[v] >= 0 || sep_at[v].empty()) continue;
       std::int64_t best = -1;
       double best_d = h / 3.0;
       for (const auto w : {bprev[v], bnext[v]})
-        if (w >= 0 && vertex_region_point[w] >= 0 && snap_to[w] < 0 &&
-            distance(t.vertices[v], t.vertices[w]) < best_d)
+        if (w >= 0 && vertex_region_point[w] >= 0 && !taken[w] && sep_at[w].empty() &&
+            distance(t.vertices[v], t.vertices[w]) < best_d && first_edges_clear(v, w))
           best = w, best_d = distance(t.vertices[v], t.vertices[w]);
       if (best >= 0) {
         snap_to[v] = best;
+        taken[best] = 1;
         ++out.snapped_endpoints;
       }
     }
@@ -182,6 +397,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     nodes.push_back(vertex_node[vs.back()]);
   }
 
+  std::vector<std::uint8_t> curve_orthogonalised(curve_vertices.size(), 0);
   // Separators should leave the region's boundary at right angles (a quad mesher meets an
   // acute separator with a sliver). Near each boundary end, the samples within 3h are
   // pulled toward the inward normal line — fully up to h, fading out by 3h — unless that
@@ -251,10 +467,13 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
         }
         if (!clear) continue;
         for (const auto& [id, p] : moved) out.node[id] = p;
-        if (!moved.empty()) ++out.orthogonalised_ends;
+        if (!moved.empty()) ++out.orthogonalised_ends, curve_orthogonalised[c] = 1;
       }
     }
   }
+
+  out.repaired_curves = repair_crossing_chords(t, curve_vertices, snap_to, vertex_node,
+                                               curve_orthogonalised, out, curve_nodes);
 
   // Each part's rings.
   const PartPolygons polys = part_polygons(t, partition);

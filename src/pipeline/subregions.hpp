@@ -30,6 +30,9 @@ struct Subregions {
   std::int64_t n_curves = 0;           ///< separator curves
   std::int64_t parity_splits = 0;      ///< region-boundary segments split for parity
   std::int64_t snapped_endpoints = 0;  ///< separator ends moved onto a nearby boundary vertex
+  /// separator curves sampled finer (or on their polyline) because a chord crossed the
+  /// boundary or another curve
+  std::int64_t repaired_curves = 0;
   std::int64_t orthogonalised_ends =
       0;  ///< separator ends turned to leave the boundary at right angles
 };
@@ -40,7 +43,13 @@ struct Subregions {
 ///    it ends where three parts meet or at the region boundary. A curve of length l gets
 ///    2·⌈l / (2h)⌉ equal segments along its polyline.
 ///  - A curve that ends on the region boundary within h/3 of a region vertex ends at that
-///    vertex instead (no sliver segment).
+///    vertex instead (no sliver segment) — unless another curve already ends there or
+///    takes that vertex, or the curve's first edge from the vertex would cut the boundary.
+///  - Where a chord between two samples would cross the boundary or another curve (a
+///    polyline bending round an islet), that curve is sampled finer there (each pair of
+///    segments cut in four, at last the polyline's own vertices): a departure from
+///    SPEC §1.5's count that validity needs; both neighbours still share the samples and
+///    every curve keeps an even count. `repaired_curves` counts them.
 ///  - Each part's rings are its polygons' rings (outer counter-clockwise, holes clockwise);
 ///    a polygon whose segment count is odd has its longest region-boundary segment split —
 ///    the longest whose midpoint lies on `input` when given (the region before its boundary

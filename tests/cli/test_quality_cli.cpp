@@ -44,6 +44,41 @@ TEST(QualityCli, AgreesWithTheIndependentCheckerOnAGmshPlateWithAHole) {
   }
 }
 
+// A resampled boundary cuts chords across the input's curves: the mesh's vertices are on the
+// input boundary, its area is not the input's to 1e-9. --area-rtol says how much is valid,
+// as the independent checker's option of the same name.
+TEST(QualityCli, AreaToleranceAcceptsAResampledBoundaryAsTheCheckerDoes) {
+  TempDir dir;
+  const auto mesh = (dir / "pipe.msh").string();
+  ASSERT_EQ(run(kBinary + " mesh builtin:pipe:400 --method none --resample --size 120 -o '" +
+                mesh + "'")
+                .status,
+            0);
+  const auto strict = run(kBinary + " quality '" + mesh + "' --region builtin:pipe:400 --report -");
+  EXPECT_EQ(strict.status, 2);
+  const auto m = nlohmann::json::parse(strict.out)["mesh"];
+  const double diff = m["area_rel_diff"].get<double>();
+  EXPECT_GT(diff, 1e-9);
+  EXPECT_LT(diff, 1e-2);
+  EXPECT_EQ(m["boundary_vertices_off_region"].get<int>(), 0);
+  const auto loose = run(kBinary + " quality '" + mesh +
+                         "' --region builtin:pipe:400 --area-rtol 1e-2 --report -");
+  EXPECT_EQ(loose.status, 0) << loose.err;
+  EXPECT_TRUE(nlohmann::json::parse(loose.out)["mesh"]["valid"].get<bool>());
+  // The checker: invalid at its default 1e-9, valid at 1e-2, the same area difference.
+  const auto region = (dir / "pipe.poly").string();
+  ASSERT_EQ(run(kBinary + " info builtin:pipe:400 -o '" + region + "'").status, 0);
+  const std::string check =
+      std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" + mesh +
+      "' --region '" + region + "'";
+  const auto c_strict = run(check);
+  EXPECT_FALSE(nlohmann::json::parse(c_strict.out)["valid"].get<bool>()) << c_strict.out;
+  const auto c_loose = run(check + " --area-rtol 1e-2");
+  const auto c = nlohmann::json::parse(c_loose.out);
+  EXPECT_TRUE(c["valid"].get<bool>()) << c_loose.out;
+  EXPECT_NEAR(c["area_rel_diff"].get<double>(), diff, 1e-9);
+}
+
 TEST(QualityCli, InvalidMeshIsExitTwoWithTheReasonAndStillReported) {
   TempDir dir;
   // Two quads that do not share their middle vertices (MSH 2.2 by hand).
