@@ -131,7 +131,9 @@ int run_mesh(const Options& options, Session& session) {
                       {"refined_separator_curves", r.subregions.repaired_curves},
                       {"relax_band_vertices", r.relax_band_vertices},
                       {"relaxed_vertices", r.relaxed_vertices},
-                      {"relax_iterations", r.relax_iterations_done}};
+                      {"relax_iterations", r.relax_iterations_done},
+                      {"optimized_vertices", r.optimized_vertices},
+                      {"optimize_rounds", r.optimize_rounds_done}};
     auto per_rank = nlohmann::json::array();
     for (const auto& t : ranks)
       per_rank.push_back({{"rank", t.rank},

@@ -77,6 +77,26 @@ void exchange(const std::vector<std::vector<std::int64_t>>& send,
   }
 }
 
+/// The same for any per-vertex value: values[send[r][i]] to rank r, values[recv[r][i]]
+/// from it.
+template <class T>
+void exchange_values(const std::vector<std::vector<std::int64_t>>& send,
+                     const std::vector<std::vector<std::int64_t>>& recv, std::vector<T>& values) {
+  std::vector<std::vector<char>> out(send.size());
+  for (std::size_t r = 0; r < send.size(); ++r) {
+    out[r].resize(send[r].size() * sizeof(T));
+    for (std::size_t i = 0; i < send[r].size(); ++i)
+      std::memcpy(out[r].data() + i * sizeof(T), &values[send[r][i]], sizeof(T));
+  }
+  const auto in = mpi::alltoall_bytes(out);
+  for (std::size_t r = 0; r < recv.size(); ++r) {
+    if (in[r].size() != recv[r].size() * sizeof(T))
+      throw InternalError("halo exchange: unexpected message size");
+    for (std::size_t i = 0; i < recv[r].size(); ++i)
+      std::memcpy(&values[recv[r][i]], in[r].data() + i * sizeof(T), sizeof(T));
+  }
+}
+
 double quad_sj(const std::array<std::int64_t, 4>& q, const std::vector<Point>& x) {
   return scaled_jacobian(x[q[0]], x[q[1]], x[q[2]], x[q[3]]);
 }
@@ -251,25 +271,37 @@ std::vector<std::int64_t> band_of(const MpiWorld& world, const Numbering& num, c
   return band;
 }
 
+/// Vertex → quads of a LocalMesh (local quads, in global quad order: the order of the
+/// single-process vertex → quad table).
+struct VertexQuads {
+  std::vector<std::int64_t> start, quad;
+  explicit VertexQuads(const LocalMesh& lm) {
+    const auto nl = static_cast<std::int64_t>(lm.gid.size());
+    const auto nq = static_cast<std::int64_t>(lm.quads.size());
+    start.assign(nl + 1, 0);
+    for (const auto& q : lm.quads)
+      for (auto v : q) ++start[v + 1];
+    for (std::int64_t v = 0; v < nl; ++v) start[v + 1] += start[v];
+    quad.resize(start[nl]);
+    auto fill = start;
+    for (std::int64_t q = 0; q < nq; ++q)
+      for (auto v : lm.quads[q]) quad[fill[v]++] = q;
+  }
+};
+
 /// The iterations of relax_separators, step for step, on this rank's band (lm.x moves).
 /// Returns the iterations done; `moved` gets the band vertices that moved.
-int iterate(LocalMesh& lm, const Halo& halo, const std::vector<std::int64_t>& band, int iterations,
-            int threads, std::int64_t& moved) {
+int iterate(LocalMesh& lm, const Halo& halo, const VertexQuads& around,
+            const std::vector<std::int64_t>& band, const PipelineOptions& options,
+            tbb::task_arena& arena, std::int64_t& moved) {
   const auto nl = static_cast<std::int64_t>(lm.gid.size());
   const auto nq = static_cast<std::int64_t>(lm.quads.size());
   const auto& send = halo.send;
   const auto& recv = halo.recv;
-  // Vertex → quads (local quads, in global quad order).
-  std::vector<std::int64_t> vq_start(nl + 1, 0), vq;
-  for (const auto& q : lm.quads)
-    for (auto v : q) ++vq_start[v + 1];
-  for (std::int64_t v = 0; v < nl; ++v) vq_start[v + 1] += vq_start[v];
-  vq.resize(vq_start[nl]);
-  {
-    auto fill = vq_start;
-    for (std::int64_t q = 0; q < nq; ++q)
-      for (auto v : lm.quads[q]) vq[fill[v]++] = q;
-  }
+  const auto& vq_start = around.start;
+  const auto& vq = around.quad;
+  const int iterations = options.relax_iterations;
+  const double floor = options.relax_floor;
 
   std::vector<Point>& x = lm.x;
   std::vector<Point> next = x;
@@ -289,7 +321,6 @@ int iterate(LocalMesh& lm, const Halo& halo, const std::vector<std::int64_t>& ba
   std::vector<double> sj_before(band_quads.size(), 0.0);
   int done = 0;
   constexpr double kStill = 1e-3;
-  tbb::task_arena arena(std::clamp(threads, 1, tbb::info::default_concurrency()));
   for (int it = 0; it < iterations; ++it) {
     std::atomic<std::int64_t> n_moving{0};
     arena.execute([&] {
@@ -333,7 +364,7 @@ int iterate(LocalMesh& lm, const Halo& halo, const std::vector<std::int64_t>& ba
                               if (round == 0) sj_before[j] = quad_sj(q, x);
                               if (!(moving[q[0]] || moving[q[1]] || moving[q[2]] || moving[q[3]]))
                                 continue;
-                              if (quad_sj(q, next) < std::min(0.2, sj_before[j]))
+                              if (quad_sj(q, next) < std::min(floor, sj_before[j]))
                                 bad[j] = 1, any = true;
                             }
                           });
@@ -364,6 +395,118 @@ int iterate(LocalMesh& lm, const Halo& halo, const std::vector<std::int64_t>& ba
   return done;
 }
 
+/// The worst-quad optimisation of relax_separators, round for round, on this rank's band:
+/// the owner of a band vertex holds every quad around it, so it computes the vertex's
+/// proposal; who wins needs the proposals of the other corners of those quads, which are
+/// this rank's or ghosts (every corner of a local quad is one or the other), so one halo
+/// exchange of (smallest SJ, proposes) per round decides it and a second one sends the
+/// winners' new positions. Returns the rounds in which a vertex moved; `optimized` gets
+/// this rank's band vertices that moved.
+int optimize(LocalMesh& lm, const Halo& halo, const VertexQuads& around,
+             const std::vector<std::int64_t>& band, const PipelineOptions& options,
+             tbb::task_arena& arena, std::int64_t& optimized) {
+  const auto nl = static_cast<std::int64_t>(lm.gid.size());
+  const auto nq = static_cast<std::int64_t>(lm.quads.size());
+  const auto nb = static_cast<std::int64_t>(band.size());
+  std::vector<Point>& x = lm.x;
+  /// What a vertex's owner tells the ranks that hold it as a ghost, each round.
+  struct Offer {
+    double sj;              // its smallest quad SJ
+    std::int64_t proposes;  // 1 when it proposes a move
+  };
+  std::vector<Offer> offer(nl, Offer{INFINITY, 0});
+  std::vector<Point> proposal(nl);
+  std::vector<std::uint8_t> dirty(nb, 1), wins(nb, 0), moved_ever(nb, 0), changed(nl, 0);
+  // A quad's SJ is needed only around this rank's band vertices; kept until a corner moves.
+  std::vector<double> qsj(nq, INFINITY);
+  std::vector<std::uint8_t> needed(nq, 0);
+  std::vector<std::int64_t> band_index(nl, -1);  // local vertex → its index in `band`
+  for (std::int64_t b = 0; b < nb; ++b) band_index[band[b]] = b;
+  for (const auto v : band)
+    for (auto k = around.start[v]; k < around.start[v + 1]; ++k) needed[around.quad[k]] = 1;
+  arena.execute([&] {
+    tbb::parallel_for(std::int64_t{0}, nq, [&](std::int64_t j) {
+      if (needed[j]) qsj[j] = quad_sj(lm.quads[j], x);
+    });
+  });
+  int rounds = 0;
+  for (int round = 0; round < options.optimize_rounds; ++round) {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nb, 1024), [&](const auto& r) {
+        std::vector<StarQuad> star;
+        for (auto b = r.begin(); b != r.end(); ++b) {
+          if (!dirty[b]) continue;
+          dirty[b] = 0;
+          const auto v = band[b];
+          double m = INFINITY;
+          for (auto k = around.start[v]; k < around.start[v + 1]; ++k)
+            m = std::min(m, qsj[around.quad[k]]);
+          offer[v] = {m, 0};
+          if (!(m < options.optimize_below)) continue;
+          star.clear();
+          for (auto k = around.start[v]; k < around.start[v + 1]; ++k) {
+            const auto& c = lm.quads[around.quad[k]];
+            StarQuad s{{x[c[0]], x[c[1]], x[c[2]], x[c[3]]}, 0};
+            while (c[s.at] != v) ++s.at;
+            star.push_back(s);
+          }
+          double best = 0;
+          proposal[v] = optimize_star(star, best);
+          offer[v].proposes = proposal[v] != x[v];
+        }
+      });
+    });
+    exchange_values(halo.send, halo.recv, offer);
+    std::int64_t n_wins = 0;
+    for (std::int64_t b = 0; b < nb; ++b) {
+      const auto v = band[b];
+      bool go = offer[v].proposes != 0;
+      for (auto k = around.start[v]; k < around.start[v + 1] && go; ++k)
+        for (auto w : lm.quads[around.quad[k]])
+          if (w != v && offer[w].proposes &&
+              band_vertex_yields(offer[v].sj, lm.gid[v], offer[w].sj, lm.gid[w]))
+            go = false;
+      wins[b] = go;
+      n_wins += go;
+    }
+    if (mpi::sum(n_wins) == 0) break;
+    ++rounds;
+    // The winners move; their ghosts elsewhere learn the new positions and that they moved.
+    std::vector<Point> next = x;
+    std::fill(changed.begin(), changed.end(), 0);
+    for (std::int64_t b = 0; b < nb; ++b)
+      if (wins[b]) {
+        const auto v = band[b];
+        next[v] = proposal[v];
+        changed[v] = 1;
+        moved_ever[b] = 1;
+      }
+    exchange(halo.send, halo.recv, next, changed);
+    x.swap(next);
+    // Only the quads of a winner (this rank's or a ghost) changed, each has one winner at
+    // most, and only this rank's band corners of those quads must search again: pushed
+    // from the winners, so that a round costs what moved, not the band.
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nl, 1024), [&](const auto& r) {
+        for (auto w = r.begin(); w != r.end(); ++w) {
+          if (!changed[w]) continue;
+          for (auto k = around.start[w]; k < around.start[w + 1]; ++k) {
+            const auto j = around.quad[k];
+            if (!needed[j]) continue;
+            qsj[j] = quad_sj(lm.quads[j], x);
+            for (auto u : lm.quads[j])
+              if (band_index[u] >= 0)
+                std::atomic_ref(dirty[band_index[u]]).store(1, std::memory_order_relaxed);
+          }
+        }
+      });
+    });
+  }
+  optimized = 0;
+  for (std::int64_t b = 0; b < nb; ++b) optimized += moved_ever[b];
+  return rounds;
+}
+
 }  // namespace
 
 void relax_distributed(const MpiWorld& world, PipelineResult& plan, const PipelineOptions& options,
@@ -377,10 +520,13 @@ void relax_distributed(const MpiWorld& world, PipelineResult& plan, const Pipeli
   for (const auto& v : halo.recv) dm.own.halo_vertices += static_cast<std::int64_t>(v.size());
   const auto band = band_of(world, num, lm, part_lid, options.relax_rings);
   plan.relax_band_vertices = mpi::sum(static_cast<std::int64_t>(band.size()));
-  std::int64_t moved = 0;
-  plan.relax_iterations_done =
-      iterate(lm, halo, band, options.relax_iterations, ctx.threads, moved);
+  const VertexQuads around(lm);
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  std::int64_t moved = 0, optimized = 0;
+  plan.relax_iterations_done = iterate(lm, halo, around, band, options, arena, moved);
   plan.relaxed_vertices = mpi::sum(moved);
+  plan.optimize_rounds_done = optimize(lm, halo, around, band, options, arena, optimized);
+  plan.optimized_vertices = mpi::sum(optimized);
 
   // Final positions: into this rank's part meshes, and every node's to rank 0.
   const auto& x = lm.x;

@@ -134,9 +134,50 @@ void add_merged_boundary(const Subregions& sub, QuadMesh& out) {
   }
 }
 
-std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& seed_vertex,
-                              int rings, int iterations, std::int64_t* band_size,
-                              int* iterations_done) {
+double star_min_sj(std::span<const StarQuad> star, Point p) {
+  double m = INFINITY;
+  for (const StarQuad& s : star) {
+    auto c = s.corner;
+    c[s.at] = p;
+    m = std::min(m, scaled_jacobian(c[0], c[1], c[2], c[3]));
+  }
+  return m;
+}
+
+Point optimize_star(std::span<const StarQuad> star, double& best) {
+  // The eight directions, as constants: the same bits on every machine and in every path.
+  static constexpr double kDiag = 0.70710678118654752440;
+  static constexpr Point kDirs[8] = {{1, 0},  {kDiag, kDiag},   {0, 1},  {-kDiag, kDiag},
+                                     {-1, 0}, {-kDiag, -kDiag}, {0, -1}, {kDiag, -kDiag}};
+  const Point origin = star.empty() ? Point{} : star[0].corner[star[0].at];
+  best = star_min_sj(star, origin);
+  double edge = 0;
+  int count = 0;
+  for (const StarQuad& s : star) {
+    edge += distance(origin, s.corner[(s.at + 1) % 4]) + distance(origin, s.corner[(s.at + 3) % 4]);
+    count += 2;
+  }
+  if (count == 0 || !(edge > 0)) return origin;
+  edge /= count;
+  Point at = origin;
+  for (double step = 0.2 * edge; step > 2e-3 * edge;) {
+    Point best_at = at;
+    for (const Point& d : kDirs) {
+      const Point trial = at + step * d;
+      const double f = star_min_sj(star, trial);
+      if (f > best + 1e-9) best = f, best_at = trial;
+    }
+    if (best_at == at) step *= 0.5;
+    at = best_at;
+  }
+  return at;
+}
+
+RelaxFigures relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& seed_vertex,
+                              const PipelineOptions& options) {
+  RelaxFigures figures;
+  const int rings = options.relax_rings, iterations = options.relax_iterations;
+  const double floor = options.relax_floor;
   const auto nv = mesh.n_vertices();
   const auto nq = mesh.n_quads();
   const auto& quads = mesh.quads;
@@ -165,7 +206,7 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
   const auto band =
       indices_where(nv, [&](std::int64_t v) { return depth[v] >= 0 && mesh.vertex_tag[v] == 0; });
   const auto nb = static_cast<std::int64_t>(band.size());
-  if (band_size) *band_size = nb;
+  figures.band = nb;
   if (nb >= INT32_MAX / 2) throw InternalError("relaxation: the band is too large");
   // depth becomes the local id: band vertex b is b, the other corners of band quads follow.
   tbb::parallel_for(std::int64_t{0}, nv, [&](std::int64_t v) { depth[v] = -1; });
@@ -273,17 +314,17 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
     });
     const auto n_moving = count_where(nb, [&](std::int64_t b) { return want[b] != 0; });
     if (n_moving == 0) break;
-    // The quads that would fall below min(0.2, their SJ before the iteration); that SJ is
-    // only needed (and then kept until a corner moves) when the new one is below 0.2.
+    // The quads that would fall below min(floor, their SJ before the iteration); that SJ
+    // is only needed (and then kept until a corner moves) when the new one is below floor.
     const auto falls = [&](std::int64_t j) {
       const auto& c = lq[j];
       const double sj = scaled_jacobian(next[c[0]], next[c[1]], next[c[2]], next[c[3]]);
-      if (!(sj < 0.2)) return false;
+      if (!(sj < floor)) return false;
       if (!sj_known[j]) {
         sj_before[j] = scaled_jacobian(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
         sj_known[j] = 1;
       }
-      return sj < std::min(0.2, sj_before[j]);
+      return sj < std::min(floor, sj_before[j]);
     };
     tbb::enumerable_thread_specific<std::vector<std::int32_t>> bad_local;
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbq, 1024), [&](const auto& r) {
@@ -327,9 +368,81 @@ std::int64_t relax_separators(QuadMesh& mesh, const std::vector<std::uint8_t>& s
     ++done;
     if (kept == 0) break;
   }
-  if (iterations_done) *iterations_done = done;
+  figures.iterations = done;
+  figures.relaxed = count_where(nb, [&](std::int64_t b) { return moved_ever[b] != 0; });
+
+  // 4. The worst-quad optimisation (see the header): rounds of proposals, the winners move.
+  //    A proposal depends only on the positions of the corners of the vertex's quads, so
+  //    it is kept until one of them moves; a quad's SJ likewise.
+  std::vector<double> qsj(nbq), vmin(nb, INFINITY);
+  std::vector<Point> proposal(nb);
+  std::vector<std::uint8_t> proposes(nb, 0), dirty(nb, 1), wins(nb, 0), optimized(nb, 0);
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nbq, 1024), [&](const auto& r) {
+    for (auto j = r.begin(); j != r.end(); ++j) {
+      const auto& c = lq[j];
+      qsj[j] = scaled_jacobian(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
+    }
+  });
+  tbb::enumerable_thread_specific<std::vector<StarQuad>> stars;
+  for (int round = 0; round < options.optimize_rounds; ++round) {
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nb, 1024), [&](const auto& r) {
+      auto& star = stars.local();
+      for (auto b = r.begin(); b != r.end(); ++b) {
+        if (!dirty[b]) continue;
+        dirty[b] = 0;
+        double m = INFINITY;
+        for (auto k = start[b]; k < start[b + 1]; ++k) m = std::min(m, qsj[vq[k]]);
+        vmin[b] = m;
+        proposes[b] = 0;
+        if (!(m < options.optimize_below)) continue;
+        star.clear();
+        for (auto k = start[b]; k < start[b + 1]; ++k) {
+          const auto& c = lq[vq[k]];
+          StarQuad s{{x[c[0]], x[c[1]], x[c[2]], x[c[3]]}, 0};
+          while (c[s.at] != b) ++s.at;
+          star.push_back(s);
+        }
+        double best = 0;
+        proposal[b] = optimize_star(star, best);
+        proposes[b] = proposal[b] != x[b];
+      }
+    });
+    // Who moves: a proposer that yields to no other proposer of its quads.
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nb, 1024), [&](const auto& r) {
+      for (auto b = r.begin(); b != r.end(); ++b) {
+        bool go = proposes[b] != 0;
+        for (auto k = start[b]; k < start[b + 1] && go; ++k)
+          for (auto w : lq[vq[k]])
+            if (w != b && w < nb && proposes[w] &&
+                band_vertex_yields(vmin[b], band[b], vmin[w], band[w]))
+              go = false;
+        wins[b] = go;
+      }
+    });
+    const auto n_wins = count_where(nb, [&](std::int64_t b) { return wins[b] != 0; });
+    if (n_wins == 0) break;
+    ++figures.optimize_rounds;
+    tbb::parallel_for(std::int64_t{0}, nb, [&](std::int64_t b) {
+      if (wins[b]) x[b] = proposal[b], optimized[b] = 1;
+    });
+    // Only the winners' quads changed (each has one winner at most: winners share no
+    // quad), and only the band corners of those quads must search again: pushed from the
+    // winners, so that a round costs what moved, not the band.
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nb, 1024), [&](const auto& r) {
+      for (auto b = r.begin(); b != r.end(); ++b) {
+        if (!wins[b]) continue;
+        for (auto k = start[b]; k < start[b + 1]; ++k) {
+          const auto& c = lq[vq[k]];
+          qsj[vq[k]] = scaled_jacobian(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
+          for (auto w : c)
+            if (w < nb) std::atomic_ref(dirty[w]).store(1, std::memory_order_relaxed);
+        }
+      }
+    });
+  }
+  figures.optimized = count_where(nb, [&](std::int64_t b) { return optimized[b] != 0; });
   tbb::parallel_for(std::int64_t{0}, nb, [&](std::int64_t b) { mesh.coords[band[b]] = x[b]; });
-  return count_where(nb, [&](std::int64_t b) { return moved_ever[b] != 0; });
+  return figures;
 }
 
 PipelineResult plan_partitioned(const Region& region, const PipelineOptions& options,
@@ -426,11 +539,13 @@ void finish_partitioned(PipelineResult& out, std::vector<QuadMesh>& meshes,
   t0 = std::chrono::steady_clock::now();
   std::vector<std::uint8_t> seed(out.subregions.node_on_separator.begin(),
                                  out.subregions.node_on_separator.end());
-  arena.execute([&] {
-    out.relaxed_vertices =
-        relax_separators(out.mesh, seed, options.relax_rings, options.relax_iterations,
-                         &out.relax_band_vertices, &out.relax_iterations_done);
-  });
+  RelaxFigures figures;
+  arena.execute([&] { figures = relax_separators(out.mesh, seed, options); });
+  out.relax_band_vertices = figures.band;
+  out.relaxed_vertices = figures.relaxed;
+  out.relax_iterations_done = figures.iterations;
+  out.optimized_vertices = figures.optimized;
+  out.optimize_rounds_done = figures.optimize_rounds;
   out.seconds_relax = seconds_since(t0);
 }
 

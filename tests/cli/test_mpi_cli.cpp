@@ -1,6 +1,7 @@
 // paraquad mesh under mpirun (Open MPI): the same bytes as one process, for 1, 2 and 3
 // processes (--oversubscribe: this machine may have fewer cores) and 1 or 2 threads, in
-// .msh (ASCII, binary, 2.2) and .vtu, with --split; the relaxation's halo exchange in use;
+// .msh (ASCII, binary, 2.2) and .vtu, with --split; the relaxation's halo exchange in use
+// (its Laplacian and its worst-quad optimisation);
 // the report's ranks and per-rank figures; a bad input refused once with exit 2; a failed
 // collective write leaving no file behind.
 // GCC 12 warns falsely on chains of std::string operator+ (GCC bug 105329).
@@ -62,6 +63,9 @@ void expect_same_msh_for_one_two_and_three_processes(int threads) {
     for (const auto& rank : rep["pipeline"]["per_rank"]) parts += rank["parts"].get<std::int64_t>();
     EXPECT_EQ(parts, kPipeParts);
     EXPECT_TRUE(rep["mesh"]["valid"].get<bool>());
+    // The band's worst-quad optimisation moved vertices (rounds of halo exchanges).
+    EXPECT_GT(rep["pipeline"]["optimized_vertices"].get<std::int64_t>(), 0);
+    EXPECT_GT(rep["pipeline"]["optimize_rounds"].get<int>(), 0);
   }
 }
 
@@ -144,9 +148,11 @@ TEST(MpiCli, HaloExchangeIsUsedAndGivesTheSingleProcessMesh) {
       bytes += rank["bytes_written"].get<std::int64_t>();
     }
     EXPECT_EQ(bytes, static_cast<std::int64_t>(std::filesystem::file_size(two))) << job;
-    for (const char* key : {"relax_band_vertices", "relaxed_vertices", "relax_iterations"})
+    for (const char* key : {"relax_band_vertices", "relaxed_vertices", "relax_iterations",
+                            "optimized_vertices", "optimize_rounds"})
       EXPECT_EQ(b["pipeline"][key], a["pipeline"][key]) << job << " " << key;
     EXPECT_GT(a["pipeline"]["relaxed_vertices"].get<std::int64_t>(), 0) << job;
+    EXPECT_GT(a["pipeline"]["optimized_vertices"].get<std::int64_t>(), 0) << job;
     EXPECT_EQ(b["mesh"], a["mesh"]) << job;
     EXPECT_TRUE(b["mesh"]["valid"].get<bool>()) << job;
     if (job == kPipe) {

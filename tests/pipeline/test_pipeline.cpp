@@ -7,11 +7,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "io/mesh_io.hpp"
 #include "io/mesh_sections.hpp"
 #include "pipeline/mesh_partitioned.hpp"
+#include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/builtin.hpp"
 #include "region/validate.hpp"
@@ -131,9 +133,101 @@ std::string msh_bytes(const QuadMesh& mesh) {
 
 TEST(Pipeline, SameBytesForOneTwoAndThreeThreads) {
   const Region key = key_region();
-  const std::string one = msh_bytes(run(key, "cvt-gp", 12, 1).mesh);
-  EXPECT_EQ(msh_bytes(run(key, "cvt-gp", 12, 2).mesh), one);
-  EXPECT_EQ(msh_bytes(run(key, "cvt-gp", 12, 3).mesh), one);
+  const auto first = run(key, "cvt-gp", 12, 1);
+  // The worst-quad optimisation took part (its rounds are where an order could show).
+  EXPECT_GT(first.optimized_vertices, 0);
+  const std::string one = msh_bytes(first.mesh);
+  for (int threads : {2, 3}) {
+    const auto r = run(key, "cvt-gp", 12, threads);
+    EXPECT_EQ(r.optimized_vertices, first.optimized_vertices) << threads << " threads";
+    EXPECT_EQ(r.optimize_rounds_done, first.optimize_rounds_done) << threads << " threads";
+    EXPECT_EQ(msh_bytes(r.mesh), one) << threads << " threads";
+  }
+}
+
+// optimize_star: a vertex pulled off the centre of four unit squares goes back close to
+// it (all four quads rectangles again), never to a worse smallest SJ; at the centre it
+// stays (nothing beats SJ 1).
+TEST(Pipeline, OptimizeStarRepairsAPulledVertexAndKeepsAGoodOne) {
+  const auto star_at = [](Point v) {
+    // Quads (counter-clockwise) around the centre (1, 1) of a 2 × 2 grid of unit squares.
+    const Point g[3][3] = {{{0, 0}, {1, 0}, {2, 0}}, {{0, 1}, v, {2, 1}}, {{0, 2}, {1, 2}, {2, 2}}};
+    std::vector<StarQuad> star;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        StarQuad s{{g[i][j], g[i][j + 1], g[i + 1][j + 1], g[i + 1][j]}, 0};
+        s.at = (i == 0 ? (j == 0 ? 2 : 3) : (j == 0 ? 1 : 0));
+        star.push_back(s);
+      }
+    return star;
+  };
+  const auto pulled = star_at({1.45, 0.7});
+  const double before = star_min_sj(pulled, {1.45, 0.7});
+  double best = 0;
+  const Point p = optimize_star(pulled, best);
+  EXPECT_LT(before, 0.9);
+  EXPECT_GT(best, 0.99);
+  EXPECT_EQ(best, star_min_sj(pulled, p));
+  EXPECT_NEAR(p.x, 1.0, 0.05);
+  EXPECT_NEAR(p.y, 1.0, 0.05);
+  const auto centred = star_at({1, 1});
+  EXPECT_EQ(optimize_star(centred, best), (Point{1, 1}));
+  EXPECT_EQ(best, 1.0);
+}
+
+// The worst-quad optimisation on a real case: it moves band vertices, never lowers the
+// mesh's smallest SJ (neither after the Laplacian nor alone), keeps the mesh valid and
+// never moves a region-boundary vertex.
+TEST(Pipeline, BandOptimisationNeverLowersTheMinimumAndMovesVertices) {
+  const Region key = key_region();
+  PipelineOptions o;
+  o.partition.k = 16;
+  o.partition.cvt.cells = 800;
+  o.partition.cvt.iterations = 40;
+  for (const int laplacian : {50, 0}) {
+    o.relax_iterations = laplacian;
+    o.optimize_rounds = 0;
+    const auto without = mesh_partitioned(key, o, Context{});
+    o.optimize_rounds = 50;
+    const auto with = mesh_partitioned(key, o, Context{});
+    const std::string what = "Laplacian iterations " + std::to_string(laplacian);
+    EXPECT_EQ(without.optimized_vertices, 0) << what;
+    EXPECT_GT(with.optimized_vertices, 0) << what;
+    EXPECT_GT(with.optimize_rounds_done, 0) << what;
+    EXPECT_EQ(with.relaxed_vertices, without.relaxed_vertices) << what;
+    const MeshQuality a = assess_quality(without.mesh, &without.prepared);
+    const MeshQuality b = assess_quality(with.mesh, &with.prepared);
+    EXPECT_TRUE(b.valid) << what << ": " << (b.problems.empty() ? "" : b.problems.front());
+    EXPECT_GE(b.sj_min, a.sj_min) << what;
+    // The quads that changed: their smallest SJ rose (each mover's new local minimum is
+    // above its old one, and no two movers of a round share a quad). From the coordinates
+    // themselves: assess_quality works relative to the vertices' centroid, which moved.
+    const auto sa = scaled_jacobians(without.mesh), sb = scaled_jacobians(with.mesh);
+    double changed_before = INFINITY, changed_after = INFINITY;
+    std::int64_t changed = 0;
+    for (std::size_t q = 0; q < sa.size(); ++q)
+      if (sa[q] != sb[q]) {
+        ++changed;
+        changed_before = std::min(changed_before, sa[q]);
+        changed_after = std::min(changed_after, sb[q]);
+      }
+    EXPECT_GT(changed, 0) << what;
+    EXPECT_GT(changed_after, changed_before) << what;
+    std::int64_t moved = 0;
+    for (std::int64_t v = 0; v < with.mesh.n_vertices(); ++v)
+      moved += with.mesh.coords[v] != without.mesh.coords[v];
+    EXPECT_EQ(moved, with.optimized_vertices) << what;
+    std::printf(
+        "%s: SJ min %.4f -> %.4f, mean %.5f -> %.5f; changed quads %lld, their min "
+        "%.4f -> %.4f; %lld vertices in %d rounds\n",
+        what.c_str(), a.sj_min, b.sj_min, a.sj_mean, b.sj_mean, static_cast<long long>(changed),
+        changed_before, changed_after, static_cast<long long>(with.optimized_vertices),
+        with.optimize_rounds_done);
+    for (std::int64_t v = 0; v < with.mesh.n_vertices(); ++v)
+      if (with.mesh.vertex_tag[v] > 0) {
+        EXPECT_EQ(with.mesh.coords[v], without.mesh.coords[v]) << what << " vertex " << v;
+      }
+  }
 }
 
 TEST(Pipeline, RelaxationNeverDropsAQuadBelowItsBound) {
@@ -213,6 +307,97 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
     EXPECT_GT(blocks, 6);
     EXPECT_GT(whole.str().size(), 1000u);
     EXPECT_TRUE(pieces == whole.str()) << "format " << static_cast<int>(format);
+  }
+}
+
+// Diagnostic (run by hand: --gtest_also_run_disabled_tests --gtest_filter='*Diagnose*';
+// PQ_DIAG_INPUT and PQ_DIAG_K choose the job, default builtin:key:4000 at k = 64): where
+// the quads below SJ 0.45 sit relative to the separators — which of their corners are
+// separator nodes, junctions of three or more parts, separator ends on the region boundary.
+TEST(Pipeline, DISABLED_DiagnoseWorstQuads) {
+  const char* in = std::getenv("PQ_DIAG_INPUT");
+  const char* kk = std::getenv("PQ_DIAG_K");
+  Region region = make_builtin(in ? in : "builtin:key:4000");
+  validate_region(region, Context{});
+  PipelineOptions o;
+  o.partition.k = kk ? std::atoi(kk) : 64;
+  if (const char* f = std::getenv("PQ_DIAG_FLOOR")) o.relax_floor = std::atof(f);
+  if (const char* f = std::getenv("PQ_DIAG_ROUNDS")) o.optimize_rounds = std::atoi(f);
+  if (const char* f = std::getenv("PQ_DIAG_BELOW")) o.optimize_below = std::atof(f);
+  const int rounds = o.optimize_rounds;
+  std::vector<double> sj0;
+  for (int pass = 0; pass < 2; ++pass) {
+    o.relax_iterations = pass == 0 ? 0 : 50;
+    o.optimize_rounds = pass == 0 ? 0 : rounds;
+    const auto r = mesh_partitioned(region, o, Context{});
+    const auto& sub = r.subregions;
+    const auto N = static_cast<std::int64_t>(sub.node.size());
+    std::vector<int> parts_of(N, 0);
+    for (const auto& nodes : sub.part_node) {
+      std::vector<std::int64_t> u(nodes.begin(), nodes.end());
+      std::sort(u.begin(), u.end());
+      u.erase(std::unique(u.begin(), u.end()), u.end());
+      for (auto n : u) ++parts_of[n];
+    }
+    const auto sj = scaled_jacobians(r.mesh);
+    if (pass == 0) sj0 = sj;
+    // Rings of quads from the separator nodes (0: a corner is a separator node).
+    std::vector<int> depth(r.mesh.n_vertices(), 99);
+    for (std::int64_t v = 0; v < N; ++v)
+      if (sub.node_on_separator[v]) depth[v] = 0;
+    for (int d = 1; d < 12; ++d)
+      for (const auto& c : r.mesh.quads) {
+        bool t = false;
+        for (auto w : c) t = t || depth[w] == d - 1;
+        if (t)
+          for (auto w : c) depth[w] = std::min(depth[w], d);
+      }
+    double mn = 1, mean = 0;
+    for (double v : sj) mn = std::min(mn, v), mean += v;
+    std::printf(
+        "pass %d (relax %d it, floor %.2f, moved %lld; optimised %lld in %d rounds): "
+        "SJ mean %.4f min %.4f, relax %.3f s\n",
+        pass, o.relax_iterations, o.relax_floor, static_cast<long long>(r.relaxed_vertices),
+        static_cast<long long>(r.optimized_vertices), r.optimize_rounds_done, mean / sj.size(), mn,
+        r.seconds_relax);
+    std::map<std::string, int> kinds;
+    for (std::int64_t q = 0; q < r.mesh.n_quads(); ++q) {
+      if (!(sj[q] < 0.45)) continue;
+      int nodes = 0, sep = 0, junction = 0, sep_end_bdry = 0, bdry = 0;
+      for (auto v : r.mesh.quads[q]) {
+        if (v >= N) continue;
+        ++nodes;
+        sep += sub.node_on_separator[v];
+        junction += parts_of[v] >= 3;
+        bdry += sub.node_tag[v] > 0;
+        sep_end_bdry += sub.node_on_separator[v] && sub.node_tag[v] > 0;
+      }
+      std::string kind = junction       ? "junction(3+ parts)"
+                         : sep_end_bdry ? "separator end on region boundary"
+                         : sep          ? "separator interior"
+                         : bdry         ? "region boundary only"
+                                        : "no node (part interior)";
+      ++kinds[kind];
+      int ring = 99;
+      for (auto v : r.mesh.quads[q]) ring = std::min(ring, depth[v]);
+      Point c{0, 0};
+      for (auto v : r.mesh.quads[q]) c = c + 0.25 * r.mesh.coords[v];
+      std::printf(
+          "  quad %lld part %d SJ %.3f (unrelaxed %.3f) at (%.4g, %.4g), ring %d: %s; "
+          "%d nodes, %d sep, %d bdry\n",
+          static_cast<long long>(q), r.mesh.quad_part[q], sj[q], sj0[q], c.x, c.y, ring,
+          kind.c_str(), nodes, sep, bdry);
+    }
+    for (const auto& [kind, n] : kinds)
+      std::printf("  %-36s %d quads below 0.45\n", kind.c_str(), n);
+    if (std::getenv("PQ_DIAG_GLOBAL")) {
+      QuadMesh m = r.mesh;
+      const auto moves = optimize_quads(m, 0.5, 50);
+      double gmin = 1;
+      for (double v : scaled_jacobians(m)) gmin = std::min(gmin, v);
+      std::printf("  optimize_quads on the whole mesh: %lld moves, SJ min %.4f\n",
+                  static_cast<long long>(moves), gmin);
+    }
   }
 }
 
