@@ -56,6 +56,63 @@ double sj_of(const MixedMesh& mesh, const std::array<std::int64_t, 4>& q) {
   return scaled_jacobian(mesh.xy[q[0]], mesh.xy[q[1]], mesh.xy[q[2]], mesh.xy[q[3]]);
 }
 
+/// The labels (cost, predecessor) of the states one shortest-path search reached, in an
+/// open-addressing table: searches are bounded (at most kMaxPops pops, a few states each) and
+/// local, so dense per-state arrays (24 bytes for each of the four states of every cell,
+/// about a fifth of the closure's memory) would hold labels that no search ever sets.
+/// clear() is O(1): a slot belongs to the current search only if it carries its stamp.
+class Labels {
+ public:
+  struct Slot {
+    std::int64_t state = -1;
+    std::int64_t came_from = -1;
+    double cost = 0;
+    std::uint32_t search = 0;
+  };
+  /// `max_states`: the most states one search can label.
+  explicit Labels(std::int64_t max_states) {
+    std::size_t size = 64;
+    while (size < 2 * static_cast<std::size_t>(max_states)) size *= 2;  // load at most 1/2
+    slots_.resize(size);
+    mask_ = size - 1;
+  }
+  void clear() { ++search_; }
+  /// The slot of `state` if this search labelled it, else nullptr.
+  const Slot* find(std::int64_t state) const {
+    for (auto i = hash(state);; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.search != search_) return nullptr;
+      if (s.state == state) return &s;
+    }
+  }
+  /// The slot of `state`, labelled for this search (new ones: state set, the rest stale).
+  Slot& get(std::int64_t state, bool& fresh) {
+    for (auto i = hash(state);; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.search != search_) {
+        s.search = search_;
+        s.state = state;
+        fresh = true;
+        return s;
+      }
+      if (s.state == state) {
+        fresh = false;
+        return s;
+      }
+    }
+  }
+
+ private:
+  std::size_t hash(std::int64_t state) const {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(state) * 0x9E3779B97F4A7C15ULL) >>
+                                    20) &
+           mask_;
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  std::uint32_t search_ = 1;
+};
+
 }  // namespace
 
 bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& quads,
@@ -110,12 +167,11 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
 
   // 2. Paths between the remaining leftovers: Dijkstra over (cell, entry edge) states.
   std::vector<std::array<std::uint8_t, 4>> split(n, {0, 0, 0, 0});
-  std::vector<std::int64_t> stamp(static_cast<std::size_t>(n) * 4, -1);
-  std::vector<double> cost(static_cast<std::size_t>(n) * 4, 0.0);
-  std::vector<std::int64_t> came_from(static_cast<std::size_t>(n) * 4, -1);
+  // A search labels its 3 start states and at most 3 more per pop.
+  Labels labels(std::min<std::int64_t>(n * 4, 3 * kMaxPops + 8));
+  auto came_from = [&](std::int64_t state) { return labels.find(state)->came_from; };
   using Entry = std::pair<double, std::int64_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  std::int64_t search = 0;
   // Cheapest path from triangle `t` (not leaving through edge `skip`) to a cell that
   // `is_target(cell, state)` accepts; returns the target state or -1.
   // With `cycle`, the path may come back into t (through an edge other than `skip`): a
@@ -126,12 +182,13 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   auto shortest_path = [&](std::int64_t t, int skip, auto&& is_target, bool cycle = false,
                            bool quads_only = false, int exit_only = -1) -> std::int64_t {
     heap = {};
-    ++search;
+    labels.clear();
     auto relax = [&](std::int64_t s1, double c1, std::int64_t from) {
-      if (stamp[s1] == search && cost[s1] <= c1) return;
-      stamp[s1] = search;
-      cost[s1] = c1;
-      came_from[s1] = from;
+      bool fresh = false;
+      auto& label = labels.get(s1, fresh);
+      if (!fresh && label.cost <= c1) return;
+      label.cost = c1;
+      label.came_from = from;
       heap.push({c1, s1});
     };
     for (int k = 0; k < 3; ++k) {
@@ -145,7 +202,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     while (!heap.empty() && ++pops <= kMaxPops) {
       const auto [c0, state] = heap.top();
       heap.pop();
-      if (c0 > cost[state]) continue;
+      if (c0 > labels.find(state)->cost) continue;
       const auto c = state / 4;
       const int in = static_cast<int>(state % 4);
       const int s = size_of(cells[c]);
@@ -168,7 +225,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   auto toggle_path = [&](std::int64_t t, std::int64_t target_state) {
     for (auto state = target_state;;) {
       split[state / 4][state % 4] ^= 1;
-      const auto from = came_from[state];
+      const auto from = came_from(state);
       if (from < 0) {
         split[t][-1 - from] ^= 1;
         return;
@@ -184,7 +241,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     // A leftover triangle ends the path, unless it is t's direct neighbour: the two would
     // both be one-split triangles facing each other (they did not merge).
     const auto target_state = shortest_path(t, -1, [&](std::int64_t c, std::int64_t state) {
-      return size_of(cells[c]) == 3 && !paired[c] && came_from[state] >= 0;
+      return size_of(cells[c]) == 3 && !paired[c] && came_from(state) >= 0;
     });
     if (target_state < 0) {
       unmatched.push_back(t);  // joined below, by a T-join over a spanning forest
@@ -287,7 +344,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
         return true;
       };
       auto try_around = [&](bool quads_only) {
-        for (const auto& [c, e] : {std::pair{d, dk}, std::pair{t, k}})
+        for (const auto& [c, e] : {std::pair{d, static_cast<int>(dk)}, std::pair{t, k}})
           if (const auto around = cycle_through(c, e, quads_only); around >= 0) {
             toggle_path(c, around);
             return true;
@@ -360,9 +417,22 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     }
   }
 
-  // 5. Templates.
+  // 5. Templates. The links are no longer needed; the quads are counted first so that
+  // their array is allocated once, at its size.
+  release(link);
+  std::size_t n_quads = 0;
+  for (std::int64_t c = 0; c < n; ++c) {
+    if (removed[c]) continue;
+    const auto& m = mid[c];
+    const int count = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0) + (m[3] >= 0);
+    n_quads += size_of(cells[c]) == 3 ? static_cast<std::size_t>(count)  // 1 or 3
+               : count == 0           ? 1
+               : count == 4           ? 4
+               : (m[0] >= 0 && m[2] >= 0) || (m[1] >= 0 && m[3] >= 0) ? 2
+                                                                      : 3;
+  }
   quads.clear();
-  quads.reserve(static_cast<std::size_t>(n));
+  quads.reserve(n_quads);
   auto new_point = [&](Point p) {
     xy.push_back(p);
     return static_cast<std::int64_t>(xy.size()) - 1;

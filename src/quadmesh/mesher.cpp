@@ -145,13 +145,14 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     interior.insert(interior.end(), graded.begin(), graded.end());
   }
   stats.interior_points = static_cast<std::int64_t>(interior.size());
+  detail::trim_heap();  // the placement's hash and R-tree queries, before the CDT
   stats.t_points = clock.seconds();
   // Triangulate, pair, close; where the closure or the final check fails, refine the
   // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
   // quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and up
   // to kSoftRounds rounds refine around those quads; the best valid mesh (by its minimum
   // SJ) is the result, so the soft rounds can never make a region fail.
-  std::vector<Point> points = interior;
+  std::vector<Point> points = std::move(interior);
   std::vector<std::array<std::int64_t, 4>> quads;
   detail::MixedMesh mixed;
   QuadMesh mesh, best;
@@ -162,24 +163,32 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   for (int attempt = 0;; ++attempt) {
     clock = Stopwatch();
     ctx.progress("meshing: triangulation", 0.2);
-    const auto triangulation = detail::triangulate(prepared, points);
+    // The points are moved in (not held twice beside the CDT) and read back after the
+    // closure, which leaves them in place at the front of mixed.xy.
+    const auto n_points = points.size();
+    auto triangulation = detail::triangulate(prepared, std::move(points));
     stats.triangles = static_cast<std::int64_t>(triangulation.tri.size());
     stats.t_triangulate += clock.seconds();
     clock = Stopwatch();
     ctx.progress("meshing: fronts", 0.5);
     // With force_fallback nothing is paired: every triangle goes through the closure.
-    mixed = detail::merge_triangles(triangulation, options.force_fallback ? 2.0 : 0.3);
+    mixed = detail::merge_triangles(std::move(triangulation), options.force_fallback ? 2.0 : 0.3);
     stats.leftover_triangles = mixed.n_triangles();
+    detail::trim_heap();  // the triangulation and the candidates, before the closure
     stats.t_pair += clock.seconds();
     clock = Stopwatch();
     std::vector<Point> trouble;
     std::int64_t closed = 0;
     const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble);
     stats.t_close += clock.seconds();
+    const auto first_point = mixed.xy.begin() + prepared.n_points();
+    points.assign(first_point, first_point + static_cast<std::ptrdiff_t>(n_points));
     std::vector<Point> spots = trouble;  // where it failed (for the log)
     std::string why = "closure failed";
     if (closed_all) {
       mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
+      mixed = {};  // the cells and their links: not needed once the quads are made
+      detail::trim_heap();
       ctx.progress("meshing: smoothing", 0.8);
       clock = Stopwatch();
       // The guarantee: no quad with SJ <= 0 leaves the mesher. Checked before the global
@@ -195,6 +204,9 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       if (trouble.empty()) {
         stats.smoothing_moves += smooth_mesh(mesh, options.smoothing_iterations);
         stats.smoothing_moves += optimize_quads(mesh, 0.5, 4);
+        // What moving vertices cannot lift (all-boundary quads, flat boundary vertices
+        // one quad covers), local re-pairing and refinement can, before a soft round.
+        stats.edge_rotations += detail::repair_quads(mesh, kSoftSj, 4);
         sj = scaled_jacobians(mesh);
         for (const double x : sj) sj_min = std::min(sj_min, x);
       }
@@ -227,7 +239,14 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         spots = trouble;
       } else {
         spots = trouble;
-        trouble = triangles_near(triangulation, trouble, size);
+        // The triangulation went into the pairing (it is not kept through the closure and
+        // the smoothing, where it would add to the peak): made again, from the same points
+        // (the same triangles), only in this rare round. The failed mesh goes first.
+        mesh = QuadMesh{};
+        const Stopwatch again;
+        const auto triangulation_again = detail::triangulate(prepared, points);
+        stats.t_triangulate += again.seconds();
+        trouble = triangles_near(triangulation_again, trouble, size);
       }
     }
     if (attempt == kMaxRefinements + soft_rounds) {

@@ -6,12 +6,32 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <cstdint>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <unordered_map>
 #include <vector>
 
 #include "quadmesh/mesher.hpp"
 
 namespace paraquad::detail {
+
+/// Frees a container's memory now (`v = {}` would assign an empty initializer list and keep
+/// the capacity).
+template <class T>
+void release(T& v) {
+  T().swap(v);
+}
+
+/// Gives the pages of freed heap memory back to the system. After a step frees its large
+/// structures (the CDT is thousands of medium blocks), glibc keeps them resident, and the
+/// next step's large arrays, mmapped afresh, would add to them: the peak RSS would be the
+/// sum of two steps instead of the larger one.
+inline void trim_heap() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
 
 /// Distance from q to the segment [a, b] (a point when a == b).
 inline double point_segment_distance(Point q, Point a, Point b) {
@@ -135,12 +155,15 @@ struct Triangulation {
 
 /// Step 3: constrained Delaunay triangulation (CGAL) of the boundary and the interior
 /// points, keeping the triangles inside the domain (odd nesting depth).
-Triangulation triangulate(const Region& boundary, const std::vector<Point>& interior);
+/// `interior` is taken by value: the caller may move it in, so that the points are not held
+/// twice while the CDT, the mesher's largest structure, is alive.
+Triangulation triangulate(const Region& boundary, std::vector<Point> interior);
 
 /// The neighbour of a cell across one of its edges.
+/// 8 bytes (bit-fields), not 16: four per cell, the links are the mixed mesh's largest array.
 struct Link {
-  std::int64_t cell = -1;  ///< -1 on the boundary
-  std::int32_t edge = -1;  ///< the shared edge's index in that cell
+  std::int64_t cell : 61 = -1;  ///< -1 on the boundary
+  std::int64_t edge : 3 = -1;   ///< the shared edge's index in that cell
 };
 
 /// A mixed mesh of quads and triangles (v[3] == -1 for a triangle), counter-clockwise;
@@ -157,8 +180,23 @@ struct MixedMesh {
 };
 
 /// Step 4: frontal pairing of triangles into quads (a pair is merged only if the quad's
-/// scaled Jacobian is at least `min_sj`).
-MixedMesh merge_triangles(const Triangulation& t, double min_sj);
+/// scaled Jacobian is at least `min_sj`). Consumes `t`, freeing each of its arrays as soon
+/// as it is done with it.
+MixedMesh merge_triangles(Triangulation&& t, double min_sj);
+
+/// Repair of the quads below SJ `below` that moving vertices cannot lift (optimize_quads ran
+/// before): a quad whose corners are all on the boundary in a strip one quad wide, a flat
+/// boundary vertex that one quad alone covers (a corner of almost 180°), a sharp tip split
+/// between two quads. For each such quad, worst first, it tries every rotation of its
+/// interior edges (the two other diagonals of the hexagon of the two quads, as rotate_edges),
+/// that hexagon as three quads around a new point, and the refinement around each of its
+/// free corners (every quad there cut into three through the midpoints of its edges at that
+/// corner), relaxes the free vertices of the
+/// change by pattern search, and keeps the change that lifts the smallest SJ around it the
+/// most; none that lowers it. So the mesh minimum never falls, nothing is inverted, the mesh
+/// stays all-quad and conforming and boundary vertices are never added or moved. Returns
+/// the changes kept. Deterministic (quads in order of SJ, then index).
+std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps);
 
 /// Step 5: closes the leftover triangles (an even number per connected component) by
 /// split paths and templates. On success returns true and fills `quads` (all-quad);

@@ -49,10 +49,81 @@ double fraction_at(double f, double l, double s0, double s1) {
   return std::clamp(x / l, 0.0, 1.0);
 }
 
+/// A point of a resampled ring: where, its tag and source (as Region's), and its position
+/// along the input ring in spacings from the ring's first point (resample_ring's phi).
+struct Sample {
+  Point at;
+  std::int32_t tag;
+  std::int64_t source;
+  double phi;
+};
+
+/// The point `f` spacings along ring r of `in` from its first point (any f: taken modulo
+/// the ring's total), as a new sample (no source vertex).
+Sample sample_at(const Region& in, std::int64_t r, const std::vector<double>& phi,
+                 const std::vector<double>& spacing, double f) {
+  const auto b = in.ring_start[r], n = in.ring_size(r);
+  const double total = phi[n];
+  f = std::fmod(f, total);
+  if (f < 0) f += total;
+  const auto k = std::clamp<std::int64_t>(
+      std::upper_bound(phi.begin(), phi.begin() + n, f) - phi.begin() - 1, 0, n - 1);
+  const auto i = b + k, j = in.next_in_ring(r, i);
+  const double t =
+      fraction_at(f - phi[k], distance(in.points[i], in.points[j]), spacing[i], spacing[j]);
+  return {in.points[i] + t * (in.points[j] - in.points[i]), in.segment_tag[i], -1, f};
+}
+
+/// Replaces every tip of a resampled ring sharper than 25° (interior angle, on the domain
+/// side) by two points on the input ring, as far along it on either side (half the way to
+/// the nearer neighbour, half a spacing at most): the two new corners are about 90° + half
+/// the tip, and the chord between them cuts off at most h/2 of the tip. A quad with a
+/// corner of angle θ has SJ ≤ sin θ, so a tip sharper than asin 0.2 ≈ 11.5° caps the mesh's
+/// worst quad (the Gulf of Mexico at 2 km had 4, the sharpest 4.45°); tips of 15–22° were
+/// still split between two quads or more there, SJ about 0.1, hence the margin. Only
+/// resampled rings come here: a ring kept as given keeps its own sharp corners, they are the
+/// user's.
+void blunt_sharp_tips(const Region& in, std::int64_t r, const std::vector<double>& phi,
+                      const std::vector<double>& spacing, std::vector<Sample>& ring) {
+  const double min_angle = 25.0 * std::numbers::pi / 180.0;
+  const double total = phi[in.ring_size(r)];
+  auto ahead = [&](double from, double to) {  // spacings from `from` forward to `to`
+    const double d = std::fmod(to - from, total);
+    return d < 0 ? d + total : d;
+  };
+  // Twice: a tip blunted once can leave a corner still sharper than the bound beside it.
+  for (int pass = 0; pass < 2 && ring.size() >= 3; ++pass) {
+    std::vector<Sample> next;
+    next.reserve(ring.size() + 4);
+    bool any = false;
+    const auto m = ring.size();
+    for (std::size_t i = 0; i < m; ++i) {
+      const Sample& prev = ring[(i + m - 1) % m];
+      const Sample& cur = ring[i];
+      const Sample& succ = ring[(i + 1) % m];
+      const Point u = succ.at - cur.at, w = prev.at - cur.at;
+      const double angle = std::atan2(cross(u, w), dot(u, w));
+      // Half a spacing at most (a spacing is at most h long): within h/2 of the input.
+      const double delta =
+          std::min(0.5, 0.5 * std::min(ahead(prev.phi, cur.phi), ahead(cur.phi, succ.phi)));
+      if (!(angle > 0 && angle < min_angle) || !(delta > 1e-9)) {
+        next.push_back(cur);
+        continue;
+      }
+      next.push_back(sample_at(in, r, phi, spacing, cur.phi - delta));
+      next.push_back(sample_at(in, r, phi, spacing, cur.phi + delta));
+      any = true;
+    }
+    ring = std::move(next);
+    if (!any) break;
+  }
+}
+
 /// Appends ring r of `in` to `out` resampled at the local spacing (`spacing`, per input
 /// point: about h, less where the region is thin): the ring is cut at its feature vertices
 /// (turning more than `feature` radians) and each piece is divided into parts of equal
-/// spacing count. Tags follow the input segment each new point falls on.
+/// spacing count; tips sharper than 25° are blunted (blunt_sharp_tips). Tags follow the
+/// input segment each new point falls on.
 void resample_ring(const Region& in, std::int64_t r, double feature,
                    const std::vector<double>& spacing, Region& out) {
   const auto b = in.ring_start[r], e = in.ring_start[r + 1], n = e - b;
@@ -113,7 +184,7 @@ void resample_ring(const Region& in, std::int64_t r, double feature,
     features.pop_back();
   // A smooth closed ring (a circle) has no feature: cut it at its first point.
   if (features.empty()) features.push_back(b);
-  out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
+  std::vector<Sample> ring;
   const auto nf = static_cast<std::int64_t>(features.size());
   for (std::int64_t f = 0; f < nf; ++f) {
     const auto start = features[f];
@@ -124,7 +195,7 @@ void resample_ring(const Region& in, std::int64_t r, double feature,
     if (f1 <= f0) f1 += total;
     const double length = f1 - f0;
     const auto parts = std::max<std::int64_t>(1, std::llround(length));
-    out.add_point(in.points[start], in.segment_tag[start], in.vertex_source[start]);
+    ring.push_back({in.points[start], in.segment_tag[start], in.vertex_source[start], f0});
     std::int64_t k = start - b;
     double lap = 0;  // total once the piece passes the ring's first point
     for (std::int64_t j = 1; j < parts; ++j) {
@@ -135,9 +206,12 @@ void resample_ring(const Region& in, std::int64_t r, double feature,
       }
       Point at;
       point_at(g, k, at);
-      out.add_point(at, in.segment_tag[b + k], -1);
+      ring.push_back({at, in.segment_tag[b + k], -1, g});
     }
   }
+  blunt_sharp_tips(in, r, phi, spacing, ring);
+  out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
+  for (const auto& x : ring) out.add_point(x.at, x.tag, x.source);
   out.end_ring();
 }
 

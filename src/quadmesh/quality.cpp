@@ -23,16 +23,29 @@ namespace bgi = boost::geometry::index;
 
 KPoint kp(Point p) { return {p.x, p.y}; }
 
-/// One directed quad edge, keyed by its unordered vertex pair.
+/// One directed quad edge, keyed by its unordered vertex pair: 16 bytes (the direction in
+/// the low bit of the second field), 4 per quad, the largest array of the check.
 struct HalfEdge {
-  std::int64_t lo, hi;
-  bool forward;  ///< lo -> hi in the quad's orientation
-  bool operator<(const HalfEdge& o) const { return lo != o.lo ? lo < o.lo : hi < o.hi; }
+  std::int64_t lo, hi_forward;  ///< hi * 2 + (lo -> hi in the quad's orientation)
+  std::int64_t hi() const { return hi_forward >> 1; }
+  bool forward() const { return hi_forward & 1; }
+  bool operator<(const HalfEdge& o) const {
+    return lo != o.lo ? lo < o.lo : hi_forward < o.hi_forward;
+  }
+};
+
+/// The mesh's coordinates relative to `origin`, computed where they are read (the same
+/// subtraction, so the same bits) instead of held in a copy of every vertex.
+struct Shifted {
+  const std::vector<Point>& coords;
+  Point origin;
+  Point operator[](std::int64_t v) const { return coords[v] - origin; }
+  std::size_t size() const { return coords.size(); }
 };
 
 /// Boundary edges that cross, touch or overlap each other: what a T-junction, a crack or
 /// overlapping quads leave behind. Two boundary edges may only share an endpoint.
-std::int64_t count_boundary_conflicts(const std::vector<Point>& xy,
+std::int64_t count_boundary_conflicts(const Shifted& xy,
                                       const std::vector<std::array<std::int64_t, 2>>& edges) {
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t,
                                                         CGAL::Box_intersection_d::ID_EXPLICIT>;
@@ -154,72 +167,79 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
   Point origin{};
   for (const auto& p : mesh.coords) origin = origin + p;
   origin = (1.0 / static_cast<double>(std::max<std::int64_t>(1, out.n_vertices))) * origin;
-  std::vector<Point> xy(mesh.coords.size());
-  for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = mesh.coords[i] - origin;
+  const Shifted xy{mesh.coords, origin};
 
   // Orientation: quads are taken counter-clockwise; a mesh that is clockwise throughout
-  // (majority) is flipped for the figures, and the flip is reported.
-  auto quads = mesh.quads;
-  std::vector<double> area(quads.size());
-  std::int64_t negative = 0;
-  for (std::size_t q = 0; q < quads.size(); ++q) {
-    const auto& v = quads[q];
+  // (majority) is flipped for the figures, and the flip is reported. The flip is applied
+  // where a quad is read (quad(q)), not to a copy of the quads.
+  const auto n_quads = mesh.quads.size();
+  auto twice_area = [&](const std::array<std::int64_t, 4>& v) {
     double twice = 0;
     for (int i = 0; i < 4; ++i) twice += cross(xy[v[i]], xy[v[(i + 1) % 4]]);
-    area[q] = 0.5 * twice;
-    negative += area[q] < 0;
+    return twice;
+  };
+  std::int64_t negative = 0;
+  for (const auto& v : mesh.quads) negative += 0.5 * twice_area(v) < 0;
+  out.clockwise = negative * 2 > out.n_quads;
+  auto quad = [&](std::size_t q) {
+    auto v = mesh.quads[q];
+    if (out.clockwise) std::swap(v[1], v[3]);
+    return v;
+  };
+  // Each area as the unflipped quad gives it, negated for a flipped mesh: the same values,
+  // summed in the same order, as before.
+  for (const auto& v : mesh.quads) {
+    const double a = 0.5 * twice_area(v);
+    out.mesh_area += out.clockwise ? -a : a;
   }
-  if (negative * 2 > out.n_quads) {
-    out.clockwise = true;
-    for (auto& v : quads) std::swap(v[1], v[3]);
-    for (auto& a : area) a = -a;
-  }
-  for (auto a : area) out.mesh_area += a;
 
-  out.quad_sj.resize(quads.size());
+  out.quad_sj.resize(n_quads);
   double sum = 0, sum2 = 0;
   out.sj_min = INFINITY;
-  for (std::size_t q = 0; q < quads.size(); ++q) {
-    const auto& v = quads[q];
+  for (std::size_t q = 0; q < n_quads; ++q) {
+    const auto v = quad(q);
     const double sj = scaled_jacobian(xy[v[0]], xy[v[1]], xy[v[2]], xy[v[3]]);
     out.quad_sj[q] = sj;
     sum += sj;
     out.sj_min = std::fmin(out.sj_min, sj);
     out.inverted += sj <= 0;
   }
-  out.sj_mean = sum / static_cast<double>(quads.size());
+  out.sj_mean = sum / static_cast<double>(n_quads);
   for (auto sj : out.quad_sj) sum2 += (sj - out.sj_mean) * (sj - out.sj_mean);
-  out.sj_std = std::sqrt(sum2 / static_cast<double>(quads.size()));
+  out.sj_std = std::sqrt(sum2 / static_cast<double>(n_quads));
   if (out.inverted)
     problem(fmt::format("{} quads have SJ <= 0 (inverted or non-convex)", out.inverted));
 
   // Edges: each interior edge in exactly two quads, traversed in opposite directions.
   std::vector<HalfEdge> half;
-  half.reserve(quads.size() * 4);
-  for (const auto& v : quads)
+  half.reserve(n_quads * 4);
+  for (std::size_t q = 0; q < n_quads; ++q) {
+    const auto v = quad(q);
     for (int i = 0; i < 4; ++i) {
       const auto a = v[i], b = v[(i + 1) % 4];
       if (a == b) continue;
-      half.push_back({std::min(a, b), std::max(a, b), a < b});
+      half.push_back({std::min(a, b), std::max(a, b) * 2 + (a < b)});
     }
+  }
   std::sort(half.begin(), half.end());
   std::int64_t over_shared = 0, bad_orientation = 0, degenerate = 0;
-  for (const auto& v : quads)
-    for (int i = 0; i < 4; ++i) degenerate += v[i] == v[(i + 1) % 4];
+  for (const auto& v : mesh.quads)
+    for (int i = 0; i < 4; ++i) degenerate += v[i] == v[(i + 1) % 4];  // the flip keeps these
   std::vector<std::array<std::int64_t, 2>> boundary;
   for (std::size_t i = 0; i < half.size();) {
     std::size_t j = i;
-    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi) ++j;
+    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi() == half[i].hi()) ++j;
     const auto count = j - i;
     if (count == 1)
-      boundary.push_back(half[i].forward ? std::array{half[i].lo, half[i].hi}
-                                         : std::array{half[i].hi, half[i].lo});
-    else if (count == 2 && half[i].forward == half[i + 1].forward)
+      boundary.push_back(half[i].forward() ? std::array{half[i].lo, half[i].hi()}
+                                           : std::array{half[i].hi(), half[i].lo});
+    else if (count == 2 && half[i].forward() == half[i + 1].forward())
       ++bad_orientation;
     else if (count > 2)
       ++over_shared;
     i = j;
   }
+  std::vector<HalfEdge>().swap(half);  // freed before the boundary checks
   if (degenerate) problem(fmt::format("{} quad edges join a vertex to itself", degenerate));
   if (over_shared) problem(fmt::format("{} edges are shared by more than two quads", over_shared));
   if (bad_orientation)
@@ -227,7 +247,7 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
   out.n_boundary_edges = static_cast<std::int64_t>(boundary.size());
 
   std::vector<std::int32_t> valence(xy.size(), 0);
-  for (const auto& v : quads)
+  for (const auto& v : mesh.quads)
     for (auto x : v) ++valence[x];
   std::int64_t unused = 0;
   for (auto c : valence) unused += c == 0;

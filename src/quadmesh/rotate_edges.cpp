@@ -40,31 +40,44 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps) {
     return d * d;
   };
 
-  struct Half {
-    std::int64_t lo, hi, quad;
-    std::int32_t k;
+  // The half-edges (quad * 4 + k) bucketed by their smaller vertex (CSR), each bucket
+  // sorted by (larger vertex, quad): the order of a sort of (lo, hi, quad) triples in 8
+  // bytes per half-edge instead of 32 (this was the largest array of the smoothing stage).
+  // A half-edge's larger vertex is read from its quad: for a quad rotated in this sweep it
+  // may differ from the sweep's start, but such a pair is skipped (touched) either way.
+  std::vector<std::int64_t> start(nv + 1), half(static_cast<std::size_t>(nq) * 4);
+  auto lo_of = [&](std::int64_t q, int k) { return std::min(quads[q][k], quads[q][(k + 1) % 4]); };
+  auto hi_of = [&](std::int64_t qk) {
+    const auto& q = quads[qk / 4];
+    return std::max(q[qk % 4], q[(qk % 4 + 1) % 4]);
   };
-  std::vector<Half> half;
   std::vector<std::uint8_t> touched(nq, 0);
   std::int64_t rotations = 0;
   for (int sweep = 0; sweep < sweeps; ++sweep) {
-    half.clear();
+    std::fill(start.begin(), start.end(), 0);
     for (std::int64_t q = 0; q < nq; ++q)
-      for (int k = 0; k < 4; ++k) {
-        const auto a = quads[q][k], b = quads[q][(k + 1) % 4];
-        half.push_back({std::min(a, b), std::max(a, b), q, k});
-      }
-    std::sort(half.begin(), half.end(), [](const Half& x, const Half& y) {
-      return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.quad < y.quad;
-    });
+      for (int k = 0; k < 4; ++k) ++start[lo_of(q, k) + 1];
+    for (std::int64_t x = 0; x < nv; ++x) start[x + 1] += start[x];
+    for (std::int64_t q = 0; q < nq; ++q)
+      for (int k = 0; k < 4; ++k) half[start[lo_of(q, k)]++] = q * 4 + k;
+    for (std::int64_t x = nv; x > 0; --x) start[x] = start[x - 1];  // back to each first
+    start[0] = 0;
+    for (std::int64_t x = 0; x < nv; ++x)
+      std::sort(half.begin() + start[x], half.begin() + start[x + 1],
+                [&](std::int64_t p, std::int64_t r) {
+                  const auto hp = hi_of(p), hr = hi_of(r);
+                  return hp != hr ? hp < hr : p < r;
+                });
     std::fill(touched.begin(), touched.end(), 0);
     std::int64_t done = 0;
-    for (std::size_t i = 0; i + 1 < half.size(); ++i) {
-      if (half[i].lo != half[i + 1].lo || half[i].hi != half[i + 1].hi) continue;
-      const auto q1 = half[i].quad, q2 = half[i + 1].quad;
+    std::int64_t x = 0;  // the bucket of half[i]
+    for (std::int64_t i = 0; i + 1 < nq * 4; ++i) {
+      while (start[x + 1] <= i) ++x;
+      if (i + 1 >= start[x + 1] || hi_of(half[i]) != hi_of(half[i + 1])) continue;
+      const auto q1 = half[i] / 4, q2 = half[i + 1] / 4;
       if (touched[q1] || touched[q2]) continue;
       // Q1 = (u, v, a, b) and Q2 = (v, u, c, d), both counter-clockwise.
-      const int k1 = half[i].k, k2 = half[i + 1].k;
+      const int k1 = static_cast<int>(half[i] % 4), k2 = static_cast<int>(half[i + 1] % 4);
       const auto u = quads[q1][k1], v = quads[q1][(k1 + 1) % 4];
       const auto a = quads[q1][(k1 + 2) % 4], b = quads[q1][(k1 + 3) % 4];
       if (quads[q2][k2] != v || quads[q2][(k2 + 1) % 4] != u) continue;  // orientation

@@ -1,13 +1,17 @@
 // Mesher step 3: the background triangulation (CGAL constrained Delaunay).
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/spatial_sort.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
+#include <memory>
 
 #include "core/error.hpp"
 #include "quadmesh/mesher_detail.hpp"
@@ -17,13 +21,17 @@ namespace paraquad::detail {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+// The CDT is the mesher's memory peak, so its face is kept at 56 bytes (6 handles, CGAL's
+// flags and the 3 constraint flags): one int of info, no triangle index (the neighbours are
+// found once the CDT is gone, see triangulate), and the info layered over the constrained
+// base, not under it, which made the face 64 bytes (the base's tail padding is reused).
 struct FaceInfo {
-  int nesting = -1;         // -1: not visited
-  std::int64_t index = -1;  // triangle index when inside the domain
+  int nesting = -1;  // -1: not visited
 };
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<std::int64_t, Kernel>;
-using Fbi = CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<Kernel, Fbi>;
+using Fb =
+    CGAL::Triangulation_face_base_with_info_2<FaceInfo, Kernel,
+                                              CGAL::Constrained_triangulation_face_base_2<Kernel>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
 
@@ -54,84 +62,218 @@ void mark_nesting(Cdt& cdt) {
   }
 }
 
-/// Renumbers the triangles in an order that depends only on their vertex ids (each
-/// rotated to start at its smallest vertex, then sorted), not on CGAL's memory layout: a
-/// refinement that adds a few points then changes the triangles' order only where it
-/// changes the triangles, so the pairing and the closure, which break ties by index,
-/// decide the same way everywhere else.
-void canonical_order(Triangulation& t) {
-  const auto n = static_cast<std::int64_t>(t.tri.size());
-  for (std::int64_t f = 0; f < n; ++f) {
-    auto& v = t.tri[f];
-    auto& g = t.nbr[f];
+/// The triangles inside the domain (odd nesting depth) of `cdt`, each rotated to start at its
+/// smallest vertex id and sorted by its vertex ids: an order that depends only on the
+/// triangles, not on CGAL's memory layout, so that a refinement that adds a few points
+/// changes the order only where it changes the triangles (the pairing and the closure break
+/// ties by index). Distinct triangles have distinct triples: the order is total. The general
+/// case (64-bit ids); extract_bucketed below is the compact one.
+std::vector<std::array<std::int64_t, 3>> extract_sorted(const Cdt& cdt) {
+  std::size_t count = 0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    count += f->info().nesting % 2 == 1;
+  std::vector<std::array<std::int64_t, 3>> out;
+  out.reserve(count);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info().nesting % 2 != 1) continue;
+    std::array<std::int64_t, 3> v;
+    for (int i = 0; i < 3; ++i) v[i] = f->vertex(i)->info();
     const int k = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
-    std::rotate(v.begin(), v.begin() + k, v.end());
-    std::rotate(g.begin(), g.begin() + k, g.end());
+    out.push_back({v[k], v[(k + 1) % 3], v[(k + 2) % 3]});
   }
-  std::vector<std::int64_t> order(n), rank(n);
-  for (std::int64_t f = 0; f < n; ++f) order[f] = f;
-  std::sort(order.begin(), order.end(),
-            [&](std::int64_t a, std::int64_t b) { return t.tri[a] < t.tri[b]; });
-  for (std::int64_t i = 0; i < n; ++i) rank[order[i]] = i;
-  std::vector<std::array<std::int64_t, 3>> tri(n), nbr(n);
-  for (std::int64_t i = 0; i < n; ++i) {
-    tri[i] = t.tri[order[i]];
-    for (int j = 0; j < 3; ++j) {
-      const auto g = t.nbr[order[i]][j];
-      nbr[i][j] = g < 0 ? -1 : rank[g];
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// The same triangles, compactly, for a triangulation whose vertex ids and triangle count
+/// fit 32 bits: bucketed by their smallest vertex (CSR: `first` per vertex, then the two
+/// other vertices per triangle, 8 bytes each instead of 12 for a sorted triple, while the
+/// CDT is still alive); take_bucketed then gives them the order of extract_sorted.
+struct Bucketed {
+  std::vector<std::uint32_t> first;                 // per vertex, then the total
+  std::vector<std::array<std::uint32_t, 2>> other;  // (v[1], v[2]) of each triangle
+};
+
+Bucketed extract_bucketed(const Cdt& cdt, std::int64_t n_vertices) {
+  Bucketed b;
+  b.first.assign(static_cast<std::size_t>(n_vertices) + 1, 0);
+  auto rotated = [](Cdt::Finite_faces_iterator f) {
+    std::array<std::int64_t, 3> v;
+    for (int i = 0; i < 3; ++i) v[i] = f->vertex(i)->info();
+    const int k = v[0] < v[1] ? (v[0] < v[2] ? 0 : 2) : (v[1] < v[2] ? 1 : 2);
+    return std::array<std::int64_t, 3>{v[k], v[(k + 1) % 3], v[(k + 2) % 3]};
+  };
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (f->info().nesting % 2 == 1) ++b.first[rotated(f)[0] + 1];
+  for (std::int64_t x = 0; x < n_vertices; ++x) b.first[x + 1] += b.first[x];
+  b.other.resize(b.first[n_vertices]);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (f->info().nesting % 2 != 1) continue;
+    const auto v = rotated(f);
+    b.other[b.first[v[0]]++] = {static_cast<std::uint32_t>(v[1]), static_cast<std::uint32_t>(v[2])};
+  }
+  for (std::int64_t x = n_vertices; x > 0; --x) b.first[x] = b.first[x - 1];  // back to each first
+  b.first[0] = 0;
+  return b;
+}
+
+/// Sorts each bucket (the CDT is gone by then) and moves the triangles into t.tri: by
+/// smallest vertex, then the other two, the order of extract_sorted.
+void take_bucketed(Bucketed&& b, Triangulation& t) {
+  const auto nv = static_cast<std::int64_t>(b.first.size()) - 1;
+  t.tri.resize(b.other.size());
+  for (std::int64_t x = 0; x < nv; ++x) {
+    std::sort(b.other.begin() + b.first[x], b.other.begin() + b.first[x + 1]);
+    for (auto f = b.first[x]; f < b.first[x + 1]; ++f)
+      t.tri[f] = {x, static_cast<std::int64_t>(b.other[f][0]),
+                  static_cast<std::int64_t>(b.other[f][1])};
+  }
+  release(b.first);
+  release(b.other);
+}
+
+/// t.nbr from t.tri: the triangle across edge (a, b) of f is the one with edge (b, a), found
+/// among the triangles around b (CSR); -1 on a boundary segment (the constrained edges: each
+/// was checked to be one edge) or where there is none (the other side is outside the
+/// domain). The same as asking the CDT, without keeping it alive.
+void find_neighbours(Triangulation& t, const Region& boundary) {
+  std::vector<std::int64_t> next(boundary.points.size());
+  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
+      next[i] = boundary.next_in_ring(r, i);
+  const auto nb = static_cast<std::int64_t>(next.size());
+  auto constrained = [&](std::int64_t a, std::int64_t b) {
+    return a < nb && b < nb && (next[a] == b || next[b] == a);
+  };
+  const auto n = static_cast<std::int64_t>(t.tri.size());
+  const auto nv = static_cast<std::int64_t>(t.xy.size());
+  t.nbr.resize(n);
+  if (3 * n < static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max())) {
+    // The directed edges leaving each vertex (CSR), as (head, triangle), 8 bytes each: the
+    // triangle across (a, b) is found among b's few edges, read contiguously (looking
+    // through the triangles around b instead cost a cache miss per candidate).
+    std::vector<std::uint32_t> start(nv + 1, 0);
+    std::vector<std::array<std::uint32_t, 2>> out(static_cast<std::size_t>(n) * 3);
+    for (const auto& v : t.tri)
+      for (auto x : v) ++start[x + 1];
+    for (std::int64_t x = 0; x < nv; ++x) start[x + 1] += start[x];
+    for (std::int64_t f = 0; f < n; ++f)
+      for (int i = 0; i < 3; ++i)
+        out[start[t.tri[f][i]]++] = {static_cast<std::uint32_t>(t.tri[f][(i + 1) % 3]),
+                                     static_cast<std::uint32_t>(f)};
+    for (std::int64_t x = nv; x > 0; --x) start[x] = start[x - 1];  // back to each first
+    start[0] = 0;
+    for (std::int64_t f = 0; f < n; ++f)
+      for (int i = 0; i < 3; ++i) {
+        std::int64_t g = -1;
+        const auto a = t.tri[f][i], b = t.tri[f][(i + 1) % 3];
+        if (!constrained(a, b))
+          for (auto j = start[b]; j < start[b + 1]; ++j)
+            if (out[j][0] == a) g = out[j][1];
+        t.nbr[f][i] = g;
+      }
+    return;
+  }
+  std::vector<std::int64_t> start(nv + 1, 0), around(static_cast<std::size_t>(n) * 3);
+  for (const auto& v : t.tri)
+    for (auto x : v) ++start[x + 1];
+  for (std::int64_t x = 0; x < nv; ++x) start[x + 1] += start[x];
+  for (std::int64_t f = 0; f < n; ++f)
+    for (auto x : t.tri[f]) around[start[x]++] = f;
+  for (std::int64_t x = nv; x > 0; --x) start[x] = start[x - 1];  // back to the first
+  start[0] = 0;
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int i = 0; i < 3; ++i) {
+      std::int64_t g = -1;
+      const auto a = t.tri[f][i], b = t.tri[f][(i + 1) % 3];
+      if (!constrained(a, b)) {
+        for (auto j = start[b]; j < start[b + 1] && g < 0; ++j) {
+          const auto& w = t.tri[around[j]];
+          for (int k = 0; k < 3; ++k)
+            if (w[k] == b && w[(k + 1) % 3] == a) g = around[j];
+        }
+      }
+      t.nbr[f][i] = g;
+    }
+}
+
+/// Point index -> CGAL point, read in place (a readable property map for spatial_sort).
+struct XyMap {
+  using key_type = std::size_t;
+  using value_type = Kernel::Point_2;
+  using reference = Kernel::Point_2;
+  using category = boost::readable_property_map_tag;
+  const Point* p;
+  friend Kernel::Point_2 get(const XyMap& m, std::size_t i) { return {m.p[i].x, m.p[i].y}; }
+};
+
+/// Inserts xy[0..n) into `cdt` as CGAL's range insertion with info does (Hilbert-sorted
+/// indices, each point inserted with the previous one's face as hint, its index as info),
+/// but reading the points in place: CGAL's own version copies points, infos and indices
+/// into three growing vectors, which lived at the CDT's largest.
+void insert_points(Cdt& cdt, const std::vector<Point>& xy) {
+  std::vector<std::size_t> indices(xy.size());
+  for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = i;
+  CGAL::spatial_sort(indices.begin(), indices.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<Kernel, XyMap>(XyMap{xy.data()}));
+  Cdt::Face_handle hint;
+  for (const auto i : indices) {
+    const auto v = cdt.insert(Kernel::Point_2(xy[i].x, xy[i].y), hint);
+    if (v != Cdt::Vertex_handle()) {
+      v->info() = static_cast<std::int64_t>(i);
+      hint = v->face();
     }
   }
-  t.tri = std::move(tri);
-  t.nbr = std::move(nbr);
 }
 
 }  // namespace
 
-Triangulation triangulate(const Region& boundary, const std::vector<Point>& interior) {
+Triangulation triangulate(const Region& boundary, std::vector<Point> interior) {
   Triangulation out;
+  const auto n = static_cast<std::int64_t>(boundary.points.size() + interior.size());
+  // Spare capacity for the closure's split points (xy moves on into the mixed and the quad
+  // mesh): they then need no reallocation, which would copy every point. Capacity that is
+  // never written costs no resident memory.
+  out.xy.reserve(static_cast<std::size_t>(n + n / 8 + 64));
   out.xy = boundary.points;
   out.xy.insert(out.xy.end(), interior.begin(), interior.end());
-  const auto n = static_cast<std::int64_t>(out.xy.size());
-
-  std::vector<std::pair<Kernel::Point_2, std::int64_t>> input;
-  input.reserve(n);
-  for (std::int64_t i = 0; i < n; ++i)
-    input.emplace_back(Kernel::Point_2(out.xy[i].x, out.xy[i].y), i);
-  Cdt cdt;
-  cdt.insert(input.begin(), input.end());  // spatially sorted insertion
-  std::vector<Cdt::Vertex_handle> handle(n);
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
-    handle[v->info()] = v;
-  for (std::int64_t i = 0; i < n; ++i)
-    if (handle[i] == Cdt::Vertex_handle())
-      throw InternalError(fmt::format("triangulation: point {} ({}, {}) coincides with another", i,
-                                      out.xy[i].x, out.xy[i].y));
-  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
-    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
-      cdt.insert_constraint(handle[i], handle[boundary.next_in_ring(r, i)]);
-  // Every prepared segment must be one edge: a point on a segment would have split it.
-  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
-    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
-      if (!cdt.is_edge(handle[i], handle[boundary.next_in_ring(r, i)]))
-        throw InternalError(fmt::format("triangulation: boundary segment {} was split", i));
-
-  mark_nesting(cdt);
-  std::int64_t count = 0;
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
-    if (f->info().nesting % 2 == 1) f->info().index = count++;
-  out.tri.resize(count);
-  out.nbr.resize(count);
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    const auto t = f->info().index;
-    if (t < 0) continue;
-    for (int i = 0; i < 3; ++i) {
-      out.tri[t][i] = f->vertex(i)->info();
-      // Edge (v[i], v[i+1]) is opposite vertex i+2 in CGAL's numbering.
-      const auto nb = f->neighbor((i + 2) % 3);
-      out.nbr[t][i] = cdt.is_constrained({f, (i + 2) % 3}) ? -1 : nb->info().index;
-    }
+  release(interior);
+  // The CDT is the mesher's largest structure: nothing else that is big lives beside it
+  // (the triangles are extracted compactly, the neighbours found once it is gone).
+  auto cdt = std::make_unique<Cdt>();
+  insert_points(*cdt, out.xy);
+  {
+    std::vector<Cdt::Vertex_handle> handle(n);
+    for (auto v = cdt->finite_vertices_begin(); v != cdt->finite_vertices_end(); ++v)
+      handle[v->info()] = v;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (handle[i] == Cdt::Vertex_handle())
+        throw InternalError(fmt::format("triangulation: point {} ({}, {}) coincides with another",
+                                        i, out.xy[i].x, out.xy[i].y));
+    for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+      for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
+        cdt->insert_constraint(handle[i], handle[boundary.next_in_ring(r, i)]);
+    // Every prepared segment must be one edge: a point on a segment would have split it.
+    for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+      for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
+        if (!cdt->is_edge(handle[i], handle[boundary.next_in_ring(r, i)]))
+          throw InternalError(fmt::format("triangulation: boundary segment {} was split", i));
   }
-  canonical_order(out);
+  trim_heap();  // the sorted indices and the handles, freed beside the CDT
+  mark_nesting(*cdt);
+  // A CDT of n vertices has fewer than 2n triangles.
+  if (2 * n < static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max())) {
+    auto bucketed = extract_bucketed(*cdt, n);
+    cdt.reset();
+    trim_heap();
+    take_bucketed(std::move(bucketed), out);
+  } else {
+    out.tri = extract_sorted(*cdt);
+    cdt.reset();
+    trim_heap();
+  }
+  find_neighbours(out, boundary);
+  trim_heap();  // the neighbour search's arrays, before the pairing's
   return out;
 }
 

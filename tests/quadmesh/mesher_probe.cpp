@@ -1,8 +1,11 @@
 // mesher_probe FILE.poly|FILE.rings SIZE [prepared]: meshes a Triangle .poly (or test .rings)
 // region with the quad mesher and prints time, quads and SJ figures. With "prepared" the boundary
 // is meshed as given (mesh_prepared_region, as the parallel pipeline does), otherwise it goes
-// through prepare_boundary first (paraquad mesh --method none). A development tool, not a test.
+// through prepare_boundary first (paraquad mesh --method none). With PARAQUAD_PROBE_BAD=S it also
+// lists every quad below SJ S (its corners on the boundary, its worst corner and the prepared
+// boundary angle there) and every prepared corner sharper than asin(S). A development tool.
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
@@ -62,6 +65,48 @@ int main(int argc, char** argv) {
               << " s, smoothing " << stats.t_smooth << " s; fallback fronts "
               << stats.fallback_fronts << "\n";
     for (const auto& p : q.problems) std::cout << "  problem: " << p << "\n";
+    if (const char* bad = std::getenv("PARAQUAD_PROBE_BAD")) {
+      const double below = std::atof(bad);
+      // The interior angle (degrees) of the prepared boundary at every prepared point.
+      std::vector<double> angle(prepared.points.size(), 180.0);
+      for (std::int64_t r = 0; r < prepared.n_rings(); ++r) {
+        const auto b = prepared.ring_start[r], e = prepared.ring_start[r + 1];
+        for (auto i = b; i < e; ++i) {
+          const Point p = prepared.points[i];
+          const Point u = prepared.points[prepared.next_in_ring(r, i)] - p;
+          const Point w = prepared.points[i == b ? e - 1 : i - 1] - p;
+          double a = std::atan2(cross(u, w), dot(u, w)) * 180.0 / 3.14159265358979;
+          if (a < 0) a += 360.0;
+          angle[i] = a;
+          if (std::sin(a * 3.14159265358979 / 180.0) < below && a < 90)
+            std::cout << std::setprecision(10) << "  sharp corner: ring " << r << " point " << i
+                      << " (" << p.x << ", " << p.y << ") angle " << a << " source "
+                      << prepared.vertex_source[i] << "\n";
+        }
+      }
+      const auto sj = scaled_jacobians(mesh);
+      const auto nb = static_cast<std::int64_t>(prepared.points.size());
+      for (std::size_t k = 0; k < sj.size(); ++k) {
+        if (!(sj[k] < below)) continue;
+        const auto& v = mesh.quads[k];
+        int on_boundary = 0, worst = 0;
+        double worst_sj = 2;
+        for (int c = 0; c < 4; ++c) {
+          on_boundary += v[c] < nb;
+          const Point p = mesh.coords[v[c]], u = mesh.coords[v[(c + 1) % 4]] - p,
+                      w = mesh.coords[v[(c + 3) % 4]] - p;
+          const double s = cross(u, w) / (norm(u) * norm(w));
+          if (s < worst_sj) worst_sj = s, worst = c;
+        }
+        const auto wv = v[worst];
+        std::cout << std::setprecision(6) << "  bad quad " << k << " SJ " << sj[k] << ": "
+                  << on_boundary << " boundary corners, worst corner vertex " << wv
+                  << (wv < nb ? " (boundary, prepared angle " + std::to_string(angle[wv]) + ")"
+                              : std::string(" (interior)"))
+                  << std::setprecision(10) << " at (" << mesh.coords[wv].x << ", "
+                  << mesh.coords[wv].y << ")\n";
+      }
+    }
     std::vector<int> used(mesh.coords.size(), 0);
     for (const auto& quad : mesh.quads)
       for (auto v : quad) used[v] = 1;

@@ -39,6 +39,7 @@
 #include "core/error.hpp"
 #include "poly_reader.hpp"
 #include "quadmesh/mesher.hpp"
+#include "quadmesh/mesher_detail.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/builtin.hpp"
 #include "region/region.hpp"
@@ -535,8 +536,9 @@ TEST(MesherRandom, StarPolygonsWithHoles) {
     if (kind.find("could not be closed after") != std::string::npos)
       refused += static_cast<int>(seeds.size());
   // 58 of 400 before the size field and the closure fixes (issue 3), 5 after, 4 with the
-  // local feature size in boundary preparation and the canonical triangle order.
-  const int kMaxRefusals = (n_cases * 4 + 399) / 400;
+  // local feature size in boundary preparation and the canonical triangle order, 0 with
+  // sharp tips blunted when resampling and repair_quads (the ceiling keeps a margin of 1).
+  const int kMaxRefusals = (n_cases + 399) / 400;
   EXPECT_EQ(passed + refused, n_cases)
       << n_cases - passed - refused << " random cases gave an invalid mesh or another error";
   EXPECT_LE(refused, kMaxRefusals) << "refusals rose above the ceiling";
@@ -1218,6 +1220,157 @@ TEST(MesherPrepare, ParitySplitStaysOnTheInputBoundary) {
     }
   }
   EXPECT_GT(splits, 0) << "no case had an odd component: the test does not test anything";
+}
+
+// ---------------------------------------------------------------------------------------
+// SJ min 0.2 (issue 3: the Gulf of Mexico at h = 2 km had SJ min 0.018 and 45 quads below
+// 0.2: tips of the resampled coast sharper than 11.5°, flat boundary vertices that one quad
+// alone covered, quads with all four corners on the boundary).
+
+/// The smallest interior angle (degrees) at a convex corner of the prepared boundary.
+double sharpest_corner_deg(const Region& p) {
+  double sharpest = 180;
+  for (std::int64_t r = 0; r < p.n_rings(); ++r) {
+    const auto b = p.ring_start[r], e = p.ring_start[r + 1];
+    for (auto i = b; i < e; ++i) {
+      const Point u = p.points[p.next_in_ring(r, i)] - p.points[i];
+      const Point w = p.points[i == b ? e - 1 : i - 1] - p.points[i];
+      const double a = std::atan2(cross(u, w), dot(u, w)) * 180 / kPi;
+      if (a > 0) sharpest = std::min(sharpest, a);
+    }
+  }
+  return sharpest;
+}
+
+/// Distance from q to the boundary of `r`.
+double to_boundary(const Region& r, Point q) {
+  double d = INFINITY;
+  for (std::int64_t k = 0; k < r.n_rings(); ++k)
+    for (auto i = r.ring_start[k]; i < r.ring_start[k + 1]; ++i) {
+      const Point a = r.points[i], e = r.points[r.next_in_ring(k, i)] - a;
+      const double t = std::clamp(dot(q - a, e) / dot(e, e), 0.0, 1.0);
+      d = std::min(d, distance(q, a + t * e));
+    }
+  return d;
+}
+
+/// A 10 x 10 box with a spike of 5.7° (half-width 0.5 over 10) on its top, sampled at 0.25.
+Shape spike_box(double sampling) {
+  return {"spike-box",
+          {{polyline({{0, 0}, {10, 0}, {10, 10}, {5.5, 10}, {5, 20}, {4.5, 10}, {0, 10}}, sampling),
+            false}}};
+}
+
+TEST(MesherRegression, SpikeTipIsBluntedWhenResampling) {
+  // The tip (5, 20) turns by more than the feature angle, so resampling kept it: a 5.7°
+  // corner, and no quad there can have SJ above sin 5.7° = 0.1. Now a resampled ring's tip
+  // sharper than 25° is replaced by two points on the input, about half a spacing from it.
+  const Region region = validated(spike_box(0.25));
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  EXPECT_EQ(stats.rings_resampled, 1);
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  EXPECT_GT(sharpest_corner_deg(prepared), 80.0);
+  // The prepared points are on the input boundary; the tip is cut by less than h/2.
+  for (const Point p : prepared.points) EXPECT_LT(to_boundary(region, p), 1e-9);
+  EXPECT_LT(to_boundary(prepared, {5, 20}), 0.5);
+  EXPECT_GT(to_boundary(prepared, {5, 20}), 0.0);
+  const auto o = expect_valid(spike_box(0.25), with_size(1.0));
+  if (o.ok()) {
+    EXPECT_GE(assess_quality(o.mesh, &o.prepared).sj_min, 0.2);
+  }
+  // A ring kept as given (segments within [h/2, 2h], no resampling) keeps its sharp tip: it
+  // is the user's.
+  const Region given = validated(spike_box(1.0));
+  MeshStats given_stats;
+  const Region kept = prepare_boundary(given, with_size(1.0), given_stats);
+  EXPECT_EQ(given_stats.rings_resampled, 0);
+  ASSERT_EQ(kept.n_points(), given.n_points());
+  for (std::int64_t i = 0; i < kept.n_points(); ++i)
+    EXPECT_TRUE(same_bits(kept.points[i], given.points[i]));
+  EXPECT_LT(sharpest_corner_deg(kept), 6.0);
+}
+
+/// The QuadMesh of `quads` over the points of a one-ring region followed by `interior`,
+/// its ring as the boundary edges (as the mesher assembles it).
+QuadMesh hand_mesh(const Region& region, const std::vector<Point>& interior,
+                   const std::vector<std::array<std::int64_t, 4>>& quads) {
+  QuadMesh m;
+  m.coords = region.points;
+  m.coords.insert(m.coords.end(), interior.begin(), interior.end());
+  m.quads = quads;
+  m.vertex_tag.assign(m.coords.size(), 0);
+  m.quad_part.assign(quads.size(), 0);
+  for (std::int64_t i = 0; i < region.n_points(); ++i) {
+    m.boundary_edges.push_back({i, region.next_in_ring(0, i)});
+    m.boundary_edge_tag.push_back(1);
+    m.boundary_edge_ring.push_back(0);
+    m.vertex_tag[i] = 1;
+  }
+  return m;
+}
+
+/// How many quads of `m` have vertex v.
+int quads_at(const QuadMesh& m, std::int64_t v) {
+  int n = 0;
+  for (const auto& q : m.quads) n += std::count(q.begin(), q.end(), v) > 0;
+  return n;
+}
+
+TEST(MesherRegression, FlatBoundaryVertexOfOneQuadIsSplit) {
+  // Three quads around (1, 1); the bottom one alone covers the boundary vertex (1, -0.07),
+  // a corner of 172°: SJ sin 8° = 0.139 whatever the free vertex does (optimize_quads cannot
+  // lift it). The Gulf had 17 such quads. repair_quads re-pairs or refines there (the quads
+  // around (1, 1) cut in three, or a quad's hexagon with its neighbour as three quads around
+  // a new point) so that the flat vertex has two quads.
+  const Region region =
+      validated(Shape{"flat", {{{{0, 0}, {1, -0.07}, {2, 0}, {2, 2}, {1, 2}, {0, 2}}, false}}});
+  ASSERT_EQ(region.n_points(), 6);
+  QuadMesh m = hand_mesh(region, {{1, 1}}, {{0, 1, 2, 6}, {2, 3, 4, 6}, {4, 5, 0, 6}});
+  const auto before = assess_quality(m, &region);
+  ASSERT_TRUE(before.valid) << joined(before.problems);
+  EXPECT_NEAR(before.sj_min, std::sin(2 * std::atan(0.07)), 1e-9);
+  EXPECT_EQ(optimize_quads(m, 0.5, 4), 0);  // nothing a move can do
+  EXPECT_GT(detail::repair_quads(m, 0.2, 4), 0);
+  const auto after = assess_quality(m, &region);
+  EXPECT_TRUE(after.valid) << joined(after.problems);
+  EXPECT_GE(after.sj_min, 0.6);  // 0.671
+  EXPECT_EQ(quads_at(m, 1), 2);
+  EXPECT_GT(m.n_quads(), 3);
+  std::cout << "flat vertex: " << m.n_quads() << " quads, SJ min " << after.sj_min << "\n";
+  for (std::int64_t i = 0; i < region.n_points(); ++i)
+    EXPECT_TRUE(same_bits(m.coords[i], region.points[i]));
+  EXPECT_EQ(m.vertex_tag.size(), m.coords.size());
+  EXPECT_EQ(m.quad_part.size(), m.quads.size());
+}
+
+TEST(MesherRegression, AllBoundaryQuadAtReflexCornerGetsAPoint) {
+  // Two quads, every vertex on the boundary (a strip one quad wide round an island's tip, as
+  // at (2949455, 1657305) in the Gulf): the reflex corner (0, 0) of 295° is split 176° + 119°
+  // between them, SJ sin 4° = 0.070, and no vertex can move. repair_quads remeshes their
+  // hexagon as three quads around a new point joined to (0, 0).
+  const double a1 = 86 * kPi / 180, a2 = 151 * kPi / 180;
+  const Region region = validated(Shape{"reflex",
+                                        {{{{0, -1},
+                                           {1, 0},
+                                           {std::cos(a1), std::sin(a1)},
+                                           {0, 0},
+                                           {std::cos(a2), std::sin(a2)},
+                                           {-1, -0.8}},
+                                          false}}});
+  ASSERT_EQ(region.n_points(), 6);
+  QuadMesh m = hand_mesh(region, {}, {{0, 1, 2, 3}, {0, 3, 4, 5}});
+  const auto before = assess_quality(m, &region);
+  ASSERT_TRUE(before.valid) << joined(before.problems);
+  EXPECT_NEAR(before.sj_min, std::sin(4 * kPi / 180), 1e-9);
+  EXPECT_EQ(detail::repair_quads(m, 0.2, 4), 1);
+  const auto after = assess_quality(m, &region);
+  EXPECT_TRUE(after.valid) << joined(after.problems);
+  EXPECT_GE(after.sj_min, 0.5);  // 0.530
+  EXPECT_EQ(m.n_quads(), 3);
+  EXPECT_EQ(m.n_vertices(), 7);
+  EXPECT_EQ(quads_at(m, 3), 2);
+  std::cout << "reflex corner: SJ min " << after.sj_min << "\n";
 }
 
 }  // namespace
