@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 namespace paraquad::cli {
 
@@ -14,6 +15,7 @@ double now_s() {
 }  // namespace
 
 ProgressDisplay::ProgressDisplay() : enabled_(::isatty(STDERR_FILENO) == 1) {
+  if (const char* delay = std::getenv("PARAQUAD_PROGRESS_DELAY")) delay_s_ = std::atof(delay);
   if (enabled_) ticker_ = std::thread([this] { run(); });
 }
 
@@ -50,7 +52,7 @@ void ProgressDisplay::finish() {
 
 void ProgressDisplay::draw_locked() {
   const double elapsed = now_s() - started_;
-  if (stage_.empty() || elapsed < 1.0) return;
+  if (stage_.empty() || elapsed < delay_s_) return;
   if (fraction_ >= 0) {
     const int width = 30, filled = static_cast<int>(fraction_ * width + 0.5);
     std::fprintf(stderr, "\r\033[K%s [%.*s%*s] %3d%% %.1f s", stage_.c_str(), filled,

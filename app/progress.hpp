@@ -11,8 +11,10 @@
 namespace paraquad::cli {
 
 /// Shows "stage … 3.4 s" (or a bar when the stage reports fractions) for any stage that
-/// runs longer than a second, redrawn a few times a second by a ticker thread. Silent
-/// when stderr is not a terminal, so logs and tests see nothing of it.
+/// runs longer than a second (PARAQUAD_PROGRESS_DELAY seconds, when set: the tests set 0,
+/// so that what they see does not depend on the machine's speed), redrawn a few times a
+/// second by a ticker thread. Silent when stderr is not a terminal, so logs and tests see
+/// nothing of it.
 class ProgressDisplay {
  public:
   ProgressDisplay();
@@ -34,6 +36,7 @@ class ProgressDisplay {
   std::string stage_;
   double fraction_ = -1.0;
   double started_ = 0.0;
+  double delay_s_ = 1.0;
   bool drawn_ = false;
   bool stop_ = false;
   std::thread ticker_;

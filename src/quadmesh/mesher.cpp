@@ -145,7 +145,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     interior.insert(interior.end(), graded.begin(), graded.end());
   }
   stats.interior_points = static_cast<std::int64_t>(interior.size());
-  detail::trim_heap();  // the placement's hash and R-tree queries, before the CDT
+  detail::trim_heap(prepared.n_points() + stats.interior_points);  // the placement's hash and
+  // R-tree queries, before the CDT
   stats.t_points = clock.seconds();
   // Triangulate, pair, close; where the closure or the final check fails, refine the
   // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
@@ -174,7 +175,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     // With force_fallback nothing is paired: every triangle goes through the closure.
     mixed = detail::merge_triangles(std::move(triangulation), options.force_fallback ? 2.0 : 0.3);
     stats.leftover_triangles = mixed.n_triangles();
-    detail::trim_heap();  // the triangulation and the candidates, before the closure
+    detail::trim_heap(static_cast<std::int64_t>(mixed.xy.size()));  // the triangulation and
+    // the candidates, before the closure
     stats.t_pair += clock.seconds();
     clock = Stopwatch();
     std::vector<Point> trouble;
@@ -188,7 +190,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     if (closed_all) {
       mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
       mixed = {};  // the cells and their links: not needed once the quads are made
-      detail::trim_heap();
+      detail::trim_heap(mesh.n_vertices());
       ctx.progress("meshing: smoothing", 0.8);
       clock = Stopwatch();
       // The guarantee: no quad with SJ <= 0 leaves the mesher. Checked before the global

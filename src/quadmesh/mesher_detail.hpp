@@ -23,13 +23,21 @@ void release(T& v) {
   T().swap(v);
 }
 
-/// Gives the pages of freed heap memory back to the system. After a step frees its large
-/// structures (the CDT is thousands of medium blocks), glibc keeps them resident, and the
-/// next step's large arrays, mmapped afresh, would add to them: the peak RSS would be the
-/// sum of two steps instead of the larger one.
-inline void trim_heap() {
+/// Gives the pages of freed heap memory back to the system, for a mesh of `points` points.
+/// After a step frees its large structures (the CDT is thousands of medium blocks), glibc
+/// keeps them resident, and the next step's large arrays, mmapped afresh, would add to
+/// them: the peak RSS would be the sum of two steps instead of the larger one. Only for
+/// meshes of at least kTrimPoints points: every trimmed page is faulted in again by the
+/// next step (≈ 15 µs a page on a virtual machine), which for the pipeline's parts (10^5
+/// quads each, two at a time) cost more time than the memory was worth (builtin:key:20000
+/// -k 64: the parts' meshing 21 → 29 s on one thread; the Gulf at 10^7 quads: 18 s of
+/// system time).
+inline constexpr std::int64_t kTrimPoints = std::int64_t{1} << 20;
+inline void trim_heap(std::int64_t points) {
 #ifdef __GLIBC__
-  malloc_trim(0);
+  if (points >= kTrimPoints) malloc_trim(0);
+#else
+  (void)points;
 #endif
 }
 

@@ -259,21 +259,21 @@ Triangulation triangulate(const Region& boundary, std::vector<Point> interior) {
         if (!cdt->is_edge(handle[i], handle[boundary.next_in_ring(r, i)]))
           throw InternalError(fmt::format("triangulation: boundary segment {} was split", i));
   }
-  trim_heap();  // the sorted indices and the handles, freed beside the CDT
+  trim_heap(n);  // the sorted indices and the handles, freed beside the CDT
   mark_nesting(*cdt);
   // A CDT of n vertices has fewer than 2n triangles.
   if (2 * n < static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max())) {
     auto bucketed = extract_bucketed(*cdt, n);
     cdt.reset();
-    trim_heap();
+    trim_heap(n);
     take_bucketed(std::move(bucketed), out);
   } else {
     out.tri = extract_sorted(*cdt);
     cdt.reset();
-    trim_heap();
+    trim_heap(n);
   }
   find_neighbours(out, boundary);
-  trim_heap();  // the neighbour search's arrays, before the pairing's
+  trim_heap(n);  // the neighbour search's arrays, before the pairing's
   return out;
 }
 

@@ -160,7 +160,9 @@ TEST(InfoCliProgress, ShownOnATerminalOnly) {
   TempDir dir;
   const std::string job =
       kBinary + " mesh builtin:key:6000 --method none --report '" + (dir / "r.json").string() + "'";
-  const auto tty = run("script -qefc \"" + job + "\" /dev/null");
+  // Every stage shown at once (not after a second): a fast machine meshes each stage of
+  // this job in less (the test failed so once the mesher got faster).
+  const auto tty = run("PARAQUAD_PROGRESS_DELAY=0 script -qefc \"" + job + "\" /dev/null");
   ASSERT_EQ(tty.status, 0) << tty.out << tty.err;
   EXPECT_NE(tty.out.find("meshing"), std::string::npos) << "no progress line on the terminal";
   const auto plain = run(job);
