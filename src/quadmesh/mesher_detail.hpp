@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "quadmesh/mesher.hpp"
+#include "quadmesh/quality.hpp"
 
 namespace paraquad::detail {
 
@@ -66,6 +68,21 @@ inline VertexQuads vertex_quads(const QuadMesh& mesh) {
   for (std::int64_t q = 0; q < mesh.n_quads(); ++q)
     for (auto v : mesh.quads[q]) vq.quad[fill[v]++] = q;
   return vq;
+}
+
+/// The scaled Jacobian of quad q of `mesh` at its current coordinates.
+inline double quad_sj(const QuadMesh& mesh, std::int64_t q) {
+  const auto& v = mesh.quads[q];
+  return scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]],
+                         mesh.coords[v[3]]);
+}
+
+/// The smallest scaled Jacobian of the quads around vertex v (`around`: vertex_quads(mesh)).
+inline double vertex_min_sj(const QuadMesh& mesh, const VertexQuads& around, std::int64_t v) {
+  double m = INFINITY;
+  for (auto i = around.start[v]; i < around.start[v + 1]; ++i)
+    m = std::min(m, quad_sj(mesh, around.quad[i]));
+  return m;
 }
 
 /// The prepared boundary's segments in an R-tree: crossing and clearance queries.

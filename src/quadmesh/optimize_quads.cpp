@@ -18,16 +18,8 @@ std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps) {
   const std::vector<std::int64_t>&start = around.start, &inc = around.quad;
   std::vector<std::uint8_t> fixed(nv, 0);
   for (const auto& e : mesh.boundary_edges) fixed[e[0]] = fixed[e[1]] = 1;
-  auto quad_sj = [&](std::int64_t q) {
-    const auto& v = mesh.quads[q];
-    return scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]],
-                           mesh.coords[v[3]]);
-  };
-  auto local_min = [&](std::int64_t v) {
-    double m = INFINITY;
-    for (auto i = start[v]; i < start[v + 1]; ++i) m = std::min(m, quad_sj(inc[i]));
-    return m;
-  };
+  auto quad_sj = [&](std::int64_t q) { return detail::quad_sj(mesh, q); };
+  auto local_min = [&](std::int64_t v) { return detail::vertex_min_sj(mesh, around, v); };
   std::vector<double> sj(static_cast<std::size_t>(nq));
   for (std::int64_t q = 0; q < nq; ++q) sj[q] = quad_sj(q);
   // Eight directions of the pattern search.
@@ -101,10 +93,7 @@ struct Trial {
 std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps) {
   auto& quads = mesh.quads;
   auto& xy = mesh.coords;
-  auto quad_sj = [&](std::int64_t q) {
-    const auto& v = quads[q];
-    return scaled_jacobian(xy[v[0]], xy[v[1]], xy[v[2]], xy[v[3]]);
-  };
+  auto quad_sj = [&](std::int64_t q) { return detail::quad_sj(mesh, q); };
   std::array<Point, 8> dirs;
   for (int k = 0; k < 8; ++k)
     dirs[k] = {std::cos(k * std::numbers::pi / 4), std::sin(k * std::numbers::pi / 4)};

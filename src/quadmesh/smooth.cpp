@@ -29,16 +29,7 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
       i = j;
     }
   }
-  auto quad_sj = [&](std::int64_t q) {
-    const auto& v = mesh.quads[q];
-    return scaled_jacobian(mesh.coords[v[0]], mesh.coords[v[1]], mesh.coords[v[2]],
-                           mesh.coords[v[3]]);
-  };
-  auto local_min = [&](std::int64_t v) {
-    double m = INFINITY;
-    for (auto i = start[v]; i < start[v + 1]; ++i) m = std::min(m, quad_sj(inc[i]));
-    return m;
-  };
+  auto local_min = [&](std::int64_t v) { return detail::vertex_min_sj(mesh, around, v); };
 
   // Active set: the first pass visits every free vertex, later passes only the neighbours
   // of vertices that moved by more than a thousandth of their local edge length.
