@@ -91,6 +91,7 @@ int run_partition(const Options& options, Session& session) {
                            {"max_imbalance", rp.report.max_imbalance},
                            {"balanced", rp.report.balanced},
                            {"repaired_pieces", rp.report.repaired_pieces},
+                           {"pinch_moves", rp.report.pinch_moves},
                            {"metis_calls", rp.report.metis_calls},
                            {"notes", rp.report.notes}};
   if (!options.report.empty()) {

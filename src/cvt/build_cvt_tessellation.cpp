@@ -5,12 +5,15 @@
 // positive area becomes a cell, each hole loop joins the outer loop that contains it.
 #include "cvt/build_cvt_tessellation.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <numeric>
 
@@ -37,6 +40,114 @@ bool point_in_ring(Point p, const std::vector<Point>& v, const std::vector<std::
 std::int64_t find(std::vector<std::int64_t>& parent, std::int64_t x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
+}
+
+double orientation(Point a, Point b, Point c) { return cross(b - a, c - a); }
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+/// True when segment (c, d) meets the convex hull of the four points (the region an edge
+/// sweeps when its ends move a → na, b → nb): the union of the triangles of every three of
+/// them, a collinear three tested as its segments. Exact predicates.
+bool meets_hull(Point c, Point d, const std::array<Point, 4>& q) {
+  auto P = [](Point p) { return Kernel::Point_2(p.x, p.y); };
+  const Kernel::Segment_2 s(P(c), P(d));
+  for (int skip = 0; skip < 4; ++skip) {
+    std::array<Kernel::Point_2, 3> t;
+    for (int i = 0, n = 0; i < 4; ++i)
+      if (i != skip) t[n++] = P(q[i]);
+    if (CGAL::collinear(t[0], t[1], t[2])) {
+      for (int i = 0; i < 3; ++i)
+        if (t[i] != t[(i + 1) % 3] &&
+            CGAL::do_intersect(s, Kernel::Segment_2(t[i], t[(i + 1) % 3])))
+          return true;
+      if (t[0] == t[1] && t[1] == t[2] && s.has_on(t[0])) return true;
+    } else if (CGAL::do_intersect(s, Kernel::Triangle_2(t[0], t[1], t[2]))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// A collapse moves the merged vertices to their mean, and with them every loop edge at
+/// them: a long Voronoi edge whose end moves by δ sweeps a band up to δ wide, which can
+/// carry it across an islet the cell was clipped around (cvt_collapse_moves_an_edge_across_
+/// an_island: the Gulf at 256 cells, an edge moved ~650 m through a 500 m island). Every
+/// collapse that makes an edge sweep over a boundary segment (the segment meets the hull
+/// of the edge's old and new ends) is undone: its vertices stay apart. A segment through
+/// the edge's fixed end (a crossing or a region vertex) is allowed when the moving end stays
+/// strictly on its side. Undoing a collapse only shrinks the sweeps of the others (a
+/// sweep's hull with one end kept in place lies inside the hull with both moved), so one
+/// pass suffices.
+void keep_collapses_off_the_boundary(const RegionClipper& clipper,
+                                     const std::vector<std::vector<std::int64_t>>& loop_ids,
+                                     const std::vector<VertexKey>& key_of,
+                                     const std::vector<Point>& position,
+                                     std::vector<std::int64_t>& parent) {
+  const auto nv = static_cast<std::int64_t>(position.size());
+  std::vector<std::int64_t> root(nv), size(nv, 0);
+  std::vector<Point> mean(nv, Point{0, 0});
+  for (std::int64_t v = 0; v < nv; ++v) {
+    root[v] = find(parent, v);
+    ++size[root[v]];
+    mean[root[v]] = mean[root[v]] + position[v];
+  }
+  for (std::int64_t v = 0; v < nv; ++v)
+    if (size[v] > 0) mean[v] = (1.0 / static_cast<double>(size[v])) * mean[v];
+  const Region& region = clipper.region();
+  // A fixed end lies on s: by its key, or within rounding (a Voronoi edge meeting the
+  // boundary exactly at a region vertex gives a crossing on the segment before it).
+  auto attached = [&](std::int64_t v, std::int64_t s) {
+    const VertexKey& k = key_of[v];
+    if (k.kind == VertexKey::voronoi) return false;
+    if (k.kind == VertexKey::crossing && k.a == s) return true;
+    if (k.kind == VertexKey::region_vertex &&
+        (k.a == s || region.next_in_ring(clipper.ring_of(s), s) == k.a))
+      return true;
+    const Point c = region.points[s], d = region.points[region.next_in_ring(clipper.ring_of(s), s)];
+    return CGAL::collinear(Kernel::Point_2(c.x, c.y), Kernel::Point_2(d.x, d.y),
+                           Kernel::Point_2(position[v].x, position[v].y)) &&
+           std::min(c.x, d.x) <= position[v].x && position[v].x <= std::max(c.x, d.x) &&
+           std::min(c.y, d.y) <= position[v].y && position[v].y <= std::max(c.y, d.y);
+  };
+  std::vector<std::uint8_t> undo(nv, 0);
+  std::vector<std::int64_t> near;
+  for (const auto& ids : loop_ids)
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const std::int64_t a = ids[k], b = ids[(k + 1) % ids.size()];
+      const std::int64_t ra = root[a], rb = root[b];
+      if (size[ra] < 2 && size[rb] < 2) continue;
+      if ((size[ra] < 2 || undo[ra]) && (size[rb] < 2 || undo[rb])) continue;
+      const Point pa = position[a], pb = position[b];
+      const Point na = size[ra] > 1 ? mean[ra] : pa, nb = size[rb] > 1 ? mean[rb] : pb;
+      const double delta = std::max(distance(pa, na), distance(pb, nb));
+      if (delta == 0.0) continue;
+      Box box;
+      box.add(pa);
+      box.add(pb);
+      clipper.segments_near({box.xmin - delta, box.ymin - delta, box.xmax + delta, box.ymax + delta},
+                            near);
+      bool clear = true;
+      for (const std::int64_t s : near) {
+        const Point c = region.points[s], d = region.points[region.next_in_ring(clipper.ring_of(s), s)];
+        if (attached(a, s) || attached(b, s)) {
+          // The edge turns about its end on s: the moving end must stay on its side of s.
+          const bool a_fixed = attached(a, s);
+          const Point from = a_fixed ? pb : pa, to = a_fixed ? nb : na;
+          const double o0 = orientation(c, d, from), o1 = orientation(c, d, to);
+          if (!((o0 > 0 && o1 > 0) || (o0 < 0 && o1 < 0))) clear = false;
+        } else if (meets_hull(c, d, {pa, pb, na, nb})) {
+          clear = false;
+        }
+        if (!clear) break;
+      }
+      if (!clear) {
+        if (size[ra] > 1) undo[ra] = 1;
+        if (size[rb] > 1) undo[rb] = 1;
+      }
+    }
+  for (std::int64_t v = 0; v < nv; ++v)
+    if (undo[root[v]]) parent[v] = v;
 }
 
 }  // namespace
@@ -95,6 +206,7 @@ Tessellation build_cvt_tessellation(const RegionClipper& clipper, const std::vec
           if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
         }
       }
+  if (collapse_tolerance > 0) keep_collapses_off_the_boundary(clipper, loop_ids, key_of, position, parent);
   // Renumber the surviving vertices compactly, in order.
   std::vector<std::int64_t> new_id(nv, -1), count(nv, 0);
   std::vector<Point> sum(nv, Point{0, 0});

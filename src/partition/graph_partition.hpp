@@ -33,6 +33,8 @@ struct PartitionReport {
                                       ///< refinement never disconnects; a safety net)
   std::int64_t refine_moves = 0;      ///< nodes moved by bisection FM refinement (kept)
   std::int64_t kway_moves = 0;        ///< nodes moved by the final k-way refinement
+  std::int64_t pinch_moves = 0;       ///< cells moved so that no part touches itself at a
+                                      ///< vertex (repair_pinched_parts)
   std::int32_t graph_components = 0;  ///< connected components of the input graph
   double cut = 0.0;                   ///< final cut weight (each arc once)
   double R_W = 0.0;                   ///< max part weight / min part weight (inf if empty)

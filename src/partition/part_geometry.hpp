@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cvt/dual_graph.hpp"
 #include "cvt/tessellation.hpp"
 #include "partition/partition.hpp"
 
@@ -51,5 +52,24 @@ double ring_signed_area(const Tessellation& tessellation, const PartPolygons& po
 
 /// Area of polygon q: its outer ring's area minus its holes'.
 double polygon_area(const Tessellation& tessellation, const PartPolygons& polygons, std::int64_t q);
+
+/// Parts that touch themselves at a vertex ("pinched"): around a tessellation vertex the
+/// cells of one part form two or more runs, separated by other parts' cells (or by the
+/// outside of the region at a boundary vertex). Such a part is one piece, but its boundary
+/// passes the vertex twice (an island touched at one corner by another part's triangle:
+/// the part's outer ring touches its hole there), which no subregion mesh can take.
+/// Repair, vertex by vertex in id order, a few passes: of the moves that undo the pinch —
+/// give the cells between two runs to the pinched part, or give one of its runs to the
+/// part next to it — the one that moves the least area and leaves every part it takes
+/// cells from non-empty and edge-connected. Pinches with no such move stay (the subregion
+/// builder then names the part). Input: a tessellation with built edges, its dual graph
+/// and a partition into one-piece parts. Output: `partition` changed in place; returns the
+/// number of cells moved (0 when no part is pinched).
+std::int64_t repair_pinched_parts(const Tessellation& tessellation, const DualGraph& graph,
+                                  Partition& partition);
+
+/// Vertices at which some part is pinched (see repair_pinched_parts), ascending.
+std::vector<std::int64_t> pinched_part_vertices(const Tessellation& tessellation,
+                                                const Partition& partition);
 
 }  // namespace paraquad

@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "partition/exact_partition.hpp"
 #include "partition/madd.hpp"
+#include "partition/part_geometry.hpp"
 #include "partition/triangle_tessellation.hpp"
 
 namespace paraquad {
@@ -13,6 +14,20 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// No part may touch itself at a vertex (a subregion ring could not be meshed): such
+/// pinches are undone by moving a few cells (repair_pinched_parts); the report's figures
+/// are measured again when a cell moved.
+void repair_pinches(RegionPartition& out, double imbalance, const Context& ctx) {
+  const auto moved = repair_pinched_parts(out.tessellation, out.graph, out.partition);
+  if (moved == 0) return;
+  out.report.pinch_moves += moved;
+  measure_partition(out.graph, out.partition, imbalance, out.report);
+  const std::string note = std::to_string(moved) +
+                           " cells moved so that no part touches itself at a vertex";
+  out.report.notes.push_back(note);
+  ctx.log(note);
 }
 
 }  // namespace
@@ -36,6 +51,7 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
     out.partition = std::move(madd.partition);
     out.report = std::move(madd.report);
     out.graph = build_dual_graph(out.tessellation);
+    repair_pinches(out, options.imbalance, ctx);
     out.figures = partition_figures(out.tessellation, out.partition);
     out.seconds_partition = seconds_since(start);
     return out;
@@ -50,6 +66,7 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
     out.partition =
         partition_metis_kway(out.graph, options.k, options.imbalance, &out.report, ctx.seed);
     for (const auto& note : out.report.notes) ctx.log("metis: " + note);
+    repair_pinches(out, options.imbalance, ctx);
     out.figures = partition_figures(out.tessellation, out.partition);
     out.seconds_partition = seconds_since(start);
     return out;
@@ -97,6 +114,7 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
                         : partition_recursive_bisection(out.graph, options.k, options.imbalance,
                                                         ctx, &out.report);
   }
+  repair_pinches(out, options.imbalance, ctx);
   out.figures = partition_figures(out.tessellation, out.partition);
   out.seconds_partition = seconds_since(start);
   return out;

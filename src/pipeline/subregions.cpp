@@ -333,6 +333,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     // Nor when the separator's first edge, from the vertex instead of the crossing, would
     // cut across the boundary (an islet's corner between them).
     std::vector<std::uint8_t> taken(nv, 0);
+    auto canonical_end = [&](std::int64_t x) { return snap_to[x] >= 0 ? snap_to[x] : x; };
     const detail::BoundaryIndex region_index(region);
     auto first_edges_clear = [&](std::int64_t v, std::int64_t w) {
       for (const auto e : sep_at[v]) {
@@ -345,13 +346,37 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       }
       return true;
     };
+    // Nor when the curve's other end lies on the boundary within one region segment of the
+    // vertex (or is the vertex): a straight curve would then close onto that segment and
+    // squeeze a small cell between them to nothing (gulf_cvt_cell_collapses_onto_a_segment:
+    // a corner cell cut off by one Voronoi edge, both ends snapped to the segment's ends).
+    auto other_end = [&](std::int64_t v, std::int64_t e) {
+      const auto& cv = curve_vertices[edge_curve[e]];
+      return canonical_end(cv.front() == v ? cv.back() : cv.front());
+    };
+    auto collapses = [&](std::int64_t v, std::int64_t w) {
+      for (const auto e : sep_at[v]) {
+        const auto x = other_end(v, e);
+        if (x == w) return true;
+        for (const auto& step : {bprev, bnext}) {
+          // Along the boundary from w over crossings (not region vertices) to the next
+          // region vertex, both included.
+          for (std::int64_t y = step[w], guard = 0; y >= 0 && guard < nv; y = step[y], ++guard) {
+            if (y != v && y == x) return true;
+            if (vertex_region_point[y] >= 0) break;
+          }
+        }
+      }
+      return false;
+    };
     for (std::int64_t v = 0; v < nv; ++v) {
       if (!t.vertex_on_boundary[v] || vertex_region_point[v] >= 0 || sep_at[v].empty()) continue;
       std::int64_t best = -1;
       double best_d = h / 3.0;
       for (const auto w : {bprev[v], bnext[v]})
         if (w >= 0 && vertex_region_point[w] >= 0 && !taken[w] && sep_at[w].empty() &&
-            distance(t.vertices[v], t.vertices[w]) < best_d && first_edges_clear(v, w))
+            distance(t.vertices[v], t.vertices[w]) < best_d && first_edges_clear(v, w) &&
+            !collapses(v, w))
           best = w, best_d = distance(t.vertices[v], t.vertices[w]);
       if (best >= 0) {
         snap_to[v] = best;

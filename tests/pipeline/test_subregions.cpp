@@ -8,7 +8,9 @@
 #include "../support/tessellations.hpp"
 #include "io/region_io.hpp"
 #include "pipeline/mesh_partitioned.hpp"
+#include "partition/part_geometry.hpp"
 #include "pipeline/subregions.hpp"
+#include "quadmesh/mesher_detail.hpp"
 #include "region/validate.hpp"
 
 namespace paraquad {
@@ -95,6 +97,63 @@ TEST(SubregionsRegression, Gulf1e7PartRingTouchesItself) {
     EXPECT_GT(plan.subregions.snapped_endpoints, 0) << "k " << k;
     EXPECT_EQ(invalid_parts(plan.subregions), 0) << "k " << k;
   }
+}
+
+// The plan (partition and subregions) of the Gulf of Mexico at h = 2 km.
+PipelineResult plan_gulf(const std::string& method, int k) {
+  Context ctx;
+  Region region = read_region(kData + "/gulf_of_mexico.poly.gz", {}, ctx);
+  validate_region(region, ctx);
+  PipelineOptions o;
+  o.partition.method = method;
+  o.partition.k = k;
+  o.mesh.size = 2000;
+  return plan_partitioned(region, o, ctx);
+}
+
+// `--method cvt` on the Gulf at h = 2 km, 16 cells: a corner cell (a triangle cut off by one
+// short Voronoi edge at region vertex V, its ends on the two segments at V) had both ends
+// snapped, one to V and one to the far end W of the next segment: the curve became the
+// chord V → W along the boundary segment V–W, and the part a zero-area ring A → B → C → B.
+// A curve end no longer snaps within one region segment of the curve's other end.
+TEST(SubregionsRegression, GulfCvtCellCollapsesOntoASegment) {
+  const PipelineResult plan = plan_gulf("cvt", 16);
+  EXPECT_GT(plan.subregions.snapped_endpoints, 0);
+  EXPECT_EQ(invalid_parts(plan.subregions), 0);
+  for (std::size_t p = 0; p < plan.subregions.part_region.size(); ++p)
+    EXPECT_GT(region_area(plan.subregions.part_region[p]), 0.0) << "part " << p;
+}
+
+// `--method cvt` on the Gulf, 256 cells: collapsing a short Voronoi edge (0.1 cell sizes,
+// ~8 km here) moved the ends of a 73 km edge and swung it ~650 m, through a 500 m island
+// that clipping had put wholly inside one cell. Collapses that would move an edge within
+// its displacement of the boundary are now undone: no edge between two cells meets the
+// region's boundary except at its own ends.
+TEST(SubregionsRegression, GulfCvtCollapseMovesAnEdgeAcrossAnIsland) {
+  const PipelineResult plan = plan_gulf("cvt", 256);
+  const Tessellation& t = plan.partition.tessellation;
+  const detail::BoundaryIndex index(plan.prepared);
+  std::int64_t crossing = 0;
+  for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+    if (t.edge_cells[e][0] < 0 || t.edge_cells[e][1] < 0) continue;
+    Point a = t.vertices[t.edge_vertices[e][0]], b = t.vertices[t.edge_vertices[e][1]];
+    // An end on the boundary touches it: test the edge short of its ends.
+    const Point a2 = a + 1e-7 * (b - a), b2 = b + 1e-7 * (a - b);
+    if (index.crosses(a2, b2, -1)) ++crossing;
+  }
+  EXPECT_EQ(crossing, 0);
+  EXPECT_EQ(invalid_parts(plan.subregions), 0);
+}
+
+// `--method madd` on the Gulf, 16 parts: around an island vertex the triangles went part
+// 15, 15, 14, 15 — part 14's one long triangle touched the island at that vertex, so part
+// 15's outer ring touched its own hole there. Pinched parts are now repaired (a cell moved).
+TEST(SubregionsRegression, GulfMaddIslandTouchedAtOneVertex) {
+  const PipelineResult plan = plan_gulf("madd", 16);
+  EXPECT_GT(plan.partition.report.pinch_moves, 0);
+  EXPECT_TRUE(pinched_part_vertices(plan.partition.tessellation, plan.partition.partition).empty());
+  EXPECT_TRUE(plan.partition.figures.connected);
+  EXPECT_EQ(invalid_parts(plan.subregions), 0);
 }
 
 }  // namespace
