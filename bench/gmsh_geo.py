@@ -12,6 +12,8 @@ ALGORITHM: 8 (frontal-Delaunay for quads) or 6 (Delaunay).
 """
 import sys
 
+from poly_rings import chain_rings
+
 
 def read_poly(path):
     with open(path) as f:
@@ -23,16 +25,7 @@ def read_poly(path):
     nxt = {}
     for t in toks[2 + nv:2 + nv + ns]:
         nxt[int(t[1])] = int(t[2])
-    rings, seen = [], set()
-    for s in sorted(nxt):
-        if s in seen:
-            continue
-        ring, v = [], s
-        while v not in seen:
-            seen.add(v)
-            ring.append(pts[v])
-            v = nxt[v]
-        rings.append(ring)
+    rings = [[pts[v] for v in ring] for ring in chain_rings(nxt)]
     return rings
 
 

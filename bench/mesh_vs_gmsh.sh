@@ -4,7 +4,10 @@
 # recombination (Mesh.Algorithm 8, RecombineAll 1, RecombinationAlgorithm 3,
 # CrossFieldClosestPoint 0), one thread each, in the same run. Quality of both meshes is
 # measured by `paraquad quality` (the SPEC §2 figures).
-#   CASES="builtin:key:4000 builtin:pipe:4000"   inputs (Gmsh is skipped for GMSH=0)
+#   CASES="builtin:key:4000 builtin:pipe:4000"   inputs, each INPUT or INPUT@H (size H);
+#                                                 Gmsh is skipped for GMSH=0
+# Gmsh meshes paraquad's prepared boundary (the boundary of paraquad's mesh, which is the
+# input's where it was kept as given and the resampled rings where not) at the same size.
 #   GMSH_ALGS="8 6"   Gmsh algorithms: 8 frontal-Delaunay for quads, 6 Delaunay (+ blossom)
 #   GMSH_TIMEOUT=1800 seconds before a Gmsh run is stopped (its row then says so)
 # Prints one Markdown table row per mesher and input.
@@ -37,17 +40,22 @@ timed() {  # out_prefix command... -> sets WALL, RSS
 
 echo "| input | mesher | quads | non-quads | wall s | quads/s | peak B/quad | SJ mean | SJ std | SJ min | singular | singular (bdry) | valid |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
-for input in $CASES; do
-  name=${input#builtin:}
-  base="$work/${name//[:\/]/_}"
+for case in $CASES; do
+  input=${case%@*}
+  size=()
+  [[ $case == *@* ]] && size=(--size "${case##*@}")
+  name=${case#builtin:}
+  name=${name##*/}
+  base="$work/${name//[:\/@]/_}"
   $BIN info "$input" -o "$base.poly" > /dev/null
-  timed "$base.pq" $BIN mesh "$base.poly" --method none -o "$base.pq.msh" --report "$base.pq.json"
+  timed "$base.pq" $BIN mesh "$base.poly" --method none "${size[@]}" -o "$base.pq.msh" --report "$base.pq.json"
   row "$name" "paraquad" "$WALL" "$RSS" "$base.pq.json"
   h=$(/usr/bin/python3 -c "import json; print(json.load(open('$base.pq.json'))['params']['size'])")
+  /usr/bin/python3 bench/mesh_boundary_poly.py "$base.pq.msh" "$base.prepared.poly"
   if [[ $GMSH == 1 ]]; then
     for alg in $GMSH_ALGS; do
       label="Gmsh 4.8 alg. $alg + blossom"
-      /usr/bin/python3 bench/gmsh_geo.py "$base.poly" "$base.$alg.geo" "$h" "$alg"
+      /usr/bin/python3 bench/gmsh_geo.py "$base.prepared.poly" "$base.$alg.geo" "$h" "$alg"
       if ! timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "$base.$alg.geo" -2 -o "$base.gm$alg.msh"; then
         echo "| $name | $label | stopped after ${GMSH_TIMEOUT} s (or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')) |"
         continue

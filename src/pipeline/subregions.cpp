@@ -62,12 +62,23 @@ std::int64_t repair_crossing_chords(const Tessellation& t,
     std::int64_t curve;  // -1: a boundary edge
     std::int64_t index;  // the segment's index along its curve
   };
+  // Boundary segments between consecutive nodes (over the boundary vertices that are no
+  // node: where a cell edge inside one part meets the boundary).
+  std::vector<std::int64_t> next_on_boundary(t.n_vertices(), -1);
+  for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+    const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
+    if (t.edge_cells[e][0] >= 0 && t.edge_cells[e][1] < 0) next_on_boundary[a] = b;
+    if (t.edge_cells[e][1] >= 0 && t.edge_cells[e][0] < 0) next_on_boundary[b] = a;
+  }
   std::vector<Segment> boundary;
-  for (std::int64_t e = 0; e < t.n_edges(); ++e)
-    if ((t.edge_cells[e][0] < 0) != (t.edge_cells[e][1] < 0)) {
-      const auto a = vertex_node[t.edge_vertices[e][0]], b = vertex_node[t.edge_vertices[e][1]];
-      if (a >= 0 && b >= 0 && a != b) boundary.push_back({a, b, -1, 0});
-    }
+  for (std::int64_t v = 0; v < t.n_vertices(); ++v) {
+    if (vertex_node[v] < 0 || next_on_boundary[v] < 0) continue;
+    std::int64_t w = next_on_boundary[v];
+    for (std::int64_t guard = 0; w >= 0 && vertex_node[w] < 0 && guard < t.n_vertices(); ++guard)
+      w = next_on_boundary[w];
+    if (w >= 0 && vertex_node[w] >= 0 && vertex_node[w] != vertex_node[v])
+      boundary.push_back({vertex_node[v], vertex_node[w], -1, 0});
+  }
   constexpr std::uint8_t kMaxLevel = 4, kPolyline = 255;
   // Per changed curve: the arc lengths of its samples and the level of each pair.
   std::vector<std::vector<double>> params(curve_nodes.size());
@@ -386,8 +397,15 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     }
   }
   auto canonical = [&](std::int64_t v) { return snap_to[v] >= 0 ? snap_to[v] : v; };
+  // A boundary vertex that is neither a region vertex nor a separator's end (an edge between
+  // two cells of one part crossing the boundary) is no node: the part's ring keeps the
+  // region's segment whole (gulf_cvt_gp_part_ring_has_a_2_cm_segment: such crossings 2 cm
+  // from a region vertex gave the part mesher a sliver boundary).
+  auto dropped = [&](std::int64_t v) {
+    return t.vertex_on_boundary[v] && vertex_region_point[v] < 0 && sep_at[v].empty();
+  };
   for (std::int64_t v = 0; v < nv; ++v) {
-    if (snap_to[v] >= 0) continue;
+    if (snap_to[v] >= 0 || dropped(v)) continue;
     if (t.vertex_on_boundary[v] || is_break[v])
       vertex_node[v] = add_node(t.vertices[v], vertex_tag(v), !sep_at[v].empty());
   }
@@ -546,6 +564,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
               ring_rr.push_back(-1);
             }
           } else {
+            if (vertex_node[u] < 0) continue;  // dropped: the segment runs on to the next node
             ring_nodes.push_back(vertex_node[u]);
             ring_bnd.push_back(1);
             const auto rp =

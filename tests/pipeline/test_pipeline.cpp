@@ -310,6 +310,30 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
   }
 }
 
+// The worst quad of cvt-gp at k = 64 and 256 is within 0.05 of the sequential mesher's on
+// the pipe and the key at 4 000 segments (issue 6's target). It was 0.384 (pipe, k = 64) and
+// 0.379 (key, k = 256) while edges between two cells of one part that cross the boundary
+// left extra vertices on the parts' boundaries (gulf_cvt_gp_part_ring_has_a_2_cm_segment).
+TEST(Pipeline, WorstQuadOfCvtGpWithin005OfSequential) {
+  for (const char* name : {"builtin:pipe:4000", "builtin:key:4000"}) {
+    Region region = make_builtin(name);
+    validate_region(region, Context{});
+    Context ctx;
+    ctx.threads = 2;
+    MeshStats stats;
+    const QuadMesh sequential = mesh_region(region, MeshOptions{}, ctx, stats);
+    const double sj_sequential = assess_quality(sequential, nullptr).sj_min;
+    for (const int k : {64, 256}) {
+      PipelineOptions o;
+      o.partition.k = k;
+      const PipelineResult r = mesh_partitioned(region, o, ctx);
+      expect_valid(r, std::string(name) + " k " + std::to_string(k));
+      EXPECT_GE(assess_quality(r.mesh, &r.prepared).sj_min, sj_sequential - 0.05)
+          << name << " k " << k;
+    }
+  }
+}
+
 // Diagnostic (run by hand: --gtest_also_run_disabled_tests --gtest_filter='*Diagnose*';
 // PQ_DIAG_INPUT and PQ_DIAG_K choose the job, default builtin:key:4000 at k = 64): where
 // the quads below SJ 0.45 sit relative to the separators — which of their corners are

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 
 #include "../support/tessellations.hpp"
 #include "io/region_io.hpp"
@@ -109,6 +110,22 @@ PipelineResult plan_gulf(const std::string& method, int k) {
   o.partition.k = k;
   o.mesh.size = 2000;
   return plan_partitioned(region, o, ctx);
+}
+
+// cvt-gp on the Gulf, 64 parts: an edge between two cells of one part that crosses the
+// coast left its crossing on the part's ring as a boundary vertex, 2 cm from a region
+// vertex (SJ min 0.014 where the sequential mesh has 0.201). Now every boundary node that
+// no separator ends at is a vertex of the prepared region or a parity split.
+TEST(SubregionsRegression, GulfCvtGpPartRingHasA2CmSegment) {
+  const PipelineResult plan = plan_gulf("cvt-gp", 64);
+  std::set<std::pair<double, double>> region_points;
+  for (const Point& p : plan.prepared.points) region_points.insert({p.x, p.y});
+  const Subregions& sub = plan.subregions;
+  std::int64_t other = 0;
+  for (std::size_t n = 0; n < sub.node.size(); ++n)
+    if (!sub.node_on_separator[n] && !region_points.count({sub.node[n].x, sub.node[n].y})) ++other;
+  EXPECT_EQ(other, sub.parity_splits);
+  EXPECT_EQ(invalid_parts(sub), 0);
 }
 
 // `--method cvt` on the Gulf at h = 2 km, 16 cells: a corner cell (a triangle cut off by one
