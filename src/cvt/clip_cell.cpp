@@ -113,6 +113,10 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
     if (outside || t0 > t1) continue;
     pieces.push_back({s, t0, t1, e0, e1});
   }
+  // By segment: piece_of searches them, and the paths start in this order. (Sorting the
+  // pieces, not every nearby segment, is the cheaper half of the same order.)
+  std::sort(pieces.begin(), pieces.end(),
+            [](const Piece& a, const Piece& b) { return a.segment < b.segment; });
   if (pieces.empty()) {
     // The boundary does not meet the cell: the cell (which holds its site) is wholly inside
     // or wholly outside the region.

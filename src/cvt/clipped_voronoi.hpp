@@ -64,7 +64,7 @@ class RegionClipper {
 
   const Region& region() const { return region_; }
   const Box& bounds() const { return bounds_; }
-  /// Ids of the segments whose bounding boxes meet `box`, ascending.
+  /// Ids of the segments that meet `box`, in no particular order.
   void segments_near(const Box& box, std::vector<std::int64_t>& out) const;
   /// True when p lies inside the region (decided at the nearest boundary segment).
   bool inside(Point p) const;
@@ -72,6 +72,9 @@ class RegionClipper {
   std::int64_t ring_of(std::int64_t segment) const { return segment_ring_[segment]; }
 
  private:
+  void build_location_grid();
+  /// inside() by the nearest segment's side (the grid's fallback).
+  bool nearest_segment_inside(Point p) const;
   struct Index;
   const Region& region_;
   Box bounds_;

@@ -25,8 +25,25 @@ namespace {
 struct PowerSum {
   double e = 0, du = 0, dv = 0;
 };
+// The same operations in the same order for every p; a fixed P lets the compiler unroll
+// them (the CVT's hottest loop: p = 8 on every edge of every cell, every iteration).
+template <int P>
+PowerSum power_sum_fixed(double u, double v) {
+  std::array<double, P + 1> pu, pv;
+  pu[0] = pv[0] = 1.0;
+  for (int k = 1; k <= P; ++k) pu[k] = pu[k - 1] * u, pv[k] = pv[k - 1] * v;
+  PowerSum s;
+  for (int a = 0; a <= P; ++a) {
+    s.e += pu[a] * pv[P - a];
+    if (a > 0) s.du += a * pu[a - 1] * pv[P - a];
+    if (a < P) s.dv += (P - a) * pu[a] * pv[P - a - 1];
+  }
+  return s;
+}
+
 PowerSum power_sum(double u, double v, int p) {
-  std::array<double, 33> pu{}, pv{};
+  if (p == 8) return power_sum_fixed<8>(u, v);
+  std::array<double, 33> pu, pv;
   pu[0] = pv[0] = 1.0;
   for (int k = 1; k <= p; ++k) pu[k] = pu[k - 1] * u, pv[k] = pv[k - 1] * v;
   PowerSum s;
