@@ -25,25 +25,12 @@ namespace {
 struct PowerSum {
   double e = 0, du = 0, dv = 0;
 };
-// The same operations in the same order for every p; a fixed P lets the compiler unroll
-// them (the CVT's hottest loop: p = 8 on every edge of every cell, every iteration).
-template <int P>
-PowerSum power_sum_fixed(double u, double v) {
-  std::array<double, P + 1> pu, pv;
-  pu[0] = pv[0] = 1.0;
-  for (int k = 1; k <= P; ++k) pu[k] = pu[k - 1] * u, pv[k] = pv[k - 1] * v;
-  PowerSum s;
-  for (int a = 0; a <= P; ++a) {
-    s.e += pu[a] * pv[P - a];
-    if (a > 0) s.du += a * pu[a - 1] * pv[P - a];
-    if (a < P) s.dv += (P - a) * pu[a] * pv[P - a - 1];
-  }
-  return s;
-}
-
-PowerSum power_sum(double u, double v, int p) {
-  if (p == 8) return power_sum_fixed<8>(u, v);
-  std::array<double, 33> pu, pv;
+// N − 1 ≥ p powers of scratch. power_sum calls it with p = 8 as a constant, which lets
+// the compiler unroll the CVT's hottest loop (every edge of every cell, every iteration);
+// the operations and their order are the same for every p.
+template <int N>
+PowerSum power_sum_upto(double u, double v, int p) {
+  std::array<double, N> pu, pv;
   pu[0] = pv[0] = 1.0;
   for (int k = 1; k <= p; ++k) pu[k] = pu[k - 1] * u, pv[k] = pv[k - 1] * v;
   PowerSum s;
@@ -53,6 +40,10 @@ PowerSum power_sum(double u, double v, int p) {
     if (a < p) s.dv += (p - a) * pu[a] * pv[p - a - 1];
   }
   return s;
+}
+
+PowerSum power_sum(double u, double v, int p) {
+  return p == 8 ? power_sum_upto<9>(u, v, 8) : power_sum_upto<33>(u, v, p);
 }
 
 }  // namespace
