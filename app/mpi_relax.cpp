@@ -319,6 +319,14 @@ int iterate(LocalMesh& lm, const Halo& halo, const VertexQuads& around,
   }
   std::vector<std::uint8_t> bad(band_quads.size(), 0);
   std::vector<double> sj_before(band_quads.size(), 0.0);
+  // The active set, as the threaded relaxation keeps it: a band vertex's Laplacian target
+  // (and whether it wants to move) is computed again only when it or an edge neighbour
+  // moved in the last iteration, a quad's SJ before only when a corner moved. `changed`
+  // covers ghosts too (their owners' final moves, received with them), so every value is
+  // the one a full recomputation gives, bitwise.
+  std::vector<Point> target(nl);
+  std::vector<std::uint8_t> want(nl, 0), changed(nl, 1), sj_known(band_quads.size(), 0);
+  std::vector<std::int64_t> changed_list;
   int done = 0;
   constexpr double kStill = 1e-3;
   for (int it = 0; it < iterations; ++it) {
@@ -328,25 +336,34 @@ int iterate(LocalMesh& lm, const Halo& halo, const VertexQuads& around,
         std::int64_t local = 0;
         for (auto b = r.begin(); b != r.end(); ++b) {
           const auto v = band[b];
-          Point sum{0, 0};
-          double len = 0;
-          int n = 0;
-          for (auto kq = vq_start[v]; kq < vq_start[v + 1]; ++kq) {
+          bool dirty = changed[v];
+          for (auto kq = vq_start[v]; kq < vq_start[v + 1] && !dirty; ++kq) {
             const auto& q = lm.quads[vq[kq]];
             int i = 0;
             while (q[i] != v) ++i;
-            sum = sum + x[q[(i + 1) % 4]] + x[q[(i + 3) % 4]];
-            len += distance(x[v], x[q[(i + 1) % 4]]);
-            n += 2;
+            dirty = changed[q[(i + 1) % 4]] || changed[q[(i + 3) % 4]];
           }
-          moving[v] = 0;
-          next[v] = x[v];
-          if (n == 0) continue;
-          const Point p = (1.0 / n) * sum;
-          if (distance(p, x[v]) <= kStill * len / (n / 2)) continue;
-          next[v] = p;
-          moving[v] = 1;
-          ++local;
+          if (dirty) {
+            Point sum{0, 0};
+            double len = 0;
+            int n = 0;
+            for (auto kq = vq_start[v]; kq < vq_start[v + 1]; ++kq) {
+              const auto& q = lm.quads[vq[kq]];
+              int i = 0;
+              while (q[i] != v) ++i;
+              sum = sum + x[q[(i + 1) % 4]] + x[q[(i + 3) % 4]];
+              len += distance(x[v], x[q[(i + 1) % 4]]);
+              n += 2;
+            }
+            want[v] = 0;
+            if (n > 0) {
+              const Point p = (1.0 / n) * sum;
+              if (!(distance(p, x[v]) <= kStill * len / (n / 2))) want[v] = 1, target[v] = p;
+            }
+          }
+          moving[v] = want[v];
+          next[v] = want[v] ? target[v] : x[v];
+          local += want[v];
         }
         n_moving += local;
       });
@@ -361,7 +378,9 @@ int iterate(LocalMesh& lm, const Halo& halo, const VertexQuads& around,
                             for (auto j = r.begin(); j != r.end(); ++j) {
                               const auto& q = lm.quads[band_quads[j]];
                               bad[j] = 0;
-                              if (round == 0) sj_before[j] = quad_sj(q, x);
+                              if (round == 0 && (!sj_known[j] || changed[q[0]] || changed[q[1]] ||
+                                                 changed[q[2]] || changed[q[3]]))
+                                sj_before[j] = quad_sj(q, x), sj_known[j] = 1;
                               if (!(moving[q[0]] || moving[q[1]] || moving[q[2]] || moving[q[3]]))
                                 continue;
                               if (quad_sj(q, next) < std::min(floor, sj_before[j]))
@@ -387,6 +406,17 @@ int iterate(LocalMesh& lm, const Halo& halo, const VertexQuads& around,
     for (auto v : band) x[v] = next[v];
     for (const auto& ghosts : recv)
       for (auto v : ghosts) x[v] = next[v];
+    // What moved in this iteration (band vertices and ghosts), for the next one.
+    if (it == 0)
+      std::fill(changed.begin(), changed.end(), 0);
+    else
+      for (auto v : changed_list) changed[v] = 0;
+    changed_list.clear();
+    for (auto v : band)
+      if (moving[v]) changed[v] = 1, changed_list.push_back(v);
+    for (const auto& ghosts : recv)
+      for (auto v : ghosts)
+        if (moving[v] && !changed[v]) changed[v] = 1, changed_list.push_back(v);
     ++done;
     if (mpi::sum(kept) == 0) break;
   }
