@@ -61,8 +61,9 @@ double polygon_area(const Tessellation& tessellation, const PartPolygons& polygo
 /// Repair, vertex by vertex in id order, a few passes: of the moves that undo the pinch —
 /// give the cells between two runs to the pinched part, or give one of its runs to the
 /// part next to it — the one that moves the least area and leaves every part it takes
-/// cells from non-empty and edge-connected. Pinches with no such move stay (the subregion
-/// builder then names the part). Input: a tessellation with built edges, its dual graph
+/// cells from non-empty. A part that the move would cut in pieces keeps its largest; the
+/// others go with the move (they touch the moved cells), so every part stays one piece.
+/// Pinches with no such move stay (the subregion builder then names the part). Input: a tessellation with built edges, its dual graph
 /// and a partition into one-piece parts. Output: `partition` changed in place; returns the
 /// number of cells moved (0 when no part is pinched).
 std::int64_t repair_pinched_parts(const Tessellation& tessellation, const DualGraph& graph,

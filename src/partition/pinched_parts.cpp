@@ -130,44 +130,50 @@ std::int64_t repair_pinched_parts(const Tessellation& t, const DualGraph& graph,
   std::vector<std::int64_t> part_size(partition.k, 0);
   for (const auto p : partition.part) ++part_size[p];
   // Scratch for the connectivity test.
-  std::vector<std::uint8_t> leaving(t.n_cells(), 0), seen(t.n_cells(), 0);
-  std::vector<std::int64_t> stack, touched;
-  // True when part q keeps at least one cell and stays one piece without `cells`.
-  auto stays_connected = [&](std::int32_t q, const std::vector<std::int64_t>& cells) {
+  std::vector<std::uint8_t> leaving(t.n_cells(), 0);
+  std::vector<std::int32_t> piece(t.n_cells(), -1);
+  std::vector<std::int64_t> stack;
+  // Part q without `cells`: false when nothing would be left; else `extra` gets the cells of
+  // every piece but the largest (by area; ties: the one holding the smallest cell id), cut
+  // off from the rest by the move. They go with the move: each touches a moved cell, so the
+  // receiver stays one piece, and so does q.
+  auto cut_off = [&](std::int32_t q, const std::vector<std::int64_t>& cells,
+                     std::vector<std::int64_t>& extra) {
+    extra.clear();
     std::int64_t leave = 0;
     for (const auto c : cells)
       if (partition.part[c] == q && !leaving[c]) leaving[c] = 1, ++leave;
     bool ok = part_size[q] > leave;
     if (ok) {
-      // Start from a remaining cell next to the moved ones (any remaining cell would do).
-      std::int64_t from = -1;
-      for (const auto c : cells) {
-        for (auto a = graph.arc_start[c]; a < graph.arc_start[c + 1] && from < 0; ++a) {
-          const auto u = graph.adjacency[a];
-          if (partition.part[u] == q && !leaving[u]) from = u;
-        }
-        if (from >= 0) break;
-      }
-      std::int64_t reached = 0;
-      if (from >= 0) {
-        stack.assign(1, from);
-        seen[from] = 1;
-        touched.assign(1, from);
+      std::vector<double> piece_area;
+      std::vector<std::int64_t> members;
+      for (std::int64_t c0 = 0; c0 < t.n_cells(); ++c0) {
+        if (partition.part[c0] != q || leaving[c0] || piece[c0] >= 0) continue;
+        const auto id = static_cast<std::int32_t>(piece_area.size());
+        piece_area.push_back(0.0);
+        piece[c0] = id;
+        stack.assign(1, c0);
         while (!stack.empty()) {
           const auto c = stack.back();
           stack.pop_back();
-          ++reached;
-          for (auto a = graph.arc_start[c]; a < graph.arc_start[c + 1]; ++a) {
-            const auto u = graph.adjacency[a];
-            if (partition.part[u] != q || leaving[u] || seen[u]) continue;
-            seen[u] = 1;
-            touched.push_back(u);
+          members.push_back(c);
+          piece_area[id] += graph.node_weight[c];
+          for (auto k = graph.arc_start[c]; k < graph.arc_start[c + 1]; ++k) {
+            const auto u = graph.adjacency[k];
+            if (partition.part[u] != q || leaving[u] || piece[u] >= 0) continue;
+            piece[u] = id;
             stack.push_back(u);
           }
         }
-        for (const auto c : touched) seen[c] = 0;
       }
-      ok = reached == part_size[q] - leave;
+      std::int32_t keep = 0;
+      for (std::size_t i = 1; i < piece_area.size(); ++i)
+        if (piece_area[i] > piece_area[keep]) keep = static_cast<std::int32_t>(i);
+      for (const auto c : members) {
+        if (piece[c] != keep) extra.push_back(c);
+        piece[c] = -1;
+      }
+      std::sort(extra.begin(), extra.end());
     }
     for (const auto c : cells) leaving[c] = 0;
     return ok;
@@ -214,18 +220,26 @@ std::int64_t repair_pinched_parts(const Tessellation& t, const DualGraph& graph,
       }
       std::int64_t best = -1;
       double best_area = 0.0;
+      std::vector<std::int64_t> extra;
       for (std::size_t i = 0; i < moves.size(); ++i) {
-        double area = 0.0;
-        for (const auto c : moves[i].cells) area += graph.node_weight[c];
-        if (best >= 0 && !(area < best_area)) continue;
         std::vector<std::int32_t> losers;
         for (const auto c : moves[i].cells)
           if (partition.part[c] != moves[i].to &&
               std::find(losers.begin(), losers.end(), partition.part[c]) == losers.end())
             losers.push_back(partition.part[c]);
+        std::sort(losers.begin(), losers.end());
         bool ok = true;
-        for (const auto q : losers) ok = ok && stays_connected(q, moves[i].cells);
-        if (ok) best = static_cast<std::int64_t>(i), best_area = area;
+        std::vector<std::int64_t> with = moves[i].cells;
+        for (const auto q : losers) {
+          ok = ok && cut_off(q, moves[i].cells, extra);
+          with.insert(with.end(), extra.begin(), extra.end());
+        }
+        if (!ok) continue;
+        double area = 0.0;
+        for (const auto c : with) area += graph.node_weight[c];
+        if (best >= 0 && !(area < best_area)) continue;
+        moves[i].cells = std::move(with);
+        best = static_cast<std::int64_t>(i), best_area = area;
       }
       if (best < 0) continue;
       for (const auto c : moves[best].cells) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/mesh_io.hpp"
+#include "io/region_io.hpp"
 #include "io/mesh_sections.hpp"
 #include "pipeline/mesh_partitioned.hpp"
 #include "quadmesh/mesher.hpp"
@@ -307,6 +308,26 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
     EXPECT_GT(blocks, 6);
     EXPECT_GT(whole.str().size(), 1000u);
     EXPECT_TRUE(pieces == whole.str()) << "format " << static_cast<int>(format);
+  }
+}
+
+// The real coastline with every partition method: every mesh valid (SPEC §2). cvt and madd
+// failed here (gulf_cvt_cell_collapses_onto_a_segment, gulf_cvt_collapse_moves_an_edge_across_
+// an_island, gulf_madd_island_touched_at_one_vertex: tests/pipeline/test_subregions.cpp), and
+// at h = 4 km madd still did (gulf_madd_pinch_repair_would_cut_a_part: every one-cell move
+// that undid a pinch cut the giving part in two; the cut-off piece now goes with the move).
+TEST(Pipeline, GulfMeshesValidForEveryMethod) {
+  Context ctx;
+  ctx.threads = 2;
+  Region region = read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, ctx);
+  validate_region(region, ctx);
+  for (const char* method : {"cvt-gp", "cvt", "madd", "metis"}) {
+    PipelineOptions o;
+    o.partition.method = method;
+    o.partition.k = 16;
+    o.mesh.size = 4000;
+    const PipelineResult r = mesh_partitioned(region, o, ctx);
+    expect_valid(r, method);
   }
 }
 
