@@ -49,6 +49,7 @@ Point point_along(const std::vector<Point>& pts, const std::vector<double>& alon
 std::int64_t repair_crossing_chords(const Tessellation& t,
                                     const std::vector<std::vector<std::int64_t>>& curve_vertices,
                                     const std::vector<std::int64_t>& snap_to,
+                                    const std::vector<std::int64_t>& next_on_boundary,
                                     std::vector<std::int64_t>& vertex_node,
                                     std::vector<std::uint8_t> curve_orthogonalised, Subregions& out,
                                     std::vector<std::vector<std::int64_t>>& curve_nodes) {
@@ -64,12 +65,6 @@ std::int64_t repair_crossing_chords(const Tessellation& t,
   };
   // Boundary segments between consecutive nodes (over the boundary vertices that are no
   // node: where a cell edge inside one part meets the boundary).
-  std::vector<std::int64_t> next_on_boundary(t.n_vertices(), -1);
-  for (std::int64_t e = 0; e < t.n_edges(); ++e) {
-    const auto a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
-    if (t.edge_cells[e][0] >= 0 && t.edge_cells[e][1] < 0) next_on_boundary[a] = b;
-    if (t.edge_cells[e][1] >= 0 && t.edge_cells[e][0] < 0) next_on_boundary[b] = a;
-  }
   std::vector<Segment> boundary;
   for (std::int64_t v = 0; v < t.n_vertices(); ++v) {
     if (vertex_node[v] < 0 || next_on_boundary[v] < 0) continue;
@@ -328,6 +323,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   // end vertex is a crossing on a region segment; its neighbours along the boundary are the
   // segment's end points.
   std::vector<std::int64_t> snap_to(nv, -1);
+  auto canonical = [&](std::int64_t v) { return snap_to[v] >= 0 ? snap_to[v] : v; };
   // Boundary neighbours of each boundary vertex, along the boundary with the region on
   // the left: bprev → v → bnext.
   std::vector<std::int64_t> bprev(nv, -1), bnext(nv, -1);
@@ -344,12 +340,11 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     // Nor when the separator's first edge, from the vertex instead of the crossing, would
     // cut across the boundary (an islet's corner between them).
     std::vector<std::uint8_t> taken(nv, 0);
-    auto canonical_end = [&](std::int64_t x) { return snap_to[x] >= 0 ? snap_to[x] : x; };
     const detail::BoundaryIndex region_index(region);
     auto first_edges_clear = [&](std::int64_t v, std::int64_t w) {
       for (const auto e : sep_at[v]) {
         auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
-        if (snap_to[x] >= 0) x = snap_to[x];
+        x = canonical(x);
         Point to = t.vertices[x];
         // An end on the boundary touches it: test the edge short of that end.
         if (t.vertex_on_boundary[x]) to = to + 1e-7 * (t.vertices[w] - to);
@@ -363,7 +358,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     // a corner cell cut off by one Voronoi edge, both ends snapped to the segment's ends).
     auto other_end = [&](std::int64_t v, std::int64_t e) {
       const auto& cv = curve_vertices[edge_curve[e]];
-      return canonical_end(cv.front() == v ? cv.back() : cv.front());
+      return canonical(cv.front() == v ? cv.back() : cv.front());
     };
     auto collapses = [&](std::int64_t v, std::int64_t w) {
       for (const auto e : sep_at[v]) {
@@ -396,7 +391,6 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       }
     }
   }
-  auto canonical = [&](std::int64_t v) { return snap_to[v] >= 0 ? snap_to[v] : v; };
   // A boundary vertex that is neither a region vertex nor a separator's end (an edge between
   // two cells of one part crossing the boundary) is no node: the part's ring keeps the
   // region's segment whole (gulf_cvt_gp_part_ring_has_a_2_cm_segment: such crossings 2 cm
@@ -515,7 +509,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     }
   }
 
-  out.repaired_curves = repair_crossing_chords(t, curve_vertices, snap_to, vertex_node,
+  out.repaired_curves = repair_crossing_chords(t, curve_vertices, snap_to, bnext, vertex_node,
                                                curve_orthogonalised, out, curve_nodes);
 
   // Each part's rings.
