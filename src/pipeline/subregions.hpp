@@ -44,7 +44,12 @@ struct Subregions {
 ///    2·⌈l / (2h)⌉ equal segments along its polyline.
 ///  - A curve that ends on the region boundary within h/3 of a region vertex ends at that
 ///    vertex instead (no sliver segment) — unless another curve already ends there or
-///    takes that vertex, or the curve's first edge from the vertex would cut the boundary.
+///    takes that vertex, the curve's first edge from the vertex would cut the boundary, or
+///    the curve's other end lies within one region segment of the vertex (the part between
+///    them would close to nothing).
+///  - Where an edge between two cells of the same part crosses the region boundary, that
+///    crossing is no node: the part's ring keeps the region's segment whole, so every
+///    boundary node that no separator ends at is a region vertex or a parity split.
 ///  - Where a chord between two samples would cross the boundary or another curve (a
 ///    polyline bending round an islet), that curve is sampled finer there (each pair of
 ///    segments cut in four, at last the polyline's own vertices): a departure from
