@@ -375,6 +375,37 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       }
       return false;
     };
+    // Nor when the curve's first edge from the vertex passes much nearer the boundary than
+    // from the crossing: a snap 70 m toward an islet swung a 3.6 km edge to within metres of
+    // the islet's side, a sliver for the part mesher (gulf_snap_swings_a_separator_onto_an_
+    // islet: the Gulf at h = 2 km, k = 256). The clearances leave out the segments at the
+    // vertex (the crossing lies on one of them).
+    auto clearance = [&](Point a, Point b, std::int64_t skip) {
+      double lo = 0.0, hi = h / 8.0;
+      if (region_index.segment_clear_of(a, b, hi, skip)) return hi;
+      for (int k = 0; k < 12; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (region_index.segment_clear_of(a, b, mid, skip) ? lo : hi) = mid;
+      }
+      return lo;
+    };
+    auto keeps_clear = [&](std::int64_t v, std::int64_t w) {
+      for (const auto e : sep_at[v]) {
+        auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
+        x = canonical(x);
+        Point to = t.vertices[x];
+        if (t.vertex_on_boundary[x]) {
+          // An edge across to another boundary point: measured short of that end, where its
+          // own segment comes near.
+          const double l = distance(t.vertices[v], to);
+          to = to + (std::min(0.25 * l, h / 4.0) / std::max(l, 1e-300)) * (t.vertices[v] - to);
+        }
+        const auto skip = vertex_region_point[w];
+        if (clearance(t.vertices[w], to, skip) < 0.5 * clearance(t.vertices[v], to, skip))
+          return false;
+      }
+      return true;
+    };
     for (std::int64_t v = 0; v < nv; ++v) {
       if (!t.vertex_on_boundary[v] || vertex_region_point[v] >= 0 || sep_at[v].empty()) continue;
       std::int64_t best = -1;
@@ -382,7 +413,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       for (const auto w : {bprev[v], bnext[v]})
         if (w >= 0 && vertex_region_point[w] >= 0 && !taken[w] && sep_at[w].empty() &&
             distance(t.vertices[v], t.vertices[w]) < best_d && first_edges_clear(v, w) &&
-            !collapses(v, w))
+            !collapses(v, w) && keeps_clear(v, w))
           best = w, best_d = distance(t.vertices[v], t.vertices[w]);
       if (best >= 0) {
         snap_to[v] = best;

@@ -58,6 +58,23 @@ bool BoundaryIndex::clear_of(Point q, double d) const {
   return true;
 }
 
+bool BoundaryIndex::segment_clear_of(Point a, Point b, double d, std::int64_t skip) const {
+  hits_.clear();
+  tree_.query(bgi::intersects(BBox(BPoint(std::min(a.x, b.x) - d, std::min(a.y, b.y) - d),
+                                   BPoint(std::max(a.x, b.x) + d, std::max(a.y, b.y) + d))),
+              std::back_inserter(hits_));
+  const Kernel::Segment_2 s(kp(a), kp(b));
+  for (const auto& [box, i] : hits_) {
+    if (i == skip || next_[i] == skip) continue;
+    const Point c = boundary_.points[i], e = boundary_.points[next_[i]];
+    if (CGAL::do_intersect(s, Kernel::Segment_2(kp(c), kp(e)))) return false;
+    if (std::min({point_segment_distance(a, c, e), point_segment_distance(b, c, e),
+                  point_segment_distance(c, a, b), point_segment_distance(e, a, b)}) < d)
+      return false;
+  }
+  return true;
+}
+
 PointGrid::PointGrid(const Box& box, double cell, std::int64_t expected_points)
     : box_(box), cell_(cell) {
   // At most about four cells per expected point (and never fewer than 1 x 1).

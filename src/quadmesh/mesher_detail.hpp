@@ -94,6 +94,9 @@ class BoundaryIndex {
   bool crosses(Point a, Point b, std::int64_t skip) const;
   /// True when no boundary segment comes closer to q than d.
   bool clear_of(Point q, double d) const;
+  /// True when no boundary segment without boundary point `skip` (or -1) as an endpoint
+  /// comes closer than d to the segment (a, b).
+  bool segment_clear_of(Point a, Point b, double d, std::int64_t skip) const;
 
  private:
   using BPoint = boost::geometry::model::point<double, 2, boost::geometry::cs::cartesian>;

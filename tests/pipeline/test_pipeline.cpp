@@ -331,6 +331,26 @@ TEST(Pipeline, GulfMeshesValidForEveryMethod) {
   }
 }
 
+// The Gulf at h = 2 km with cvt-gp: no quad below 0.2 at k = 16 and 64 (the sequential mesh's
+// worst is 0.201). Below it before: crossings of edges inside one part left stray boundary
+// vertices (0.014, gulf_cvt_gp_part_ring_has_a_2_cm_segment), and snapping a separator's end
+// to a coast vertex could swing its first edge to within metres of an islet (0.132 at k = 16,
+// 0.029 at k = 256: gulf_snap_swings_a_separator_onto_an_islet).
+TEST(Pipeline, GulfCvtGpWorstQuadAtLeast02) {
+  Context ctx;
+  ctx.threads = 2;
+  Region region = read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, ctx);
+  validate_region(region, ctx);
+  for (const int k : {16, 64}) {
+    PipelineOptions o;
+    o.partition.k = k;
+    o.mesh.size = 2000;
+    const PipelineResult r = mesh_partitioned(region, o, ctx);
+    expect_valid(r, "k " + std::to_string(k));
+    EXPECT_GE(assess_quality(r.mesh, &r.prepared).sj_min, 0.2) << "k " << k;
+  }
+}
+
 // The worst quad of cvt-gp at k = 64 and 256 is within 0.05 of the sequential mesher's on
 // the pipe and the key at 4 000 segments (issue 6's target). It was 0.384 (pipe, k = 64) and
 // 0.379 (key, k = 256) while edges between two cells of one part that cross the boundary
