@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Do two cores slow each other on this machine? The thread speedup (bench/speedup.sh) is
-# bounded by how much two single-threaded meshers slow each other when they run at once,
-# whatever paraquad's threading does. This runs one single-threaded `paraquad mesh` alone,
-# then two identical ones as separate processes at the same time, and prints the CPU
-# seconds of each (user + sys): equal figures mean the cores are independent; more CPU
-# seconds side by side mean shared caches, memory bandwidth or the hypervisor. Run from the
-# repository root:
+# How fast is each core, alone and with the other busy? The thread speedup
+# (bench/speedup.sh) is bounded by the cores themselves, whatever paraquad's threading does:
+# with two cores of speeds s0 ≥ s1, perfectly parallel work speeds up by at most
+# 1 + s1 / s0. This runs one single-threaded `paraquad mesh` pinned to each core alone
+# (taskset), then one pinned to each core at the same time, and prints the CPU seconds
+# (user + sys) and wall seconds of every run. Run from the repository root:
 #   bash bench/contention.sh [INPUT]     (default: builtin:key:4000)
 #   BIN=build/release/paraquad  REPEAT=3
 set -euo pipefail
@@ -13,18 +12,27 @@ cd "$(dirname "$0")/.."
 BIN=${BIN:-build/release/paraquad}
 INPUT=${1:-builtin:key:4000}
 REPEAT=${REPEAT:-3}
+cores=$(nproc)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-run() {  # label -> one "user+sys" figure
-  /usr/bin/time -f "%U %S %e" -o "$tmp/$1" "$BIN" mesh "$INPUT" --method none --threads 1 \
-    -o "$tmp/$1.msh" > /dev/null 2>&1
+run() {  # core label
+  /usr/bin/time -f "%U %S %e" -o "$tmp/$2" taskset -c "$1" "$BIN" mesh "$INPUT" --method none \
+    --threads 1 -o "$tmp/$2.msh" > /dev/null 2>&1
 }
-echo "| run | alone: CPU s (wall s) | side by side: CPU s (wall s), both processes |"
-echo "|---|---|---|"
+fig() { awk '{printf "%.2f (%.2f)", $1 + $2, $3}' "$tmp/$1"; }
+header="| run |"
+for c in $(seq 0 $((cores - 1))); do header+=" core $c alone |"; done
+for c in $(seq 0 $((cores - 1))); do header+=" core $c, all busy |"; done
+echo "$header  (CPU s (wall s))"
+echo "|---$(printf '|---%.0s' $(seq 1 $((2 * cores))))|"
 for r in $(seq "$REPEAT"); do
-  run alone
-  run a & run b &
+  line="| $r |"
+  for c in $(seq 0 $((cores - 1))); do
+    run "$c" "alone$c"
+    line+=" $(fig "alone$c") |"
+  done
+  for c in $(seq 0 $((cores - 1))); do run "$c" "busy$c" & done
   wait
-  fig() { awk '{printf "%.2f (%.2f)", $1 + $2, $3}' "$tmp/$1"; }
-  echo "| $r | $(fig alone) | $(fig a), $(fig b) |"
+  for c in $(seq 0 $((cores - 1))); do line+=" $(fig "busy$c") |"; done
+  echo "$line"
 done

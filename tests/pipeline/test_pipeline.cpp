@@ -10,8 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include "../support/gulf.hpp"
 #include "io/mesh_io.hpp"
-#include "io/region_io.hpp"
 #include "io/mesh_sections.hpp"
 #include "pipeline/mesh_partitioned.hpp"
 #include "quadmesh/mesher.hpp"
@@ -319,8 +319,7 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
 TEST(Pipeline, GulfMeshesValidForEveryMethod) {
   Context ctx;
   ctx.threads = 2;
-  Region region = read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, ctx);
-  validate_region(region, ctx);
+  const Region region = test::gulf_region();
   for (const char* method : {"cvt-gp", "cvt", "madd", "metis"}) {
     PipelineOptions o;
     o.partition.method = method;
@@ -339,8 +338,7 @@ TEST(Pipeline, GulfMeshesValidForEveryMethod) {
 TEST(Pipeline, GulfCvtGpWorstQuadAtLeast02) {
   Context ctx;
   ctx.threads = 2;
-  Region region = read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, ctx);
-  validate_region(region, ctx);
+  const Region region = test::gulf_region();
   for (const int k : {16, 64}) {
     PipelineOptions o;
     o.partition.k = k;

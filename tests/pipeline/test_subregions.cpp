@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <set>
 
+#include "../support/gulf.hpp"
 #include "../support/tessellations.hpp"
 #include "io/region_io.hpp"
 #include "pipeline/mesh_partitioned.hpp"
@@ -17,7 +18,6 @@
 namespace paraquad {
 namespace {
 
-const std::string kData = PARAQUAD_DATA_DIR;
 
 // Every part ring of `sub` passes validate_region unchanged; returns the failures.
 int invalid_parts(const Subregions& sub) {
@@ -87,8 +87,7 @@ TEST(Subregions, ChordAcrossAnIsletIsSampledFiner) {
 // vertex made the separator's straight edge cut the island's tip; k = 32, part 2.
 TEST(SubregionsRegression, Gulf1e7PartRingTouchesItself) {
   Context ctx;
-  Region region = read_region(kData + "/gulf_of_mexico.poly.gz", {}, ctx);
-  validate_region(region, ctx);
+  const Region region = test::gulf_region();
   for (const int k : {32, 64}) {
     PipelineOptions o;
     o.partition.k = k;
@@ -103,8 +102,7 @@ TEST(SubregionsRegression, Gulf1e7PartRingTouchesItself) {
 // The plan (partition and subregions) of the Gulf of Mexico at h = 2 km.
 PipelineResult plan_gulf(const std::string& method, int k) {
   Context ctx;
-  Region region = read_region(kData + "/gulf_of_mexico.poly.gz", {}, ctx);
-  validate_region(region, ctx);
+  const Region region = test::gulf_region();
   PipelineOptions o;
   o.partition.method = method;
   o.partition.k = k;
