@@ -406,15 +406,32 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       }
       return true;
     };
+    // And a curve whose first edge grazes the far end of the crossing's segment (passes
+    // within h/20 of it) ends there, however far that is: the part between the edge and the
+    // coast would be a crescent thinner than its mesh could fill (gulf_separator_grazes_a_
+    // headland: the Gulf at h = 400 m, an edge 3.4 m from a headland's vertex, SJ 0.003).
+    auto grazes = [&](std::int64_t v, std::int64_t w) {
+      for (const auto e : sep_at[v]) {
+        auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
+        x = canonical(x);
+        if (detail::point_segment_distance(t.vertices[w], t.vertices[v], t.vertices[x]) < h / 20.0)
+          return true;
+      }
+      return false;
+    };
     for (std::int64_t v = 0; v < nv; ++v) {
       if (!t.vertex_on_boundary[v] || vertex_region_point[v] >= 0 || sep_at[v].empty()) continue;
       std::int64_t best = -1;
       double best_d = h / 3.0;
-      for (const auto w : {bprev[v], bnext[v]})
-        if (w >= 0 && vertex_region_point[w] >= 0 && !taken[w] && sep_at[w].empty() &&
-            distance(t.vertices[v], t.vertices[w]) < best_d && first_edges_clear(v, w) &&
-            !collapses(v, w) && keeps_clear(v, w))
-          best = w, best_d = distance(t.vertices[v], t.vertices[w]);
+      bool best_grazed = false;
+      for (const auto w : {bprev[v], bnext[v]}) {
+        if (w < 0 || vertex_region_point[w] < 0 || taken[w] || !sep_at[w].empty()) continue;
+        const double d = distance(t.vertices[v], t.vertices[w]);
+        const bool grazed = d >= h / 3.0 && grazes(v, w);
+        if (!(grazed || d < best_d) || (best_grazed && !grazed)) continue;
+        if (first_edges_clear(v, w) && !collapses(v, w) && keeps_clear(v, w))
+          best = w, best_d = grazed ? best_d : d, best_grazed = grazed;
+      }
       if (best >= 0) {
         snap_to[v] = best;
         taken[best] = 1;

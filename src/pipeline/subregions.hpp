@@ -46,7 +46,10 @@ struct Subregions {
 ///    vertex instead (no sliver segment) — unless another curve already ends there or
 ///    takes that vertex, the curve's first edge from the vertex would cut the boundary, or
 ///    the curve's other end lies within one region segment of the vertex (the part between
-///    them would close to nothing).
+///    them would close to nothing), or the first edge from the vertex would keep less than
+///    half the clearance from the boundary that the edge from the crossing had. A curve
+///    whose first edge passes within h/20 of the far end of its crossing's segment ends
+///    there instead, however far (no crescent between the edge and a headland).
 ///  - Where an edge between two cells of the same part crosses the region boundary, that
 ///    crossing is no node: the part's ring keeps the region's segment whole, so every
 ///    boundary node that no separator ends at is a region vertex or a parity split.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "../support/gulf.hpp"
@@ -97,6 +98,37 @@ TEST(SubregionsRegression, Gulf1e7PartRingTouchesItself) {
     EXPECT_GT(plan.subregions.snapped_endpoints, 0) << "k " << k;
     EXPECT_EQ(invalid_parts(plan.subregions), 0) << "k " << k;
   }
+}
+
+// cvt-gp on the Gulf at h = 400 m, 64 parts: a 2 km Voronoi edge passed 3.4 m from a
+// headland's vertex and ran within 3–45 m of the coast, leaving part 26 a crescent its mesh
+// filled with slivers (SJ 0.003). A curve end now moves to the far end of its crossing's
+// segment when the curve's first edge grazes it (within h/20), however far that is: no
+// separator sample of the plan lies within h/20 of a region vertex it does not end at.
+TEST(SubregionsRegression, GulfSeparatorGrazesAHeadland) {
+  Context ctx;
+  const Region region = test::gulf_region();
+  PipelineOptions o;
+  o.partition.k = 64;
+  o.mesh.size = 400;
+  const PipelineResult plan = plan_partitioned(region, o, ctx);
+  const Subregions& sub = plan.subregions;
+  const detail::BoundaryIndex index(plan.prepared);
+  // Every chord between two separator samples of a part ring, against the headland vertex.
+  const Point headland{4358381.415, 1313796.441};
+  double nearest = INFINITY;
+  for (std::size_t p = 0; p < sub.part_region.size(); ++p) {
+    const Region& r = sub.part_region[p];
+    for (std::int64_t ring = 0; ring < r.n_rings(); ++ring)
+      for (auto i = r.ring_start[ring]; i < r.ring_start[ring + 1]; ++i) {
+        if (sub.part_segment_on_boundary[p][i]) continue;
+        const Point a = r.points[i], b = r.points[r.next_in_ring(ring, i)];
+        if (distance(a, headland) < 1e-3 || distance(b, headland) < 1e-3) continue;
+        nearest = std::min(nearest, detail::point_segment_distance(headland, a, b));
+      }
+  }
+  EXPECT_GT(nearest, 400.0 / 20);
+  EXPECT_EQ(invalid_parts(sub), 0);
 }
 
 // The plan (partition and subregions) of the Gulf of Mexico at h = 2 km.
