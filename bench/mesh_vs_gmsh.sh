@@ -60,7 +60,14 @@ for case in $CASES; do
         echo "| $name | $label | stopped after ${GMSH_TIMEOUT} s (or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')) |"
         continue
       fi
-      $BIN quality "$base.gm$alg.msh" --report "$base.gm$alg.json" 2> /dev/null || true
+      if ! $BIN quality "$base.gm$alg.msh" --report "$base.gm$alg.json" 2> "$base.gm$alg.qerr" ||
+        [[ ! -s $base.gm$alg.json ]]; then
+        # An invalid mesh still gets a report; no report means quality could not read it.
+        [[ -s $base.gm$alg.json ]] || {
+          echo "| $name | $label | meshed in ${WALL} s; quality gave no report: $(tail -c 160 "$base.gm$alg.qerr" | tr '\n' ' ') |"
+          continue
+        }
+      fi
       row "$name" "$label" "$WALL" "$RSS" "$base.gm$alg.json"
     done
   fi
