@@ -321,11 +321,7 @@ TEST(Pipeline, GulfMeshesValidForEveryMethod) {
   ctx.threads = 2;
   const Region region = test::gulf_region();
   for (const char* method : {"cvt-gp", "cvt", "madd", "metis"}) {
-    PipelineOptions o;
-    o.partition.method = method;
-    o.partition.k = 16;
-    o.mesh.size = 4000;
-    const PipelineResult r = mesh_partitioned(region, o, ctx);
+    const PipelineResult r = mesh_partitioned(region, test::gulf_options(method, 16, 4000), ctx);
     expect_valid(r, method);
   }
 }
@@ -340,10 +336,7 @@ TEST(Pipeline, GulfCvtGpWorstQuadAtLeast02) {
   ctx.threads = 2;
   const Region region = test::gulf_region();
   for (const int k : {16, 64}) {
-    PipelineOptions o;
-    o.partition.k = k;
-    o.mesh.size = 2000;
-    const PipelineResult r = mesh_partitioned(region, o, ctx);
+    const PipelineResult r = mesh_partitioned(region, test::gulf_options("cvt-gp", k, 2000), ctx);
     expect_valid(r, "k " + std::to_string(k));
     EXPECT_GE(assess_quality(r.mesh, &r.prepared).sj_min, 0.2) << "k " << k;
   }

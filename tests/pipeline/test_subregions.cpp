@@ -90,10 +90,7 @@ TEST(SubregionsRegression, Gulf1e7PartRingTouchesItself) {
   Context ctx;
   const Region region = test::gulf_region();
   for (const int k : {32, 64}) {
-    PipelineOptions o;
-    o.partition.k = k;
-    o.mesh.size = 480;
-    const PipelineResult plan = plan_partitioned(region, o, ctx);
+    const PipelineResult plan = plan_partitioned(region, test::gulf_options("cvt-gp", k, 480), ctx);
     ASSERT_EQ(plan.subregions.part_region.size(), static_cast<std::size_t>(k));
     EXPECT_GT(plan.subregions.snapped_endpoints, 0) << "k " << k;
     EXPECT_EQ(invalid_parts(plan.subregions), 0) << "k " << k;
@@ -108,10 +105,7 @@ TEST(SubregionsRegression, Gulf1e7PartRingTouchesItself) {
 TEST(SubregionsRegression, GulfSeparatorGrazesAHeadland) {
   Context ctx;
   const Region region = test::gulf_region();
-  PipelineOptions o;
-  o.partition.k = 64;
-  o.mesh.size = 400;
-  const PipelineResult plan = plan_partitioned(region, o, ctx);
+  const PipelineResult plan = plan_partitioned(region, test::gulf_options("cvt-gp", 64, 400), ctx);
   const Subregions& sub = plan.subregions;
   const detail::BoundaryIndex index(plan.prepared);
   // Every chord between two separator samples of a part ring, against the headland vertex.
@@ -135,11 +129,7 @@ TEST(SubregionsRegression, GulfSeparatorGrazesAHeadland) {
 PipelineResult plan_gulf(const std::string& method, int k) {
   Context ctx;
   const Region region = test::gulf_region();
-  PipelineOptions o;
-  o.partition.method = method;
-  o.partition.k = k;
-  o.mesh.size = 2000;
-  return plan_partitioned(region, o, ctx);
+  return plan_partitioned(region, test::gulf_options(method, k, 2000), ctx);
 }
 
 // cvt-gp on the Gulf, 64 parts: an edge between two cells of one part that crosses the

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "io/region_io.hpp"
+#include "pipeline/mesh_partitioned.hpp"
 #include "region/validate.hpp"
 
 namespace paraquad::test {
@@ -14,6 +15,15 @@ inline Region gulf_region() {
   Region region = read_region(std::string(PARAQUAD_DATA_DIR) + "/gulf_of_mexico.poly.gz", {}, ctx);
   validate_region(region, ctx);
   return region;
+}
+
+/// Pipeline options for a run on it: the partition method, k parts, target size h.
+inline PipelineOptions gulf_options(const std::string& method, int k, double h) {
+  PipelineOptions o;
+  o.partition.method = method;
+  o.partition.k = k;
+  o.mesh.size = h;
+  return o;
 }
 
 }  // namespace paraquad::test
