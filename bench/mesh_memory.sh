@@ -4,8 +4,9 @@
 # and the whole process's quads/s.
 #   CASES="builtin:key:4000 builtin:pipe:4000 builtin:key:12000"   inputs
 #   BIN=build/release/paraquad
-# The process's fixed floor (shared libraries: GDAL and its dependencies) is ~36 MiB, which
-# is 160 B/quad at 2.3e5 quads and under 4 B/quad at 1e7: the target is about the large meshes.
+# The process's fixed floor (shared libraries: MPI, CBC, Cairo, TBB, libstdc++; GDAL is a module
+# loaded only for GIS input) is ~12 MiB, which
+# is 54 B/quad at 2.3e5 quads and about 1 B/quad at 1e7.
 # Prints one Markdown table row per input.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -10,6 +10,8 @@
 # input's where it was kept as given and the resampled rings where not) at the same size.
 #   GMSH_ALGS="8 6"   Gmsh algorithms: 8 frontal-Delaunay for quads, 6 Delaunay (+ blossom)
 #   GMSH_TIMEOUT=1800 seconds before a Gmsh run is stopped (its row then says so)
+#   KEEP=DIR          keep the meshes, reports and logs in DIR (default: a temporary
+#                     directory, removed at the end)
 # Prints one Markdown table row per mesher and input.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,8 +20,13 @@ CASES=${CASES:-"builtin:key:4000 builtin:pipe:4000"}
 GMSH=${GMSH:-1}
 GMSH_ALGS=${GMSH_ALGS:-8}
 GMSH_TIMEOUT=${GMSH_TIMEOUT:-1800}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+if [[ -n ${KEEP:-} ]]; then
+  work=$KEEP
+  mkdir -p "$work"
+else
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+fi
 
 row() {  # name mesher wall rss report.json
   /usr/bin/python3 - "$@" <<'PY'

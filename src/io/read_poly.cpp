@@ -2,7 +2,6 @@
 // "<n> <dim> <n_attr> <n_markers>" then n lines "<id> <x> <y> [attr...] [marker]"; a segment
 // section "<m> <n_markers>" then m lines "<id> <a> <b> [marker]"; a hole section "<h>" then
 // h lines "<id> <x> <y>". '#' starts a comment. Vertex ids start at 0 or 1.
-#include <cpl_vsi.h>
 #include <fmt/format.h>
 
 #include <charconv>

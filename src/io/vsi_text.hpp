@@ -1,5 +1,4 @@
-// paraquad — reading a whole file through GDAL's virtual file system, so that compressed
-// (.gz through /vsigzip/) and remote-free virtual paths work for every reader alike.
+// paraquad — reading a whole text file, plain or gzip-compressed (.gz), through zlib.
 #pragma once
 
 #include <string>

@@ -40,6 +40,23 @@ TEST(InfoCli, GulfOfMexicoGeoJsonAndPolyAgreeWithTheFileProperties) {
   EXPECT_EQ(geo["input"]["crs"], "EPSG:6372");
 }
 
+// GDAL and its dependencies (~31 MB resident) are loaded only for a GIS input, through the
+// OGR reader module; a built-in or .poly input never maps them (LD_DEBUG=files lists every
+// object the loader opens, dlopen included).
+TEST(InfoCli, GdalIsLoadedOnlyForAGisInput) {
+  EXPECT_EQ(run("ldd " + kBinary).out.find("libgdal"), std::string::npos);
+  const auto poly =
+      run("LD_DEBUG=files " + kBinary + " info '" + kData + "/gulf_of_mexico.poly.gz'");
+  ASSERT_EQ(poly.status, 0) << poly.err;
+  EXPECT_EQ(poly.err.find("libgdal"), std::string::npos);
+  EXPECT_EQ(poly.err.find("libparaquad_ogr"), std::string::npos);
+  const auto geo =
+      run("LD_DEBUG=files " + kBinary + " info '" + kData + "/gulf_of_mexico.geojson.gz'");
+  ASSERT_EQ(geo.status, 0) << geo.err;
+  EXPECT_NE(geo.err.find("libparaquad_ogr.so"), std::string::npos);
+  EXPECT_NE(geo.err.find("libgdal"), std::string::npos);
+}
+
 TEST(InfoCli, BuiltinKeySummaryAndPicture) {
   TempDir dir;
   const auto png = dir / "key.png";
@@ -82,7 +99,11 @@ TEST(InfoCli, LonLatInputIsProjected) {
   std::string ring;
   auto add = [&](double lon, double lat) {
     // (appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a chain of operator+)
-    ring.append("[").append(std::to_string(lon)).append(",").append(std::to_string(lat)).append("],");
+    ring.append("[")
+        .append(std::to_string(lon))
+        .append(",")
+        .append(std::to_string(lat))
+        .append("],");
   };
   for (int i = 0; i < 100; ++i) add(3 + i / 100.0, 0);
   for (int i = 0; i < 100; ++i) add(4, i / 100.0);
