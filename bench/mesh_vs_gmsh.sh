@@ -40,9 +40,13 @@ print(f"| {name} | {mesher} | {q} | {m['n_non_quads']} | {float(wall):.2f} | {q 
 PY
 }
 
-timed() {  # out_prefix command... -> sets WALL, RSS
-  /usr/bin/time -f "%e %M" -o "$1.time" "${@:2}" > "$1.out" 2> "$1.err"
-  read -r WALL RSS < "$1.time"
+timed() {  # out_prefix command... -> sets WALL, RSS; returns the command's status
+  local status=0
+  /usr/bin/time -f "%e %M" -o "$1.time" "${@:2}" > "$1.out" 2> "$1.err" || status=$?
+  # On failure GNU time writes "Command exited with non-zero status N" first: the figures
+  # are on the last line.
+  read -r WALL RSS < <(tail -n 1 "$1.time")
+  return "$status"
 }
 
 echo "| input | mesher | quads | non-quads | wall s | quads/s | peak B/quad | SJ mean | SJ std | SJ min | singular | singular (bdry) | valid |"
@@ -64,7 +68,7 @@ for case in $CASES; do
       label="Gmsh 4.8 alg. $alg + blossom"
       /usr/bin/python3 bench/gmsh_geo.py "$base.prepared.poly" "$base.$alg.geo" "$h" "$alg"
       if ! timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "$base.$alg.geo" -2 -o "$base.gm$alg.msh"; then
-        echo "| $name | $label | stopped after ${GMSH_TIMEOUT} s (or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')) |"
+        echo "| $name | $label | stopped after ${WALL} s at ${RSS} kB (timeout ${GMSH_TIMEOUT} s, or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')); last: $(grep -a 'Info' "$base.gm$alg.out" | tail -n 1 | tr -d '|') |"
         continue
       fi
       if ! $BIN quality "$base.gm$alg.msh" --report "$base.gm$alg.json" 2> "$base.gm$alg.qerr" ||
