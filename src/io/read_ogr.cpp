@@ -22,10 +22,7 @@ std::vector<std::string> module_candidates() {
   if (const char* env = std::getenv("PARAQUAD_OGR_MODULE"); env && *env) paths.emplace_back(env);
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    paths.push_back((self.parent_path() / "libparaquad_ogr.so").string());
-    paths.push_back((self.parent_path().parent_path() / "lib" / "libparaquad_ogr.so").string());
-  }
+  if (!ec) paths.push_back((self.parent_path() / "libparaquad_ogr.so").string());
   paths.emplace_back(PARAQUAD_OGR_MODULE_BUILD_PATH);
   return paths;
 }

@@ -11,7 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/region_io.hpp"
-#include "io/vsi_text.hpp"
+#include "io/read_text_file.hpp"
 
 namespace paraquad {
 

@@ -1,16 +1,15 @@
 #include "pipeline/subregions.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
 #include <array>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <unordered_map>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
 
 #include "core/error.hpp"
 #include "partition/part_geometry.hpp"
@@ -80,7 +79,8 @@ std::int64_t repair_crossing_chords(const Tessellation& t,
   std::vector<std::vector<std::uint8_t>> levels(curve_nodes.size());
   auto polyline = [&](std::size_t c, std::vector<Point>& pts, std::vector<double>& along) {
     pts.clear();
-    for (const auto v : curve_vertices[c]) pts.push_back(t.vertices[snap_to[v] >= 0 ? snap_to[v] : v]);
+    for (const auto v : curve_vertices[c])
+      pts.push_back(t.vertices[snap_to[v] >= 0 ? snap_to[v] : v]);
     along.assign(pts.size(), 0.0);
     for (std::size_t k = 1; k < pts.size(); ++k)
       along[k] = along[k - 1] + distance(pts[k - 1], pts[k]);
@@ -341,10 +341,13 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     // cut across the boundary (an islet's corner between them).
     std::vector<std::uint8_t> taken(nv, 0);
     const detail::BoundaryIndex region_index(region);
+    // The far end of separator edge e from its boundary end v (itself snapped, if it was).
+    auto first_edge_end = [&](std::int64_t v, std::int64_t e) {
+      return canonical(t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0]);
+    };
     auto first_edges_clear = [&](std::int64_t v, std::int64_t w) {
       for (const auto e : sep_at[v]) {
-        auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
-        x = canonical(x);
+        const auto x = first_edge_end(v, e);
         Point to = t.vertices[x];
         // An end on the boundary touches it: test the edge short of that end.
         if (t.vertex_on_boundary[x]) to = to + 1e-7 * (t.vertices[w] - to);
@@ -364,10 +367,11 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
       for (const auto e : sep_at[v]) {
         const auto x = other_end(v, e);
         if (x == w) return true;
-        for (const auto& step : {bprev, bnext}) {
+        for (const auto* step : {&bprev, &bnext}) {
           // Along the boundary from w over crossings (not region vertices) to the next
           // region vertex, both included.
-          for (std::int64_t y = step[w], guard = 0; y >= 0 && guard < nv; y = step[y], ++guard) {
+          for (std::int64_t y = (*step)[w], guard = 0; y >= 0 && guard < nv;
+               y = (*step)[y], ++guard) {
             if (y != v && y == x) return true;
             if (vertex_region_point[y] >= 0) break;
           }
@@ -391,8 +395,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     };
     auto keeps_clear = [&](std::int64_t v, std::int64_t w) {
       for (const auto e : sep_at[v]) {
-        auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
-        x = canonical(x);
+        const auto x = first_edge_end(v, e);
         Point to = t.vertices[x];
         if (t.vertex_on_boundary[x]) {
           // An edge across to another boundary point: measured short of that end, where its
@@ -412,8 +415,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     // headland: the Gulf at h = 400 m, an edge 3.4 m from a headland's vertex, SJ 0.003).
     auto grazes = [&](std::int64_t v, std::int64_t w) {
       for (const auto e : sep_at[v]) {
-        auto x = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
-        x = canonical(x);
+        const auto x = first_edge_end(v, e);
         if (detail::point_segment_distance(t.vertices[w], t.vertices[v], t.vertices[x]) < h / 20.0)
           return true;
       }

@@ -1,4 +1,4 @@
-#include "io/vsi_text.hpp"
+#include "io/read_text_file.hpp"
 
 #include <fmt/format.h>
 #include <zlib.h>
