@@ -197,6 +197,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       // smoothing (which never lowers the minimum below min(it, 0.5)), so that a round that
       // must refine again does not pay for it.
       stats.edge_rotations = rotate_edges(mesh, 6);
+      stats.edge_rotations += clean_topology(mesh, 4);
       stats.smoothing_moves = optimize_quads(mesh, 0.5, 4);
       auto sj = scaled_jacobians(mesh);
       for (std::size_t q = 0; q < sj.size(); ++q)
@@ -206,6 +207,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       if (trouble.empty()) {
         stats.smoothing_moves += smooth_mesh(mesh, options.smoothing_iterations);
         stats.smoothing_moves += optimize_quads(mesh, 0.5, 4);
+        stats.smoothing_moves += optimize_quads_jointly(mesh, 0.5);
         // What moving vertices cannot lift (all-boundary quads, flat boundary vertices
         // one quad covers), local re-pairing and refinement can, before a soft round.
         stats.edge_rotations += detail::repair_quads(mesh, kSoftSj, 4);

@@ -79,6 +79,17 @@ QuadMesh mesh_region(const Region& region, const MeshOptions& options, const Con
 /// number of rotations. Deterministic.
 std::int64_t rotate_edges(QuadMesh& mesh, int sweeps);
 
+/// Topological clean-up around every irregular interior vertex (valence != 4): edge
+/// rotations and diagonal collapses (a quad's two opposite corners merged), one that lowers
+/// Σ|valence − 4| at once or a neutral one followed by one that does; a change is kept when,
+/// after local Laplacian passes, no quad around it is below min(0.3, the smallest SJ there
+/// before), so the mesh minimum never falls below min(0.3, what it was) (the optimisation
+/// that follows lifts such quads). Boundary vertices keep their quad counts and positions;
+/// merged interior vertices and collapsed quads are removed (the others keep their order,
+/// boundary vertices their ids). Up to `sweeps` sweeps; returns the changes kept.
+/// Deterministic.
+std::int64_t clean_topology(QuadMesh& mesh, int sweeps);
+
 /// Smoothing (step 6) of the free vertices (those on no boundary edge: mesh.boundary_edges,
 /// or the edges used by one quad when that list is empty): Gauss–Seidel passes in vertex
 /// order moving each vertex toward the centroid of its edge neighbours, a move kept only if
@@ -91,5 +102,13 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations);
 /// in vertex order, for up to `sweeps` sweeps. No vertex's local minimum falls, so neither
 /// does the mesh's; boundary vertices never move. Returns the moves kept. Deterministic.
 std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps);
+
+/// Optimisation of the quads that optimize_quads leaves below `below` (step 6c): for each
+/// such quad (in index order), its free corners and their free edge neighbours (16 at most)
+/// move together by a random search seeded with the quad's index, a trial kept only when
+/// the smallest SJ of their quads rises; so no quad around them ends below that smallest SJ
+/// before, and the mesh minimum never falls. Free: on no boundary edge and of vertex tag 0.
+/// Returns the quads whose surroundings rose. Deterministic.
+std::int64_t optimize_quads_jointly(QuadMesh& mesh, double below);
 
 }  // namespace paraquad

@@ -3,3 +3,5 @@ paraquad_add_gtest(test_mesher SOURCES test_mesher.cpp LIBS paraquad_quadmesh)
 # A development tool (not built by default): mesher_probe FILE.poly SIZE [prepared].
 add_executable(mesher_probe EXCLUDE_FROM_ALL mesher_probe.cpp)
 target_link_libraries(mesher_probe PRIVATE paraquad_quadmesh)
+paraquad_add_gtest(test_clean_topology SOURCES test_clean_topology.cpp LIBS paraquad_quadmesh)
+paraquad_add_gtest(test_optimize_jointly SOURCES test_optimize_jointly.cpp LIBS paraquad_quadmesh)

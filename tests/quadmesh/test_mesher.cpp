@@ -1048,6 +1048,22 @@ TEST(MesherRegression, GulfSubregionsMeshAsGiven) {
   }
 }
 
+// pipe_bay_quad_stuck_at_single_vertex_optimum: a cvt-gp subregion of builtin:pipe:4000
+// (k = 256, part 50) whose mesh kept a quad of SJ 0.419 at a bay of the region boundary:
+// each of its free corners stood at its own optimum, so moving one vertex at a time
+// (optimize_quads) could not lift it; moving its four free vertices together gives 0.66
+// (optimize_quads_jointly), and the part's worst quad is then at 0.55.
+TEST(MesherRegression, PipeBayQuadStuckAtSingleVertexOptimum) {
+  Region region =
+      testing::read_rings_file(std::string(PARAQUAD_TEST_DIR) + "/data/pipe4000_k256_part50.rings");
+  validate_region(region, Context{});
+  MeshOptions options;
+  options.size = 8.21257;
+  const auto o = expect_valid_as_given(region, options);
+  ASSERT_TRUE(o.failures.empty());
+  EXPECT_GE(assess_quality(o.mesh, &region).sj_min, 0.5);
+}
+
 /// A wiggly closed coastline (a circle of radius 40 h with a 2 % wiggle every few vertices,
 /// 2 000 vertices: spacing about h / 8) and a few tiny islands, meshed as given: the size
 /// field grades from the boundary spacing up to h.
