@@ -251,7 +251,8 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
 }  // namespace
 
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
-                                         const BoundaryIndex& index, const SizeField& size) {
+                                         const BoundaryIndex& index, const SizeField& size,
+                                         LatticeOut* lattice) {
   // Rows and lattice only where the size field is h; the graded zone is refined later.
   auto coarse = [&](Point q) { return size.uniform() || size(q) >= h; };
   const double spacing = 0.7 * h;  // no two points closer than this
@@ -306,8 +307,13 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   Box box;
   std::vector<Point> uv(boundary.points.size());
   for (std::size_t i = 0; i < uv.size(); ++i) box.add(uv[i] = to_frame(boundary.points[i]));
+  if (lattice) lattice->index.assign(interior.size(), kNotLattice);
   if (box.empty()) return interior;
   const double v0 = box.ymin + 0.5 * h, u0 = box.xmin + 0.5 * h;
+  if (lattice) {
+    lattice->frame = {ct, st, u0, v0, h};
+    lattice->index.assign(interior.size(), kNotLattice);
+  }
   const auto n_rows = static_cast<std::int64_t>(std::floor((box.ymax - v0) / h)) + 1;
   std::vector<std::vector<double>> crossings(std::max<std::int64_t>(n_rows, 0));
   for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
@@ -334,6 +340,8 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
         if (near_boundary.any_within(q, 2.0 * h) && !index.clear_of(q, 0.5 * h)) continue;
         placed.insert(q);
         interior.push_back(q);
+        if (lattice)
+          lattice->index.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
       }
     }
   }

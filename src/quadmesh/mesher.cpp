@@ -105,6 +105,134 @@ std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vec
   return out;
 }
 
+/// The core of step 3b once settled: its quads (indices into the reordered interior
+/// points: the loops' points, the band's, the inside points), the reordering, and the
+/// band's triangulation (the region's rings and the core's loops as constraints).
+struct CoreSplit {
+  std::vector<std::array<std::int32_t, 4>> quads;
+  std::vector<std::int64_t> order;  ///< new index of each interior point
+  std::int64_t n_loop = 0, n_band = 0;
+  detail::Triangulation band;
+};
+
+/// For each connected component of the triangles with an odd number of them, the
+/// triangulation vertices in [first, first + count) that it has (each component of an
+/// all-quad mesh needs an even number).
+std::vector<std::vector<std::int64_t>> odd_components(const detail::Triangulation& t,
+                                                      std::int64_t first, std::int64_t count) {
+  const auto n = static_cast<std::int64_t>(t.tri.size());
+  std::vector<std::uint8_t> seen(n, 0);
+  std::vector<std::int64_t> stack, members;
+  std::vector<std::vector<std::int64_t>> out;
+  for (std::int64_t f = 0; f < n; ++f) {
+    if (seen[f]) continue;
+    members.clear();
+    seen[f] = 1;
+    stack.push_back(f);
+    while (!stack.empty()) {
+      const auto g = stack.back();
+      stack.pop_back();
+      members.push_back(g);
+      for (auto o : t.nbr[g])
+        if (o >= 0 && !seen[o]) seen[o] = 1, stack.push_back(o);
+    }
+    if (members.size() % 2 == 0) continue;
+    std::vector<std::int64_t> loop_points;
+    for (auto g : members)
+      for (auto v : t.tri[g])
+        if (v >= first && v < first + count) loop_points.push_back(v);
+    std::sort(loop_points.begin(), loop_points.end());
+    loop_points.erase(std::unique(loop_points.begin(), loop_points.end()), loop_points.end());
+    out.push_back(std::move(loop_points));
+  }
+  return out;
+}
+
+/// Step 3b: the lattice's core and the triangulation of the band around it. A band
+/// component with an odd number of boundary edges (a ring of odd length that the core cuts
+/// off from the rest: the region's parity holds per component of the region, not per
+/// ring) has an odd number of triangles and no all-quad mesh; such components are joined
+/// in pairs by corridors cut through the core (nearest loop points first), and the band is
+/// triangulated again, up to 4 times; otherwise no core (everything is triangulated).
+constexpr std::size_t kMaxOddComponents = 64;
+
+CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior,
+                      const detail::LatticeOut& lattice, const detail::BoundaryIndex& index,
+                      const Context& ctx) {
+  auto cells = detail::lattice_core_cells(interior, lattice, index);
+  const auto np = static_cast<std::int64_t>(interior.size());
+  for (int attempt = 0; attempt < 4 && !cells.empty(); ++attempt) {
+    auto core = detail::lattice_core(cells, interior, lattice);
+    if (core.quads.empty()) break;
+    CoreSplit split;
+    split.order.assign(np, -1);
+    std::int64_t next_id = 0;
+    std::vector<std::int64_t> loop_point;  // interior index of each loop position
+    for (const auto& loop : core.loops)
+      for (auto v : loop) split.order[v] = next_id++, loop_point.push_back(v);
+    split.n_loop = next_id;
+    std::vector<std::uint8_t> inside(np, 0);
+    for (auto v : core.inside) inside[v] = 1;
+    std::vector<Point> band_points;
+    for (std::int64_t v = 0; v < np; ++v)
+      if (split.order[v] < 0 && !inside[v])
+        split.order[v] = next_id++, band_points.push_back(interior[v]);
+    split.n_band = next_id - split.n_loop;
+    for (auto v : core.inside) split.order[v] = next_id++;
+    Region with_loops = prepared;
+    for (const auto& loop : core.loops) {
+      with_loops.begin_ring(true,
+                            RingSource{-1, 0, static_cast<std::int32_t>(with_loops.n_rings())});
+      for (auto v : loop) with_loops.add_point(interior[v], 0);
+      with_loops.end_ring();
+    }
+    split.band = detail::triangulate(with_loops, std::move(band_points));
+    const auto n_b = prepared.n_points();
+    const auto odd = odd_components(split.band, n_b, split.n_loop);
+    if (odd.empty()) {
+      split.quads = std::move(core.quads);
+      for (auto& q : split.quads)
+        for (auto& v : q) v = static_cast<std::int32_t>(split.order[v]);
+      return split;
+    }
+    // Pair the odd components, each with the nearest other (lattice distance between
+    // their loop points, 32 of each at most), and cut a corridor between those points.
+    // Many odd rings (a plate with hundreds of odd bolt holes): no core.
+    if (odd.size() > kMaxOddComponents) break;
+    std::vector<std::uint8_t> paired(odd.size(), 0);
+    bool cut = false;
+    for (std::size_t a = 0; a < odd.size(); ++a) {
+      if (paired[a]) continue;
+      std::int64_t best = INT64_MAX;
+      std::size_t best_b = a;
+      detail::LatticeIndex pa{}, pb{};
+      for (std::size_t b = 0; b < odd.size(); ++b) {
+        if (b == a || paired[b]) continue;
+        const auto step_a = std::max<std::size_t>(1, odd[a].size() / 32);
+        const auto step_b = std::max<std::size_t>(1, odd[b].size() / 32);
+        for (std::size_t x = 0; x < odd[a].size(); x += step_a)
+          for (std::size_t y = 0; y < odd[b].size(); y += step_b) {
+            const auto u = odd[a][x], w = odd[b][y];
+            const auto& iu = lattice.index[loop_point[u - n_b]];
+            const auto& iw = lattice.index[loop_point[w - n_b]];
+            const std::int64_t d =
+                std::abs(std::int64_t{iu[0]} - iw[0]) + std::abs(std::int64_t{iu[1]} - iw[1]);
+            if (d < best) best = d, best_b = b, pa = iu, pb = iw;
+          }
+      }
+      if (best_b == a) break;
+      paired[a] = paired[best_b] = 1;
+      detail::cut_lattice_corridor(cells, pa, pb);
+      cut = true;
+    }
+    if (!cut) break;
+  }
+  ctx.log(
+      "mesher: no lattice core whose band has an even number of triangles everywhere; "
+      "the whole region is triangulated");
+  return {};
+}
+
 }  // namespace
 
 QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
@@ -137,17 +265,41 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     }
   }
   sj_floor = std::max(sj_floor, 1e-12);
-  auto interior = options.force_fallback ? std::vector<Point>{}
-                                         : detail::place_interior_points(
-                                               prepared, h, options.boundary_rows, index, size);
+  detail::LatticeOut lattice;
+  auto interior = options.force_fallback
+                      ? std::vector<Point>{}
+                      : detail::place_interior_points(prepared, h, options.boundary_rows, index,
+                                                      size, &lattice);
   if (!options.force_fallback) {
     const auto graded = detail::refine_points(prepared, interior, size, index);
     interior.insert(interior.end(), graded.begin(), graded.end());
   }
   stats.interior_points = static_cast<std::int64_t>(interior.size());
+  // The lattice's core (step 3b): its cells are quads without the triangulation, which
+  // gets only the band around it (see settle_core).
+  lattice.index.resize(interior.size(), detail::kNotLattice);
+  interior.shrink_to_fit();
+  lattice.index.shrink_to_fit();
+  CoreSplit core;
+  // Only where the size field is uniform: next to a graded zone (a fine coast) the band's
+  // pairing, which starts from the core's loops as well, made worse quads (the Gulf's
+  // cvt-gp k = 64 subregions: 0.17 instead of 0.205).
+  if (!options.force_fallback && !options.full_triangulation && size.uniform()) {
+    const Stopwatch settle;
+    core = settle_core(prepared, interior, lattice, index, ctx);
+    stats.t_triangulate += settle.seconds();
+    if (!core.quads.empty()) {
+      std::vector<Point> reordered(interior.size());
+      for (std::size_t v = 0; v < interior.size(); ++v) reordered[core.order[v]] = interior[v];
+      interior.swap(reordered);
+      core.order = {};
+    }
+  }
+  lattice = {};
+  const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
   detail::trim_heap(prepared.n_points() + stats.interior_points);  // the placement's hash and
   // R-tree queries, before the CDT
-  stats.t_points = clock.seconds();
+  stats.t_points = clock.seconds() - stats.t_triangulate;  // the band's triangulation apart
   // Triangulate, pair, close; where the closure or the final check fails, refine the
   // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
   // quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and up
@@ -167,7 +319,9 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     // The points are moved in (not held twice beside the CDT) and read back after the
     // closure, which leaves them in place at the front of mixed.xy.
     const auto n_points = points.size();
-    auto triangulation = detail::triangulate(prepared, std::move(points));
+    const bool with_core = !core.quads.empty();
+    auto triangulation =
+        with_core ? std::move(core.band) : detail::triangulate(prepared, std::move(points));
     stats.triangles = static_cast<std::int64_t>(triangulation.tri.size());
     stats.t_triangulate += clock.seconds();
     clock = Stopwatch();
@@ -183,10 +337,27 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     std::int64_t closed = 0;
     const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble);
     stats.t_close += clock.seconds();
-    const auto first_point = mixed.xy.begin() + prepared.n_points();
-    points.assign(first_point, first_point + static_cast<std::ptrdiff_t>(n_points));
+    if (!with_core) {
+      const auto first_point = mixed.xy.begin() + prepared.n_points();
+      points.assign(first_point, first_point + static_cast<std::ptrdiff_t>(n_points));
+    }
     std::vector<Point> spots = trouble;  // where it failed (for the log)
     std::string why = "closure failed";
+    if (closed_all && with_core) {
+      // The core's quads: loop points are at the band's boundary (after the region's),
+      // inside points go after everything the closure added.
+      const auto n_b = prepared.n_points();
+      const auto base = static_cast<std::int64_t>(mixed.xy.size());
+      mixed.xy.insert(mixed.xy.end(), points.begin() + n_loop + n_band, points.end());
+      for (const auto& c : core.quads) {
+        std::array<std::int64_t, 4> q{};
+        for (int k = 0; k < 4; ++k)
+          q[k] = c[k] < n_loop ? n_b + c[k] : base + (c[k] - n_loop - n_band);
+        quads.push_back(q);
+      }
+    }
+    // Later rounds (refinement, soft rounds) triangulate everything again.
+    core = {};
     if (closed_all) {
       mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
       mixed = {};  // the cells and their links: not needed once the quads are made
@@ -198,6 +369,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       // must refine again does not pay for it.
       stats.edge_rotations = rotate_edges(mesh, 6);
       stats.edge_rotations += clean_topology(mesh, 4);
+      detail::trim_heap(mesh.n_vertices());  // the clean-up's lists and journal
       stats.smoothing_moves = optimize_quads(mesh, 0.5, 4);
       auto sj = scaled_jacobians(mesh);
       for (std::size_t q = 0; q < sj.size(); ++q)
@@ -208,6 +380,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         stats.smoothing_moves += smooth_mesh(mesh, options.smoothing_iterations);
         stats.smoothing_moves += optimize_quads(mesh, 0.5, 4);
         stats.smoothing_moves += optimize_quads_jointly(mesh, 0.5);
+        detail::trim_heap(mesh.n_vertices());  // the smoothing's arrays, before the repair's
         // What moving vertices cannot lift (all-boundary quads, flat boundary vertices
         // one quad covers), local re-pairing and refinement can, before a soft round.
         stats.edge_rotations += detail::repair_quads(mesh, kSoftSj, 4);
@@ -272,6 +445,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     points.insert(points.end(), trouble.begin(), trouble.end());
   }
   mesh = std::move(best);
+  best = QuadMesh{};
+  detail::trim_heap(mesh.n_vertices());  // the steps' freed pages, before the caller's checks
   stats.t_check = clock.seconds();
   ctx.progress("meshing", 1.0);
   return mesh;

@@ -37,6 +37,8 @@ struct MeshOptions {
   int boundary_rows = 2;          ///< rows of the front before the lattice takes over
   int smoothing_iterations = 8;   ///< global smoothing passes
   bool force_fallback = false;    ///< tests: skip the front and close everything by templates
+  /// Tests and benchmarks: triangulate the lattice's core too (step 3b off), as before it.
+  bool full_triangulation = false;
 };
 
 /// Figures of one meshing run, for the report.

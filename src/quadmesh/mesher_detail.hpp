@@ -3,9 +3,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
+#include <climits>
+#include <cmath>
 #include <cstdint>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -160,10 +161,56 @@ class SizeField {
   std::vector<std::pair<Point, double>> fine_;  // (vertex, spacing), grouped by cell
 };
 
+/// The square lattice of step 2: lattice point (i, j) is at u = u0 + i·h, v = v0 + j·h in
+/// the frame turned by the dominant boundary direction (x = cos·u − sin·v, y = sin·u + cos·v).
+struct LatticeFrame {
+  double cos = 1, sin = 0, u0 = 0, v0 = 0, h = 0;
+  Point to_frame(Point p) const { return {cos * p.x + sin * p.y, -sin * p.x + cos * p.y}; }
+};
+
+/// Lattice indices (i, j) of each interior point; kNotLattice for a row or graded point.
+using LatticeIndex = std::array<std::int32_t, 2>;
+inline constexpr LatticeIndex kNotLattice{INT32_MIN, INT32_MIN};
+
 /// Step 2: interior points (rows of the front, then the lattice core), only where the size
-/// field is h; then, where it is finer, graded points (refine_points).
+/// field is h; then, where it is finer, graded points (refine_points). With `lattice`
+/// non-null, it gets the lattice frame and each returned point's lattice index.
+struct LatticeOut {
+  LatticeFrame frame;
+  std::vector<LatticeIndex> index;
+};
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
-                                         const BoundaryIndex& index, const SizeField& size);
+                                         const BoundaryIndex& index, const SizeField& size,
+                                         LatticeOut* lattice = nullptr);
+
+/// The lattice's core (step 3b): the lattice cells that the triangulation need not see.
+/// A cell (i, j), lower-left corner (i, j), is a candidate when its four corners are
+/// lattice points, no boundary segment comes within 0.75 h of its centre and no other
+/// interior point either (so nothing lies in it). Sorted cell keys (lattice_cell_key).
+std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
+                                             const LatticeOut& lattice, const BoundaryIndex& index);
+inline std::int64_t lattice_cell_key(std::int64_t i, std::int64_t j) {
+  return (i << 32) | static_cast<std::uint32_t>(static_cast<std::int32_t>(j));
+}
+
+/// Removes from `cells` (sorted keys) the cells around every lattice point of the L-shaped
+/// path from lattice point a to b (first along i, then along j): a corridor two cells wide
+/// that joins the band on both sides.
+void cut_lattice_corridor(std::vector<std::int64_t>& cells, LatticeIndex a, LatticeIndex b);
+
+/// The core built from `cells` (sorted keys, each with its four corners in `lattice`):
+/// cells that meet another only at a corner are dropped (the larger key first) until the
+/// core's boundary is a set of simple loops (`cells` keeps what is left); the core's cells
+/// become quads as they are, the triangulation gets the loops as constraints and only the
+/// band between them and the region boundary. Indices are into `interior`.
+struct LatticeCore {
+  std::vector<std::vector<std::int64_t>> loops;  ///< the core's boundary loops
+  std::vector<std::int64_t> inside;              ///< points all four of whose cells are core
+  /// the core cells, counter-clockwise (32-bit: the core is only built below 2^31 points)
+  std::vector<std::array<std::int32_t, 4>> quads;
+};
+LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Point>& interior,
+                         const LatticeOut& lattice);
 
 /// Graded points where the size field is below h: Delaunay refinement of the constrained
 /// triangulation of the boundary and `points` (circumcentres, else centroids, of triangles

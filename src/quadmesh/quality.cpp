@@ -27,11 +27,24 @@ KPoint kp(Point p) { return {p.x, p.y}; }
 /// the low bit of the second field), 4 per quad, the largest array of the check.
 struct HalfEdge {
   std::int64_t lo, hi_forward;  ///< hi * 2 + (lo -> hi in the quad's orientation)
+  HalfEdge(std::int64_t l, std::int64_t h, bool f) : lo(l), hi_forward(h * 2 + f) {}
+  std::int64_t low() const { return lo; }
   std::int64_t hi() const { return hi_forward >> 1; }
   bool forward() const { return hi_forward & 1; }
   bool operator<(const HalfEdge& o) const {
     return lo != o.lo ? lo < o.lo : hi_forward < o.hi_forward;
   }
+};
+/// The same in 8 bytes, for meshes of fewer than 2^31 vertices (the check's largest array:
+/// four per quad, it was the peak of `paraquad mesh` once the triangulation shrank).
+struct PackedHalfEdge {
+  std::uint64_t key;  ///< lo << 32 | hi << 1 | forward
+  PackedHalfEdge(std::int64_t l, std::int64_t h, bool f)
+      : key(static_cast<std::uint64_t>(l) << 32 | static_cast<std::uint64_t>(h) << 1 | f) {}
+  std::int64_t low() const { return static_cast<std::int64_t>(key >> 32); }
+  std::int64_t hi() const { return static_cast<std::int64_t>((key & 0xffffffffu) >> 1); }
+  bool forward() const { return key & 1; }
+  bool operator<(const PackedHalfEdge& o) const { return key < o.key; }
 };
 
 /// The mesh's coordinates relative to `origin`, computed where they are read (the same
@@ -211,35 +224,40 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
     problem(fmt::format("{} quads have SJ <= 0 (inverted or non-convex)", out.inverted));
 
   // Edges: each interior edge in exactly two quads, traversed in opposite directions.
-  std::vector<HalfEdge> half;
-  half.reserve(n_quads * 4);
-  for (std::size_t q = 0; q < n_quads; ++q) {
-    const auto v = quad(q);
-    for (int i = 0; i < 4; ++i) {
-      const auto a = v[i], b = v[(i + 1) % 4];
-      if (a == b) continue;
-      half.push_back({std::min(a, b), std::max(a, b) * 2 + (a < b)});
-    }
-  }
-  std::sort(half.begin(), half.end());
   std::int64_t over_shared = 0, bad_orientation = 0, degenerate = 0;
   for (const auto& v : mesh.quads)
     for (int i = 0; i < 4; ++i) degenerate += v[i] == v[(i + 1) % 4];  // the flip keeps these
   std::vector<std::array<std::int64_t, 2>> boundary;
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i;
-    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi() == half[i].hi()) ++j;
-    const auto count = j - i;
-    if (count == 1)
-      boundary.push_back(half[i].forward() ? std::array{half[i].lo, half[i].hi()}
-                                           : std::array{half[i].hi(), half[i].lo});
-    else if (count == 2 && half[i].forward() == half[i + 1].forward())
-      ++bad_orientation;
-    else if (count > 2)
-      ++over_shared;
-    i = j;
-  }
-  std::vector<HalfEdge>().swap(half);  // freed before the boundary checks
+  auto classify_edges = [&]<class H>() {
+    std::vector<H> half;
+    half.reserve(n_quads * 4);
+    for (std::size_t q = 0; q < n_quads; ++q) {
+      const auto v = quad(q);
+      for (int i = 0; i < 4; ++i) {
+        const auto a = v[i], b = v[(i + 1) % 4];
+        if (a == b) continue;
+        half.emplace_back(std::min(a, b), std::max(a, b), a < b);
+      }
+    }
+    std::sort(half.begin(), half.end());
+    for (std::size_t i = 0; i < half.size();) {
+      std::size_t j = i;
+      while (j < half.size() && half[j].low() == half[i].low() && half[j].hi() == half[i].hi()) ++j;
+      const auto count = j - i;
+      if (count == 1)
+        boundary.push_back(half[i].forward() ? std::array{half[i].low(), half[i].hi()}
+                                             : std::array{half[i].hi(), half[i].low()});
+      else if (count == 2 && half[i].forward() == half[i + 1].forward())
+        ++bad_orientation;
+      else if (count > 2)
+        ++over_shared;
+      i = j;
+    }
+  };  // the half-edges are freed before the boundary checks
+  if (xy.size() < (std::size_t{1} << 31))
+    classify_edges.template operator()<PackedHalfEdge>();
+  else
+    classify_edges.template operator()<HalfEdge>();
   if (degenerate) problem(fmt::format("{} quad edges join a vertex to itself", degenerate));
   if (over_shared) problem(fmt::format("{} edges are shared by more than two quads", over_shared));
   if (bad_orientation)

@@ -1,0 +1,170 @@
+// Mesher step 3b: the lattice's core, meshed without the triangulation. Deep inside a
+// region the lattice of step 2 is a grid of squares that the triangulation would only cut
+// into two triangles each for the pairing to join again; at 2·10^5 quads the CGAL CDT is
+// most of the mesher's peak memory (56-byte faces, two per point) and a third of its time.
+// Cells of the lattice that nothing else touches are taken as quads directly; the
+// triangulation gets only the band between their boundary loops and the region boundary.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "quadmesh/mesher_detail.hpp"
+
+namespace paraquad::detail {
+namespace {
+
+using Key = std::int64_t;
+Key key(std::int64_t i, std::int64_t j) { return lattice_cell_key(i, j); }
+std::int64_t key_i(Key k) { return k >> 32; }
+std::int64_t key_j(Key k) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(k)); }
+bool has(const std::vector<Key>& sorted, Key k) {
+  return std::binary_search(sorted.begin(), sorted.end(), k);
+}
+
+/// The lattice points by index, sorted (a binary search, 16 bytes a point).
+class LatticePoints {
+ public:
+  explicit LatticePoints(const LatticeOut& lattice) {
+    for (std::size_t p = 0; p < lattice.index.size(); ++p)
+      if (const auto& ij = lattice.index[p]; ij != kNotLattice)
+        at_.emplace_back(key(ij[0], ij[1]), static_cast<std::int64_t>(p));
+    std::sort(at_.begin(), at_.end());
+  }
+  /// The interior index of lattice point (i, j), or -1.
+  std::int64_t operator()(std::int64_t i, std::int64_t j) const {
+    const auto it =
+        std::lower_bound(at_.begin(), at_.end(), std::pair{key(i, j), std::int64_t{-1}});
+    return it != at_.end() && it->first == key(i, j) ? it->second : -1;
+  }
+  const std::vector<std::pair<Key, std::int64_t>>& all() const { return at_; }
+
+ private:
+  std::vector<std::pair<Key, std::int64_t>> at_;
+};
+
+}  // namespace
+
+std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
+                                             const LatticeOut& lattice,
+                                             const BoundaryIndex& index) {
+  std::vector<Key> cells;
+  const auto& f = lattice.frame;
+  const double h = f.h;
+  if (!(h > 0) || lattice.index.size() != interior.size() ||
+      interior.size() >= (std::size_t{1} << 31))
+    return cells;
+  const LatticePoints point_at(lattice);
+  std::vector<Key> blocked;  // cells with a non-lattice point within 0.75 h of their centre
+  for (std::size_t p = 0; p < interior.size(); ++p) {
+    if (lattice.index[p] != kNotLattice) continue;
+    const Point u = f.to_frame(interior[p]);
+    const double ci = (u.x - f.u0) / h - 0.5, cj = (u.y - f.v0) / h - 0.5;  // in cell units
+    for (auto i = static_cast<std::int64_t>(std::floor(ci - 0.75));
+         i <= static_cast<std::int64_t>(std::ceil(ci + 0.75)); ++i)
+      for (auto j = static_cast<std::int64_t>(std::floor(cj - 0.75));
+           j <= static_cast<std::int64_t>(std::ceil(cj + 0.75)); ++j)
+        if (std::hypot(ci - static_cast<double>(i), cj - static_cast<double>(j)) < 0.75)
+          blocked.push_back(key(i, j));
+  }
+  std::sort(blocked.begin(), blocked.end());
+  for (const auto& [k, p] : point_at.all()) {
+    const auto i = key_i(k), j = key_j(k);
+    const auto far = point_at(i + 1, j + 1);
+    if (point_at(i + 1, j) < 0 || far < 0 || point_at(i, j + 1) < 0) continue;
+    if (has(blocked, k)) continue;
+    // Any segment that meets the cell passes within half its diagonal (0.71 h) of it.
+    if (!index.clear_of(interior[p] + 0.5 * (interior[far] - interior[p]), 0.75 * h)) continue;
+    cells.push_back(k);
+  }
+  return cells;
+}
+
+void cut_lattice_corridor(std::vector<std::int64_t>& cells, LatticeIndex a, LatticeIndex b) {
+  std::vector<Key> cut;
+  auto around = [&](std::int64_t i, std::int64_t j) {
+    for (const auto& [di, dj] : {std::pair{0, 0}, {-1, 0}, {0, -1}, {-1, -1}})
+      cut.push_back(key(i + di, j + dj));
+  };
+  const int si = b[0] >= a[0] ? 1 : -1, sj = b[1] >= a[1] ? 1 : -1;
+  for (std::int64_t i = a[0];; i += si) {
+    around(i, a[1]);
+    if (i == b[0]) break;
+  }
+  for (std::int64_t j = a[1];; j += sj) {
+    around(b[0], j);
+    if (j == b[1]) break;
+  }
+  std::sort(cut.begin(), cut.end());
+  std::vector<Key> kept;
+  std::set_difference(cells.begin(), cells.end(), cut.begin(), cut.end(), std::back_inserter(kept));
+  cells.swap(kept);
+}
+
+LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Point>& interior,
+                         const LatticeOut& lattice) {
+  LatticeCore core;
+  // Drop cells that meet another only at a corner, until none does (a loop through such a
+  // corner would pass the same point twice).
+  for (;;) {
+    std::vector<Key> drop;
+    for (const Key k : cells) {
+      const auto i = key_i(k), j = key_j(k);
+      // Corner (i + 1, j + 1) of cell (i, j): cell (i + 1, j + 1) without (i + 1, j) and
+      // (i, j + 1); corner (i + 1, j): cell (i + 1, j − 1) without (i + 1, j) and (i, j − 1).
+      if (has(cells, key(i + 1, j + 1)) && !has(cells, key(i + 1, j)) && !has(cells, key(i, j + 1)))
+        drop.push_back(key(i + 1, j + 1));
+      if (has(cells, key(i + 1, j - 1)) && !has(cells, key(i + 1, j)) && !has(cells, key(i, j - 1)))
+        drop.push_back(key(i + 1, j - 1));
+    }
+    if (drop.empty()) break;
+    std::sort(drop.begin(), drop.end());
+    std::vector<Key> kept;
+    std::set_difference(cells.begin(), cells.end(), drop.begin(), drop.end(),
+                        std::back_inserter(kept));
+    cells.swap(kept);
+  }
+  if (cells.empty()) return core;
+  const LatticePoints point_at(lattice);
+  // Quads, and the core's boundary edges with the core on their left, as (from, to).
+  std::vector<std::pair<std::int64_t, std::int64_t>> next;
+  for (const Key k : cells) {
+    const auto i = key_i(k), j = key_j(k);
+    const std::array<std::int64_t, 4> q{point_at(i, j), point_at(i + 1, j), point_at(i + 1, j + 1),
+                                        point_at(i, j + 1)};
+    core.quads.push_back({static_cast<std::int32_t>(q[0]), static_cast<std::int32_t>(q[1]),
+                          static_cast<std::int32_t>(q[2]), static_cast<std::int32_t>(q[3])});
+    // Edge e joins q[e] to q[e + 1]; the cell across it:
+    const std::array<Key, 4> across{key(i, j - 1), key(i + 1, j), key(i, j + 1), key(i - 1, j)};
+    for (int e = 0; e < 4; ++e)
+      if (!has(cells, across[e])) next.emplace_back(q[e], q[(e + 1) % 4]);
+  }
+  std::sort(next.begin(), next.end());
+  // Every point on the core's boundary starts exactly one edge (no corner-only contacts).
+  std::vector<std::uint8_t> on_loop(interior.size(), 0), used(next.size(), 0);
+  for (std::size_t e = 0; e < next.size(); ++e) {
+    if (e > 0 && next[e].first == next[e - 1].first) return LatticeCore{};  // never expected
+    on_loop[next[e].first] = 1;
+  }
+  for (std::size_t e = 0; e < next.size(); ++e) {
+    if (used[e]) continue;
+    std::vector<std::int64_t> loop;
+    for (std::size_t g = e; !used[g];) {
+      used[g] = 1;
+      loop.push_back(next[g].first);
+      const auto it =
+          std::lower_bound(next.begin(), next.end(), std::pair{next[g].second, std::int64_t{-1}});
+      if (it == next.end() || it->first != next[g].second) return LatticeCore{};  // open
+      g = static_cast<std::size_t>(it - next.begin());
+    }
+    core.loops.push_back(std::move(loop));
+  }
+  std::vector<std::uint8_t> corner(interior.size(), 0);
+  for (const auto& q : core.quads)
+    for (auto v : q) corner[v] = 1;
+  for (std::size_t p = 0; p < interior.size(); ++p)
+    if (corner[p] && !on_loop[p]) core.inside.push_back(static_cast<std::int64_t>(p));
+  return core;
+}
+
+}  // namespace paraquad::detail
