@@ -70,10 +70,10 @@ class Cleaner {
  private:
   // --- the quads of a vertex: the CSR of the start, or an edited copy -------------------
   struct List {
-    std::array<std::int64_t, kCap> q{};
+    std::array<std::int32_t, kCap> q{};
     int n = 0;
   };
-  std::span<const std::int64_t> quads_of(std::int64_t v) const {
+  std::span<const std::int32_t> quads_of(std::int64_t v) const {
     const auto s = slot_[v];
     if (s >= 0) return {lists_[s].q.data(), static_cast<std::size_t>(lists_[s].n)};
     return {base_.quad.data() + base_.start[v],
@@ -151,7 +151,7 @@ class Cleaner {
   void add_quad(std::int64_t v, std::int64_t q) {
     auto& l = edit(v);
     assert(l.n < kCap);
-    l.q[l.n++] = q;
+    l.q[l.n++] = static_cast<std::int32_t>(q);
   }
   void remove_quad(std::int64_t v, std::int64_t q) {
     auto& l = edit(v);

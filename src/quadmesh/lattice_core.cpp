@@ -26,6 +26,9 @@ bool has(const std::vector<Key>& sorted, Key k) {
 class LatticePoints {
  public:
   explicit LatticePoints(const LatticeOut& lattice) {
+    at_.reserve(static_cast<std::size_t>(
+        std::count_if(lattice.index.begin(), lattice.index.end(),
+                      [](const LatticeIndex& ij) { return ij != kNotLattice; })));
     for (std::size_t p = 0; p < lattice.index.size(); ++p)
       if (const auto& ij = lattice.index[p]; ij != kNotLattice)
         at_.emplace_back(key(ij[0], ij[1]), static_cast<std::int64_t>(p));
@@ -68,6 +71,7 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
           blocked.push_back(key(i, j));
   }
   std::sort(blocked.begin(), blocked.end());
+  cells.reserve(point_at.all().size());
   for (const auto& [k, p] : point_at.all()) {
     const auto i = key_i(k), j = key_j(k);
     const auto far = point_at(i + 1, j + 1);
@@ -128,6 +132,7 @@ LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Poi
   const LatticePoints point_at(lattice);
   // Quads, and the core's boundary edges with the core on their left, as (from, to).
   std::vector<std::pair<std::int64_t, std::int64_t>> next;
+  core.quads.reserve(cells.size());
   for (const Key k : cells) {
     const auto i = key_i(k), j = key_j(k);
     const std::array<std::int64_t, 4> q{point_at(i, j), point_at(i + 1, j), point_at(i + 1, j + 1),

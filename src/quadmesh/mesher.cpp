@@ -265,15 +265,18 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     }
   }
   sj_floor = std::max(sj_floor, 1e-12);
+  // The interior points: a function of the prepared boundary, h and the size field only,
+  // so a later round can make them again instead of holding them beside the mesh.
+  auto make_interior = [&](detail::LatticeOut* lattice_out) {
+    if (options.force_fallback) return std::vector<Point>{};
+    auto pts =
+        detail::place_interior_points(prepared, h, options.boundary_rows, index, size, lattice_out);
+    const auto graded = detail::refine_points(prepared, pts, size, index);
+    pts.insert(pts.end(), graded.begin(), graded.end());
+    return pts;
+  };
   detail::LatticeOut lattice;
-  auto interior = options.force_fallback
-                      ? std::vector<Point>{}
-                      : detail::place_interior_points(prepared, h, options.boundary_rows, index,
-                                                      size, &lattice);
-  if (!options.force_fallback) {
-    const auto graded = detail::refine_points(prepared, interior, size, index);
-    interior.insert(interior.end(), graded.begin(), graded.end());
-  }
+  auto interior = make_interior(&lattice);
   stats.interior_points = static_cast<std::int64_t>(interior.size());
   // The lattice's core (step 3b): its cells are quads without the triangulation, which
   // gets only the band around it (see settle_core).
@@ -297,7 +300,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   }
   lattice = {};
   const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
-  detail::trim_heap(prepared.n_points() + stats.interior_points);  // the placement's hash and
+  detail::trim_heap(prepared.n_points() + stats.interior_points,
+                    options.trim_heap_points);  // the placement's hash and
   // R-tree queries, before the CDT
   stats.t_points = clock.seconds() - stats.t_triangulate;  // the band's triangulation apart
   // Triangulate, pair, close; where the closure or the final check fails, refine the
@@ -306,6 +310,14 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   // to kSoftRounds rounds refine around those quads; the best valid mesh (by its minimum
   // SJ) is the result, so the soft rounds can never make a region fail.
   std::vector<Point> points = std::move(interior);
+  std::vector<Point> added;  // every round's refinement points, in order
+  bool points_released = false;
+  auto restore_points = [&] {
+    if (!points_released) return;
+    points = make_interior(nullptr);
+    points.insert(points.end(), added.begin(), added.end());
+    points_released = false;
+  };
   std::vector<std::array<std::int64_t, 4>> quads;
   detail::MixedMesh mixed;
   QuadMesh mesh, best;
@@ -329,7 +341,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     // With force_fallback nothing is paired: every triangle goes through the closure.
     mixed = detail::merge_triangles(std::move(triangulation), options.force_fallback ? 2.0 : 0.3);
     stats.leftover_triangles = mixed.n_triangles();
-    detail::trim_heap(static_cast<std::int64_t>(mixed.xy.size()));  // the triangulation and
+    detail::trim_heap(static_cast<std::int64_t>(mixed.xy.size()),
+                      options.trim_heap_points);  // the triangulation and
     // the candidates, before the closure
     stats.t_pair += clock.seconds();
     clock = Stopwatch();
@@ -349,6 +362,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       const auto n_b = prepared.n_points();
       const auto base = static_cast<std::int64_t>(mixed.xy.size());
       mixed.xy.insert(mixed.xy.end(), points.begin() + n_loop + n_band, points.end());
+      quads.reserve(quads.size() + core.quads.size());  // one allocation, not a doubling
       for (const auto& c : core.quads) {
         std::array<std::int64_t, 4> q{};
         for (int k = 0; k < 4; ++k)
@@ -356,12 +370,17 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         quads.push_back(q);
       }
     }
-    // Later rounds (refinement, soft rounds) triangulate everything again.
+    // Later rounds (refinement, soft rounds) triangulate everything again, from points
+    // made again: not held while the mesh is smoothed.
     core = {};
+    if (closed_all && with_core) {
+      std::vector<Point>().swap(points);
+      points_released = true;
+    }
     if (closed_all) {
       mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
       mixed = {};  // the cells and their links: not needed once the quads are made
-      detail::trim_heap(mesh.n_vertices());
+      detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);
       ctx.progress("meshing: smoothing", 0.8);
       clock = Stopwatch();
       // The guarantee: no quad with SJ <= 0 leaves the mesher. Checked before the global
@@ -369,7 +388,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       // must refine again does not pay for it.
       stats.edge_rotations = rotate_edges(mesh, 6);
       stats.edge_rotations += clean_topology(mesh, 4);
-      detail::trim_heap(mesh.n_vertices());  // the clean-up's lists and journal
+      detail::trim_heap(mesh.n_vertices(),
+                        options.trim_heap_points);  // the clean-up's lists and journal
       stats.smoothing_moves = optimize_quads(mesh, 0.5, 4);
       auto sj = scaled_jacobians(mesh);
       for (std::size_t q = 0; q < sj.size(); ++q)
@@ -380,7 +400,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         stats.smoothing_moves += smooth_mesh(mesh, options.smoothing_iterations);
         stats.smoothing_moves += optimize_quads(mesh, 0.5, 4);
         stats.smoothing_moves += optimize_quads_jointly(mesh, 0.5);
-        detail::trim_heap(mesh.n_vertices());  // the smoothing's arrays, before the repair's
+        detail::trim_heap(mesh.n_vertices(),
+                          options.trim_heap_points);  // the smoothing's arrays, before the repair's
         // What moving vertices cannot lift (all-boundary quads, flat boundary vertices
         // one quad covers), local re-pairing and refinement can, before a soft round.
         stats.edge_rotations += detail::repair_quads(mesh, kSoftSj, 4);
@@ -421,6 +442,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         // (the same triangles), only in this rare round. The failed mesh goes first.
         mesh = QuadMesh{};
         const Stopwatch again;
+        restore_points();
         const auto triangulation_again = detail::triangulate(prepared, points);
         stats.t_triangulate += again.seconds();
         trouble = triangles_near(triangulation_again, trouble, size);
@@ -442,11 +464,15 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         spots.empty() ? std::string()
                       : fmt::format(" (first ({:.2f}, {:.2f}))", spots[0].x, spots[0].y),
         points.size(), attempt + 1, trouble.size()));
+    restore_points();
     points.insert(points.end(), trouble.begin(), trouble.end());
+    added.insert(added.end(), trouble.begin(), trouble.end());
   }
   mesh = std::move(best);
   best = QuadMesh{};
-  detail::trim_heap(mesh.n_vertices());  // the steps' freed pages, before the caller's checks
+  detail::trim_heap(
+      mesh.n_vertices(),
+      options.trim_heap_points);  // the steps' freed pages, before the caller's checks
   stats.t_check = clock.seconds();
   ctx.progress("meshing", 1.0);
   return mesh;

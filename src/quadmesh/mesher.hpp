@@ -39,6 +39,12 @@ struct MeshOptions {
   bool force_fallback = false;    ///< tests: skip the front and close everything by templates
   /// Tests and benchmarks: triangulate the lattice's core too (step 3b off), as before it.
   bool full_triangulation = false;
+  /// Between steps, freed heap pages go back to the system for meshes of at least this
+  /// many points, so that the peak memory is the largest step's, not that of a step plus
+  /// what the ones before it freed (builtin:pipe:4000: 240 → 169 B per quad). Every
+  /// trimmed page is faulted in again by the next step: the pipeline, meshing many parts
+  /// at once, sets 2^20 for them (trimming its parts took key:20000 -k 64 from 21 to 29 s).
+  std::int64_t trim_heap_points = std::int64_t{1} << 16;
 };
 
 /// Figures of one meshing run, for the report.

@@ -11,6 +11,7 @@
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
+#include <stdexcept>
 #include <unordered_map>
 #include <vector>
 
@@ -36,11 +37,12 @@ void release(T& v) {
 /// -k 64: the parts' meshing 21 → 29 s on one thread; the Gulf at 10^7 quads: 18 s of
 /// system time).
 inline constexpr std::int64_t kTrimPoints = std::int64_t{1} << 20;
-inline void trim_heap(std::int64_t points) {
+inline void trim_heap(std::int64_t points, std::int64_t from = kTrimPoints) {
 #ifdef __GLIBC__
-  if (points >= kTrimPoints) malloc_trim(0);
+  if (points >= from) malloc_trim(0);
 #else
   (void)points;
+  (void)from;
 #endif
 }
 
@@ -53,12 +55,16 @@ inline double point_segment_distance(Point q, Point a, Point b) {
 }
 
 /// The quads around every vertex (CSR): quads of v are quad[start[v] .. start[v + 1]),
-/// in ascending quad order.
+/// in ascending quad order. Quad ids in 32 bits: four per quad, this is the largest array
+/// of the smoothing and clean-up steps, and one mesher call never makes 2^31 quads (400 GB
+/// at its 200 bytes a quad; the pipeline meshes larger regions part by part).
 struct VertexQuads {
   std::vector<std::int64_t> start;
-  std::vector<std::int64_t> quad;
+  std::vector<std::int32_t> quad;
 };
 inline VertexQuads vertex_quads(const QuadMesh& mesh) {
+  if (mesh.n_quads() >= std::int64_t{INT32_MAX})
+    throw std::length_error("mesher: 2^31 quads or more in one region (mesh it in parts, -k)");
   VertexQuads vq;
   vq.start.assign(mesh.n_vertices() + 1, 0);
   vq.quad.resize(static_cast<std::size_t>(mesh.n_quads()) * 4);
@@ -67,7 +73,7 @@ inline VertexQuads vertex_quads(const QuadMesh& mesh) {
   for (std::int64_t v = 0; v < mesh.n_vertices(); ++v) vq.start[v + 1] += vq.start[v];
   auto fill = vq.start;
   for (std::int64_t q = 0; q < mesh.n_quads(); ++q)
-    for (auto v : mesh.quads[q]) vq.quad[fill[v]++] = q;
+    for (auto v : mesh.quads[q]) vq.quad[fill[v]++] = static_cast<std::int32_t>(q);
   return vq;
 }
 

@@ -15,7 +15,8 @@ std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps) {
   const auto nv = mesh.n_vertices();
   const auto nq = mesh.n_quads();
   const detail::VertexQuads around = detail::vertex_quads(mesh);
-  const std::vector<std::int64_t>&start = around.start, &inc = around.quad;
+  const auto &start = around.start;
+  const auto &inc = around.quad;
   std::vector<std::uint8_t> fixed(nv, 0);
   for (const auto& e : mesh.boundary_edges) fixed[e[0]] = fixed[e[1]] = 1;
   auto quad_sj = [&](std::int64_t q) { return detail::quad_sj(mesh, q); };
@@ -94,6 +95,10 @@ std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps) {
   auto& quads = mesh.quads;
   auto& xy = mesh.coords;
   auto quad_sj = [&](std::int64_t q) { return detail::quad_sj(mesh, q); };
+  // Nothing to repair (the usual case): none of the arrays below is made.
+  bool any_below = false;
+  for (std::int64_t q = 0; q < mesh.n_quads() && !any_below; ++q) any_below = quad_sj(q) < below;
+  if (!any_below) return 0;
   std::array<Point, 8> dirs;
   for (int k = 0; k < 8; ++k)
     dirs[k] = {std::cos(k * std::numbers::pi / 4), std::sin(k * std::numbers::pi / 4)};

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
@@ -42,10 +43,14 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps) {
 
   // The half-edges (quad * 4 + k) bucketed by their smaller vertex (CSR), each bucket
   // sorted by (larger vertex, quad): the order of a sort of (lo, hi, quad) triples in 8
-  // bytes per half-edge instead of 32 (this was the largest array of the smoothing stage).
+  // bytes per half-edge instead of 32 (4 since the lattice core made it the peak).
   // A half-edge's larger vertex is read from its quad: for a quad rotated in this sweep it
   // may differ from the sweep's start, but such a pair is skipped (touched) either way.
-  std::vector<std::int64_t> start(nv + 1), half(static_cast<std::size_t>(nq) * 4);
+  // Half-edge ids q * 4 + k in 32 bits (the smoothing stage's largest array).
+  if (nq >= (std::int64_t{1} << 30))
+    throw std::length_error("mesher: 2^30 quads or more in one region (mesh it in parts, -k)");
+  std::vector<std::int64_t> start(nv + 1);
+  std::vector<std::uint32_t> half(static_cast<std::size_t>(nq) * 4);
   auto lo_of = [&](std::int64_t q, int k) { return std::min(quads[q][k], quads[q][(k + 1) % 4]); };
   auto hi_of = [&](std::int64_t qk) {
     const auto& q = quads[qk / 4];
@@ -59,12 +64,13 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps) {
       for (int k = 0; k < 4; ++k) ++start[lo_of(q, k) + 1];
     for (std::int64_t x = 0; x < nv; ++x) start[x + 1] += start[x];
     for (std::int64_t q = 0; q < nq; ++q)
-      for (int k = 0; k < 4; ++k) half[start[lo_of(q, k)]++] = q * 4 + k;
+      for (int k = 0; k < 4; ++k)
+        half[start[lo_of(q, k)]++] = static_cast<std::uint32_t>(q * 4 + k);
     for (std::int64_t x = nv; x > 0; --x) start[x] = start[x - 1];  // back to each first
     start[0] = 0;
     for (std::int64_t x = 0; x < nv; ++x)
       std::sort(half.begin() + start[x], half.begin() + start[x + 1],
-                [&](std::int64_t p, std::int64_t r) {
+                [&](std::uint32_t p, std::uint32_t r) {
                   const auto hp = hi_of(p), hr = hi_of(r);
                   return hp != hr ? hp < hr : p < r;
                 });
