@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "quadmesh/mesher_detail.hpp"
@@ -49,8 +50,8 @@ class LatticePoints {
 }  // namespace
 
 std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
-                                             const LatticeOut& lattice,
-                                             const BoundaryIndex& index) {
+                                             const LatticeOut& lattice, const BoundaryIndex& index,
+                                             const SizeField& size) {
   std::vector<Key> cells;
   const auto& f = lattice.frame;
   const double h = f.h;
@@ -78,7 +79,16 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
     if (point_at(i + 1, j) < 0 || far < 0 || point_at(i, j + 1) < 0) continue;
     if (has(blocked, k)) continue;
     // Any segment that meets the cell passes within half its diagonal (0.71 h) of it.
-    if (!index.clear_of(interior[p] + 0.5 * (interior[far] - interior[p]), 0.75 * h)) continue;
+    const Point c = interior[p] + 0.5 * (interior[far] - interior[p]);
+    if (!index.clear_of(c, 0.75 * h)) continue;
+    if (!size.uniform()) {
+      bool coarse = size(c) >= h;
+      for (int t = 0; t < 8 && coarse; ++t) {
+        const double a = t * std::numbers::pi / 4;
+        coarse = size(c + kCoreGradedMargin * h * Point{std::cos(a), std::sin(a)}) >= h;
+      }
+      if (!coarse) continue;
+    }
     cells.push_back(k);
   }
   return cells;

@@ -158,8 +158,8 @@ constexpr std::size_t kMaxOddComponents = 64;
 
 CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior,
                       const detail::LatticeOut& lattice, const detail::BoundaryIndex& index,
-                      const Context& ctx) {
-  auto cells = detail::lattice_core_cells(interior, lattice, index);
+                      const detail::SizeField& size, const Context& ctx) {
+  auto cells = detail::lattice_core_cells(interior, lattice, index, size);
   const auto np = static_cast<std::int64_t>(interior.size());
   for (int attempt = 0; attempt < 4 && !cells.empty(); ++attempt) {
     auto core = detail::lattice_core(cells, interior, lattice);
@@ -278,32 +278,15 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   detail::LatticeOut lattice;
   auto interior = make_interior(&lattice);
   stats.interior_points = static_cast<std::int64_t>(interior.size());
-  // The lattice's core (step 3b): its cells are quads without the triangulation, which
-  // gets only the band around it (see settle_core).
-  lattice.index.resize(interior.size(), detail::kNotLattice);
   interior.shrink_to_fit();
+  lattice.index.resize(interior.size(), detail::kNotLattice);
   lattice.index.shrink_to_fit();
-  CoreSplit core;
-  // Only where the size field is uniform: next to a graded zone (a fine coast) the band's
-  // pairing, which starts from the core's loops as well, made worse quads (the Gulf's
-  // cvt-gp k = 64 subregions: 0.17 instead of 0.205).
-  if (!options.force_fallback && !options.full_triangulation && size.uniform()) {
-    const Stopwatch settle;
-    core = settle_core(prepared, interior, lattice, index, ctx);
-    stats.t_triangulate += settle.seconds();
-    if (!core.quads.empty()) {
-      std::vector<Point> reordered(interior.size());
-      for (std::size_t v = 0; v < interior.size(); ++v) reordered[core.order[v]] = interior[v];
-      interior.swap(reordered);
-      core.order = {};
-    }
-  }
-  lattice = {};
-  const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
+  const bool use_core = !options.force_fallback && !options.full_triangulation;
+  if (!use_core) lattice = {};
   detail::trim_heap(prepared.n_points() + stats.interior_points,
                     options.trim_heap_points);  // the placement's hash and
   // R-tree queries, before the CDT
-  stats.t_points = clock.seconds() - stats.t_triangulate;  // the band's triangulation apart
+  stats.t_points = clock.seconds();
   // Triangulate, pair, close; where the closure or the final check fails, refine the
   // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
   // quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and up
@@ -312,10 +295,18 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   std::vector<Point> points = std::move(interior);
   std::vector<Point> added;  // every round's refinement points, in order
   bool points_released = false;
+  // Where the size field is graded, making the points again costs a refinement of its
+  // own (several seconds on the Gulf at 2 km): they are kept instead, in their first order.
+  std::vector<Point> kept;
   auto restore_points = [&] {
     if (!points_released) return;
-    points = make_interior(nullptr);
-    points.insert(points.end(), added.begin(), added.end());
+    if (!size.uniform()) {
+      points = std::move(kept);
+      kept = {};
+    } else {
+      points = make_interior(nullptr);
+      points.insert(points.end(), added.begin(), added.end());
+    }
     points_released = false;
   };
   std::vector<std::array<std::int64_t, 4>> quads;
@@ -330,6 +321,24 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     ctx.progress("meshing: triangulation", 0.2);
     // The points are moved in (not held twice beside the CDT) and read back after the
     // closure, which leaves them in place at the front of mixed.xy.
+    // The lattice's core (step 3b), in every round: its cells are quads without the
+    // triangulation, which gets only the band around it (see settle_core); the points of
+    // earlier rounds' refinement are not lattice points, so no core cell holds one. The
+    // points are reordered for it (loops, band, inside) and made again after the round.
+    restore_points();
+    CoreSplit core;
+    if (use_core) {
+      lattice.index.resize(points.size(), detail::kNotLattice);
+      core = settle_core(prepared, points, lattice, index, size, ctx);
+      if (!core.quads.empty()) {
+        if (!size.uniform()) kept = points;
+        std::vector<Point> reordered(points.size());
+        for (std::size_t v = 0; v < points.size(); ++v) reordered[core.order[v]] = points[v];
+        points.swap(reordered);
+        core.order = {};
+      }
+    }
+    const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
     const auto n_points = points.size();
     const bool with_core = !core.quads.empty();
     auto triangulation =
@@ -370,10 +379,10 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         quads.push_back(q);
       }
     }
-    // Later rounds (refinement, soft rounds) triangulate everything again, from points
-    // made again: not held while the mesh is smoothed.
+    // The points are made again for a later round (in their first order, which the
+    // lattice indices follow): not held while the mesh is smoothed.
     core = {};
-    if (closed_all && with_core) {
+    if (with_core) {
       std::vector<Point>().swap(points);
       points_released = true;
     }

@@ -193,8 +193,12 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
 /// A cell (i, j), lower-left corner (i, j), is a candidate when its four corners are
 /// lattice points, no boundary segment comes within 0.75 h of its centre and no other
 /// interior point either (so nothing lies in it). Sorted cell keys (lattice_cell_key).
+/// Where the size field is graded, a cell must also lie kCoreGradedMargin h or more from
+/// where it falls below h.
+inline constexpr double kCoreGradedMargin = 3.0;
 std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
-                                             const LatticeOut& lattice, const BoundaryIndex& index);
+                                             const LatticeOut& lattice, const BoundaryIndex& index,
+                                             const SizeField& size);
 inline std::int64_t lattice_cell_key(std::int64_t i, std::int64_t j) {
   return (i << 32) | static_cast<std::uint32_t>(static_cast<std::int32_t>(j));
 }
