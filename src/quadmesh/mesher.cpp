@@ -304,7 +304,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       points = std::move(kept);
       kept = {};
     } else {
-      points = make_interior(nullptr);
+      points = make_interior(&lattice);
       points.insert(points.end(), added.begin(), added.end());
     }
     points_released = false;
@@ -337,6 +337,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         points.swap(reordered);
         core.order = {};
       }
+      // The core's search arrays, before the pairing's.
+      detail::trim_heap(static_cast<std::int64_t>(points.size()), options.trim_heap_points);
     }
     const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
     const auto n_points = points.size();
@@ -350,7 +352,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     // With force_fallback nothing is paired: every triangle goes through the closure.
     mixed = detail::merge_triangles(std::move(triangulation), options.force_fallback ? 2.0 : 0.3);
     stats.leftover_triangles = mixed.n_triangles();
-    detail::trim_heap(static_cast<std::int64_t>(mixed.xy.size()),
+    detail::trim_heap(static_cast<std::int64_t>(n_points),
                       options.trim_heap_points);  // the triangulation and
     // the candidates, before the closure
     stats.t_pair += clock.seconds();
@@ -384,6 +386,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     core = {};
     if (with_core) {
       std::vector<Point>().swap(points);
+      if (size.uniform()) lattice.index = {};  // made again with the points
       points_released = true;
     }
     if (closed_all) {
