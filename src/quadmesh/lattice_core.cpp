@@ -59,16 +59,18 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
       interior.size() >= (std::size_t{1} << 31))
     return cells;
   const LatticePoints point_at(lattice);
-  std::vector<Key> blocked;  // cells with a non-lattice point within 0.75 h of their centre
+  // Cells with a non-lattice point within kCoreClearance cells of their centre.
+  constexpr double kR = kCoreClearance;
+  std::vector<Key> blocked;
   for (std::size_t p = 0; p < interior.size(); ++p) {
     if (lattice.index[p] != kNotLattice) continue;
     const Point u = f.to_frame(interior[p]);
     const double ci = (u.x - f.u0) / h - 0.5, cj = (u.y - f.v0) / h - 0.5;  // in cell units
-    for (auto i = static_cast<std::int64_t>(std::floor(ci - 0.75));
-         i <= static_cast<std::int64_t>(std::ceil(ci + 0.75)); ++i)
-      for (auto j = static_cast<std::int64_t>(std::floor(cj - 0.75));
-           j <= static_cast<std::int64_t>(std::ceil(cj + 0.75)); ++j)
-        if (std::hypot(ci - static_cast<double>(i), cj - static_cast<double>(j)) < 0.75)
+    for (auto i = static_cast<std::int64_t>(std::floor(ci - kR));
+         i <= static_cast<std::int64_t>(std::ceil(ci + kR)); ++i)
+      for (auto j = static_cast<std::int64_t>(std::floor(cj - kR));
+           j <= static_cast<std::int64_t>(std::ceil(cj + kR)); ++j)
+        if (std::hypot(ci - static_cast<double>(i), cj - static_cast<double>(j)) < kR)
           blocked.push_back(key(i, j));
   }
   std::sort(blocked.begin(), blocked.end());

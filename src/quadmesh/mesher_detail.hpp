@@ -189,13 +189,22 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
                                          const BoundaryIndex& index, const SizeField& size,
                                          LatticeOut* lattice = nullptr);
 
-/// The lattice's core (step 3b): the lattice cells that the triangulation need not see.
-/// A cell (i, j), lower-left corner (i, j), is a candidate when its four corners are
-/// lattice points, no boundary segment comes within 0.75 h of its centre and no other
-/// interior point either (so nothing lies in it). Sorted cell keys (lattice_cell_key).
+/// No point but lattice points within this many h of a core cell's centre: 0.71 would
+/// keep every other point out of the cell; 2.75 leaves two lattice cells between the
+/// front's rows and the core, so that the fronts from the region boundary and from the
+/// core's loops meet among lattice triangles, which pair into the lattice's own squares.
+/// With 0.75 the band was one cell wide beside the rows: key:4000 had 120 irregular
+/// boundary vertices (21 before the core) and the pipe's worst quad stayed at 0.50.
+inline constexpr double kCoreClearance = 2.75;
 /// Where the size field is graded, a cell must also lie kCoreGradedMargin h or more from
 /// where it falls below h.
 inline constexpr double kCoreGradedMargin = 3.0;
+
+/// The lattice's core (step 3b): the lattice cells that the triangulation need not see.
+/// A cell (i, j), lower-left corner (i, j), is a candidate when its four corners are
+/// lattice points, no boundary segment comes within 0.75 h of its centre (so none meets
+/// it), no other interior point within kCoreClearance h, and (graded size field) no size
+/// below h within kCoreGradedMargin h. Returns the sorted cell keys (lattice_cell_key).
 std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
                                              const LatticeOut& lattice, const BoundaryIndex& index,
                                              const SizeField& size);
