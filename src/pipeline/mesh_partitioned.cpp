@@ -483,7 +483,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
   mesh_options.size = out.size;
   // Parts are meshed two or more at a time: trimming the heap between their steps costs
   // page faults on every core and saves little of the whole process's peak.
-  mesh_options.trim_heap_points = std::max<std::int64_t>(mesh_options.trim_heap_points, 1 << 20);
+  mesh_options.trim_heap_points = std::max(mesh_options.trim_heap_points, kPartTrimHeapPoints);
   // More threads than cores would only oversubscribe (and make TBB warn).
   const int workers = std::clamp(ctx.threads, 1, tbb::info::default_concurrency());
   tbb::task_arena arena(workers);

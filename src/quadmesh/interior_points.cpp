@@ -310,10 +310,7 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   if (lattice) lattice->index.assign(interior.size(), kNotLattice);
   if (box.empty()) return interior;
   const double v0 = box.ymin + 0.5 * h, u0 = box.xmin + 0.5 * h;
-  if (lattice) {
-    lattice->frame = {ct, st, u0, v0, h};
-    lattice->index.assign(interior.size(), kNotLattice);
-  }
+  if (lattice) lattice->frame = {ct, st, u0, v0, h};
   const auto n_rows = static_cast<std::int64_t>(std::floor((box.ymax - v0) / h)) + 1;
   std::vector<std::vector<double>> crossings(std::max<std::int64_t>(n_rows, 0));
   for (std::int64_t r = 0; r < boundary.n_rings(); ++r)

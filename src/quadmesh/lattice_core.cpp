@@ -23,42 +23,33 @@ bool has(const std::vector<Key>& sorted, Key k) {
   return std::binary_search(sorted.begin(), sorted.end(), k);
 }
 
-/// The lattice points by index, sorted (a binary search, 16 bytes a point).
-class LatticePoints {
- public:
-  explicit LatticePoints(const LatticeOut& lattice) {
-    at_.reserve(static_cast<std::size_t>(
-        std::count_if(lattice.index.begin(), lattice.index.end(),
-                      [](const LatticeIndex& ij) { return ij != kNotLattice; })));
-    for (std::size_t p = 0; p < lattice.index.size(); ++p)
-      if (const auto& ij = lattice.index[p]; ij != kNotLattice)
-        at_.emplace_back(key(ij[0], ij[1]), static_cast<std::int64_t>(p));
-    std::sort(at_.begin(), at_.end());
-  }
-  /// The interior index of lattice point (i, j), or -1.
-  std::int64_t operator()(std::int64_t i, std::int64_t j) const {
-    const auto it =
-        std::lower_bound(at_.begin(), at_.end(), std::pair{key(i, j), std::int64_t{-1}});
-    return it != at_.end() && it->first == key(i, j) ? it->second : -1;
-  }
-  const std::vector<std::pair<Key, std::int64_t>>& all() const { return at_; }
-
- private:
-  std::vector<std::pair<Key, std::int64_t>> at_;
-};
-
 }  // namespace
 
+LatticePoints::LatticePoints(const LatticeOut& lattice) {
+  at_.reserve(static_cast<std::size_t>(
+      std::count_if(lattice.index.begin(), lattice.index.end(),
+                    [](const LatticeIndex& ij) { return ij != kNotLattice; })));
+  for (std::size_t p = 0; p < lattice.index.size(); ++p)
+    if (const auto& ij = lattice.index[p]; ij != kNotLattice)
+      at_.emplace_back(key(ij[0], ij[1]), static_cast<std::int64_t>(p));
+  std::sort(at_.begin(), at_.end());
+}
+
+std::int64_t LatticePoints::operator()(std::int64_t i, std::int64_t j) const {
+  const auto it = std::lower_bound(at_.begin(), at_.end(), std::pair{key(i, j), std::int64_t{-1}});
+  return it != at_.end() && it->first == key(i, j) ? it->second : -1;
+}
+
 std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
-                                             const LatticeOut& lattice, const BoundaryIndex& index,
-                                             const SizeField& size) {
+                                             const LatticeOut& lattice,
+                                             const LatticePoints& point_at,
+                                             const BoundaryIndex& index, const SizeField& size) {
   std::vector<Key> cells;
   const auto& f = lattice.frame;
   const double h = f.h;
   if (!(h > 0) || lattice.index.size() != interior.size() ||
       interior.size() >= (std::size_t{1} << 31))
     return cells;
-  const LatticePoints point_at(lattice);
   // Cells with a non-lattice point within kCoreClearance cells of their centre.
   constexpr double kR = kCoreClearance;
   std::vector<Key> blocked;
@@ -118,7 +109,7 @@ void cut_lattice_corridor(std::vector<std::int64_t>& cells, LatticeIndex a, Latt
 }
 
 LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Point>& interior,
-                         const LatticeOut& lattice) {
+                         const LatticePoints& point_at) {
   LatticeCore core;
   // Drop cells that meet another only at a corner, until none does (a loop through such a
   // corner would pass the same point twice).
@@ -141,7 +132,6 @@ LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Poi
     cells.swap(kept);
   }
   if (cells.empty()) return core;
-  const LatticePoints point_at(lattice);
   // Quads, and the core's boundary edges with the core on their left, as (from, to).
   std::vector<std::pair<std::int64_t, std::int64_t>> next;
   core.quads.reserve(cells.size());

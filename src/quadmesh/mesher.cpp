@@ -105,14 +105,15 @@ std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vec
   return out;
 }
 
-/// The core of step 3b once settled: its quads (indices into the reordered interior
-/// points: the loops' points, the band's, the inside points), the reordering, and the
-/// band's triangulation (the region's rings and the core's loops as constraints).
+/// The core of step 3b once settled. Each interior point gets a place: the core's loop
+/// points first (in loop order: vertices n_b + place of the band's triangulation, after
+/// the region's n_b points), then the band's (the triangulation's other points), then the
+/// core's inside points (which only the core's quads use).
 struct CoreSplit {
-  std::vector<std::array<std::int32_t, 4>> quads;
-  std::vector<std::int64_t> order;  ///< new index of each interior point
+  std::vector<std::array<std::int32_t, 4>> quads;  ///< the core's quads, by place
+  std::vector<std::int64_t> place;                 ///< per interior point
   std::int64_t n_loop = 0, n_band = 0;
-  detail::Triangulation band;
+  detail::Triangulation band;  ///< the region's rings and the core's loops as constraints
 };
 
 /// For each connected component of the triangles with an odd number of them, the
@@ -159,26 +160,27 @@ constexpr std::size_t kMaxOddComponents = 64;
 CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior,
                       const detail::LatticeOut& lattice, const detail::BoundaryIndex& index,
                       const detail::SizeField& size, const Context& ctx) {
-  auto cells = detail::lattice_core_cells(interior, lattice, index, size);
+  const detail::LatticePoints point_at(lattice);
+  auto cells = detail::lattice_core_cells(interior, lattice, point_at, index, size);
   const auto np = static_cast<std::int64_t>(interior.size());
   for (int attempt = 0; attempt < 4 && !cells.empty(); ++attempt) {
-    auto core = detail::lattice_core(cells, interior, lattice);
+    auto core = detail::lattice_core(cells, interior, point_at);
     if (core.quads.empty()) break;
     CoreSplit split;
-    split.order.assign(np, -1);
+    split.place.assign(np, -1);
     std::int64_t next_id = 0;
     std::vector<std::int64_t> loop_point;  // interior index of each loop position
     for (const auto& loop : core.loops)
-      for (auto v : loop) split.order[v] = next_id++, loop_point.push_back(v);
+      for (auto v : loop) split.place[v] = next_id++, loop_point.push_back(v);
     split.n_loop = next_id;
     std::vector<std::uint8_t> inside(np, 0);
     for (auto v : core.inside) inside[v] = 1;
     std::vector<Point> band_points;
     for (std::int64_t v = 0; v < np; ++v)
-      if (split.order[v] < 0 && !inside[v])
-        split.order[v] = next_id++, band_points.push_back(interior[v]);
+      if (split.place[v] < 0 && !inside[v])
+        split.place[v] = next_id++, band_points.push_back(interior[v]);
     split.n_band = next_id - split.n_loop;
-    for (auto v : core.inside) split.order[v] = next_id++;
+    for (auto v : core.inside) split.place[v] = next_id++;
     Region with_loops = prepared;
     for (const auto& loop : core.loops) {
       with_loops.begin_ring(true,
@@ -192,7 +194,7 @@ CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior
     if (odd.empty()) {
       split.quads = std::move(core.quads);
       for (auto& q : split.quads)
-        for (auto& v : q) v = static_cast<std::int32_t>(split.order[v]);
+        for (auto& v : q) v = static_cast<std::int32_t>(split.place[v]);
       return split;
     }
     // Pair the odd components, each with the nearest other (lattice distance between
@@ -295,18 +297,10 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   std::vector<Point> points = std::move(interior);
   std::vector<Point> added;  // every round's refinement points, in order
   bool points_released = false;
-  // Where the size field is graded, making the points again costs a refinement of its
-  // own (several seconds on the Gulf at 2 km): they are kept instead, in their first order.
-  std::vector<Point> kept;
   auto restore_points = [&] {
     if (!points_released) return;
-    if (!size.uniform()) {
-      points = std::move(kept);
-      kept = {};
-    } else {
-      points = make_interior(&lattice);
-      points.insert(points.end(), added.begin(), added.end());
-    }
+    points = make_interior(nullptr);  // the same points in the same order as the first time
+    points.insert(points.end(), added.begin(), added.end());
     points_released = false;
   };
   std::vector<std::array<std::int64_t, 4>> quads;
@@ -319,30 +313,22 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   for (int attempt = 0;; ++attempt) {
     clock = Stopwatch();
     ctx.progress("meshing: triangulation", 0.2);
-    // The points are moved in (not held twice beside the CDT) and read back after the
-    // closure, which leaves them in place at the front of mixed.xy.
     // The lattice's core (step 3b), in every round: its cells are quads without the
     // triangulation, which gets only the band around it (see settle_core); the points of
-    // earlier rounds' refinement are not lattice points, so no core cell holds one. The
-    // points are reordered for it (loops, band, inside) and made again after the round.
+    // earlier rounds' refinement are not lattice points, so no core cell holds one.
     restore_points();
     CoreSplit core;
     if (use_core) {
       lattice.index.resize(points.size(), detail::kNotLattice);
       core = settle_core(prepared, points, lattice, index, size, ctx);
-      if (!core.quads.empty()) {
-        if (!size.uniform()) kept = points;
-        std::vector<Point> reordered(points.size());
-        for (std::size_t v = 0; v < points.size(); ++v) reordered[core.order[v]] = points[v];
-        points.swap(reordered);
-        core.order = {};
-      }
       // The core's search arrays, before the pairing's.
       detail::trim_heap(static_cast<std::int64_t>(points.size()), options.trim_heap_points);
     }
     const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
     const auto n_points = points.size();
     const bool with_core = !core.quads.empty();
+    // Without the core the points are moved in (not held twice beside the CDT) and read
+    // back after the closure, which leaves them in place at the front of mixed.xy.
     auto triangulation =
         with_core ? std::move(core.band) : detail::triangulate(prepared, std::move(points));
     stats.triangles = static_cast<std::int64_t>(triangulation.tri.size());
@@ -372,7 +358,10 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       // inside points go after everything the closure added.
       const auto n_b = prepared.n_points();
       const auto base = static_cast<std::int64_t>(mixed.xy.size());
-      mixed.xy.insert(mixed.xy.end(), points.begin() + n_loop + n_band, points.end());
+      mixed.xy.resize(base + static_cast<std::int64_t>(points.size()) - n_loop - n_band);
+      for (std::size_t v = 0; v < points.size(); ++v)
+        if (core.place[v] >= n_loop + n_band)
+          mixed.xy[base + core.place[v] - n_loop - n_band] = points[v];
       quads.reserve(quads.size() + core.quads.size());  // one allocation, not a doubling
       for (const auto& c : core.quads) {
         std::array<std::int64_t, 4> q{};
@@ -381,12 +370,12 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         quads.push_back(q);
       }
     }
-    // The points are made again for a later round (in their first order, which the
-    // lattice indices follow): not held while the mesh is smoothed.
+    // A later round (refinement, soft rounds) makes the points again rather than hold
+    // them while the mesh is smoothed; where the size field is graded that would cost a
+    // refinement of its own (seconds on the Gulf at 2 km), and they are kept.
     core = {};
-    if (with_core) {
+    if (with_core && size.uniform()) {
       std::vector<Point>().swap(points);
-      if (size.uniform()) lattice.index = {};  // made again with the points
       points_released = true;
     }
     if (closed_all) {

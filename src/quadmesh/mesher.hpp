@@ -47,6 +47,9 @@ struct MeshOptions {
   std::int64_t trim_heap_points = std::int64_t{1} << 16;
 };
 
+/// MeshOptions::trim_heap_points for the pipeline's parts.
+inline constexpr std::int64_t kPartTrimHeapPoints = std::int64_t{1} << 20;
+
 /// Figures of one meshing run, for the report.
 struct MeshStats {
   double size = 0.0;                     ///< h used

@@ -189,6 +189,19 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
                                          const BoundaryIndex& index, const SizeField& size,
                                          LatticeOut* lattice = nullptr);
 
+/// The lattice points of `lattice` by index, sorted (a binary search, 16 bytes a point).
+class LatticePoints {
+ public:
+  explicit LatticePoints(const LatticeOut& lattice);
+  /// The interior index of lattice point (i, j), or -1.
+  std::int64_t operator()(std::int64_t i, std::int64_t j) const;
+  /// (cell key of (i, j), interior index) of every lattice point, by key.
+  const std::vector<std::pair<std::int64_t, std::int64_t>>& all() const { return at_; }
+
+ private:
+  std::vector<std::pair<std::int64_t, std::int64_t>> at_;
+};
+
 /// No point but lattice points within this many h of a core cell's centre: 0.71 would
 /// keep every other point out of the cell; 2.75 leaves two lattice cells between the
 /// front's rows and the core, so that the fronts from the region boundary and from the
@@ -206,8 +219,9 @@ inline constexpr double kCoreGradedMargin = 3.0;
 /// it), no other interior point within kCoreClearance h, and (graded size field) no size
 /// below h within kCoreGradedMargin h. Returns the sorted cell keys (lattice_cell_key).
 std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
-                                             const LatticeOut& lattice, const BoundaryIndex& index,
-                                             const SizeField& size);
+                                             const LatticeOut& lattice,
+                                             const LatticePoints& point_at,
+                                             const BoundaryIndex& index, const SizeField& size);
 inline std::int64_t lattice_cell_key(std::int64_t i, std::int64_t j) {
   return (i << 32) | static_cast<std::uint32_t>(static_cast<std::int32_t>(j));
 }
@@ -229,7 +243,7 @@ struct LatticeCore {
   std::vector<std::array<std::int32_t, 4>> quads;
 };
 LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Point>& interior,
-                         const LatticeOut& lattice);
+                         const LatticePoints& point_at);
 
 /// Graded points where the size field is below h: Delaunay refinement of the constrained
 /// triangulation of the boundary and `points` (circumcentres, else centroids, of triangles

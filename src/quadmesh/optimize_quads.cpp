@@ -15,8 +15,8 @@ std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps) {
   const auto nv = mesh.n_vertices();
   const auto nq = mesh.n_quads();
   const detail::VertexQuads around = detail::vertex_quads(mesh);
-  const auto &start = around.start;
-  const auto &inc = around.quad;
+  const auto& start = around.start;
+  const auto& inc = around.quad;
   std::vector<std::uint8_t> fixed(nv, 0);
   for (const auto& e : mesh.boundary_edges) fixed[e[0]] = fixed[e[1]] = 1;
   auto quad_sj = [&](std::int64_t q) { return detail::quad_sj(mesh, q); };

@@ -11,8 +11,8 @@ namespace paraquad {
 std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
   const auto nv = mesh.n_vertices();
   const detail::VertexQuads around = detail::vertex_quads(mesh);
-  const auto &start = around.start;
-  const auto &inc = around.quad;
+  const auto& start = around.start;
+  const auto& inc = around.quad;
   // Fixed vertices: those on the boundary.
   std::vector<std::uint8_t> fixed(nv, 0);
   if (!mesh.boundary_edges.empty()) {
