@@ -150,18 +150,20 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
   for (const auto& f : fine) fine_[fill[cell_of(f.first)]++] = f;
 }
 
-double SizeField::operator()(Point p) const {
-  if (fine_.empty()) return h_;
+double SizeField::operator()(Point p) const { return capped(p, h_); }
+
+double SizeField::capped(Point p, double cap) const {
+  if (fine_.empty()) return cap;
   // Rings of cells around p's (clamped) cell; a vertex in ring k is at least (k - 1) cells
   // away, so the search stops when that alone cannot beat the best size found.
   const double fx = (p.x - box_.xmin) / cell_, fy = (p.y - box_.ymin) / cell_;
   // Distance from p to the grid's box, in cells: no vertex is nearer.
   const double outside = std::hypot(std::max({-fx, fx - static_cast<double>(nx_), 0.0}),
                                     std::max({-fy, fy - static_cast<double>(ny_), 0.0}));
-  if (l_min_ + growth_ * outside * cell_ >= h_) return h_;
+  if (l_min_ + growth_ * outside * cell_ >= cap) return cap;
   const auto cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fx)), 0, nx_ - 1);
   const auto cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fy)), 0, ny_ - 1);
-  double best = h_;
+  double best = cap;
   for (std::int64_t k = 0;; ++k) {
     if (l_min_ + growth_ * cell_ * std::max(static_cast<double>(k) - 1.0, outside) >= best) break;
     if (cx - k < 0 && cy - k < 0 && cx + k >= nx_ && cy + k >= ny_) break;

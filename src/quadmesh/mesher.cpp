@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -159,12 +160,17 @@ constexpr std::size_t kMaxOddComponents = 64;
 
 CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior,
                       const detail::LatticeOut& lattice, const detail::BoundaryIndex& index,
-                      const detail::SizeField& size, const Context& ctx) {
-  const detail::LatticePoints point_at(lattice);
-  auto cells = detail::lattice_core_cells(interior, lattice, point_at, index, size);
+                      const detail::SizeField& size, std::int64_t trim_heap_from,
+                      const Context& ctx) {
+  // The lattice points' index is not held beside the band's triangulation (6 MB of the
+  // Gulf of Mexico's peak at 2 km): made again for a corridor attempt, which is rare.
+  std::optional<detail::LatticePoints> point_at(std::in_place, lattice);
+  auto cells = detail::lattice_core_cells(interior, lattice, *point_at, index, size);
   const auto np = static_cast<std::int64_t>(interior.size());
   for (int attempt = 0; attempt < 4 && !cells.empty(); ++attempt) {
-    auto core = detail::lattice_core(cells, interior, point_at);
+    if (!point_at) point_at.emplace(lattice);
+    auto core = detail::lattice_core(cells, interior, *point_at);
+    point_at.reset();
     if (core.quads.empty()) break;
     CoreSplit split;
     split.place.assign(np, -1);
@@ -182,13 +188,22 @@ CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior
     split.n_band = next_id - split.n_loop;
     for (auto v : core.inside) split.place[v] = next_id++;
     Region with_loops = prepared;
+    std::size_t n_with_loops = with_loops.points.size();
+    for (const auto& loop : core.loops) n_with_loops += loop.size();
+    with_loops.points.reserve(n_with_loops);  // not a doubling
+    with_loops.segment_tag.reserve(n_with_loops);
+    with_loops.vertex_source.reserve(n_with_loops);
     for (const auto& loop : core.loops) {
       with_loops.begin_ring(true,
                             RingSource{-1, 0, static_cast<std::int32_t>(with_loops.n_rings())});
       for (auto v : loop) with_loops.add_point(interior[v], 0);
       with_loops.end_ring();
     }
-    split.band = detail::triangulate(with_loops, std::move(band_points));
+    // Only the core's quads are needed beside the band's triangulation.
+    detail::release(inside);
+    detail::release(core.inside);
+    detail::release(core.loops);
+    split.band = detail::triangulate(with_loops, std::move(band_points), trim_heap_from);
     const auto n_b = prepared.n_points();
     const auto odd = odd_components(split.band, n_b, split.n_loop);
     if (odd.empty()) {
@@ -235,19 +250,25 @@ CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior
   return {};
 }
 
-}  // namespace
-
-QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
-                              const Context& ctx, MeshStats& stats) {
+QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& options,
+                                    const Context& ctx, MeshStats& stats) {
   const double h = stats.size > 0
                        ? stats.size
                        : (options.size > 0 ? options.size : mean_segment_length(prepared));
   stats.size = h;
   stats.n_boundary_segments = prepared.n_points();
-  const detail::BoundaryIndex index(prepared);
+  // The boundary's R-tree and the size field are made again for each round rather than
+  // held while its mesh is cleaned up and smoothed (11 MB of the Gulf of Mexico's 2 km
+  // peak; they take milliseconds to build).
+  std::optional<detail::BoundaryIndex> index(std::in_place, prepared);
   Stopwatch clock;
   ctx.progress("meshing: points", 0.0);
-  const detail::SizeField size(prepared, h);
+  std::optional<detail::SizeField> size(std::in_place, prepared, h);
+  const bool size_uniform = size->uniform();
+  auto ensure_index_and_size = [&] {
+    if (!index) index.emplace(prepared);
+    if (!size) size.emplace(prepared, h);
+  };
   // The smallest SJ accepted: 1e-3, or less where the boundary itself has a sharper corner
   // (a quad at a 0.05° tip cannot do better than sin 0.05°).
   double sj_floor = 1e-3;
@@ -271,9 +292,9 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   // so a later round can make them again instead of holding them beside the mesh.
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
     if (options.force_fallback) return std::vector<Point>{};
-    auto pts =
-        detail::place_interior_points(prepared, h, options.boundary_rows, index, size, lattice_out);
-    const auto graded = detail::refine_points(prepared, pts, size, index);
+    auto pts = detail::place_interior_points(prepared, h, options.boundary_rows, *index, *size,
+                                             lattice_out);
+    const auto graded = detail::refine_points(prepared, pts, *size, *index);
     pts.insert(pts.end(), graded.begin(), graded.end());
     return pts;
   };
@@ -292,12 +313,15 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   // Triangulate, pair, close; where the closure or the final check fails, refine the
   // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
   // quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and up
-  // to kSoftRounds rounds refine around those quads; the best valid mesh (by its minimum
-  // SJ) is the result, so the soft rounds can never make a region fail.
+  // to kSoftRounds rounds refine around those quads (kSoftRoundsNearMiss when the best is
+  // within 10 % of the target: a Gulf of Mexico part at k = 64 went 0.193, 0.189, 0.190,
+  // 0.209, where a worst quad far below it seldom moves); the best valid mesh (by its
+  // minimum SJ) is the result, so the soft rounds can never make a region fail.
   std::vector<Point> points = std::move(interior);
   std::vector<Point> added;  // every round's refinement points, in order
   bool points_released = false;
-  auto restore_points = [&] {
+  auto restore_points = [&] {  // and the R-tree and size field (every round starts here)
+    ensure_index_and_size();
     if (!points_released) return;
     points = make_interior(nullptr);  // the same points in the same order as the first time
     points.insert(points.end(), added.begin(), added.end());
@@ -308,7 +332,23 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   QuadMesh mesh, best;
   double best_min = -INFINITY;
   bool have_best = false;
-  constexpr int kMaxRefinements = 8, kSoftRounds = 2;
+  // A large best mesh is held only when no round follows it. Before a soft round it is
+  // dropped and, should no later round beat it, made again from its points (the first
+  // best_n_points of them: a round is a function of its points), in a replay round: held
+  // beside the next round's triangulation it was the Gulf of Mexico's peak (36 MB of 144).
+  // A small one (below kHoldBestVertices) is held, which costs less than a round.
+  constexpr std::int64_t kHoldBestVertices = std::int64_t{1} << 18;
+  bool best_held = false, replaying = false;
+  std::size_t best_n_points = 0;
+  std::int64_t best_fallback_fronts = 0;
+  constexpr int kMaxRefinements = 8, kSoftRounds = 2, kSoftRoundsNearMiss = 4;
+  auto start_replay = [&] {
+    replaying = true;
+    restore_points();
+    points.resize(best_n_points);
+    added.resize(best_n_points - static_cast<std::size_t>(stats.interior_points));
+    ++stats.refinements;  // the replay is a round of its own
+  };
   int soft_rounds = 0;
   for (int attempt = 0;; ++attempt) {
     clock = Stopwatch();
@@ -320,7 +360,7 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     CoreSplit core;
     if (use_core) {
       lattice.index.resize(points.size(), detail::kNotLattice);
-      core = settle_core(prepared, points, lattice, index, size, ctx);
+      core = settle_core(prepared, points, lattice, *index, *size, options.trim_heap_points, ctx);
       // The core's search arrays, before the pairing's.
       detail::trim_heap(static_cast<std::int64_t>(points.size()), options.trim_heap_points);
     }
@@ -330,7 +370,8 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     // Without the core the points are moved in (not held twice beside the CDT) and read
     // back after the closure, which leaves them in place at the front of mixed.xy.
     auto triangulation =
-        with_core ? std::move(core.band) : detail::triangulate(prepared, std::move(points));
+        with_core ? std::move(core.band)
+                  : detail::triangulate(prepared, std::move(points), options.trim_heap_points);
     stats.triangles = static_cast<std::int64_t>(triangulation.tri.size());
     stats.t_triangulate += clock.seconds();
     clock = Stopwatch();
@@ -347,6 +388,12 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     std::int64_t closed = 0;
     const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble);
     stats.t_close += clock.seconds();
+    // The cells and their links are not needed once the closure is done (the quads are
+    // made, or it failed): freed before the core's quads and the mesh are added beside
+    // them (they were the Gulf of Mexico's peak at 2 km); the points stay.
+    detail::release(mixed.cells);
+    detail::release(mixed.link);
+    detail::trim_heap(static_cast<std::int64_t>(n_points), options.trim_heap_points);
     if (!with_core) {
       const auto first_point = mixed.xy.begin() + prepared.n_points();
       points.assign(first_point, first_point + static_cast<std::ptrdiff_t>(n_points));
@@ -374,13 +421,15 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
     // them while the mesh is smoothed; where the size field is graded that would cost a
     // refinement of its own (seconds on the Gulf at 2 km), and they are kept.
     core = {};
-    if (with_core && size.uniform()) {
+    if (with_core && size_uniform) {
       std::vector<Point>().swap(points);
       points_released = true;
     }
     if (closed_all) {
       mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
-      mixed = {};  // the cells and their links: not needed once the quads are made
+      mixed = {};
+      index.reset();
+      size.reset();
       detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);
       ctx.progress("meshing: smoothing", 0.8);
       clock = Stopwatch();
@@ -412,7 +461,9 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
       stats.t_smooth += clock.seconds();
       why = "a quad below the SJ floor";
       if (trouble.empty()) {
-        if (soft_rounds < kSoftRounds && !options.force_fallback)
+        const bool near_miss = std::max(best_min, sj_min) >= 0.9 * kSoftSj;
+        if (soft_rounds < (near_miss ? kSoftRoundsNearMiss : kSoftRounds) &&
+            !options.force_fallback && !replaying)
           for (std::size_t q = 0; q < sj.size(); ++q) {
             if (!(sj[q] < kSoftSj)) continue;
             bool forced = false;
@@ -425,13 +476,25 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
             for (auto i : mesh.quads[q]) c = c + 0.25 * mesh.coords[i];
             trouble.push_back(c);
           }
-        if (!have_best || sj_min > best_min) {
-          best = std::move(mesh);
+        if (replaying && sj_min != best_min)  // a round is a function of its points: a bug
+          ctx.log(fmt::format("mesher: {}: the best round made again has SJ min {} (was {})",
+                              prepared.source, sj_min, best_min));
+        if (replaying || !have_best || sj_min > best_min) {
           best_min = sj_min;
           have_best = true;
-          stats.fallback_fronts = closed;
+          best_held = (trouble.empty() || mesh.n_vertices() < kHoldBestVertices) &&
+                      (replaying || !options.replay_best_round);
+          // (points may be released by now: counted from what makes them again)
+          best_n_points = static_cast<std::size_t>(stats.interior_points) + added.size();
+          best_fallback_fronts = closed;
+          best = best_held ? std::move(mesh) : QuadMesh{};
+          mesh = QuadMesh{};
         }
-        if (trouble.empty()) break;
+        if (trouble.empty()) {
+          if (best_held) break;
+          start_replay();
+          continue;
+        }
         ++soft_rounds;
         why = fmt::format("quads below the soft target (a valid mesh, SJ min {:.4f}{})", sj_min,
                           sj_min >= best_min ? ", the best so far" : "");
@@ -440,17 +503,39 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
         spots = trouble;
         // The triangulation went into the pairing (it is not kept through the closure and
         // the smoothing, where it would add to the peak): made again, from the same points
-        // (the same triangles), only in this rare round. The failed mesh goes first.
+        // (the same triangles), only in this rare round. The failed mesh goes first. With
+        // the core, only its band (the same core and band as this round's): a triangulation
+        // of every point was the peak of the Gulf of Mexico at 2 km, three rounds of five.
         mesh = QuadMesh{};
+        mixed = {};  // the failed closure's points and quads, not held beside it
+        detail::release(quads);
         const Stopwatch again;
         restore_points();
-        const auto triangulation_again = detail::triangulate(prepared, points);
+        std::vector<Point> near;
+        if (with_core) {
+          lattice.index.resize(points.size(), detail::kNotLattice);
+          const auto band = std::move(
+              settle_core(prepared, points, lattice, *index, *size, options.trim_heap_points, ctx)
+                  .band);
+          near = triangles_near(band, trouble, *size);
+        }
+        // No band triangle near the spots (a quad of the core itself): every point's.
+        if (near.empty())
+          near = triangles_near(detail::triangulate(prepared, points, options.trim_heap_points),
+                                trouble, *size);
         stats.t_triangulate += again.seconds();
-        trouble = triangles_near(triangulation_again, trouble, size);
+        trouble = std::move(near);
       }
     }
+    if (replaying)
+      throw InternalError(fmt::format("mesher: {}: the best round, made again, came out different",
+                                      prepared.source));
     if (attempt == kMaxRefinements + soft_rounds) {
-      if (have_best) break;
+      if (have_best) {
+        if (best_held) break;
+        start_replay();
+        continue;
+      }
       throw InternalError(fmt::format("mesher: {} could not be closed after {} refinements",
                                       prepared.source, kMaxRefinements));
     }
@@ -471,10 +556,19 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
   }
   mesh = std::move(best);
   best = QuadMesh{};
-  detail::trim_heap(
-      mesh.n_vertices(),
-      options.trim_heap_points);  // the steps' freed pages, before the caller's checks
+  stats.fallback_fronts = best_fallback_fronts;
   stats.t_check = clock.seconds();
+  return mesh;
+}
+
+}  // namespace
+
+QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
+                              const Context& ctx, MeshStats& stats) {
+  auto mesh = mesh_prepared_region_steps(prepared, options, ctx, stats);
+  // The steps' freed pages (their points, R-tree and size field included, freed on their
+  // return), before the caller's checks.
+  detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);
   ctx.progress("meshing", 1.0);
   return mesh;
 }

@@ -39,6 +39,9 @@ struct MeshOptions {
   bool force_fallback = false;    ///< tests: skip the front and close everything by templates
   /// Tests and benchmarks: triangulate the lattice's core too (step 3b off), as before it.
   bool full_triangulation = false;
+  /// Tests: drop the final mesh and make it again from its round's points (the replay that
+  /// follows a soft round which did not beat the best mesh), to show the replay is exact.
+  bool replay_best_round = false;
   /// Between steps, freed heap pages go back to the system for meshes of at least this
   /// many points, so that the peak memory is the largest step's, not that of a step plus
   /// what the ones before it freed (builtin:pipe:4000: 240 → 169 B per quad). Every

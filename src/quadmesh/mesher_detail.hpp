@@ -153,6 +153,9 @@ class SizeField {
  public:
   SizeField(const Region& boundary, double h);
   double operator()(Point p) const;
+  /// min(cap, min_v (l_v + g |p - v|)): the size field's formula capped at `cap` instead of
+  /// h (with cap > h, below cap exactly within (cap - h) / g of where the field is below h).
+  double capped(Point p, double cap) const;
   bool uniform() const { return fine_.empty(); }
   double h() const { return h_; }
 
@@ -264,8 +267,10 @@ struct Triangulation {
 /// Step 3: constrained Delaunay triangulation (CGAL) of the boundary and the interior
 /// points, keeping the triangles inside the domain (odd nesting depth).
 /// `interior` is taken by value: the caller may move it in, so that the points are not held
-/// twice while the CDT, the mesher's largest structure, is alive.
-Triangulation triangulate(const Region& boundary, std::vector<Point> interior);
+/// twice while the CDT, the mesher's largest structure, is alive. Freed heap pages go back
+/// to the system between its steps for `trim_heap_from` points or more (see trim_heap).
+Triangulation triangulate(const Region& boundary, std::vector<Point> interior,
+                          std::int64_t trim_heap_from = kTrimPoints);
 
 /// The neighbour of a cell across one of its edges.
 /// 8 bytes (bit-fields), not 16: four per cell, the links are the mixed mesh's largest array.

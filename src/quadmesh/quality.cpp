@@ -11,6 +11,8 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "quadmesh/mesher_detail.hpp"
+
 namespace paraquad {
 
 namespace {
@@ -258,6 +260,9 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
     classify_edges.template operator()<PackedHalfEdge>();
   else
     classify_edges.template operator()<HalfEdge>();
+  // The half-edges (32 bytes a quad) go back to the system: the boundary checks below did
+  // not reuse their pages (the Gulf of Mexico at 2 km: +18 MB at the process's peak).
+  detail::trim_heap(out.n_vertices, std::int64_t{1} << 16);
   if (degenerate) problem(fmt::format("{} quad edges join a vertex to itself", degenerate));
   if (over_shared) problem(fmt::format("{} edges are shared by more than two quads", over_shared));
   if (bad_orientation)

@@ -228,7 +228,8 @@ void insert_points(Cdt& cdt, const std::vector<Point>& xy) {
 
 }  // namespace
 
-Triangulation triangulate(const Region& boundary, std::vector<Point> interior) {
+Triangulation triangulate(const Region& boundary, std::vector<Point> interior,
+                          std::int64_t trim_heap_from) {
   Triangulation out;
   const auto n = static_cast<std::int64_t>(boundary.points.size() + interior.size());
   // Spare capacity for the closure's split points (xy moves on into the mixed and the quad
@@ -259,21 +260,21 @@ Triangulation triangulate(const Region& boundary, std::vector<Point> interior) {
         if (!cdt->is_edge(handle[i], handle[boundary.next_in_ring(r, i)]))
           throw InternalError(fmt::format("triangulation: boundary segment {} was split", i));
   }
-  trim_heap(n);  // the sorted indices and the handles, freed beside the CDT
+  trim_heap(n, trim_heap_from);  // the sorted indices and the handles, freed beside the CDT
   mark_nesting(*cdt);
   // A CDT of n vertices has fewer than 2n triangles.
   if (2 * n < static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max())) {
     auto bucketed = extract_bucketed(*cdt, n);
     cdt.reset();
-    trim_heap(n);
+    trim_heap(n, trim_heap_from);
     take_bucketed(std::move(bucketed), out);
   } else {
     out.tri = extract_sorted(*cdt);
     cdt.reset();
-    trim_heap(n);
+    trim_heap(n, trim_heap_from);
   }
   find_neighbours(out, boundary);
-  trim_heap(n);  // the neighbour search's arrays, before the pairing's
+  trim_heap(n, trim_heap_from);  // the neighbour search's arrays, before the pairing's
   return out;
 }
 
@@ -282,20 +283,23 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
   std::vector<Point> added;
   if (size.uniform()) return added;
   const double h = size.h();
+  // Only the graded zone (size below h) and a margin of 2h around it are triangulated: a
+  // candidate lies where the size is below h and is checked against points within 0.45 of
+  // its size, and a Delaunay triangle whose circumcentre is in the zone has a circle of
+  // about h at most, so beyond the margin no point changes a candidate. Every boundary
+  // point and segment is kept, so the faces' nesting (inside or outside) is the full CDT's.
+  // (A full CDT of the Gulf of Mexico at 2 km was the mesher's memory peak.)
+  std::vector<Point> near;
+  near.reserve(boundary.points.size() + points.size());  // untouched capacity is not resident
+  near.insert(near.end(), boundary.points.begin(), boundary.points.end());
+  for (const Point& p : points)
+    if (size.capped(p, 2.0 * h) < 2.0 * h) near.push_back(p);
   Cdt cdt;
+  insert_points(cdt, near);
   {
-    std::vector<Kernel::Point_2> all;
-    all.reserve(boundary.points.size() + points.size());
-    for (const Point& p : boundary.points) all.emplace_back(p.x, p.y);
-    for (const Point& p : points) all.emplace_back(p.x, p.y);
-    std::vector<std::pair<Kernel::Point_2, std::int64_t>> input;
-    input.reserve(all.size());
-    for (std::size_t i = 0; i < all.size(); ++i)
-      input.emplace_back(all[i], static_cast<std::int64_t>(i));
-    cdt.insert(input.begin(), input.end());
-    std::vector<Cdt::Vertex_handle> handle(all.size());
+    std::vector<Cdt::Vertex_handle> handle(boundary.points.size());
     for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
-      handle[v->info()] = v;
+      if (v->info() < static_cast<std::int64_t>(handle.size())) handle[v->info()] = v;
     for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
       for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i)
         if (handle[i] != Cdt::Vertex_handle() &&
@@ -309,10 +313,9 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
   const Box bounds = region_bounds(boundary);
   // Every point, against which a candidate is checked: a circumcircle may reach across a
   // narrow feature of the boundary, where the Delaunay property says nothing.
-  PointGrid all_points(bounds, 0.25 * h,
-                       static_cast<std::int64_t>(boundary.points.size() + 2 * points.size()));
-  for (const Point& p : boundary.points) all_points.insert(p);
-  for (const Point& p : points) all_points.insert(p);
+  PointGrid all_points(bounds, 0.25 * h, static_cast<std::int64_t>(2 * near.size()));
+  for (const Point& p : near) all_points.insert(p);
+  release(near);
   constexpr int kMaxRounds = 200;
   std::vector<Point> round_points;
   std::vector<Cdt::Vertex_handle> deferred;
@@ -352,6 +355,9 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
       }
       if (!ok) continue;
       const double sx = size(x);
+      // Every point within 0.45 s of x must be in `near`: x no further into the margin than
+      // its inner half (then such a point is at most 1.725 h into it, of 2 h).
+      if (!(size.capped(x, 2.0 * h) < 1.5 * h)) continue;
       if (all_points.any_within(x, 0.45 * sx)) continue;
       if (taken.any_within(x, 0.5 * sx)) {
         for (int i = 0; i < 3; ++i) deferred.push_back(f->vertex(i));

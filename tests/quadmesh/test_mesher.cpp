@@ -1048,6 +1048,39 @@ TEST(MesherRegression, GulfSubregionsMeshAsGiven) {
   }
 }
 
+/// The best mesh is not held while a soft round runs: when no later round beats it, it is
+/// made again from its round's points (a replay). That is only right if a round is a
+/// function of its points: with replay_best_round the final mesh is always dropped and made
+/// again, and must come out the same, bit for bit, as the mesh that was held. On a graded
+/// Gulf subregion (refinement rounds, kept points) and on the key (uniform size, lattice
+/// core, points made again).
+TEST(MesherReplay, BestRoundMadeAgainIsTheSame) {
+  std::vector<std::pair<std::string, Region>> cases;
+  cases.emplace_back("gulf64_part3", testing::read_rings_file(std::string(PARAQUAD_TEST_DIR) +
+                                                              "/data/gulf64_part3.rings"));
+  cases.emplace_back("key:1000", make_builtin("builtin:key:1000"));
+  for (auto& [name, region] : cases) {
+    SCOPED_TRACE(name);
+    validate_region(region, Context{});
+    MeshOptions options;
+    if (name == "gulf64_part3") options.size = 2000;
+    MeshStats held_stats, replayed_stats;
+    const auto prepared = prepare_boundary(region, options, held_stats);
+    replayed_stats = held_stats;
+    const auto held = mesh_prepared_region(prepared, options, Context{}, held_stats);
+    options.replay_best_round = true;
+    const auto replayed = mesh_prepared_region(prepared, options, Context{}, replayed_stats);
+    EXPECT_EQ(replayed_stats.refinements, held_stats.refinements + 1);
+    ASSERT_EQ(held.coords.size(), replayed.coords.size());
+    for (std::size_t i = 0; i < held.coords.size(); ++i)
+      ASSERT_TRUE(same_bits(held.coords[i], replayed.coords[i])) << "vertex " << i;
+    EXPECT_EQ(held.quads, replayed.quads);
+    EXPECT_EQ(held.boundary_edges, replayed.boundary_edges);
+    EXPECT_EQ(held_stats.fallback_fronts, replayed_stats.fallback_fronts);
+    EXPECT_TRUE(assess_quality(replayed, &prepared).valid);
+  }
+}
+
 // pipe_bay_quad_stuck_at_single_vertex_optimum: a cvt-gp subregion of builtin:pipe:4000
 // (k = 256, part 50) whose mesh kept a quad of SJ 0.419 at a bay of the region boundary:
 // each of its free corners stood at its own optimum, so moving one vertex at a time
