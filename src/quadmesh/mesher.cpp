@@ -342,6 +342,11 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   std::size_t best_n_points = 0;
   std::int64_t best_fallback_fronts = 0;
   constexpr int kMaxRefinements = 8, kSoftRounds = 2, kSoftRoundsNearMiss = 4;
+  // Step 3b on the current points (the same core and band for the same points).
+  auto settle = [&] {
+    lattice.index.resize(points.size(), detail::kNotLattice);
+    return settle_core(prepared, points, lattice, *index, *size, options.trim_heap_points, ctx);
+  };
   auto start_replay = [&] {
     replaying = true;
     restore_points();
@@ -359,8 +364,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     restore_points();
     CoreSplit core;
     if (use_core) {
-      lattice.index.resize(points.size(), detail::kNotLattice);
-      core = settle_core(prepared, points, lattice, *index, *size, options.trim_heap_points, ctx);
+      core = settle();
       // The core's search arrays, before the pairing's.
       detail::trim_heap(static_cast<std::int64_t>(points.size()), options.trim_heap_points);
     }
@@ -512,13 +516,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
         const Stopwatch again;
         restore_points();
         std::vector<Point> near;
-        if (with_core) {
-          lattice.index.resize(points.size(), detail::kNotLattice);
-          const auto band = std::move(
-              settle_core(prepared, points, lattice, *index, *size, options.trim_heap_points, ctx)
-                  .band);
-          near = triangles_near(band, trouble, *size);
-        }
+        if (with_core) near = triangles_near(settle().band, trouble, *size);
         // No band triangle near the spots (a quad of the core itself): every point's.
         if (near.empty())
           near = triangles_near(detail::triangulate(prepared, points, options.trim_heap_points),

@@ -30,6 +30,10 @@
 
 namespace paraquad {
 
+/// Meshes of at least this many points give freed heap pages back to the system between
+/// the mesher's steps (MeshOptions::trim_heap_points) and in assess_quality.
+inline constexpr std::int64_t kMeshTrimHeapPoints = std::int64_t{1} << 16;
+
 struct MeshOptions {
   double size = 0.0;              ///< target edge length h; <= 0: the mean input segment length
   bool resample = false;          ///< resample every ring even when its segments fit [h/2, 2h]
@@ -47,7 +51,7 @@ struct MeshOptions {
   /// what the ones before it freed (builtin:pipe:4000: 240 → 169 B per quad). Every
   /// trimmed page is faulted in again by the next step: the pipeline, meshing many parts
   /// at once, sets 2^20 for them (trimming its parts took key:20000 -k 64 from 21 to 29 s).
-  std::int64_t trim_heap_points = std::int64_t{1} << 16;
+  std::int64_t trim_heap_points = kMeshTrimHeapPoints;
 };
 
 /// MeshOptions::trim_heap_points for the pipeline's parts.

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "quadmesh/mesher.hpp"
 #include "quadmesh/mesher_detail.hpp"
 
 namespace paraquad {
@@ -262,7 +263,7 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
     classify_edges.template operator()<HalfEdge>();
   // The half-edges (32 bytes a quad) go back to the system: the boundary checks below did
   // not reuse their pages (the Gulf of Mexico at 2 km: +18 MB at the process's peak).
-  detail::trim_heap(out.n_vertices, std::int64_t{1} << 16);
+  detail::trim_heap(out.n_vertices, kMeshTrimHeapPoints);
   if (degenerate) problem(fmt::format("{} quad edges join a vertex to itself", degenerate));
   if (over_shared) problem(fmt::format("{} edges are shared by more than two quads", over_shared));
   if (bad_orientation)
