@@ -13,6 +13,7 @@
 // few local Laplacian passes, no quad around it is below min(0.3, the smallest SJ there
 // before). Boundary vertices never change valence and never move.
 #include <algorithm>
+#include <boost/container/small_vector.hpp>
 #include <cassert>
 #include <optional>
 #include <span>
@@ -49,17 +50,27 @@ class Cleaner {
       : mesh_(mesh),
         base_(detail::vertex_quads(mesh)),
         slot_(mesh.coords.size(), -1),
-        dead_(mesh.quads.size(), 0) {}
+        dead_(mesh.quads.size(), 0),
+        evaluated_at_(mesh.coords.size(), -1),
+        changed_at_(mesh.coords.size(), 0),
+        seen_(mesh.coords.size(), 0) {}
 
-  std::int64_t run(int sweeps) {
+  std::int64_t run(int sweeps, bool search_all) {
     std::int64_t kept = 0;
     for (int sweep = 0; sweep < sweeps; ++sweep) {
       std::int64_t done = 0;
       std::vector<std::int64_t> irregular;
       for (std::int64_t v = 0; v < mesh_.n_vertices(); ++v)
         if (interior(v) && valence(v) != 0 && valence(v) != 4) irregular.push_back(v);
-      for (const auto s : irregular)
-        if (valence(s) != 0 && valence(s) != 4 && improve_around(s)) ++done;
+      for (const auto s : irregular) {
+        if (valence(s) == 0 || valence(s) == 4) continue;
+        // Nothing within its search's reach changed since s was last searched: the same
+        // search would find nothing again (the Gulf of Mexico at 2 km: 41 000 of the 42 000
+        // irregular vertices of sweeps 2-4, 2.7 of the clean-up's 4.4 s).
+        if (!search_all && evaluated_at_[s] >= 0 && changed_at_[s] <= evaluated_at_[s]) continue;
+        evaluated_at_[s] = commits_;
+        if (improve_around(s)) ++done;
+      }
       kept += done;
       if (done == 0) break;
     }
@@ -125,10 +136,33 @@ class Cleaner {
       point_log_.pop_back();
     }
   }
-  void commit() {
+  /// Keeps the trial that changed `verts` (and moved their neighbours): every vertex within
+  /// kDirtyRings edges of them is searched again in the next sweep.
+  void commit(const std::vector<std::int64_t>& verts) {
     quad_log_.clear();
     list_log_.clear();
     point_log_.clear();
+    ++commits_;
+    ++epoch_;
+    auto& frontier = frontier_;
+    auto& next = next_;
+    frontier.clear();
+    for (auto v : verts)
+      if (valence(v) != 0 && seen_[v] != epoch_) seen_[v] = epoch_, frontier.push_back(v);
+    for (int ring = 0; ring <= kDirtyRings && !frontier.empty(); ++ring) {
+      next.clear();
+      for (auto v : frontier) {
+        changed_at_[v] = commits_;
+        if (ring == kDirtyRings) continue;
+        for (auto q : quads_of(v)) {
+          const auto& quad = mesh_.quads[q];
+          const int i = corner(quad, v);
+          for (const auto u : {quad[(i + 1) % 4], quad[(i + 3) % 4]})
+            if (seen_[u] != epoch_) seen_[u] = epoch_, next.push_back(u);
+        }
+      }
+      frontier.swap(next);
+    }
   }
   void set_quad(std::int64_t q, const Quad& to, std::uint8_t dead) {
     quad_log_.push_back({q, mesh_.quads[q], dead_[q]});
@@ -168,9 +202,11 @@ class Cleaner {
   }
 
   // --- neighbourhoods -------------------------------------------------------------------
-  /// The edge neighbours of v, ascending.
-  std::vector<std::int64_t> neighbours(std::int64_t v) const {
-    std::vector<std::int64_t> n;
+  /// The edge neighbours of v, ascending (on the stack up to 2 kCap: this is the clean-up's
+  /// innermost call, and heap lists were a fifth of its time on the Gulf of Mexico).
+  using Neighbours = boost::container::small_vector<std::int64_t, 2 * kCap>;
+  Neighbours neighbours(std::int64_t v) const {
+    Neighbours n;
     for (auto q : quads_of(v)) {
       const auto& quad = mesh_.quads[q];
       const int i = corner(quad, v);
@@ -254,7 +290,11 @@ class Cleaner {
   /// their quads; in a fixed order.
   std::vector<Op> operations_near(std::int64_t s) const {
     std::vector<Op> ops;
-    auto ring = neighbours(s);
+    std::vector<std::int64_t> ring;
+    {
+      const auto n = neighbours(s);
+      ring.assign(n.begin(), n.end());
+    }
     ring.push_back(s);
     std::sort(ring.begin(), ring.end());
     std::vector<std::array<std::int64_t, 2>> edges;
@@ -400,7 +440,7 @@ class Cleaner {
       const double floor = floor_around(verts, around);
       const auto m = mark();
       apply(ops[i]);
-      if (relaxed_well(verts, floor)) return commit(), true;
+      if (relaxed_well(verts, floor)) return commit(verts), true;
       undo_to(m);
     }
     for (std::size_t i = 0; i < ops.size(); ++i) {
@@ -422,7 +462,7 @@ class Cleaner {
         const double floor = std::min(floor1, floor_around(verts, around2, around1));
         const auto m2 = mark();
         apply(op2);
-        if (relaxed_well(verts, floor)) return commit(), true;
+        if (relaxed_well(verts, floor)) return commit(verts), true;
         undo_to(m2);
       }
       undo_to(m);
@@ -433,29 +473,9 @@ class Cleaner {
   /// Drops collapsed quads and merged vertices, keeping the order of the rest (boundary
   /// vertices, which come first and never go, keep their ids).
   void compact() {
-    std::vector<std::int64_t> new_id(mesh_.coords.size(), -1);
-    std::int64_t n = 0;
-    for (std::int64_t v = 0; v < mesh_.n_vertices(); ++v)
-      if (valence(v) != 0 || !interior(v)) {
-        new_id[v] = n;
-        mesh_.coords[n] = mesh_.coords[v];
-        mesh_.vertex_tag[n] = mesh_.vertex_tag[v];
-        ++n;
-      }
-    mesh_.coords.resize(n);
-    mesh_.vertex_tag.resize(n);
-    std::int64_t m = 0;
-    for (std::int64_t q = 0; q < mesh_.n_quads(); ++q)
-      if (!dead_[q]) {
-        for (auto& v : mesh_.quads[q]) v = new_id[v];
-        mesh_.quads[m] = mesh_.quads[q];
-        mesh_.quad_part[m] = mesh_.quad_part[q];
-        ++m;
-      }
-    mesh_.quads.resize(m);
-    mesh_.quad_part.resize(m);
-    for (auto& e : mesh_.boundary_edges)
-      for (auto& v : e) v = new_id[v];
+    detail::compact_mesh(
+        mesh_, [&](std::int64_t v) { return valence(v) == 0 && interior(v); },
+        [&](std::int64_t q) { return dead_[q] != 0; });
   }
 
   QuadMesh& mesh_;
@@ -466,13 +486,25 @@ class Cleaner {
   std::vector<QuadEntry> quad_log_;
   std::vector<ListEntry> list_log_;
   std::vector<PointEntry> point_log_;
+  // Which searches a commit can change: a search around s reads the quads a few edges
+  // from s (two operations, each reading two rings around the vertices it changes), a
+  // commit writes one ring around the vertices it changes. 6 was the smallest radius that
+  // left the Gulf of Mexico (2 km), key:4000 and pipe:4000 byte for byte as without the
+  // skip (4 did not; CleanTopology.SkippedSearchesChangeNothing fails at 3, passes at 5).
+  static constexpr int kDirtyRings = 6;
+  std::vector<std::int32_t> evaluated_at_;  ///< per vertex: commits_ when last searched, or -1
+  std::vector<std::int32_t> changed_at_;    ///< per vertex: the last commit that came near it
+  std::vector<std::uint32_t> seen_;         ///< per vertex: the breadth-first search's epoch
+  std::int32_t commits_ = 0;
+  std::uint32_t epoch_ = 0;
+  std::vector<std::int64_t> frontier_, next_;  ///< the search's rings (kept: no allocation)
 };
 
 }  // namespace
 
-std::int64_t clean_topology(QuadMesh& mesh, int sweeps) {
+std::int64_t clean_topology(QuadMesh& mesh, int sweeps, bool search_all) {
   Cleaner cleaner(mesh);
-  return cleaner.run(sweeps);
+  return cleaner.run(sweeps, search_all);
 }
 
 }  // namespace paraquad

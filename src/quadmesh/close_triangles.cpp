@@ -20,7 +20,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <queue>
 
 #include "core/error.hpp"
 #include "quadmesh/mesher_detail.hpp"
@@ -116,7 +115,7 @@ class Labels {
 }  // namespace
 
 bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& quads,
-                     std::int64_t& closures, std::vector<Point>& trouble) {
+                     std::int64_t& closures, std::vector<Point>& trouble, bool merge_stuck_pairs) {
   auto& cells = mesh.cells;
   auto& link = mesh.link;
   const auto n = static_cast<std::int64_t>(cells.size());
@@ -171,7 +170,10 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   Labels labels(std::min<std::int64_t>(n * 4, 3 * kMaxPops + 8));
   auto came_from = [&](std::int64_t state) { return labels.find(state)->came_from; };
   using Entry = std::pair<double, std::int64_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  // A binary heap in a vector that keeps its capacity from search to search (a
+  // priority_queue reset by assignment gave its memory back every time).
+  std::vector<Entry> heap;
+  const auto later = std::greater<>();
   // Cheapest path from triangle `t` (not leaving through edge `skip`) to a cell that
   // `is_target(cell, state)` accepts; returns the target state or -1.
   // With `cycle`, the path may come back into t (through an edge other than `skip`): a
@@ -181,7 +183,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   // With `exit_only` >= 0 the path leaves t by that edge alone.
   auto shortest_path = [&](std::int64_t t, int skip, auto&& is_target, bool cycle = false,
                            bool quads_only = false, int exit_only = -1) -> std::int64_t {
-    heap = {};
+    heap.clear();
     labels.clear();
     auto relax = [&](std::int64_t s1, double c1, std::int64_t from) {
       bool fresh = false;
@@ -189,7 +191,8 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       if (!fresh && label.cost <= c1) return;
       label.cost = c1;
       label.came_from = from;
-      heap.push({c1, s1});
+      heap.push_back({c1, s1});
+      std::push_heap(heap.begin(), heap.end(), later);
     };
     for (int k = 0; k < 3; ++k) {
       const auto [d, dk] = link[t][k];
@@ -200,8 +203,9 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     // caller's next option, takes over) instead of sweeping the whole mesh each time.
     std::int64_t pops = 0;
     while (!heap.empty() && ++pops <= kMaxPops) {
-      const auto [c0, state] = heap.top();
-      heap.pop();
+      std::pop_heap(heap.begin(), heap.end(), later);
+      const auto [c0, state] = heap.back();
+      heap.pop_back();
       if (c0 > labels.find(state)->cost) continue;
       const auto c = state / 4;
       const int in = static_cast<int>(state % 4);
@@ -315,7 +319,10 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       const auto [d, dk] = link[t][k];
       if (d < 0 || size_of(cells[d]) != 3 || splits_of(d) != 1) continue;
       conflict = true;
-      if (sj_of(mesh, union_quad(mesh, t, k, d)) > 0) {
+      // The last round merges what is left (when asked): a quad that is not convex, for
+      // step 7 to re-mesh around.
+      if (sj_of(mesh, union_quad(mesh, t, k, d)) > 0 ||
+          (merge_stuck_pairs && round == kRounds - 1)) {
         split[t] = {0, 0, 0, 0};
         split[d] = {0, 0, 0, 0};
         merge(t, k, d);  // their other edges are not split: the quad has no split edge
@@ -356,6 +363,14 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
                                            : try_around(quads_only) || try_to_d(quads_only);
         if (done) break;
       }
+      if (!done && merge_stuck_pairs) {
+        // No path (a channel one triangle wide whose only way round is a whole island's
+        // coast, beyond the search's bound): merged as it is, for step 7.
+        split[t] = {0, 0, 0, 0};
+        split[d] = {0, 0, 0, 0};
+        merge(t, k, d);
+        continue;
+      }
       if (!done) {
         trouble.push_back(centroid(mesh, t));
         trouble.push_back(centroid(mesh, d));
@@ -364,7 +379,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     }
     if (!ok) return false;
     if (!conflict) break;
-    if (round == kRounds - 1) {
+    if (round == kRounds - 1 && !merge_stuck_pairs) {
       // Still facing pairs: those are the trouble spots (not every one-split triangle).
       ok = false;
       for (std::int64_t t = 0; t < n; ++t) {

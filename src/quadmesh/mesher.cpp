@@ -288,6 +288,20 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     }
   }
   sj_floor = std::max(sj_floor, 1e-12);
+  // Quad q of the current mesh has a corner there (boundary vertices keep their ids).
+  QuadMesh mesh, best;
+  auto at_sharp_corner = [&](std::size_t q) {
+    for (auto i : mesh.quads[q])
+      if (i < static_cast<std::int64_t>(sharp.size()) && sharp[i]) return true;
+    return false;
+  };
+  MeshOptions mend_options = options;
+  mend_options.size = h;
+  // Step 7 from kMendFromPoints points (boundary and interior): below, a whole round costs
+  // less than the patches' own rounds (60 random star polygons of 1 000 to 2 000 quads took
+  // 11.3 s with patches, 3.2 s with whole rounds).
+  constexpr std::int64_t kMendFromPoints = std::int64_t{1} << 13;
+  bool mend_spots = false;  // set once the interior points are known
   // The interior points: a function of the prepared boundary, h and the size field only,
   // so a later round can make them again instead of holding them beside the mesh.
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
@@ -301,6 +315,8 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   detail::LatticeOut lattice;
   auto interior = make_interior(&lattice);
   stats.interior_points = static_cast<std::int64_t>(interior.size());
+  mend_spots =
+      options.mend_patches && prepared.n_points() + stats.interior_points >= kMendFromPoints;
   interior.shrink_to_fit();
   lattice.index.resize(interior.size(), detail::kNotLattice);
   lattice.index.shrink_to_fit();
@@ -329,7 +345,6 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   };
   std::vector<std::array<std::int64_t, 4>> quads;
   detail::MixedMesh mixed;
-  QuadMesh mesh, best;
   double best_min = -INFINITY;
   bool have_best = false;
   // A large best mesh is held only when no round follows it. Before a soft round it is
@@ -355,7 +370,11 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     ++stats.refinements;  // the replay is a round of its own
   };
   int soft_rounds = 0;
+  // Whether a round has mended its quads below the soft target (step 7), whether this one
+  // did, and whether the best round did (its replay must do the same).
+  bool soft_mend_tried = false, round_soft_mended = false, best_soft_mended = false;
   for (int attempt = 0;; ++attempt) {
+    round_soft_mended = false;
     clock = Stopwatch();
     ctx.progress("meshing: triangulation", 0.2);
     // The lattice's core (step 3b), in every round: its cells are quads without the
@@ -390,7 +409,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     clock = Stopwatch();
     std::vector<Point> trouble;
     std::int64_t closed = 0;
-    const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble);
+    const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble, mend_spots);
     stats.t_close += clock.seconds();
     // The cells and their links are not needed once the closure is done (the quads are
     // made, or it failed): freed before the core's quads and the mesh are added beside
@@ -446,6 +465,29 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
                         options.trim_heap_points);  // the clean-up's lists and journal
       stats.smoothing_moves = optimize_quads(mesh, 0.5, 4);
       auto sj = scaled_jacobians(mesh);
+      // Step 7: the quads below `below` (and not at a corner too sharp for it) meshed again
+      // in patches, two vertex rings around them, then four; what is left goes to a round.
+      auto mend = [&](auto&& is_bad, double below) {
+        if (!mend_spots) return;
+        for (const int rings : {2, 4}) {
+          std::vector<std::int64_t> seeds;
+          for (std::size_t q = 0; q < sj.size(); ++q)
+            if (is_bad(q)) seeds.push_back(static_cast<std::int64_t>(q));
+          if (seeds.empty()) return;
+          const auto figures =
+              detail::mend_quads(mesh, seeds, rings, prepared.source, mend_options);
+          ctx.log(fmt::format(
+              "mesher: {}: {} quads below SJ {}: {} of {} patches ({} rings) "
+              "meshed again",
+              prepared.source, seeds.size(), below, figures.replaced, figures.patches, rings));
+          stats.mended_patches += figures.replaced;
+          if (figures.replaced == 0) continue;
+          detail::release(sj);
+          detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);  // the patches' arrays
+          sj = scaled_jacobians(mesh);
+        }
+      };
+      mend([&](std::size_t q) { return !(sj[q] > sj_floor); }, sj_floor);
       for (std::size_t q = 0; q < sj.size(); ++q)
         if (!(sj[q] > sj_floor))
           for (auto v : mesh.quads[q]) trouble.push_back(mesh.coords[v]);
@@ -460,6 +502,14 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
         // one quad covers), local re-pairing and refinement can, before a soft round.
         stats.edge_rotations += detail::repair_quads(mesh, kSoftSj, 4);
         sj = scaled_jacobians(mesh);
+        // Once per region (and again in the replay of the round that did it): a patch that
+        // its own rounds could not lift will not lift in a later round's mesh either, and
+        // each try costs the patch's rounds (the random star polygons ran past ctest's 600 s).
+        const bool soft_mend = replaying ? best_soft_mended : !soft_mend_tried;
+        if (soft_mend) {
+          mend([&](std::size_t q) { return sj[q] < kSoftSj && !at_sharp_corner(q); }, kSoftSj);
+          soft_mend_tried = round_soft_mended = true;
+        }
         for (const double x : sj) sj_min = std::min(sj_min, x);
       }
       stats.t_smooth += clock.seconds();
@@ -469,11 +519,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
         if (soft_rounds < (near_miss ? kSoftRoundsNearMiss : kSoftRounds) &&
             !options.force_fallback && !replaying)
           for (std::size_t q = 0; q < sj.size(); ++q) {
-            if (!(sj[q] < kSoftSj)) continue;
-            bool forced = false;
-            for (auto i : mesh.quads[q])
-              forced = forced || (i < static_cast<std::int64_t>(sharp.size()) && sharp[i]);
-            if (forced) continue;
+            if (!(sj[q] < kSoftSj) || at_sharp_corner(q)) continue;
             // One point inside the quad: a boundary vertex that the quad alone covers (a
             // flat corner, a strip one quad wide) gets a second quad.
             Point c{};
@@ -491,6 +537,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
           // (points may be released by now: counted from what makes them again)
           best_n_points = static_cast<std::size_t>(stats.interior_points) + added.size();
           best_fallback_fronts = closed;
+          best_soft_mended = round_soft_mended;
           best = best_held ? std::move(mesh) : QuadMesh{};
           mesh = QuadMesh{};
         }
@@ -549,6 +596,18 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
                       : fmt::format(" (first ({:.2f}, {:.2f}))", spots[0].x, spots[0].y),
         points.size(), attempt + 1, trouble.size()));
     restore_points();
+    // A point already there would make the triangulation fail: after step 7 a quad's
+    // centroid (a soft round's point) can be a point of the round (a lattice point that a
+    // patch's quads surround).
+    {
+      std::vector<Point> there(points.begin(), points.end());
+      there.insert(there.end(), prepared.points.begin(), prepared.points.end());
+      const auto before = [](Point a, Point b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
+      std::sort(there.begin(), there.end(), before);
+      std::erase_if(trouble, [&](Point p) {
+        return std::binary_search(there.begin(), there.end(), p, before);
+      });
+    }
     points.insert(points.end(), trouble.begin(), trouble.end());
     added.insert(added.end(), trouble.begin(), trouble.end());
   }

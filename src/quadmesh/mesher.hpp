@@ -46,6 +46,11 @@ struct MeshOptions {
   /// Tests: drop the final mesh and make it again from its round's points (the replay that
   /// follows a soft round which did not beat the best mesh), to show the replay is exact.
   bool replay_best_round = false;
+  /// Quads left below the SJ floor or the soft target (SJ 0.2) by a whole-region round are
+  /// meshed again in patches around them (step 7) before any further round, in regions of
+  /// 2^13 points or more (below, a whole round costs less); off for the patches themselves
+  /// (their own rounds refine them) and in tests of the rounds.
+  bool mend_patches = true;
   /// Between steps, freed heap pages go back to the system for meshes of at least this
   /// many points, so that the peak memory is the largest step's, not that of a step plus
   /// what the ones before it freed (builtin:pipe:4000: 240 → 169 B per quad). Every
@@ -68,6 +73,7 @@ struct MeshStats {
   std::int64_t leftover_triangles = 0;  ///< closed by the parity templates
   std::int64_t fallback_fronts = 0;     ///< leftover pairs closed by split paths
   std::int64_t refinements = 0;         ///< rounds of local refinement the closure needed
+  std::int64_t mended_patches = 0;      ///< patches meshed again whose quads were kept (step 7)
   std::int64_t smoothing_moves = 0;
   std::int64_t edge_rotations = 0;  ///< topological clean-up
   /// Seconds per step: points, triangulation, pairing, closure, smoothing, final check.
@@ -104,9 +110,11 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps);
 /// before), so the mesh minimum never falls below min(0.3, what it was) (the optimisation
 /// that follows lifts such quads). Boundary vertices keep their quad counts and positions;
 /// merged interior vertices and collapsed quads are removed (the others keep their order,
-/// boundary vertices their ids). Up to `sweeps` sweeps; returns the changes kept.
-/// Deterministic.
-std::int64_t clean_topology(QuadMesh& mesh, int sweeps);
+/// boundary vertices their ids). Up to `sweeps` sweeps; returns the changes kept. A sweep
+/// searches again only around the vertices that a kept change came near since their last
+/// search (the same search would find nothing again); `search_all` searches around every
+/// irregular vertex in every sweep (tests: the result is the same). Deterministic.
+std::int64_t clean_topology(QuadMesh& mesh, int sweeps, bool search_all = false);
 
 /// Smoothing (step 6) of the free vertices (those on no boundary edge: mesh.boundary_edges,
 /// or the edges used by one quad when that list is empty): Gauss–Seidel passes in vertex

@@ -12,6 +12,7 @@
 #include <malloc.h>
 #endif
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -75,6 +76,39 @@ inline VertexQuads vertex_quads(const QuadMesh& mesh) {
   for (std::int64_t q = 0; q < mesh.n_quads(); ++q)
     for (auto v : mesh.quads[q]) vq.quad[fill[v]++] = static_cast<std::int32_t>(q);
   return vq;
+}
+
+/// Removes, in place, the vertices v with drop_vertex(v) (no kept quad may use them) and
+/// the quads q with drop_quad(q); the others keep their order (so boundary vertices, first
+/// and never dropped, keep their ids). Boundary edges follow. Returns each old vertex's new
+/// id (-1: dropped).
+template <class DropVertex, class DropQuad>
+std::vector<std::int64_t> compact_mesh(QuadMesh& mesh, DropVertex&& drop_vertex,
+                                       DropQuad&& drop_quad) {
+  std::vector<std::int64_t> new_id(mesh.coords.size(), -1);
+  std::int64_t n = 0;
+  for (std::int64_t v = 0; v < mesh.n_vertices(); ++v) {
+    if (drop_vertex(v)) continue;
+    new_id[v] = n;
+    mesh.coords[n] = mesh.coords[v];
+    mesh.vertex_tag[n] = mesh.vertex_tag[v];
+    ++n;
+  }
+  mesh.coords.resize(n);
+  mesh.vertex_tag.resize(n);
+  std::int64_t m = 0;
+  for (std::int64_t q = 0; q < mesh.n_quads(); ++q) {
+    if (drop_quad(q)) continue;
+    for (auto& v : mesh.quads[q]) v = new_id[v];
+    mesh.quads[m] = mesh.quads[q];
+    mesh.quad_part[m] = mesh.quad_part[q];
+    ++m;
+  }
+  mesh.quads.resize(m);
+  mesh.quad_part.resize(m);
+  for (auto& e : mesh.boundary_edges)
+    for (auto& v : e) v = new_id[v];
+  return new_id;
 }
 
 /// The scaled Jacobian of quad q of `mesh` at its current coordinates.
@@ -317,7 +351,29 @@ std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps);
 /// one-split triangles facing each other across a split edge whose union is not convex)
 /// returns false and appends to `trouble` points inside the cells at fault, where the caller
 /// refines the triangulation before trying again.
+/// With `merge_stuck_pairs`, a facing pair that no path resolves is merged into one quad
+/// even though it is not convex (SJ <= 0), and the closure goes on: step 7 (mend_quads)
+/// re-meshes the patch around it, at the patch's cost rather than a whole round's.
 bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& quads,
-                     std::int64_t& closures, std::vector<Point>& trouble);
+                     std::int64_t& closures, std::vector<Point>& trouble,
+                     bool merge_stuck_pairs = false);
+
+/// What one mend_quads call did.
+struct MendFigures {
+  std::int64_t patches = 0;   ///< patches meshed again
+  std::int64_t replaced = 0;  ///< of those, patches whose new quads replaced the old
+};
+
+/// Step 7: local re-meshing. The quads within `rings` vertex rings of the `seeds` (quad ids)
+/// form patches (grown where their boundary would touch itself; one per edge-connected
+/// component; none of more than half the mesh); each patch's boundary, mesh edges, is
+/// meshed again by mesh_prepared_region (with MeshOptions::mend_patches off and the same
+/// size, `options.size`), and its quads replace the patch's when their smallest SJ is
+/// larger than the patch's. Boundary edges and vertices outside the replaced patches keep
+/// their order (ids shift past removed inner vertices); the new vertices and quads follow.
+/// Patches that fail (an invalid ring, a mesher error) are left as they were. `source`
+/// names the region in the patches' messages. Deterministic.
+MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, int rings,
+                       const std::string& source, const MeshOptions& options);
 
 }  // namespace paraquad::detail

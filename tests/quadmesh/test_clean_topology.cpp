@@ -119,34 +119,48 @@ TEST(CleanTopology, SplitVertexIsCollapsed) {
   }
 }
 
+/// grid(n) with up to `tries` random defects (rotated edges, split vertices) more than
+/// `apart` cells apart (2: each is as made), and every interior vertex jittered.
+QuadMesh defected_grid(unsigned seed, int n, int tries, int apart = 2) {
+  QuadMesh m = grid(n);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> cell(3, n - 4);
+  std::set<std::pair<int, int>> used;
+  for (int k = 0; k < tries; ++k) {
+    const int i = cell(rng), j = cell(rng);
+    bool near = false;
+    for (auto [a, b] : used) near = near || (std::abs(a - i) <= apart && std::abs(b - j) <= apart);
+    if (near) continue;
+    // Every vertex the defect moves or reads still at its grid point (a defect next to
+    // another may have moved it).
+    bool in_place = true;
+    for (auto [di, dj] : {std::pair{0, 0}, {1, 0}, {0, 1}, {0, -1}, {-1, 0}})
+      in_place = in_place && std::any_of(m.coords.begin(), m.coords.end(),
+                                         [&](Point p) { return p.x == i + di && p.y == j + dj; });
+    if (!in_place) continue;
+    used.insert({i, j});
+    if (rng() % 2) {
+      // A rotated edge leaves u and v between collinear neighbours: each is moved away
+      // from the other, which makes all quads there convex again.
+      const bool across = rng() % 2;
+      const auto u = vertex_at(m, i, j), v = vertex_at(m, i + (across ? 1 : 0), j + !across);
+      rotate(m, u, v);
+      const Point d = 0.3 * (m.coords[v] - m.coords[u]);
+      m.coords[u] = m.coords[u] - d;
+      m.coords[v] = m.coords[v] + d;
+    } else {
+      split(m, vertex_at(m, i, j));
+    }
+  }
+  std::uniform_real_distribution<double> jitter(-0.08, 0.08);
+  for (std::int64_t v = 0; v < m.n_vertices(); ++v)
+    if (m.vertex_tag[v] == 0) m.coords[v] = m.coords[v] + Point{jitter(rng), jitter(rng)};
+  return m;
+}
+
 TEST(CleanTopology, BoundaryAndMinimumKeptUnderRandomDefects) {
   for (const unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
-    QuadMesh m = grid(24);
-    std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> cell(3, 20);
-    std::set<std::pair<int, int>> used;
-    for (int k = 0; k < 12; ++k) {
-      const int i = cell(rng), j = cell(rng);
-      bool near = false;  // defects two cells apart, so that each is as made
-      for (auto [a, b] : used) near = near || (std::abs(a - i) <= 2 && std::abs(b - j) <= 2);
-      if (near) continue;
-      used.insert({i, j});
-      if (rng() % 2) {
-        // A rotated edge leaves u and v between collinear neighbours: each is moved away
-        // from the other, which makes all quads there convex again.
-        const bool across = rng() % 2;
-        const auto u = vertex_at(m, i, j), v = vertex_at(m, i + (across ? 1 : 0), j + !across);
-        rotate(m, u, v);
-        const Point d = 0.3 * (m.coords[v] - m.coords[u]);
-        m.coords[u] = m.coords[u] - d;
-        m.coords[v] = m.coords[v] + d;
-      } else {
-        split(m, vertex_at(m, i, j));
-      }
-    }
-    std::uniform_real_distribution<double> jitter(-0.08, 0.08);
-    for (std::int64_t v = 0; v < m.n_vertices(); ++v)
-      if (m.vertex_tag[v] == 0) m.coords[v] = m.coords[v] + Point{jitter(rng), jitter(rng)};
+    QuadMesh m = defected_grid(seed, 24, 12);
     const auto before = measure(m);
     ASSERT_TRUE(before.valid) << "seed " << seed;
     const std::vector<Point> boundary(m.coords.begin(), m.coords.begin() + 96);
@@ -165,6 +179,23 @@ TEST(CleanTopology, BoundaryAndMinimumKeptUnderRandomDefects) {
       EXPECT_LT(e[0], 96);
       EXPECT_LT(e[1], 96);
     }
+  }
+}
+
+// A sweep searches again only near the changes kept since a vertex's last search: the same
+// result, bit for bit, as searching around every irregular vertex in every sweep. Dense
+// defects (a 60 x 60 grid, up to 1 500 tries, next to each other) so that later sweeps have
+// work: with a radius of 3 instead of 6 the results differ.
+TEST(CleanTopology, SkippedSearchesChangeNothing) {
+  for (const unsigned seed : {7u, 8u, 9u}) {
+    QuadMesh skipping = defected_grid(seed, 60, 1500, 1);
+    QuadMesh every = skipping;
+    ASSERT_TRUE(measure(skipping).valid) << "seed " << seed;
+    const auto kept = clean_topology(skipping, 4);
+    EXPECT_EQ(clean_topology(every, 4, true), kept) << "seed " << seed;
+    EXPECT_GT(kept, 20) << "seed " << seed;
+    EXPECT_EQ(skipping.quads, every.quads) << "seed " << seed;
+    EXPECT_EQ(skipping.coords, every.coords) << "seed " << seed;
   }
 }
 
