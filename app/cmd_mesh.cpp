@@ -101,6 +101,7 @@ int run_mesh(const Options& options, Session& session) {
     for (const auto& p : r.per_part) {
       stats.fallback_fronts += p.stats.fallback_fronts;
       stats.refinements += p.stats.refinements;
+      stats.mended_patches += p.stats.mended_patches;
       // Holes of the subregion: islands of the region (or other parts) inside the part.
       std::int64_t holes = 0;
       for (const auto h : r.subregions.part_region[p.part].ring_is_hole) holes += h;
@@ -206,6 +207,7 @@ int run_mesh(const Options& options, Session& session) {
                              {"smoothing_moves", stats.smoothing_moves},
                              {"edge_rotations", stats.edge_rotations},
                              {"refinements", stats.refinements},
+                             {"mended_patches", stats.mended_patches},
                              {"timing_s",
                               {{"points", stats.t_points},
                                {"triangulate", stats.t_triangulate},

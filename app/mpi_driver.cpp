@@ -61,6 +61,7 @@ DistributedMesh mesh_parts_distributed(const MpiWorld& world, PipelineResult& pl
       w.put(rep.n_quads);
       w.put(rep.stats.fallback_fronts);
       w.put(rep.stats.refinements);
+      w.put(rep.stats.mended_patches);
       w.put_array(std::vector<char>(rep.error.begin(), rep.error.end()));
     }
     mpi::send_bytes(w.bytes, 0);
@@ -74,6 +75,7 @@ DistributedMesh mesh_parts_distributed(const MpiWorld& world, PipelineResult& pl
         rep.n_quads = in.get<std::int64_t>();
         rep.stats.fallback_fronts = in.get<std::int64_t>();
         rep.stats.refinements = in.get<std::int64_t>();
+        rep.stats.mended_patches = in.get<std::int64_t>();
         const auto err = in.get_array<char>();
         rep.error.assign(err.begin(), err.end());
       }

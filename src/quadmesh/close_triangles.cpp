@@ -120,7 +120,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   auto& link = mesh.link;
   const auto n = static_cast<std::int64_t>(cells.size());
   constexpr double kStraight = 1.0, kTurn = 3.0, kThroughTriangle = 4.0;
-  constexpr std::int64_t kMaxPops = 1 << 15;
+  constexpr std::int64_t kMaxPops = 1 << 15, kMaxFacingPops = 1 << 10;
   constexpr double kMergeSj = 0.05;  // two triangles merge when their quad is at least this good
 
   std::vector<std::uint8_t> paired(n, 0), removed(n, 0);
@@ -181,8 +181,15 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
   // With `quads_only`, the path crosses no triangle (it may end in one): crossing a
   // triangle changes its split count by two, which can make a new facing pair.
   // With `exit_only` >= 0 the path leaves t by that edge alone.
+  // With the merge of stuck pairs (and step 7 after it), a facing pair's searches stop
+  // sooner: a pair in a channel one triangle wide has no path short of a whole island's
+  // coast, and 112 such pairs on the Gulf of Mexico at 2 km spent 4.8 million pops (1.5 s)
+  // on searches that found nothing.
+  const std::int64_t facing_pops = merge_stuck_pairs ? kMaxFacingPops : kMaxPops;
   auto shortest_path = [&](std::int64_t t, int skip, auto&& is_target, bool cycle = false,
-                           bool quads_only = false, int exit_only = -1) -> std::int64_t {
+                           bool quads_only = false, int exit_only = -1,
+                           std::int64_t max_pops = 0) -> std::int64_t {
+    if (max_pops <= 0) max_pops = kMaxPops;
     heap.clear();
     labels.clear();
     auto relax = [&](std::int64_t s1, double c1, std::int64_t from) {
@@ -202,7 +209,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
     // Bounded: a search that finds nothing nearby gives up (the T-join below, or the
     // caller's next option, takes over) instead of sweeping the whole mesh each time.
     std::int64_t pops = 0;
-    while (!heap.empty() && ++pops <= kMaxPops) {
+    while (!heap.empty() && ++pops <= max_pops) {
       std::pop_heap(heap.begin(), heap.end(), later);
       const auto [c0, state] = heap.back();
       heap.pop_back();
@@ -337,13 +344,13 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
         const int e1 = (e + 1) % 3, e2 = (e + 2) % 3;
         return shortest_path(
             c, e, [&](std::int64_t x, std::int64_t st) { return x == c && st % 4 == e2; }, true,
-            quads_only, e1);
+            quads_only, e1, facing_pops);
       };
       bool done = false;
       // Odd rounds from the third on try the three-split cycles first: conflicts that recreate
       // each other by cycles through their shared edges is broken that way.
       auto try_to_d = [&](bool quads_only) {
-        const auto to_d = shortest_path(t, k, is_d, false, quads_only);
+        const auto to_d = shortest_path(t, k, is_d, false, quads_only, -1, facing_pops);
         if (to_d < 0) return false;
         split[t][k] ^= 1;
         split[d][dk] ^= 1;
@@ -414,7 +421,7 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       if (tri >= 0 && other >= 0) {
         const Point apex = xy[cells[tri][(tri_edge + 2) % 3]];
         const Point e = xy[b] - xy[a];
-        const double len = norm(e);
+        const double len = length(e);
         const Point normal = (1.0 / len) * Point{-e.y, e.x};
         const double h_tri = std::abs(dot(apex - m, normal));
         double h_other = INFINITY;

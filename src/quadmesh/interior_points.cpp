@@ -120,8 +120,8 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
     const auto b = boundary.ring_start[r], e = boundary.ring_start[r + 1];
     for (auto i = b; i < e; ++i) {
       const Point p = boundary.points[i];
-      const double l = 0.5 * (distance(boundary.points[i == b ? e - 1 : i - 1], p) +
-                              distance(p, boundary.points[boundary.next_in_ring(r, i)]));
+      const double l = 0.5 * (length(boundary.points[i == b ? e - 1 : i - 1], p) +
+                              length(p, boundary.points[boundary.next_in_ring(r, i)]));
       if (l < 0.5 * h) fine.emplace_back(p, l);
     }
   }
@@ -175,7 +175,14 @@ double SizeField::capped(Point p, double cap) const {
         const auto c = iy * nx_ + ix;
         for (auto i = start_[c]; i < start_[c + 1]; ++i) {
           const auto& [v, l] = fine_[i];
-          best = std::min(best, l + growth_ * distance(p, v));
+          // Only a vertex nearer than (best − l) / growth can lower the best: the others
+          // are passed on their squared distance, without the root (with a margin far
+          // above rounding, so that the result is the same as computing every one).
+          const double reach = (best - l) / growth_;
+          if (!(reach > 0)) continue;
+          const Point e = v - p;
+          if (dot(e, e) > reach * reach * (1 + 1e-9)) continue;
+          best = std::min(best, l + growth_ * length(p, v));
         }
       }
     }
@@ -192,7 +199,7 @@ double dominant_direction(const Region& boundary) {
   for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
     for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
       const Point d = boundary.points[boundary.next_in_ring(r, i)] - boundary.points[i];
-      const double phi = std::atan2(d.y, d.x), l = norm(d);
+      const double phi = std::atan2(d.y, d.x), l = length(d);
       c += l * std::cos(4 * phi);
       s += l * std::sin(4 * phi);
     }
@@ -215,15 +222,15 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
     const Point prev = b.points[i == s ? e - 1 : i - 1], p = b.points[i],
                 next = b.points[b.next_in_ring(r, i)];
     const Point d1 = p - prev, d2 = next - p;
-    const Point n1 = (1.0 / norm(d1)) * Point{-d1.y, d1.x};  // inward: domain on the left
-    const Point n2 = (1.0 / norm(d2)) * Point{-d2.y, d2.x};
+    const Point n1 = (1.0 / length(d1)) * Point{-d1.y, d1.x};  // inward: domain on the left
+    const Point n2 = (1.0 / length(d2)) * Point{-d2.y, d2.x};
     const double turn = std::atan2(cross(d1, d2), dot(d1, d2));  // > 0: convex vertex
     const double dist = k * h;
     if (turn > -std::numbers::pi / 4) {
       // End or side: the miter point, its length capped at sharp ends.
       const double c = std::max(std::cos(0.5 * turn), 0.5);
       Point m = n1 + n2;
-      const double lm = norm(m);
+      const double lm = length(m);
       m = lm > 0 ? (1.0 / (lm * c)) * m : n1;
       row.push_back({p + dist * m, i});
     } else {
@@ -243,7 +250,7 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
     const auto& a = row[j];
     const auto& c = row[(j + 1) % n];
     out.push_back(a);
-    const double gap = distance(a.q, c.q);
+    const double gap = length(a.q, c.q);
     const int extra = static_cast<int>(std::ceil(gap / h - 1.5));
     for (int t = 1; t <= extra; ++t)
       out.push_back({a.q + (double(t) / (extra + 1)) * (c.q - a.q), a.origin});

@@ -18,6 +18,8 @@
 
 namespace paraquad {
 
+using detail::length;
+
 namespace {
 
 /// The QuadMesh of the prepared boundary (vertices 0..n-1, its segments as boundary edges
@@ -78,7 +80,7 @@ std::vector<Point> triangles_near(const detail::Triangulation& t, const std::vec
         if (it == cells.end()) continue;
         for (auto s : it->second) {
           double d = INFINITY;
-          for (auto i : v) d = std::min(d, distance(t.xy[i], spots[s]));
+          for (auto i : v) d = std::min(d, length(t.xy[i], spots[s]));
           if (d < r) near.push_back({s, d, f});
         }
       }
@@ -282,7 +284,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
       const Point p = prepared.points[i];
       const Point u = prepared.points[prepared.next_in_ring(r, i)] - p;
       const Point w = prepared.points[i == b ? e - 1 : i - 1] - p;
-      const double c = cross(u, w) / (norm(u) * norm(w));  // sin of the interior angle
+      const double c = cross(u, w) / (length(u) * length(w));  // sin of the interior angle
       if (c > 0 && dot(u, w) > 0) sj_floor = std::min(sj_floor, 0.5 * c);
       sharp[i] = c < kSoftSj && dot(u, w) > 0;
     }

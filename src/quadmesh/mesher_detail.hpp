@@ -47,6 +47,12 @@ inline void trim_heap(std::int64_t points, std::int64_t from = kTrimPoints) {
 #endif
 }
 
+/// |a| as sqrt(x² + y²), and |b − a|: the mesher's lengths. Not core's norm (std::hypot),
+/// whose care against overflow (coordinates here are at most ~10^7) was a tenth of the
+/// mesher's time.
+inline double length(Point a) { return std::sqrt(dot(a, a)); }
+inline double length(Point a, Point b) { return length(b - a); }
+
 /// Distance from q to the segment [a, b] (a point when a == b).
 inline double point_segment_distance(Point q, Point a, Point b) {
   const Point d = b - a;

@@ -18,6 +18,8 @@
 #include "quadmesh/quality.hpp"
 
 namespace paraquad {
+
+using detail::length;
 namespace {
 
 constexpr int kTrials = 2400;        // perturbations per quad at most ...
@@ -87,7 +89,7 @@ std::int64_t optimize_quads_jointly(QuadMesh& mesh, double below) {
     int edges = 0;
     for (auto o : quads)
       for (int i = 0; i < 4; ++i)
-        edge += distance(mesh.coords[mesh.quads[o][i]], mesh.coords[mesh.quads[o][(i + 1) % 4]]),
+        edge += length(mesh.coords[mesh.quads[o][i]], mesh.coords[mesh.quads[o][(i + 1) % 4]]),
             ++edges;
     double step = 0.2 * edge / edges;
     start.resize(verts.size());

@@ -11,6 +11,8 @@
 
 namespace paraquad {
 
+using detail::length;
+
 std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps) {
   const auto nv = mesh.n_vertices();
   const auto nq = mesh.n_quads();
@@ -46,7 +48,7 @@ std::int64_t optimize_quads(QuadMesh& mesh, double below, int sweeps) {
       int count = 0;
       for (auto i = start[v]; i < start[v + 1]; ++i)
         for (auto w : mesh.quads[inc[i]])
-          if (w != v) edge += distance(mesh.coords[w], mesh.coords[v]), ++count;
+          if (w != v) edge += length(mesh.coords[w], mesh.coords[v]), ++count;
       if (count == 0) continue;
       edge /= count;
       const Point origin = mesh.coords[v];
@@ -113,7 +115,7 @@ std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps) {
       if (prev[v] < 0 || next[v] < 0) continue;
       const Point u = xy[next[v]] - xy[v], w = xy[prev[v]] - xy[v];
       const double c = cross(u, w);  // > 0 at a convex corner
-      sharp[v] = dot(u, w) > 0 && c > 0 && c < below * norm(u) * norm(w);
+      sharp[v] = dot(u, w) > 0 && c > 0 && c < below * length(u) * length(w);
     }
   }
   // Quads for which no change helped, until a change near them is kept.
@@ -137,7 +139,7 @@ std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps) {
       double worst_sj = INFINITY;
       for (int k = 0; k < 4; ++k) {
         const Point p = xy[v[k]], u = xy[v[(k + 1) % 4]] - p, w = xy[v[(k + 3) % 4]] - p;
-        const double c = cross(u, w) / (norm(u) * norm(w));
+        const double c = cross(u, w) / (length(u) * length(w));
         if (c < worst_sj) worst_sj = c, worst = k;
       }
       if (!sharp[v[worst]]) bad.emplace_back(s, q);
@@ -214,7 +216,7 @@ std::int64_t repair_quads(QuadMesh& mesh, double below, int sweeps) {
           int count = 0;
           for (auto q : scratch)
             for (auto x : quads[q])
-              if (x != w) edge += distance(xy[x], xy[w]), ++count;
+              if (x != w) edge += length(xy[x], xy[w]), ++count;
           if (count == 0) continue;
           edge /= count;
           double best = local_min(w);

@@ -8,6 +8,8 @@
 
 namespace paraquad {
 
+using detail::length;
+
 std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
   const auto nv = mesh.n_vertices();
   const detail::VertexQuads around = detail::vertex_quads(mesh);
@@ -51,12 +53,12 @@ std::int64_t smooth_mesh(QuadMesh& mesh, int iterations) {
         while (q[k] != v) ++k;
         const Point a = mesh.coords[q[(k + 1) % 4]], b = mesh.coords[q[(k + 3) % 4]];
         sum = sum + a + b;
-        edge += distance(a, mesh.coords[v]) + distance(b, mesh.coords[v]);
+        edge += length(a, mesh.coords[v]) + length(b, mesh.coords[v]);
         count += 2;
       }
       const Point old = mesh.coords[v];
       const Point target = (1.0 / count) * sum;
-      if (distance(old, target) < 1e-3 * edge / count) continue;
+      if (length(old, target) < 1e-3 * edge / count) continue;
       const double before = local_min(v);
       const double floor = std::min(before, 0.5);
       bool kept = false;

@@ -335,7 +335,7 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
       const Point pa{a.x(), a.y()}, pb{b.x(), b.y()}, pc{c.x(), c.y()};
       const auto cc = CGAL::circumcenter(a, b, c);
       const Point q{cc.x(), cc.y()};
-      const double radius = distance(q, pa);
+      const double radius = length(q, pa);
       const double s = size(q);
       if (!(radius > 0.75 * s) || s >= h) continue;
       // The circumcentre when it lies in the domain clear of the boundary, else the centroid
@@ -350,7 +350,7 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
       if (!ok) {
         x = (1.0 / 3.0) * (pa + pb + pc);
         const double sx = size(x);
-        ok = std::min({distance(x, pa), distance(x, pb), distance(x, pc)}) > 0.45 * sx &&
+        ok = std::min({length(x, pa), length(x, pb), length(x, pc)}) > 0.45 * sx &&
              index.clear_of(x, 0.3 * sx);
       }
       if (!ok) continue;
