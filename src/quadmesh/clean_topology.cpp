@@ -52,8 +52,7 @@ class Cleaner {
         slot_(mesh.coords.size(), -1),
         dead_(mesh.quads.size(), 0),
         evaluated_at_(mesh.coords.size(), -1),
-        changed_at_(mesh.coords.size(), 0),
-        seen_(mesh.coords.size(), 0) {}
+        changed_at_(mesh.coords.size(), 0) {}
 
   std::int64_t run(int sweeps, bool search_all) {
     std::int64_t kept = 0;
@@ -142,23 +141,22 @@ class Cleaner {
     quad_log_.clear();
     list_log_.clear();
     point_log_.clear();
-    ++commits_;
-    ++epoch_;
+    ++commits_;  // a vertex this search reached has changed_at_ == commits_
     auto& frontier = frontier_;
     auto& next = next_;
     frontier.clear();
     for (auto v : verts)
-      if (valence(v) != 0 && seen_[v] != epoch_) seen_[v] = epoch_, frontier.push_back(v);
+      if (valence(v) != 0 && changed_at_[v] != commits_)
+        changed_at_[v] = commits_, frontier.push_back(v);
     for (int ring = 0; ring <= kDirtyRings && !frontier.empty(); ++ring) {
       next.clear();
       for (auto v : frontier) {
-        changed_at_[v] = commits_;
         if (ring == kDirtyRings) continue;
         for (auto q : quads_of(v)) {
           const auto& quad = mesh_.quads[q];
           const int i = corner(quad, v);
           for (const auto u : {quad[(i + 1) % 4], quad[(i + 3) % 4]})
-            if (seen_[u] != epoch_) seen_[u] = epoch_, next.push_back(u);
+            if (changed_at_[u] != commits_) changed_at_[u] = commits_, next.push_back(u);
         }
       }
       frontier.swap(next);
@@ -494,9 +492,7 @@ class Cleaner {
   static constexpr int kDirtyRings = 6;
   std::vector<std::int32_t> evaluated_at_;  ///< per vertex: commits_ when last searched, or -1
   std::vector<std::int32_t> changed_at_;    ///< per vertex: the last commit that came near it
-  std::vector<std::uint32_t> seen_;         ///< per vertex: the breadth-first search's epoch
   std::int32_t commits_ = 0;
-  std::uint32_t epoch_ = 0;
   std::vector<std::int64_t> frontier_, next_;  ///< the search's rings (kept: no allocation)
 };
 
