@@ -148,6 +148,28 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
   fine_.resize(fine.size());
   auto fill = start_;
   for (const auto& f : fine) fine_[fill[cell_of(f.first)]++] = f;
+  // A lower bound of the field over each cell, so that a query far from every fine vertex
+  // returns at once instead of scanning rings of empty cells (the size field was the
+  // mesher's largest single cost on the Gulf of Mexico at 2 km). A vertex in a cell k cells
+  // away (Chebyshev) is at least (k - 1) cells from any point of this one, and k is at
+  // least half the cells' L1 distance; the L1 transform is exact by sweeps along rows, then
+  // columns.
+  const double step = 0.5 * growth_ * cell_;  // per cell of L1 distance
+  floor_.assign(static_cast<std::size_t>(nx_ * ny_), INFINITY);
+  for (std::int64_t c = 0; c < nx_ * ny_; ++c)
+    for (auto i = start_[c]; i < start_[c + 1]; ++i)
+      floor_[c] = std::min(floor_[c], fine_[i].second);
+  auto sweep = [&](std::int64_t first, std::int64_t stride, std::int64_t count) {
+    for (std::int64_t k = 1; k < count; ++k)
+      floor_[first + k * stride] =
+          std::min(floor_[first + k * stride], floor_[first + (k - 1) * stride] + step);
+    for (std::int64_t k = count - 2; k >= 0; --k)
+      floor_[first + k * stride] =
+          std::min(floor_[first + k * stride], floor_[first + (k + 1) * stride] + step);
+  };
+  for (std::int64_t iy = 0; iy < ny_; ++iy) sweep(iy * nx_, 1, nx_);
+  for (std::int64_t ix = 0; ix < nx_; ++ix) sweep(ix, nx_, ny_);
+  for (auto& f : floor_) f -= growth_ * cell_;
 }
 
 double SizeField::operator()(Point p) const { return capped(p, h_); }
@@ -163,6 +185,9 @@ double SizeField::capped(Point p, double cap) const {
   if (l_min_ + growth_ * outside * cell_ >= cap) return cap;
   const auto cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fx)), 0, nx_ - 1);
   const auto cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fy)), 0, ny_ - 1);
+  // Inside the grid, the cell's lower bound (with a margin far above rounding): nothing
+  // there can come below the cap, and the answer is the cap, as the scan would find.
+  if (outside == 0 && floor_[cy * nx_ + cx] > cap * (1 + 1e-9)) return cap;
   double best = cap;
   for (std::int64_t k = 0;; ++k) {
     if (l_min_ + growth_ * cell_ * std::max(static_cast<double>(k) - 1.0, outside) >= best) break;

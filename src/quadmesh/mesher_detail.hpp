@@ -208,6 +208,7 @@ class SizeField {
   std::int64_t nx_ = 0, ny_ = 0;
   std::vector<std::int64_t> start_;             // CSR over cells
   std::vector<std::pair<Point, double>> fine_;  // (vertex, spacing), grouped by cell
+  std::vector<double> floor_;                   // per cell: a lower bound of the field there
 };
 
 /// The square lattice of step 2: lattice point (i, j) is at u = u0 + i·h, v = v0 + j·h in
