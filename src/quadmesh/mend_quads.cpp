@@ -116,7 +116,7 @@ std::vector<Patch> patches_around(const QuadMesh& mesh, const VertexQuads& aroun
   for (std::size_t i = 0; i < members.size(); ++i) {
     const auto root = find(i);
     auto [it, fresh] = patch_of_root.emplace(root, out.size());
-    if (fresh) out.emplace_back();
+    if (fresh) out.emplace_back().part = mesh.quad_part[members[i]];
     patch_of[i] = it->second;
     out[it->second].quads.push_back(members[i]);
   }
@@ -125,9 +125,8 @@ std::vector<Patch> patches_around(const QuadMesh& mesh, const VertexQuads& aroun
   std::unordered_map<std::int64_t, std::int64_t> next_of;
   next_of.reserve(edges.size());
   for (const auto& e : edges) next_of.emplace(e[0], e[1]);
-  std::unordered_map<std::int64_t, std::uint8_t> traced;
   for (const auto& e : edges) {
-    if (traced.count(e[0])) continue;
+    if (!next_of.count(e[0])) continue;  // on a ring traced already
     // The patch of this edge: a member quad holding both ends.
     std::size_t p = 0;
     for (auto i = around.start[e[0]]; i < around.start[e[0] + 1]; ++i)
@@ -136,21 +135,16 @@ std::vector<Patch> patches_around(const QuadMesh& mesh, const VertexQuads& aroun
         break;
       }
     std::vector<std::int64_t> ring;
-    for (auto v = e[0]; !traced.count(v); v = next_of.at(v)) {
-      traced[v] = 1;
+    for (auto v = e[0];;) {
+      const auto it = next_of.find(v);
+      if (it == next_of.end()) break;  // back at the ring's start
       ring.push_back(v);
+      v = it->second;
+      next_of.erase(it);
     }
     out[p].rings.push_back(std::move(ring));
   }
   return out;
-}
-
-double signed_area(const QuadMesh& mesh, const std::vector<std::int64_t>& ring) {
-  const Point o = mesh.coords[ring[0]];
-  double a = 0;
-  for (std::size_t i = 1; i + 1 < ring.size(); ++i)
-    a += cross(mesh.coords[ring[i]] - o, mesh.coords[ring[i + 1]] - o);
-  return 0.5 * a;
 }
 
 }  // namespace
@@ -163,7 +157,6 @@ MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, i
     const auto around = vertex_quads(mesh);
     return patches_around(mesh, around, seeds, rings);
   }();
-  for (auto& patch : patches) patch.part = mesh.quad_part[patch.quads.front()];
   MeshOptions sub = options;
   sub.mend_patches = false;  // the patch's own rounds refine it; no patch of a patch
   sub.replay_best_round = false;
@@ -184,10 +177,11 @@ MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, i
     region.crs = mesh.crs;
     for (std::size_t r = 0; r < patch.rings.size(); ++r) {
       const auto& ring = patch.rings[r];
-      region.begin_ring(signed_area(mesh, ring) < 0,
-                        RingSource{-1, 0, static_cast<std::int32_t>(r)});
+      region.begin_ring(false, RingSource{-1, 0, static_cast<std::int32_t>(r)});
       for (auto v : ring) region.add_point(mesh.coords[v], 1);
       region.end_ring();
+      // Holes run clockwise (the patch on their left).
+      region.ring_is_hole.back() = ring_signed_area(region, static_cast<std::int64_t>(r)) < 0;
     }
     ring_vertex.clear();
     for (const auto& ring : patch.rings)

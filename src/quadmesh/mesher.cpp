@@ -588,8 +588,8 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     }
     ++stats.refinements;
     // A spot may be reported twice in one round.
-    std::sort(trouble.begin(), trouble.end(),
-              [](Point a, Point b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+    const auto point_before = [](Point a, Point b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
+    std::sort(trouble.begin(), trouble.end(), point_before);
     trouble.erase(std::unique(trouble.begin(), trouble.end()), trouble.end());
     ctx.log(fmt::format(
         "mesher: {}: {} at {} spots{} with {} interior points; refinement {} adds {}",
@@ -601,15 +601,18 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     // A point already there would make the triangulation fail: after step 7 a quad's
     // centroid (a soft round's point) can be a point of the round (a lattice point that a
     // patch's quads surround).
-    {
-      std::vector<Point> there(points.begin(), points.end());
-      there.insert(there.end(), prepared.points.begin(), prepared.points.end());
-      const auto before = [](Point a, Point b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
-      std::sort(there.begin(), there.end(), before);
-      std::erase_if(trouble, [&](Point p) {
-        return std::binary_search(there.begin(), there.end(), p, before);
-      });
-    }
+    // Each point looked up among the (sorted) new ones, which are few.
+    std::vector<std::uint8_t> there(trouble.size(), 0);
+    const auto mark = [&](Point p) {
+      const auto it = std::lower_bound(trouble.begin(), trouble.end(), p, point_before);
+      if (it != trouble.end() && *it == p) there[it - trouble.begin()] = 1;
+    };
+    for (const Point p : points) mark(p);
+    for (const Point p : prepared.points) mark(p);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < trouble.size(); ++i)
+      if (!there[i]) trouble[kept++] = trouble[i];
+    trouble.resize(kept);
     points.insert(points.end(), trouble.begin(), trouble.end());
     added.insert(added.end(), trouble.begin(), trouble.end());
   }

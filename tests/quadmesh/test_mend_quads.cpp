@@ -180,22 +180,30 @@ detail::MixedMesh strip_with_stuck_pair(int n, int m) {
   return mesh;
 }
 
-TEST(CloseTriangles, StuckFacingPairFailsWithoutTheMerge) {
-  auto mesh = strip_with_stuck_pair(12, 5);
+/// The closure of strip_with_stuck_pair(12, 5), with or without the merge of stuck pairs.
+struct Closed {
+  detail::MixedMesh mesh = strip_with_stuck_pair(12, 5);
   std::vector<std::array<std::int64_t, 4>> quads;
-  std::int64_t closures = 0;
   std::vector<Point> trouble;
-  EXPECT_FALSE(detail::close_triangles(mesh, quads, closures, trouble, false));
-  EXPECT_FALSE(trouble.empty());
+  bool ok = false;
+  explicit Closed(bool merge_stuck_pairs) {
+    std::int64_t closures = 0;
+    ok = detail::close_triangles(mesh, quads, closures, trouble, merge_stuck_pairs);
+  }
+};
+
+TEST(CloseTriangles, StuckFacingPairFailsWithoutTheMerge) {
+  const Closed c(false);
+  EXPECT_FALSE(c.ok);
+  EXPECT_FALSE(c.trouble.empty());
 }
 
 TEST(CloseTriangles, StuckFacingPairIsMergedForStep7) {
-  auto mesh = strip_with_stuck_pair(12, 5);
-  std::vector<std::array<std::int64_t, 4>> quads;
-  std::int64_t closures = 0;
-  std::vector<Point> trouble;
-  ASSERT_TRUE(detail::close_triangles(mesh, quads, closures, trouble, true));
-  EXPECT_TRUE(trouble.empty());
+  const Closed c(true);
+  ASSERT_TRUE(c.ok);
+  EXPECT_TRUE(c.trouble.empty());
+  const auto& quads = c.quads;
+  const auto& mesh = c.mesh;
   // Every cell a quad of four distinct vertices; the pair became one (non-convex) quad.
   ASSERT_EQ(quads.size(), 12u);
   int not_convex = 0;
