@@ -10,6 +10,8 @@
 # input's where it was kept as given and the resampled rings where not) at the same size.
 #   GMSH_ALGS="8 6"   Gmsh algorithms: 8 frontal-Delaunay for quads, 6 Delaunay (+ blossom)
 #   GMSH_TIMEOUT=1800 seconds before a Gmsh run is stopped (its row then says so)
+#   GMSH_STRING="..." extra Gmsh commands parsed at its startup (gmsh -string), e.g.
+#                     "Mesh.RecombineOptimizeTopology=0;" (their row's label says so)
 #   KEEP=DIR          keep the meshes, reports and logs in DIR (default: a temporary
 #                     directory, removed at the end)
 # Prints one Markdown table row per mesher and input.
@@ -66,8 +68,13 @@ for case in $CASES; do
   if [[ $GMSH == 1 ]]; then
     for alg in $GMSH_ALGS; do
       label="Gmsh 4.8 alg. $alg + blossom"
+      gmsh_string=()
+      if [[ -n ${GMSH_STRING:-} ]]; then
+        gmsh_string=(-string "$GMSH_STRING")
+        label="$label, $GMSH_STRING"
+      fi
       /usr/bin/python3 bench/gmsh_geo.py "$base.prepared.poly" "$base.$alg.geo" "$h" "$alg"
-      if ! timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "$base.$alg.geo" -2 -o "$base.gm$alg.msh"; then
+      if ! timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "${gmsh_string[@]}" "$base.$alg.geo" -2 -o "$base.gm$alg.msh"; then
         echo "| $name | $label | stopped after ${WALL} s at ${RSS} kB (timeout ${GMSH_TIMEOUT} s, or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')); last: $(grep -a 'Info' "$base.gm$alg.out" | tail -n 1 | tr -d '|') |"
         continue
       fi

@@ -56,19 +56,25 @@ std::vector<double> boundary_spacing(const Region& region, double h) {
     for (const auto& [box, j] : hits) {
       if (j == i || next[j] == i) continue;
       const Point a = region.points[j], c = region.points[next[j]];
-      const double d = point_segment_distance(p, a, c);
-      if (d >= best) continue;
       // Across the domain only (the domain is on the left of every segment): the width of
       // the water, not of an island.
       const Point dc = c - a;
+      if (!(cross(dc, p - a) > 0)) continue;
       const double l2 = dot(dc, dc);
       const Point q = a + (l2 > 0 ? std::clamp(dot(p - a, dc) / l2, 0.0, 1.0) : 0.0) * dc;
-      if (!(cross(dc, p - a) > 0) || !into_domain(q - p)) continue;
+      // The tests below on the squared distance first, with a margin far above rounding,
+      // so that only a segment that may count pays for the exact distance (most of the
+      // segments near a vertex are its own ring's, passed on the test along the ring).
+      const double d2 = dot(q - p, q - p);
+      if (d2 > best * best * (1 + 1e-9)) continue;
       // Along its own ring, a segment counts only when it is much farther along the ring
       // than across (a fold, a pinch, a narrow inlet), not where the ring merely goes on.
-      if (ring_of[j] == r &&
-          std::min(along(r, arc[i], arc[j]), along(r, arc[i], arc[next[j]])) <= 3.0 * d)
-        continue;
+      const double along_ring =
+          ring_of[j] == r ? std::min(along(r, arc[i], arc[j]), along(r, arc[i], arc[next[j]]))
+                          : INFINITY;
+      if (along_ring * along_ring < 9.0 * d2 * (1 - 1e-9) || !into_domain(q - p)) continue;
+      const double d = point_segment_distance(p, a, c);
+      if (d >= best || along_ring <= 3.0 * d) continue;
       best = d;
     }
     s[i] = std::max(best, 1e-6 * h);

@@ -309,23 +309,32 @@ class Cleaner {
     for (const auto q : quads) collapses(q, ops);
     return ops;
   }
-  /// The fall of Σ|valence − 4| an operation brings, or nothing when it is not allowed
-  /// (a vertex left with fewer than 3 quads or more than kCap, an edge made twice).
-  std::optional<int> gain(const Op& op) const {
+  /// The fall of Σ|valence − 4| an operation brings when it is at least `at_least`, or
+  /// nothing when it is smaller or the operation is not allowed (a vertex left with fewer
+  /// than 3 quads or more than kCap, an edge made twice). The fall, from valences alone,
+  /// comes first: the searches want only neutral and gaining operations, and most are
+  /// neither (the collapse's checks sort two neighbour lists).
+  std::optional<int> gain(const Op& op, int at_least) const {
     if (!op.collapse) {
+      const auto x = op.changed[0], y = op.changed[1], a = op.changed[2], b = op.changed[3];
+      const int vx = valence(x), vy = valence(y), va = valence(a), vb = valence(b);
+      if (vx <= 3 || vy <= 3 || va >= kCap || vb >= kCap) return {};
+      const int g = dev(vx) + dev(vy) + dev(va) + dev(vb) -
+                    (dev(vx - 1) + dev(vy - 1) + dev(va + 1) + dev(vb + 1));
+      if (g < at_least) return {};
       // Every corner of both quads may have its list edited.
       for (const auto& q : {mesh_.quads[op.q1], mesh_.quads[op.q2]})
         for (auto v : q)
           if (valence(v) > kCap) return {};
-      const auto x = op.changed[0], y = op.changed[1], a = op.changed[2], b = op.changed[3];
-      const int vx = valence(x), vy = valence(y), va = valence(a), vb = valence(b);
-      if (vx <= 3 || vy <= 3 || va >= kCap || vb >= kCap || adjacent(a, b)) return {};
-      return dev(vx) + dev(vy) + dev(va) + dev(vb) -
-             (dev(vx - 1) + dev(vy - 1) + dev(va + 1) + dev(vb + 1));
+      if (adjacent(a, b)) return {};
+      return g;
     }
     const auto a = op.changed[0], b = op.changed[1], c = op.changed[2], d = op.changed[3];
     const int va = valence(a), vb = valence(b), vc = valence(c), vd = valence(d);
     if (vb <= 3 || vd <= 3 || vb > kCap || vd > kCap || va + vc - 2 > kCap) return {};
+    const int g =
+        dev(va) + dev(vb) + dev(vc) + dev(vd) - (dev(va + vc - 2) + dev(vb - 1) + dev(vd - 1));
+    if (g < at_least) return {};
     // a and c share only q, and no neighbour but b and d (else an edge would be doubled).
     for (auto q : quads_of(a))
       if (q != op.q1) {
@@ -335,7 +344,7 @@ class Cleaner {
     const auto na = neighbours(a), nc = neighbours(c);
     for (auto x : na)
       if (x != b && x != d && std::binary_search(nc.begin(), nc.end(), x)) return {};
-    return dev(va) + dev(vb) + dev(vc) + dev(vd) - (dev(va + vc - 2) + dev(vb - 1) + dev(vd - 1));
+    return g;
   }
   void apply(const Op& op) {
     if (!op.collapse) {
@@ -396,14 +405,28 @@ class Cleaner {
   bool relaxed_well(const std::vector<std::int64_t>& verts, double floor) {
     std::vector<std::int64_t> touched, quads;
     surroundings(verts, touched, quads);
-    for (int pass = 0; pass < kRelaxPasses; ++pass)
+    // The free vertices' neighbours, once: the passes move vertices, not edges.
+    auto& start = relax_start_;
+    auto& around = relax_around_;
+    start.clear();
+    around.clear();
+    for (auto v : touched) {
+      if (!interior(v)) continue;
+      start.push_back(around.size());
+      const auto n = neighbours(v);
+      around.insert(around.end(), n.begin(), n.end());
+    }
+    start.push_back(around.size());
+    for (int pass = 0; pass < kRelaxPasses; ++pass) {
+      std::size_t k = 0;
       for (auto v : touched) {
         if (!interior(v)) continue;
-        const auto n = neighbours(v);
         Point c{};
-        for (auto u : n) c = c + mesh_.coords[u];
-        move_point(v, (1.0 / static_cast<double>(n.size())) * c);
+        for (auto i = start[k]; i < start[k + 1]; ++i) c = c + mesh_.coords[around[i]];
+        move_point(v, (1.0 / static_cast<double>(start[k + 1] - start[k])) * c);
+        ++k;
       }
+    }
     return smallest_sj(quads) >= floor;
   }
   /// min(kAcceptSj, the smallest SJ of the quads around `verts` and their neighbours,
@@ -428,7 +451,7 @@ class Cleaner {
     std::vector<int> gains(ops.size(), -1);
     std::vector<std::uint8_t> allowed(ops.size(), 0);
     for (std::size_t i = 0; i < ops.size(); ++i)
-      if (const auto g = gain(ops[i])) gains[i] = *g, allowed[i] = 1;
+      if (const auto g = gain(ops[i], 0)) gains[i] = *g, allowed[i] = 1;
     std::vector<std::int64_t> verts;
     for (std::size_t i = 0; i < ops.size(); ++i) {
       if (!allowed[i] || gains[i] <= 0) continue;
@@ -453,8 +476,7 @@ class Cleaner {
       apply(ops[i]);
       const auto centre = valence(s) != 0 ? s : ops[i].keep;
       for (const auto& op2 : operations_near(centre)) {
-        const auto g = gain(op2);
-        if (!g || *g <= 0) continue;
+        if (!gain(op2, 1)) continue;
         verts = first;
         append(verts, op2);
         const double floor = std::min(floor1, floor_around(verts, around2, around1));
@@ -494,6 +516,8 @@ class Cleaner {
   std::vector<std::int32_t> changed_at_;    ///< per vertex: the last commit that came near it
   std::int32_t commits_ = 0;
   std::vector<std::int64_t> frontier_, next_;  ///< the search's rings (kept: no allocation)
+  std::vector<std::size_t> relax_start_;       ///< relaxed_well's neighbour lists (CSR)
+  std::vector<std::int64_t> relax_around_;
 };
 
 }  // namespace

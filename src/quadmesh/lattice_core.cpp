@@ -75,10 +75,10 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
     const Point c = interior[p] + 0.5 * (interior[far] - interior[p]);
     if (!index.clear_of(c, 0.75 * h)) continue;
     if (!size.uniform()) {
-      bool coarse = size(c) >= h;
+      bool coarse = !size.below(c, h);
       for (int t = 0; t < 8 && coarse; ++t) {
         const double a = t * std::numbers::pi / 4;
-        coarse = size(c + kCoreGradedMargin * h * Point{std::cos(a), std::sin(a)}) >= h;
+        coarse = !size.below(c + kCoreGradedMargin * h * Point{std::cos(a), std::sin(a)}, h);
       }
       if (!coarse) continue;
     }

@@ -196,6 +196,9 @@ class SizeField {
   /// min(cap, min_v (l_v + g |p - v|)): the size field's formula capped at `cap` instead of
   /// h (with cap > h, below cap exactly within (cap - h) / g of where the field is below h).
   double capped(Point p, double cap) const;
+  /// Whether capped(p, c) < cap for any c > cap: some fine vertex has l_v + g |p - v| < cap.
+  /// Stops at the first such vertex (a query near the boundary need not find the nearest).
+  bool below(Point p, double cap) const;
   bool uniform() const { return fine_.empty(); }
   double h() const { return h_; }
 

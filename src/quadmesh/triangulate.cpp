@@ -293,7 +293,7 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
   near.reserve(boundary.points.size() + points.size());  // untouched capacity is not resident
   near.insert(near.end(), boundary.points.begin(), boundary.points.end());
   for (const Point& p : points)
-    if (size.capped(p, 2.0 * h) < 2.0 * h) near.push_back(p);
+    if (size.below(p, 2.0 * h)) near.push_back(p);
   Cdt cdt;
   insert_points(cdt, near);
   {
@@ -357,7 +357,7 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
       const double sx = size(x);
       // Every point within 0.45 s of x must be in `near`: x no further into the margin than
       // its inner half (then such a point is at most 1.725 h into it, of 2 h).
-      if (!(size.capped(x, 2.0 * h) < 1.5 * h)) continue;
+      if (!size.below(x, 1.5 * h)) continue;
       if (all_points.any_within(x, 0.45 * sx)) continue;
       if (taken.any_within(x, 0.5 * sx)) {
         for (int i = 0; i < 3; ++i) deferred.push_back(f->vertex(i));

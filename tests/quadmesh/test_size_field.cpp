@@ -3,7 +3,8 @@
 // distance pass, the per-cell lower bound that returns the cap far from every fine vertex —
 // give exactly the formula min(cap, min_v (l_v + g |p − v|)) over the fine boundary
 // vertices (l_v, the mean of v's two segments, below h/2), at random points inside and
-// outside the fine vertices' box, for the caps the mesher uses (h and 2h).
+// outside the fine vertices' box, for the caps the mesher uses (h and 2h); and `below`,
+// which stops at the first vertex under the cap, answers as the formula does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,7 +37,7 @@ Region graded_rectangle() {
   return r;
 }
 
-TEST(SizeField, CappedIsTheFormulaEverywhere) {
+TEST(SizeField, CappedAndBelowAreTheFormulaEverywhere) {
   const Region region = graded_rectangle();
   constexpr double h = 4.0, growth = 0.5;
   const detail::SizeField field(region, h);
@@ -60,6 +61,11 @@ TEST(SizeField, CappedIsTheFormulaEverywhere) {
       for (const auto& [v, l] : fine)
         expected = std::min(expected, l + growth * detail::length(p, v));
       ASSERT_EQ(field.capped(p, cap), expected) << p.x << ", " << p.y << " cap " << cap;
+      ASSERT_EQ(field.below(p, cap), expected < cap) << p.x << ", " << p.y << " cap " << cap;
+      // The mesher's other threshold: 1.5 h, below the 2 h cap of the refinement's margin.
+      if (cap == 2 * h) {
+        ASSERT_EQ(field.below(p, 1.5 * h), expected < 1.5 * h) << p.x << ", " << p.y;
+      }
       (expected < cap ? below_cap : at_cap) += 1;
     }
   }
