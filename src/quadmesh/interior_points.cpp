@@ -174,7 +174,11 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
 
 double SizeField::operator()(Point p) const { return capped(p, h_); }
 
-double SizeField::capped(Point p, double cap) const {
+double SizeField::capped(Point p, double cap) const { return scan(p, cap, false); }
+
+bool SizeField::below(Point p, double cap) const { return scan(p, cap, true) < cap; }
+
+double SizeField::scan(Point p, double cap, bool first_below) const {
   if (fine_.empty()) return cap;
   // Rings of cells around p's (clamped) cell; a vertex in ring k is at least (k - 1) cells
   // away, so the search stops when that alone cannot beat the best size found.
@@ -208,45 +212,12 @@ double SizeField::capped(Point p, double cap) const {
           const Point e = v - p;
           if (dot(e, e) > reach * reach * (1 + 1e-9)) continue;
           best = std::min(best, l + growth_ * length(p, v));
+          if (first_below && best < cap) return best;
         }
       }
     }
   }
   return best;
-}
-
-bool SizeField::below(Point p, double cap) const {
-  if (fine_.empty()) return false;
-  // The same rings of cells as capped's, the same bound on each ring, and the same test of a
-  // vertex (l + g |p - v| against the cap), so that the answer is capped's.
-  const double fx = (p.x - box_.xmin) / cell_, fy = (p.y - box_.ymin) / cell_;
-  const double outside = std::hypot(std::max({-fx, fx - static_cast<double>(nx_), 0.0}),
-                                    std::max({-fy, fy - static_cast<double>(ny_), 0.0}));
-  if (l_min_ + growth_ * outside * cell_ >= cap) return false;
-  const auto cx = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fx)), 0, nx_ - 1);
-  const auto cy = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(fy)), 0, ny_ - 1);
-  if (outside == 0 && floor_[cy * nx_ + cx] > cap * (1 + 1e-9)) return false;
-  for (std::int64_t k = 0;; ++k) {
-    if (l_min_ + growth_ * cell_ * std::max(static_cast<double>(k) - 1.0, outside) >= cap)
-      return false;
-    if (cx - k < 0 && cy - k < 0 && cx + k >= nx_ && cy + k >= ny_) return false;
-    for (auto iy = cy - k; iy <= cy + k; ++iy) {
-      if (iy < 0 || iy >= ny_) continue;
-      const bool edge_row = iy == cy - k || iy == cy + k;
-      for (auto ix = cx - k; ix <= cx + k; ix += (edge_row || k == 0) ? 1 : 2 * k) {
-        if (ix < 0 || ix >= nx_) continue;
-        const auto c = iy * nx_ + ix;
-        for (auto i = start_[c]; i < start_[c + 1]; ++i) {
-          const auto& [v, l] = fine_[i];
-          const double reach = (cap - l) / growth_;
-          if (!(reach > 0)) continue;
-          const Point e = v - p;
-          if (dot(e, e) > reach * reach * (1 + 1e-9)) continue;
-          if (l + growth_ * length(p, v) < cap) return true;
-        }
-      }
-    }
-  }
 }
 
 namespace {

@@ -203,6 +203,9 @@ class SizeField {
   double h() const { return h_; }
 
  private:
+  /// capped(p, cap), or with `first_below` the first value below cap the scan finds.
+  double scan(Point p, double cap, bool first_below) const;
+
   double h_;
   double growth_ = 0.5;
   double l_min_ = 0;
