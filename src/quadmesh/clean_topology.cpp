@@ -285,18 +285,21 @@ class Cleaner {
     }
   }
   /// Every operation around s: rotations of the edges at s and its neighbours, collapses of
-  /// their quads; in a fixed order.
-  std::vector<Op> operations_near(std::int64_t s) const {
-    std::vector<Op> ops;
-    std::vector<std::int64_t> ring;
+  /// their quads; in a fixed order, into `ops` (cleared first).
+  void operations_near(std::int64_t s, std::vector<Op>& ops) {
+    ops.clear();
+    auto& ring = ring_;
+    auto& edges = edges_;
+    auto& quads = quads_;
+    ring.clear();
+    edges.clear();
+    quads.clear();
     {
       const auto n = neighbours(s);
       ring.assign(n.begin(), n.end());
     }
     ring.push_back(s);
     std::sort(ring.begin(), ring.end());
-    std::vector<std::array<std::int64_t, 2>> edges;
-    std::vector<std::int64_t> quads;
     for (const auto x : ring) {
       for (const auto y : neighbours(x)) edges.push_back({std::min(x, y), std::max(x, y)});
       for (const auto q : quads_of(x)) quads.push_back(q);
@@ -307,7 +310,6 @@ class Cleaner {
     quads.erase(std::unique(quads.begin(), quads.end()), quads.end());
     for (const auto& e : edges) rotations(e[0], e[1], ops);
     for (const auto q : quads) collapses(q, ops);
-    return ops;
   }
   /// The fall of Σ|valence − 4| an operation brings when it is at least `at_least`, or
   /// nothing when it is smaller or the operation is not allowed (a vertex left with fewer
@@ -403,7 +405,8 @@ class Cleaner {
   /// Relaxes the free vertices around `verts` and tells whether every quad there is at
   /// least `floor` (the caller undoes the trial otherwise).
   bool relaxed_well(const std::vector<std::int64_t>& verts, double floor) {
-    std::vector<std::int64_t> touched, quads;
+    auto& touched = touched_;
+    auto& quads = relax_quads_;
     surroundings(verts, touched, quads);
     // The free vertices' neighbours, once: the passes move vertices, not edges.
     auto& start = relax_start_;
@@ -432,8 +435,8 @@ class Cleaner {
   /// min(kAcceptSj, the smallest SJ of the quads around `verts` and their neighbours,
   /// leaving out those in `skip` (ascending)), and those quads.
   double floor_around(const std::vector<std::int64_t>& verts, std::vector<std::int64_t>& quads,
-                      const std::vector<std::int64_t>& skip = {}) const {
-    std::vector<std::int64_t> touched;
+                      const std::vector<std::int64_t>& skip = {}) {
+    auto& touched = touched_;
     surroundings(verts, touched, quads);
     double m = kAcceptSj;
     for (auto q : quads)
@@ -447,36 +450,47 @@ class Cleaner {
 
   /// One gaining operation, or a neutral one followed by a gaining one, around s.
   bool improve_around(std::int64_t s) {
-    const auto ops = operations_near(s);
+    auto& ops = ops_;
+    operations_near(s, ops);
     std::vector<int> gains(ops.size(), -1);
     std::vector<std::uint8_t> allowed(ops.size(), 0);
     for (std::size_t i = 0; i < ops.size(); ++i)
       if (const auto g = gain(ops[i], 0)) gains[i] = *g, allowed[i] = 1;
-    std::vector<std::int64_t> verts;
+    auto& verts = verts_;
+    auto& around1 = around1_;
+    auto& around2 = around2_;
     for (std::size_t i = 0; i < ops.size(); ++i) {
       if (!allowed[i] || gains[i] <= 0) continue;
       verts.clear();
       append(verts, ops[i]);
-      std::vector<std::int64_t> around;
-      const double floor = floor_around(verts, around);
+      const double floor = floor_around(verts, around1);
       const auto m = mark();
       apply(ops[i]);
       if (relaxed_well(verts, floor)) return commit(verts), true;
       undo_to(m);
     }
+    auto& first = first_;
+    auto& second = ops2_;
     for (std::size_t i = 0; i < ops.size(); ++i) {
       if (!allowed[i] || gains[i] != 0) continue;
-      std::vector<std::int64_t> first;
+      first.clear();
       append(first, ops[i]);
-      // The floor of a pair: that of the first's surroundings before it, and of the second's
-      // quads beyond them (which the first left as they were).
-      std::vector<std::int64_t> around1, around2;
-      const double floor1 = floor_around(first, around1);
       const auto m = mark();
       apply(ops[i]);
       const auto centre = valence(s) != 0 ? s : ops[i].keep;
-      for (const auto& op2 : operations_near(centre)) {
-        if (!gain(op2, 1)) continue;
+      operations_near(centre, second);
+      std::erase_if(second, [&](const Op& op2) { return !gain(op2, 1); });
+      if (second.empty()) {
+        undo_to(m);
+        continue;
+      }
+      // The floor of a pair: that of the first's surroundings before it (undone and done
+      // again, only for a first operation that some gaining one can follow), and of the
+      // second's quads beyond them (which the first left as they were).
+      undo_to(m);
+      const double floor1 = floor_around(first, around1);
+      apply(ops[i]);
+      for (const auto& op2 : second) {
         verts = first;
         append(verts, op2);
         const double floor = std::min(floor1, floor_around(verts, around2, around1));
@@ -518,6 +532,11 @@ class Cleaner {
   std::vector<std::int64_t> frontier_, next_;  ///< the search's rings (kept: no allocation)
   std::vector<std::size_t> relax_start_;       ///< relaxed_well's neighbour lists (CSR)
   std::vector<std::int64_t> relax_around_;
+  // The searches' working arrays, kept from one search to the next (no allocation).
+  std::vector<Op> ops_, ops2_;
+  std::vector<std::int64_t> ring_, quads_, verts_, first_, around1_, around2_, touched_,
+      relax_quads_;
+  std::vector<std::array<std::int64_t, 2>> edges_;
 };
 
 }  // namespace
