@@ -159,6 +159,7 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
   for (std::int64_t c = 0; c < nx_ * ny_; ++c)
     for (auto i = start_[c]; i < start_[c + 1]; ++i)
       floor_[c] = std::min(floor_[c], fine_[i].second);
+  cell_l_min_ = floor_;
   auto sweep = [&](std::int64_t first, std::int64_t stride, std::int64_t count) {
     for (std::int64_t k = 1; k < count; ++k)
       floor_[first + k * stride] =
@@ -202,6 +203,17 @@ double SizeField::scan(Point p, double cap, bool first_below) const {
       for (auto ix = cx - k; ix <= cx + k; ix += (edge_row || k == 0) ? 1 : 2 * k) {
         if (ix < 0 || ix >= nx_) continue;
         const auto c = iy * nx_ + ix;
+        if (start_[c] == start_[c + 1]) continue;
+        // The cell's vertices when none can lower the best: each is at least the cell's
+        // distance from p (less a margin far above rounding), with at least its smallest
+        // spacing (the cells near p's are 2.4 km at the Gulf of Mexico's 2 km, with dozens
+        // of fine vertices each, most too far for the size found).
+        const double gap_x =
+            std::max({static_cast<double>(ix) - fx, fx - static_cast<double>(ix + 1), 0.0});
+        const double gap_y =
+            std::max({static_cast<double>(iy) - fy, fy - static_cast<double>(iy + 1), 0.0});
+        const double gap = std::max(std::sqrt(gap_x * gap_x + gap_y * gap_y) - 1e-6, 0.0) * cell_;
+        if (cell_l_min_[c] + growth_ * gap >= best) continue;
         for (auto i = start_[c]; i < start_[c + 1]; ++i) {
           const auto& [v, l] = fine_[i];
           // Only a vertex nearer than (best − l) / growth can lower the best: the others

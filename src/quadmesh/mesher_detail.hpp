@@ -215,6 +215,7 @@ class SizeField {
   std::vector<std::int64_t> start_;             // CSR over cells
   std::vector<std::pair<Point, double>> fine_;  // (vertex, spacing), grouped by cell
   std::vector<double> floor_;                   // per cell: a lower bound of the field there
+  std::vector<double> cell_l_min_;              // per cell: its vertices' smallest spacing
 };
 
 /// The square lattice of step 2: lattice point (i, j) is at u = u0 + i·h, v = v0 + j·h in
