@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/resources.hpp"
+#include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
 #include "pipeline/mesh_partitioned.hpp"
 #include "quadmesh/mesher.hpp"
@@ -190,6 +191,7 @@ int run_mesh(const Options& options, Session& session) {
   params["size"] = stats.size;
   params["threads"] = session.ctx.threads;
   params["ranks"] = session.world.size;
+  params["huge_pages"] = huge_pages_requested();
   auto mesh_block = mesh_json(quality);
   mesh_block["fallback_fronts"] = stats.fallback_fronts;
   nlohmann::json report = {{"command", "mesh"},

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "huge_pages.hpp"
 
 namespace {
 
@@ -88,6 +89,7 @@ int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  paraquad::cli::restart_with_huge_pages(argv);  // may start this program again, at once
   const paraquad::cli::MpiWorld world = paraquad::cli::mpi_start(&argc, &argv);
   const int status = run(argc, argv, world);
   paraquad::cli::mpi_stop(world);

@@ -2,6 +2,8 @@
 // independent checker read with the figures of the report.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -64,6 +66,31 @@ TEST(MeshCli, PipeRoundTripsThroughGmshMeshioAndTheChecker) {
   const std::string expected = std::to_string(m["n_vertices"].get<long>()) + " " +
                                std::to_string(m["n_quads"].get<long>()) + "\n";
   EXPECT_TRUE(mio.out.ends_with(expected)) << mio.out;
+}
+
+// The CLI starts again with glibc's huge-page tunable where the kernel gives huge pages on
+// request (app/huge_pages.hpp): the report says so, PARAQUAD_HUGE_PAGES=0 turns it off,
+// and the mesh is the same bytes either way.
+TEST(MeshCli, HugePagesOnOrOffSameBytes) {
+  TempDir dir;
+  const auto with = (dir / "with.msh").string(), without = (dir / "without.msh").string();
+  const auto on = run("env -u GLIBC_TUNABLES -u PARAQUAD_HUGE_PAGES " + kBinary +
+                      " mesh builtin:key:400 --method none -o '" + with + "' --report -");
+  ASSERT_EQ(on.status, 0) << on.err;
+  const auto off = run("env -u GLIBC_TUNABLES PARAQUAD_HUGE_PAGES=0 " + kBinary +
+                       " mesh builtin:key:400 --method none -o '" + without + "' --report -");
+  ASSERT_EQ(off.status, 0) << off.err;
+  std::ifstream mode_file("/sys/kernel/mm/transparent_hugepage/enabled");
+  const std::string mode((std::istreambuf_iterator<char>(mode_file)),
+                         std::istreambuf_iterator<char>());
+  const bool expected = mode.find("[madvise]") != std::string::npos;
+  EXPECT_EQ(nlohmann::json::parse(on.out)["params"]["huge_pages"].get<bool>(), expected) << mode;
+  EXPECT_FALSE(nlohmann::json::parse(off.out)["params"]["huge_pages"].get<bool>());
+  std::ifstream a(with, std::ios::binary), b(without, std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string bytes_b((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_FALSE(bytes_a.empty());
+  EXPECT_EQ(bytes_a, bytes_b);
 }
 
 TEST(MeshCli, VtuAndMsh22AndBinaryOutputs) {
