@@ -319,9 +319,12 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
   constexpr int kMaxRounds = 200;
   std::vector<Point> round_points;
   std::vector<Cdt::Vertex_handle> deferred;
+  // The faces' nesting, once: a round's points are inserted strictly inside the domain, and
+  // every face an insertion makes is incident to the new vertex, inside the constrained
+  // region of the face that held the point, whose nesting it takes.
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
+  mark_nesting(cdt);
   for (int round = 0; round < kMaxRounds; ++round) {
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info().nesting = -1;
-    mark_nesting(cdt);
     // Candidates of this round, kept apart from each other by the local size.
     PointGrid taken(bounds, 0.25 * h, static_cast<std::int64_t>(cdt.number_of_faces() / 8 + 16));
     round_points.clear();
@@ -369,7 +372,25 @@ std::vector<Point> refine_points(const Region& boundary, const std::vector<Point
     if (round_points.empty()) break;
     for (auto v : deferred) v->info() = round + 1;
     for (const Point& p : round_points) all_points.insert(p);
-    for (const Point& p : round_points) cdt.insert(Kernel::Point_2(p.x, p.y))->info() = round + 1;
+    Cdt::Face_handle hint;
+    for (const Point& p : round_points) {
+      const Kernel::Point_2 at(p.x, p.y);
+      Cdt::Locate_type type{};
+      int li = 0;
+      // With a hint the walk is short; a point on an edge is then placed from whichever of
+      // the two faces the walk reached, and CGAL's flips after it may resolve cocircular
+      // points otherwise than from the face the walk from CGAL's default start reaches: such
+      // points (the circumcentre of a right triangle) are located again from there.
+      auto face = cdt.locate(at, type, li, hint);
+      if (type != Cdt::FACE) face = cdt.locate(at, type, li);
+      const int nesting = face->info().nesting;
+      const auto v = cdt.insert(at, type, face, li);
+      v->info() = round + 1;
+      auto f = cdt.incident_faces(v), done = f;
+      do f->info().nesting = nesting;
+      while (++f != done);
+      hint = v->face();
+    }
     added.insert(added.end(), round_points.begin(), round_points.end());
   }
   return added;
