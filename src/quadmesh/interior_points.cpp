@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "quadmesh/mesher_detail.hpp"
 
@@ -142,6 +143,8 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
         std::clamp<std::int64_t>(static_cast<std::int64_t>((p.y - box_.ymin) / cell_), 0, ny_ - 1);
     return iy * nx_ + ix;
   };
+  if (fine.size() >= static_cast<std::size_t>(INT32_MAX))
+    throw std::length_error("mesher: 2^31 fine boundary vertices or more in one region");
   start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
   for (const auto& f : fine) ++start_[cell_of(f.first) + 1];
   for (std::int64_t c = 0; c < nx_ * ny_; ++c) start_[c + 1] += start_[c];
@@ -155,22 +158,31 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
   // least half the cells' L1 distance; the L1 transform is exact by sweeps along rows, then
   // columns.
   const double step = 0.5 * growth_ * cell_;  // per cell of L1 distance
-  floor_.assign(static_cast<std::size_t>(nx_ * ny_), INFINITY);
+  std::vector<double> floor(static_cast<std::size_t>(nx_ * ny_), INFINITY);
   for (std::int64_t c = 0; c < nx_ * ny_; ++c)
-    for (auto i = start_[c]; i < start_[c + 1]; ++i)
-      floor_[c] = std::min(floor_[c], fine_[i].second);
-  cell_l_min_ = floor_;
+    for (auto i = start_[c]; i < start_[c + 1]; ++i) floor[c] = std::min(floor[c], fine_[i].second);
+  // Both bounds are kept as floats rounded down (still bounds; 411 000 cells at the Gulf
+  // of Mexico's 2 km, alive through the triangulations).
+  auto down = [](double x) {
+    auto f = static_cast<float>(x);
+    if (static_cast<double>(f) > x) f = std::nextafter(f, -INFINITY);
+    return f;
+  };
+  cell_l_min_.resize(floor.size());
+  std::transform(floor.begin(), floor.end(), cell_l_min_.begin(), down);
   auto sweep = [&](std::int64_t first, std::int64_t stride, std::int64_t count) {
     for (std::int64_t k = 1; k < count; ++k)
-      floor_[first + k * stride] =
-          std::min(floor_[first + k * stride], floor_[first + (k - 1) * stride] + step);
+      floor[first + k * stride] =
+          std::min(floor[first + k * stride], floor[first + (k - 1) * stride] + step);
     for (std::int64_t k = count - 2; k >= 0; --k)
-      floor_[first + k * stride] =
-          std::min(floor_[first + k * stride], floor_[first + (k + 1) * stride] + step);
+      floor[first + k * stride] =
+          std::min(floor[first + k * stride], floor[first + (k + 1) * stride] + step);
   };
   for (std::int64_t iy = 0; iy < ny_; ++iy) sweep(iy * nx_, 1, nx_);
   for (std::int64_t ix = 0; ix < nx_; ++ix) sweep(ix, nx_, ny_);
-  for (auto& f : floor_) f -= growth_ * cell_;
+  floor_.resize(floor.size());
+  std::transform(floor.begin(), floor.end(), floor_.begin(),
+                 [&](double f) { return down(f - growth_ * cell_); });
 }
 
 double SizeField::operator()(Point p) const { return capped(p, h_); }

@@ -451,10 +451,11 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
       points_released = true;
     }
     if (closed_all) {
-      mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
-      mixed = {};
+      // The R-tree and the size field go first: the assembly is the Gulf of Mexico's peak.
       index.reset();
       size.reset();
+      mesh = assemble(prepared, std::move(mixed.xy), std::move(quads));
+      mixed = {};
       detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);
       ctx.progress("meshing: smoothing", 0.8);
       clock = Stopwatch();

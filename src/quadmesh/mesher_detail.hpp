@@ -62,16 +62,16 @@ inline double point_segment_distance(Point q, Point a, Point b) {
 }
 
 /// The quads around every vertex (CSR): quads of v are quad[start[v] .. start[v + 1]),
-/// in ascending quad order. Quad ids in 32 bits: four per quad, this is the largest array
-/// of the smoothing and clean-up steps, and one mesher call never makes 2^31 quads (400 GB
-/// at its 200 bytes a quad; the pipeline meshes larger regions part by part).
+/// in ascending quad order. Quad ids and offsets in 32 bits: four per quad, this is the
+/// largest array of the smoothing and clean-up steps, and one mesher call never makes 2^30
+/// quads (200 GB at its 200 bytes a quad; the pipeline meshes larger regions part by part).
 struct VertexQuads {
-  std::vector<std::int64_t> start;
+  std::vector<std::uint32_t> start;
   std::vector<std::int32_t> quad;
 };
 inline VertexQuads vertex_quads(const QuadMesh& mesh) {
-  if (mesh.n_quads() >= std::int64_t{INT32_MAX})
-    throw std::length_error("mesher: 2^31 quads or more in one region (mesh it in parts, -k)");
+  if (mesh.n_quads() >= (std::int64_t{1} << 30))
+    throw std::length_error("mesher: 2^30 quads or more in one region (mesh it in parts, -k)");
   VertexQuads vq;
   vq.start.assign(mesh.n_vertices() + 1, 0);
   vq.quad.resize(static_cast<std::size_t>(mesh.n_quads()) * 4);
@@ -212,10 +212,10 @@ class SizeField {
   Box box_;
   double cell_ = 1;
   std::int64_t nx_ = 0, ny_ = 0;
-  std::vector<std::int64_t> start_;             // CSR over cells
+  std::vector<std::int32_t> start_;             // CSR over cells
   std::vector<std::pair<Point, double>> fine_;  // (vertex, spacing), grouped by cell
-  std::vector<double> floor_;                   // per cell: a lower bound of the field there
-  std::vector<double> cell_l_min_;              // per cell: its vertices' smallest spacing
+  std::vector<float> floor_;                    // per cell: a lower bound of the field there
+  std::vector<float> cell_l_min_;               // per cell: a lower bound of its vertices' spacing
 };
 
 /// The square lattice of step 2: lattice point (i, j) is at u = u0 + i·h, v = v0 + j·h in
