@@ -19,9 +19,42 @@ using Key = std::int64_t;
 Key key(std::int64_t i, std::int64_t j) { return lattice_cell_key(i, j); }
 std::int64_t key_i(Key k) { return k >> 32; }
 std::int64_t key_j(Key k) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(k)); }
-bool has(const std::vector<Key>& sorted, Key k) {
-  return std::binary_search(sorted.begin(), sorted.end(), k);
-}
+/// A set of lattice cells by key: a byte per cell of the keys' box (with a margin of one
+/// cell) where that box is small against the set (kDenseCellsPerPoint), else the sorted
+/// keys themselves, searched. `sorted` must outlive it and change only through erase.
+class CellSet {
+ public:
+  explicit CellSet(const std::vector<Key>& sorted) : sorted_(sorted) {
+    if (sorted.empty()) return;
+    std::int64_t jmin = INT64_MAX, jmax = INT64_MIN;
+    for (const Key k : sorted) jmin = std::min(jmin, key_j(k)), jmax = std::max(jmax, key_j(k));
+    i0_ = key_i(sorted.front()) - 1;
+    j0_ = jmin - 1;
+    ni_ = key_i(sorted.back()) + 2 - i0_;
+    nj_ = jmax + 2 - j0_;
+    if (ni_ * nj_ > kDenseCellsPerPoint * static_cast<std::int64_t>(sorted.size()) + 4096) return;
+    dense_.assign(static_cast<std::size_t>(ni_ * nj_), 0);
+    for (const Key k : sorted) dense_[slot(key_i(k), key_j(k))] = 1;
+  }
+  bool has(Key k) const {
+    if (dense_.empty()) return std::binary_search(sorted_.begin(), sorted_.end(), k);
+    const auto i = key_i(k), j = key_j(k);
+    if (i < i0_ || j < j0_ || i >= i0_ + ni_ || j >= j0_ + nj_) return false;
+    return dense_[slot(i, j)] != 0;
+  }
+  /// Call for each key removed from `sorted`.
+  void erase(Key k) {
+    if (!dense_.empty()) dense_[slot(key_i(k), key_j(k))] = 0;
+  }
+
+ private:
+  std::size_t slot(std::int64_t i, std::int64_t j) const {
+    return static_cast<std::size_t>((i - i0_) * nj_ + (j - j0_));
+  }
+  const std::vector<Key>& sorted_;
+  std::int64_t i0_ = 0, j0_ = 0, ni_ = 0, nj_ = 0;
+  std::vector<std::uint8_t> dense_;
+};
 
 }  // namespace
 
@@ -29,13 +62,26 @@ LatticePoints::LatticePoints(const LatticeOut& lattice) {
   at_.reserve(static_cast<std::size_t>(
       std::count_if(lattice.index.begin(), lattice.index.end(),
                     [](const LatticeIndex& ij) { return ij != kNotLattice; })));
+  std::int64_t imin = INT64_MAX, imax = INT64_MIN, jmin = INT64_MAX, jmax = INT64_MIN;
   for (std::size_t p = 0; p < lattice.index.size(); ++p)
-    if (const auto& ij = lattice.index[p]; ij != kNotLattice)
+    if (const auto& ij = lattice.index[p]; ij != kNotLattice) {
       at_.emplace_back(key(ij[0], ij[1]), static_cast<std::int64_t>(p));
+      imin = std::min<std::int64_t>(imin, ij[0]), imax = std::max<std::int64_t>(imax, ij[0]);
+      jmin = std::min<std::int64_t>(jmin, ij[1]), jmax = std::max<std::int64_t>(jmax, ij[1]);
+    }
   std::sort(at_.begin(), at_.end());
+  if (at_.empty() || lattice.index.size() >= static_cast<std::size_t>(INT32_MAX)) return;
+  i0_ = imin;
+  j0_ = jmin;
+  ni_ = imax - imin + 1;
+  nj_ = jmax - jmin + 1;
+  if (ni_ * nj_ > kDenseCellsPerPoint * static_cast<std::int64_t>(at_.size()) + 4096) return;
+  dense_.assign(static_cast<std::size_t>(ni_ * nj_), -1);
+  for (const auto& [k, p] : at_)
+    dense_[(key_i(k) - i0_) * nj_ + (key_j(k) - j0_)] = static_cast<std::int32_t>(p);
 }
 
-std::int64_t LatticePoints::operator()(std::int64_t i, std::int64_t j) const {
+std::int64_t LatticePoints::sparse(std::int64_t i, std::int64_t j) const {
   const auto it = std::lower_bound(at_.begin(), at_.end(), std::pair{key(i, j), std::int64_t{-1}});
   return it != at_.end() && it->first == key(i, j) ? it->second : -1;
 }
@@ -65,12 +111,14 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
           blocked.push_back(key(i, j));
   }
   std::sort(blocked.begin(), blocked.end());
+  blocked.erase(std::unique(blocked.begin(), blocked.end()), blocked.end());
+  const CellSet is_blocked(blocked);
   cells.reserve(point_at.all().size());
   for (const auto& [k, p] : point_at.all()) {
     const auto i = key_i(k), j = key_j(k);
     const auto far = point_at(i + 1, j + 1);
     if (point_at(i + 1, j) < 0 || far < 0 || point_at(i, j + 1) < 0) continue;
-    if (has(blocked, k)) continue;
+    if (is_blocked.has(k)) continue;
     // Any segment that meets the cell passes within half its diagonal (0.71 h) of it.
     const Point c = interior[p] + 0.5 * (interior[far] - interior[p]);
     if (!index.clear_of(c, 0.75 * h)) continue;
@@ -111,6 +159,7 @@ void cut_lattice_corridor(std::vector<std::int64_t>& cells, LatticeIndex a, Latt
 LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Point>& interior,
                          const LatticePoints& point_at) {
   LatticeCore core;
+  CellSet in_core(cells);
   // Drop cells that meet another only at a corner, until none does (a loop through such a
   // corner would pass the same point twice).
   for (;;) {
@@ -119,9 +168,11 @@ LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Poi
       const auto i = key_i(k), j = key_j(k);
       // Corner (i + 1, j + 1) of cell (i, j): cell (i + 1, j + 1) without (i + 1, j) and
       // (i, j + 1); corner (i + 1, j): cell (i + 1, j − 1) without (i + 1, j) and (i, j − 1).
-      if (has(cells, key(i + 1, j + 1)) && !has(cells, key(i + 1, j)) && !has(cells, key(i, j + 1)))
+      if (in_core.has(key(i + 1, j + 1)) && !in_core.has(key(i + 1, j)) &&
+          !in_core.has(key(i, j + 1)))
         drop.push_back(key(i + 1, j + 1));
-      if (has(cells, key(i + 1, j - 1)) && !has(cells, key(i + 1, j)) && !has(cells, key(i, j - 1)))
+      if (in_core.has(key(i + 1, j - 1)) && !in_core.has(key(i + 1, j)) &&
+          !in_core.has(key(i, j - 1)))
         drop.push_back(key(i + 1, j - 1));
     }
     if (drop.empty()) break;
@@ -130,6 +181,7 @@ LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Poi
     std::set_difference(cells.begin(), cells.end(), drop.begin(), drop.end(),
                         std::back_inserter(kept));
     cells.swap(kept);
+    for (const Key k : drop) in_core.erase(k);
   }
   if (cells.empty()) return core;
   // Quads, and the core's boundary edges with the core on their left, as (from, to).
@@ -144,7 +196,7 @@ LatticeCore lattice_core(std::vector<std::int64_t>& cells, const std::vector<Poi
     // Edge e joins q[e] to q[e + 1]; the cell across it:
     const std::array<Key, 4> across{key(i, j - 1), key(i + 1, j), key(i, j + 1), key(i - 1, j)};
     for (int e = 0; e < 4; ++e)
-      if (!has(cells, across[e])) next.emplace_back(q[e], q[(e + 1) % 4]);
+      if (!in_core.has(across[e])) next.emplace_back(q[e], q[(e + 1) % 4]);
   }
   std::sort(next.begin(), next.end());
   // Every point on the core's boundary starts exactly one edge (no corner-only contacts).

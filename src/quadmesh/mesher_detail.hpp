@@ -245,13 +245,29 @@ class LatticePoints {
  public:
   explicit LatticePoints(const LatticeOut& lattice);
   /// The interior index of lattice point (i, j), or -1.
-  std::int64_t operator()(std::int64_t i, std::int64_t j) const;
+  std::int64_t operator()(std::int64_t i, std::int64_t j) const {
+    if (!dense_.empty()) {
+      const auto di = i - i0_, dj = j - j0_;
+      return di < 0 || dj < 0 || di >= ni_ || dj >= nj_ ? -1 : dense_[di * nj_ + dj];
+    }
+    return sparse(i, j);
+  }
   /// (cell key of (i, j), interior index) of every lattice point, by key.
   const std::vector<std::pair<std::int64_t, std::int64_t>>& all() const { return at_; }
 
  private:
+  std::int64_t sparse(std::int64_t i, std::int64_t j) const;
   std::vector<std::pair<std::int64_t, std::int64_t>> at_;
+  // The index over the points' box, when it has at most kDenseCellsPerPoint nodes per
+  // point (the lookups of the core were binary searches, a tenth of the mesher's time on
+  // the Gulf of Mexico at 2 km); else the lookups search at_.
+  std::int64_t i0_ = 0, j0_ = 0, ni_ = 0, nj_ = 0;
+  std::vector<std::int32_t> dense_;
 };
+
+/// A box of lattice nodes with a byte per node is used where it has at most this many
+/// nodes per member (a region that fills a fair part of its box); else sorted keys.
+inline constexpr std::int64_t kDenseCellsPerPoint = 8;
 
 /// No point but lattice points within this many h of a core cell's centre: 0.71 would
 /// keep every other point out of the cell; 2.75 leaves two lattice cells between the
