@@ -41,7 +41,7 @@ struct Op {
   Quad n1{}, n2{};
   std::int64_t keep = -1, gone = -1;
   std::array<std::int64_t, 4> changed{};  // the vertices whose quad count changes
-  std::array<int, 4> delta{};             // and by how much (collapse: keep's new count)
+  int gain = 0;                           // the fall of Σ|valence − 4| it brings
 };
 
 class Cleaner {
@@ -228,9 +228,17 @@ class Cleaner {
   }
 
   // --- the operations -------------------------------------------------------------------
+  /// Appends op to `out` when it is allowed and gains at least `at_least` (the searches
+  /// want only neutral and gaining operations: most are neither, and are never copied).
+  void keep_if_gaining(Op& op, int at_least, std::vector<Op>& out) const {
+    if (const auto g = gain(op, at_least)) {
+      op.gain = *g;
+      out.push_back(op);
+    }
+  }
   /// The two rotations of edge (x, y), when it is interior with two quads and every vertex
   /// whose count changes is interior.
-  void rotations(std::int64_t x, std::int64_t y, std::vector<Op>& out) const {
+  void rotations(std::int64_t x, std::int64_t y, int at_least, std::vector<Op>& out) const {
     std::int64_t qa = -1, qb = -1;
     int ia = 0, ib = 0;
     for (auto q : quads_of(x)) {
@@ -265,12 +273,11 @@ class Cleaner {
       op.n1 = p_has_h1 ? p : r;
       op.n2 = p_has_h1 ? r : p;
       op.changed = {x, y, a, b};
-      op.delta = {-1, -1, 1, 1};
-      out.push_back(op);
+      keep_if_gaining(op, at_least, out);
     }
   }
   /// The two collapses of quad q (one per diagonal), when all four corners are interior.
-  void collapses(std::int64_t q, std::vector<Op>& out) const {
+  void collapses(std::int64_t q, int at_least, std::vector<Op>& out) const {
     const auto& quad = mesh_.quads[q];
     for (int k = 0; k < 2; ++k) {
       const auto a = quad[k], b = quad[k + 1], c = quad[k + 2], d = quad[(k + 3) % 4];
@@ -281,12 +288,13 @@ class Cleaner {
       op.keep = std::min(a, c);
       op.gone = std::max(a, c);
       op.changed = {a, b, c, d};
-      out.push_back(op);
+      keep_if_gaining(op, at_least, out);
     }
   }
-  /// Every operation around s: rotations of the edges at s and its neighbours, collapses of
-  /// their quads; in a fixed order, into `ops` (cleared first).
-  void operations_near(std::int64_t s, std::vector<Op>& ops) {
+  /// Every allowed operation around s that gains at least `at_least`: rotations of the
+  /// edges at s and its neighbours, collapses of their quads; in a fixed order, into `ops`
+  /// (cleared first).
+  void operations_near(std::int64_t s, int at_least, std::vector<Op>& ops) {
     ops.clear();
     auto& ring = ring_;
     auto& edges = edges_;
@@ -308,8 +316,8 @@ class Cleaner {
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     std::sort(quads.begin(), quads.end());
     quads.erase(std::unique(quads.begin(), quads.end()), quads.end());
-    for (const auto& e : edges) rotations(e[0], e[1], ops);
-    for (const auto q : quads) collapses(q, ops);
+    for (const auto& e : edges) rotations(e[0], e[1], at_least, ops);
+    for (const auto q : quads) collapses(q, at_least, ops);
   }
   /// The fall of Σ|valence − 4| an operation brings when it is at least `at_least`, or
   /// nothing when it is smaller or the operation is not allowed (a vertex left with fewer
@@ -451,16 +459,12 @@ class Cleaner {
   /// One gaining operation, or a neutral one followed by a gaining one, around s.
   bool improve_around(std::int64_t s) {
     auto& ops = ops_;
-    operations_near(s, ops);
-    std::vector<int> gains(ops.size(), -1);
-    std::vector<std::uint8_t> allowed(ops.size(), 0);
-    for (std::size_t i = 0; i < ops.size(); ++i)
-      if (const auto g = gain(ops[i], 0)) gains[i] = *g, allowed[i] = 1;
+    operations_near(s, 0, ops);
     auto& verts = verts_;
     auto& around1 = around1_;
     auto& around2 = around2_;
     for (std::size_t i = 0; i < ops.size(); ++i) {
-      if (!allowed[i] || gains[i] <= 0) continue;
+      if (ops[i].gain <= 0) continue;
       verts.clear();
       append(verts, ops[i]);
       const double floor = floor_around(verts, around1);
@@ -472,14 +476,13 @@ class Cleaner {
     auto& first = first_;
     auto& second = ops2_;
     for (std::size_t i = 0; i < ops.size(); ++i) {
-      if (!allowed[i] || gains[i] != 0) continue;
+      if (ops[i].gain != 0) continue;
       first.clear();
       append(first, ops[i]);
       const auto m = mark();
       apply(ops[i]);
       const auto centre = valence(s) != 0 ? s : ops[i].keep;
-      operations_near(centre, second);
-      std::erase_if(second, [&](const Op& op2) { return !gain(op2, 1); });
+      operations_near(centre, 1, second);
       if (second.empty()) {
         undo_to(m);
         continue;
