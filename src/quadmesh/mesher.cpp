@@ -119,39 +119,6 @@ struct CoreSplit {
   detail::Triangulation band;  ///< the region's rings and the core's loops as constraints
 };
 
-/// For each connected component of the triangles with an odd number of them, the
-/// triangulation vertices in [first, first + count) that it has (each component of an
-/// all-quad mesh needs an even number).
-std::vector<std::vector<std::int64_t>> odd_components(const detail::Triangulation& t,
-                                                      std::int64_t first, std::int64_t count) {
-  const auto n = static_cast<std::int64_t>(t.tri.size());
-  std::vector<std::uint8_t> seen(n, 0);
-  std::vector<std::int64_t> stack, members;
-  std::vector<std::vector<std::int64_t>> out;
-  for (std::int64_t f = 0; f < n; ++f) {
-    if (seen[f]) continue;
-    members.clear();
-    seen[f] = 1;
-    stack.push_back(f);
-    while (!stack.empty()) {
-      const auto g = stack.back();
-      stack.pop_back();
-      members.push_back(g);
-      for (auto o : t.nbr[g])
-        if (o >= 0 && !seen[o]) seen[o] = 1, stack.push_back(o);
-    }
-    if (members.size() % 2 == 0) continue;
-    std::vector<std::int64_t> loop_points;
-    for (auto g : members)
-      for (auto v : t.tri[g])
-        if (v >= first && v < first + count) loop_points.push_back(v);
-    std::sort(loop_points.begin(), loop_points.end());
-    loop_points.erase(std::unique(loop_points.begin(), loop_points.end()), loop_points.end());
-    out.push_back(std::move(loop_points));
-  }
-  return out;
-}
-
 /// Step 3b: the lattice's core and the triangulation of the band around it. A band
 /// component with an odd number of boundary edges (a ring of odd length that the core cuts
 /// off from the rest: the region's parity holds per component of the region, not per
@@ -181,38 +148,49 @@ CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior
     for (const auto& loop : core.loops)
       for (auto v : loop) split.place[v] = next_id++, loop_point.push_back(v);
     split.n_loop = next_id;
-    std::vector<std::uint8_t> inside(np, 0);
-    for (auto v : core.inside) inside[v] = 1;
-    std::vector<Point> band_points;
-    for (std::int64_t v = 0; v < np; ++v)
-      if (split.place[v] < 0 && !inside[v])
-        split.place[v] = next_id++, band_points.push_back(interior[v]);
-    split.n_band = next_id - split.n_loop;
-    for (auto v : core.inside) split.place[v] = next_id++;
-    Region with_loops = prepared;
-    std::size_t n_with_loops = with_loops.points.size();
-    for (const auto& loop : core.loops) n_with_loops += loop.size();
-    with_loops.points.reserve(n_with_loops);  // not a doubling
-    with_loops.segment_tag.reserve(n_with_loops);
-    with_loops.vertex_source.reserve(n_with_loops);
-    for (const auto& loop : core.loops) {
-      with_loops.begin_ring(true,
-                            RingSource{-1, 0, static_cast<std::int32_t>(with_loops.n_rings())});
-      for (auto v : loop) with_loops.add_point(interior[v], 0);
-      with_loops.end_ring();
-    }
-    // Only the core's quads are needed beside the band's triangulation.
-    detail::release(inside);
-    detail::release(core.inside);
-    detail::release(core.loops);
-    split.band = detail::triangulate(with_loops, std::move(band_points), trim_heap_from);
     const auto n_b = prepared.n_points();
-    const auto odd = odd_components(split.band, n_b, split.n_loop);
+    // The band's odd components foreseen from the rings' nesting: where there are some,
+    // the corridors are cut without triangulating a band that would be thrown away (the
+    // Gulf of Mexico at 2 km: one band triangulation, a tenth of the mesher, saved).
+    auto odd = detail::odd_band_components(prepared, core.loops, interior);
     if (odd.empty()) {
-      split.quads = std::move(core.quads);
-      for (auto& q : split.quads)
-        for (auto& v : q) v = static_cast<std::int32_t>(split.place[v]);
-      return split;
+      std::vector<std::uint8_t> inside(np, 0);
+      for (auto v : core.inside) inside[v] = 1;
+      std::vector<Point> band_points;
+      for (std::int64_t v = 0; v < np; ++v)
+        if (split.place[v] < 0 && !inside[v])
+          split.place[v] = next_id++, band_points.push_back(interior[v]);
+      split.n_band = next_id - split.n_loop;
+      for (auto v : core.inside) split.place[v] = next_id++;
+      Region with_loops = prepared;
+      std::size_t n_with_loops = with_loops.points.size();
+      for (const auto& loop : core.loops) n_with_loops += loop.size();
+      with_loops.points.reserve(n_with_loops);  // not a doubling
+      with_loops.segment_tag.reserve(n_with_loops);
+      with_loops.vertex_source.reserve(n_with_loops);
+      for (const auto& loop : core.loops) {
+        with_loops.begin_ring(true,
+                              RingSource{-1, 0, static_cast<std::int32_t>(with_loops.n_rings())});
+        for (auto v : loop) with_loops.add_point(interior[v], 0);
+        with_loops.end_ring();
+      }
+      // Only the core's quads are needed beside the band's triangulation.
+      detail::release(inside);
+      detail::release(core.inside);
+      detail::release(core.loops);
+      split.band = detail::triangulate(with_loops, std::move(band_points), trim_heap_from);
+      // Counted on the triangulation itself, which the foresight must match.
+      odd = detail::odd_components(split.band, n_b, split.n_loop);
+      if (odd.empty()) {
+        split.quads = std::move(core.quads);
+        for (auto& q : split.quads)
+          for (auto& v : q) v = static_cast<std::int32_t>(split.place[v]);
+        return split;
+      }
+      ctx.log(
+          fmt::format("mesher: {}: the band has {} odd components its rings' nesting did "
+                      "not foresee",
+                      prepared.source, odd.size()));
     }
     // Pair the odd components, each with the nearest other (lattice distance between
     // their loop points, 32 of each at most), and cut a corridor between those points.

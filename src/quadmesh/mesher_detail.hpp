@@ -336,6 +336,23 @@ struct Triangulation {
 Triangulation triangulate(const Region& boundary, std::vector<Point> interior,
                           std::int64_t trim_heap_from = kTrimPoints);
 
+/// For each connected component of the triangles of `t` with an odd number of them, the
+/// vertices in [first, first + count) that it has, ascending; components in the order of
+/// their first triangle (band_parity.cpp; each component of an all-quad mesh needs an even
+/// number of triangles).
+std::vector<std::vector<std::int64_t>> odd_components(const Triangulation& t, std::int64_t first,
+                                                      std::int64_t count);
+
+/// The same for the band of step 3b — `prepared`'s rings and the core's `loops` (of
+/// `interior` points) as constraints, loop points numbered from prepared.n_points() loop by
+/// loop — foreseen from the rings' nesting and Euler's formula, without triangulating it:
+/// what odd_components finds in triangulate's band (whose triangles come sorted by vertex
+/// ids, so its components come in the order of their smallest vertex). Rings must neither
+/// cross nor touch; every band point lies strictly inside the band.
+std::vector<std::vector<std::int64_t>> odd_band_components(
+    const Region& prepared, const std::vector<std::vector<std::int64_t>>& loops,
+    const std::vector<Point>& interior);
+
 /// The neighbour of a cell across one of its edges.
 /// 8 bytes (bit-fields), not 16: four per cell, the links are the mixed mesh's largest array.
 struct Link {

@@ -21,15 +21,6 @@
 namespace paraquad {
 namespace {
 
-std::vector<Point> polygon(Point c, double r, int n, bool clockwise) {
-  std::vector<Point> p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * std::numbers::pi * i / n * (clockwise ? -1 : 1);
-    p.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
-  }
-  return p;
-}
-
 struct Meshed {
   QuadMesh mesh;
   MeshStats stats;
@@ -73,12 +64,7 @@ TEST(LatticeCore, SquareIsMostlyCoreAndValid) {
 // total is even) far from each other and from the outer ring: the core cuts each hole's
 // band off, so corridors must join them in pairs (and the odd outer band to the third).
 TEST(LatticeCore, OddHolesAreJoinedByCorridors) {
-  testing::Shape s{"odd-holes", {}};
-  s.rings.push_back({polygon({0, 0}, 40, 61 * 4 + 1, false), false, 0});
-  s.rings.push_back({polygon({-20, 0}, 3, 5 * 4 + 1, true), true, 0});
-  s.rings.push_back({polygon({15, 15}, 4, 7 * 4 + 1, true), true, 0});
-  s.rings.push_back({polygon({10, -20}, 5, 9 * 4 + 1, true), true, 0});
-  const Region region = testing::validated(s);
+  const Region region = testing::disc_with_odd_holes();
   std::int64_t total = region.n_points();
   ASSERT_EQ(total % 2, 0);
   for (std::int64_t r = 0; r < region.n_rings(); ++r) EXPECT_EQ(region.ring_size(r) % 2, 1);

@@ -80,6 +80,28 @@ inline std::vector<Point> random_star(std::mt19937_64& rng, Point c, double R, i
   return out;
 }
 
+/// n points on the circle of centre c and radius r, counter-clockwise or clockwise.
+inline std::vector<Point> regular_polygon(Point c, double r, int n, bool clockwise) {
+  std::vector<Point> p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n * (clockwise ? -1 : 1);
+    p.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  return p;
+}
+
+/// A disc of radius 40 with three holes of odd vertex counts (21, 29 and 37; with the
+/// outer ring's 245 the total is even) far from each other and from the outer ring: at
+/// h = 1 the lattice core cuts each hole's band off (validated).
+inline Region disc_with_odd_holes() {
+  Shape s{"odd-holes", {}};
+  s.rings.push_back({regular_polygon({0, 0}, 40, 61 * 4 + 1, false), false, 0});
+  s.rings.push_back({regular_polygon({-20, 0}, 3, 5 * 4 + 1, true), true, 0});
+  s.rings.push_back({regular_polygon({15, 15}, 4, 7 * 4 + 1, true), true, 0});
+  s.rings.push_back({regular_polygon({10, -20}, 5, 9 * 4 + 1, true), true, 0});
+  return validated(s);
+}
+
 /// A star outer ring of radius R (outer_min..outer_max vertices) with 0..max_holes star
 /// holes placed by rejection (each candidate kept only when the region stays valid).
 /// Draws from `rng`; the shape is not yet moved or scaled.
