@@ -9,3 +9,4 @@ paraquad_add_gtest(test_lattice_core SOURCES test_lattice_core.cpp LIBS paraquad
 paraquad_add_gtest(test_mend_quads SOURCES test_mend_quads.cpp LIBS paraquad_quadmesh)
 paraquad_add_gtest(test_size_field SOURCES test_size_field.cpp LIBS paraquad_quadmesh)
 paraquad_add_gtest(test_band_parity SOURCES test_band_parity.cpp LIBS paraquad_quadmesh paraquad_io)
+paraquad_add_gtest(test_rotate_edges SOURCES test_rotate_edges.cpp LIBS paraquad_quadmesh)
