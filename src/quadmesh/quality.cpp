@@ -147,8 +147,8 @@ double scaled_jacobian(Point a, Point b, Point c, Point d) {
     return l > 0 ? x / std::sqrt(l) : -1.0;
   };
   // The corners are never NaN (the readers and the region validation refuse non-finite
-  // coordinates): a plain minimum, not std::fmin (a
-  // library call that keeps NaN semantics, 1.5 % of the mesher).
+  // coordinates): a plain minimum, not std::fmin (a library call that keeps NaN semantics,
+  // 1.5 % of the mesher).
   auto min = [](double p, double q) { return q < p ? q : p; };
   return min(min(corner(cross(e3, e0), l3, l0), corner(cross(e0, e1), l0, l1)),
              min(corner(cross(e1, e2), l1, l2), corner(cross(e2, e3), l2, l3)));
