@@ -9,6 +9,7 @@
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <unordered_map>
 
 #include "quadmesh/mesher.hpp"
@@ -246,7 +247,29 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
         half.emplace_back(std::min(a, b), std::max(a, b), a < b);
       }
     }
-    std::sort(half.begin(), half.end());
+    if constexpr (std::is_same_v<H, PackedHalfEdge>) {
+      // Bucketed by the smaller vertex (a counting pass, then each half-edge swapped into
+      // its bucket in place: no second array, which would be the peak of a small mesh),
+      // then each small bucket sorted: the order of a sort of all keys, in linear time (the
+      // sort of 2.3 million keys was a third of the check on the Gulf of Mexico at 2 km).
+      std::vector<std::uint32_t> start(xy.size() + 1, 0);
+      for (const auto& e : half) ++start[e.low() + 1];
+      for (std::size_t v = 0; v < xy.size(); ++v) start[v + 1] += start[v];
+      auto next = start;  // the next slot of each bucket not yet settled
+      for (std::size_t v = 0; v < xy.size(); ++v)
+        while (next[v] < start[v + 1]) {
+          const auto b = static_cast<std::size_t>(half[next[v]].low());
+          if (b == v)
+            ++next[v];
+          else
+            std::swap(half[next[v]], half[next[b]++]);
+        }
+      detail::release(next);
+      for (std::size_t v = 0; v < xy.size(); ++v)
+        std::sort(half.begin() + start[v], half.begin() + start[v + 1]);
+    } else {
+      std::sort(half.begin(), half.end());
+    }
     for (std::size_t i = 0; i < half.size();) {
       std::size_t j = i;
       while (j < half.size() && half[j].low() == half[i].low() && half[j].hi() == half[i].hi()) ++j;
