@@ -244,7 +244,6 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   Stopwatch clock;
   ctx.progress("meshing: points", 0.0);
   std::optional<detail::SizeField> size(std::in_place, prepared, h);
-  const bool size_uniform = size->uniform();
   auto ensure_index_and_size = [&] {
     if (!index) index.emplace(prepared);
     if (!size) size.emplace(prepared, h);
@@ -319,7 +318,10 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   auto restore_points = [&] {  // and the R-tree and size field (every round starts here)
     ensure_index_and_size();
     if (!points_released) return;
-    points = make_interior(nullptr);  // the same points in the same order as the first time
+    // The same points in the same order as the first time, and the same lattice indices.
+    lattice = {};
+    points = make_interior(&lattice);
+    lattice.index.resize(points.size(), detail::kNotLattice);
     points.insert(points.end(), added.begin(), added.end());
     points_released = false;
   };
@@ -420,12 +422,14 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
         quads.push_back(q);
       }
     }
-    // A later round (refinement, soft rounds) makes the points again rather than hold
-    // them while the mesh is smoothed; where the size field is graded that would cost a
-    // refinement of its own (seconds on the Gulf at 2 km), and they are kept.
+    // A later round (refinement, soft rounds; rare since step 7) makes the points and
+    // their lattice indices again rather than hold them while the mesh is cleaned up and
+    // smoothed (12 MB of the Gulf of Mexico's peak at 2 km; where the size field is graded
+    // that costs a refinement, half a second there).
     core = {};
-    if (with_core && size_uniform) {
+    if (with_core) {
       std::vector<Point>().swap(points);
+      detail::release(lattice.index);
       points_released = true;
     }
     if (closed_all) {
