@@ -5,6 +5,7 @@
 // Cells of the lattice that nothing else touches are taken as quads directly; the
 // triangulation gets only the band between their boundary loops and the region boundary.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -96,9 +97,31 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
   if (!(h > 0) || lattice.index.size() != interior.size() ||
       interior.size() >= (std::size_t{1} << 31))
     return cells;
-  // Cells with a non-lattice point within kCoreClearance cells of their centre.
+  // Cells with a non-lattice point within kCoreClearance cells of their centre: marked in a
+  // byte per cell of the lattice points' box (every candidate cell is keyed by one of its
+  // points) where that box is dense, else listed and sorted (the list had 24 keys per band
+  // point: 38 MB and a sort of 4.8 million on the Gulf of Mexico at 2 km).
   constexpr double kR = kCoreClearance;
+  std::int64_t i0 = INT64_MAX, i1 = INT64_MIN, j0 = INT64_MAX, j1 = INT64_MIN;
+  for (const auto& [k, p] : point_at.all()) {
+    i0 = std::min(i0, key_i(k)), i1 = std::max(i1, key_i(k));
+    j0 = std::min(j0, key_j(k)), j1 = std::max(j1, key_j(k));
+  }
+  const std::int64_t ni = i1 - i0 + 1, nj = j1 - j0 + 1;
+  const bool dense =
+      !point_at.all().empty() &&
+      ni * nj <= kDenseCellsPerPoint * static_cast<std::int64_t>(point_at.all().size()) + 4096;
+  std::vector<std::uint8_t> blocked_cell(dense ? static_cast<std::size_t>(ni * nj) : 0, 0);
   std::vector<Key> blocked;
+  // |(di, dj)| < kR as std::hypot decides it: on the squares, away from the circle by far
+  // more than rounding, else by hypot itself.
+  constexpr double kR2 = kR * kR;
+  auto within = [&](double di, double dj) {
+    const double s2 = di * di + dj * dj;
+    if (s2 < kR2 * (1 - 1e-12)) return true;
+    if (s2 > kR2 * (1 + 1e-12)) return false;
+    return std::hypot(di, dj) < kR;
+  };
   for (std::size_t p = 0; p < interior.size(); ++p) {
     if (lattice.index[p] != kNotLattice) continue;
     const Point u = f.to_frame(interior[p]);
@@ -106,28 +129,39 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
     for (auto i = static_cast<std::int64_t>(std::floor(ci - kR));
          i <= static_cast<std::int64_t>(std::ceil(ci + kR)); ++i)
       for (auto j = static_cast<std::int64_t>(std::floor(cj - kR));
-           j <= static_cast<std::int64_t>(std::ceil(cj + kR)); ++j)
-        if (std::hypot(ci - static_cast<double>(i), cj - static_cast<double>(j)) < kR)
+           j <= static_cast<std::int64_t>(std::ceil(cj + kR)); ++j) {
+        if (!within(ci - static_cast<double>(i), cj - static_cast<double>(j))) continue;
+        if (!dense)
           blocked.push_back(key(i, j));
+        else if (i >= i0 && i <= i1 && j >= j0 && j <= j1)
+          blocked_cell[(i - i0) * nj + (j - j0)] = 1;
+      }
   }
   std::sort(blocked.begin(), blocked.end());
   blocked.erase(std::unique(blocked.begin(), blocked.end()), blocked.end());
-  const CellSet is_blocked(blocked);
+  auto is_blocked = [&](Key k) {
+    return dense ? blocked_cell[(key_i(k) - i0) * nj + (key_j(k) - j0)] != 0
+                 : std::binary_search(blocked.begin(), blocked.end(), k);
+  };
+  // The graded margin's eight directions, once.
+  std::array<Point, 8> around{};
+  for (int t = 0; t < 8; ++t) {
+    const double a = t * std::numbers::pi / 4;
+    around[t] = Point{std::cos(a), std::sin(a)};
+  }
   cells.reserve(point_at.all().size());
   for (const auto& [k, p] : point_at.all()) {
     const auto i = key_i(k), j = key_j(k);
     const auto far = point_at(i + 1, j + 1);
     if (point_at(i + 1, j) < 0 || far < 0 || point_at(i, j + 1) < 0) continue;
-    if (is_blocked.has(k)) continue;
+    if (is_blocked(k)) continue;
     // Any segment that meets the cell passes within half its diagonal (0.71 h) of it.
     const Point c = interior[p] + 0.5 * (interior[far] - interior[p]);
     if (!index.clear_of(c, 0.75 * h)) continue;
     if (!size.uniform()) {
       bool coarse = !size.below(c, h);
-      for (int t = 0; t < 8 && coarse; ++t) {
-        const double a = t * std::numbers::pi / 4;
-        coarse = !size.below(c + kCoreGradedMargin * h * Point{std::cos(a), std::sin(a)}, h);
-      }
+      for (int t = 0; t < 8 && coarse; ++t)
+        coarse = !size.below(c + kCoreGradedMargin * h * around[t], h);
       if (!coarse) continue;
     }
     cells.push_back(k);
