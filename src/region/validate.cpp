@@ -259,6 +259,12 @@ void reverse_ring(Region& region, std::int64_t r) {
 
 }  // namespace
 
+std::vector<std::int64_t> ring_parents(const Region& region) {
+  const auto ring = ring_of_points(region);
+  RingLocator locator(region, ring);
+  return nesting_parents(region, locator);
+}
+
 std::string ring_label(const Region& region, std::int64_t r) {
   const auto& s = region.ring_source[r];
   if (s.feature < 0) return fmt::format("ring {}", r);

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/context.hpp"
 #include "region/region.hpp"
@@ -25,6 +26,11 @@ struct ValidationSummary {
 /// (.poly) the roles are set by even-odd depth.
 /// Throws InputError with one message naming the file, the ring and the vertex.
 ValidationSummary validate_region(Region& region, const Context& ctx);
+
+/// For every ring of `region`, the innermost other ring that contains it, or -1 (exact ray
+/// tests over an R-tree of all segments). The rings must neither cross nor touch, as in a
+/// validated region; their roles and orientations do not matter.
+std::vector<std::int64_t> ring_parents(const Region& region);
 
 /// "ring 3 (feature 12, polygon 0, hole 2)": how messages name ring r.
 std::string ring_label(const Region& region, std::int64_t r);
