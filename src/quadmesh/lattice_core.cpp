@@ -18,42 +18,34 @@ namespace {
 
 using Key = std::int64_t;
 Key key(std::int64_t i, std::int64_t j) { return lattice_cell_key(i, j); }
-std::int64_t key_i(Key k) { return k >> 32; }
-std::int64_t key_j(Key k) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(k)); }
+std::int64_t key_i(Key k) { return lattice_key_i(k); }
+std::int64_t key_j(Key k) { return lattice_key_j(k); }
 /// A set of lattice cells by key: a byte per cell of the keys' box (with a margin of one
-/// cell) where that box is small against the set (kDenseCellsPerPoint), else the sorted
-/// keys themselves, searched. `sorted` must outlive it and change only through erase.
+/// cell) where that box is dense for the set (LatticeBox::dense_for), else the sorted keys
+/// themselves, searched. `sorted` must outlive it and change only through erase.
 class CellSet {
  public:
-  explicit CellSet(const std::vector<Key>& sorted) : sorted_(sorted) {
-    if (sorted.empty()) return;
-    std::int64_t jmin = INT64_MAX, jmax = INT64_MIN;
-    for (const Key k : sorted) jmin = std::min(jmin, key_j(k)), jmax = std::max(jmax, key_j(k));
-    i0_ = key_i(sorted.front()) - 1;
-    j0_ = jmin - 1;
-    ni_ = key_i(sorted.back()) + 2 - i0_;
-    nj_ = jmax + 2 - j0_;
-    if (ni_ * nj_ > kDenseCellsPerPoint * static_cast<std::int64_t>(sorted.size()) + 4096) return;
-    dense_.assign(static_cast<std::size_t>(ni_ * nj_), 0);
-    for (const Key k : sorted) dense_[slot(key_i(k), key_j(k))] = 1;
+  explicit CellSet(const std::vector<Key>& sorted)
+      : sorted_(sorted),
+        box_(LatticeBox::of_keys(
+            sorted, [](Key k) { return k; }, 1)) {
+    if (!box_.dense_for(sorted.size())) return;
+    dense_.assign(box_.nodes(), 0);
+    for (const Key k : sorted) dense_[box_.slot(key_i(k), key_j(k))] = 1;
   }
   bool has(Key k) const {
     if (dense_.empty()) return std::binary_search(sorted_.begin(), sorted_.end(), k);
     const auto i = key_i(k), j = key_j(k);
-    if (i < i0_ || j < j0_ || i >= i0_ + ni_ || j >= j0_ + nj_) return false;
-    return dense_[slot(i, j)] != 0;
+    return box_.contains(i, j) && dense_[box_.slot(i, j)] != 0;
   }
   /// Call for each key removed from `sorted`.
   void erase(Key k) {
-    if (!dense_.empty()) dense_[slot(key_i(k), key_j(k))] = 0;
+    if (!dense_.empty()) dense_[box_.slot(key_i(k), key_j(k))] = 0;
   }
 
  private:
-  std::size_t slot(std::int64_t i, std::int64_t j) const {
-    return static_cast<std::size_t>((i - i0_) * nj_ + (j - j0_));
-  }
   const std::vector<Key>& sorted_;
-  std::int64_t i0_ = 0, j0_ = 0, ni_ = 0, nj_ = 0;
+  LatticeBox box_;
   std::vector<std::uint8_t> dense_;
 };
 
@@ -63,23 +55,16 @@ LatticePoints::LatticePoints(const LatticeOut& lattice) {
   at_.reserve(static_cast<std::size_t>(
       std::count_if(lattice.index.begin(), lattice.index.end(),
                     [](const LatticeIndex& ij) { return ij != kNotLattice; })));
-  std::int64_t imin = INT64_MAX, imax = INT64_MIN, jmin = INT64_MAX, jmax = INT64_MIN;
   for (std::size_t p = 0; p < lattice.index.size(); ++p)
-    if (const auto& ij = lattice.index[p]; ij != kNotLattice) {
+    if (const auto& ij = lattice.index[p]; ij != kNotLattice)
       at_.emplace_back(key(ij[0], ij[1]), static_cast<std::int64_t>(p));
-      imin = std::min<std::int64_t>(imin, ij[0]), imax = std::max<std::int64_t>(imax, ij[0]);
-      jmin = std::min<std::int64_t>(jmin, ij[1]), jmax = std::max<std::int64_t>(jmax, ij[1]);
-    }
   std::sort(at_.begin(), at_.end());
-  if (at_.empty() || lattice.index.size() >= static_cast<std::size_t>(INT32_MAX)) return;
-  i0_ = imin;
-  j0_ = jmin;
-  ni_ = imax - imin + 1;
-  nj_ = jmax - jmin + 1;
-  if (ni_ * nj_ > kDenseCellsPerPoint * static_cast<std::int64_t>(at_.size()) + 4096) return;
-  dense_.assign(static_cast<std::size_t>(ni_ * nj_), -1);
+  box_ = LatticeBox::of_keys(at_, [](const auto& kp) { return kp.first; });
+  if (lattice.index.size() >= static_cast<std::size_t>(INT32_MAX) || !box_.dense_for(at_.size()))
+    return;
+  dense_.assign(box_.nodes(), -1);
   for (const auto& [k, p] : at_)
-    dense_[(key_i(k) - i0_) * nj_ + (key_j(k) - j0_)] = static_cast<std::int32_t>(p);
+    dense_[box_.slot(key_i(k), key_j(k))] = static_cast<std::int32_t>(p);
 }
 
 std::int64_t LatticePoints::sparse(std::int64_t i, std::int64_t j) const {
@@ -102,16 +87,9 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
   // points) where that box is dense, else listed and sorted (the list had 24 keys per band
   // point: 38 MB and a sort of 4.8 million on the Gulf of Mexico at 2 km).
   constexpr double kR = kCoreClearance;
-  std::int64_t i0 = INT64_MAX, i1 = INT64_MIN, j0 = INT64_MAX, j1 = INT64_MIN;
-  for (const auto& [k, p] : point_at.all()) {
-    i0 = std::min(i0, key_i(k)), i1 = std::max(i1, key_i(k));
-    j0 = std::min(j0, key_j(k)), j1 = std::max(j1, key_j(k));
-  }
-  const std::int64_t ni = i1 - i0 + 1, nj = j1 - j0 + 1;
-  const bool dense =
-      !point_at.all().empty() &&
-      ni * nj <= kDenseCellsPerPoint * static_cast<std::int64_t>(point_at.all().size()) + 4096;
-  std::vector<std::uint8_t> blocked_cell(dense ? static_cast<std::size_t>(ni * nj) : 0, 0);
+  const LatticeBox& box = point_at.box();
+  const bool dense = box.dense_for(point_at.all().size());
+  std::vector<std::uint8_t> blocked_cell(dense ? box.nodes() : 0, 0);
   std::vector<Key> blocked;
   // |(di, dj)| < kR as std::hypot decides it: on the squares, away from the circle by far
   // more than rounding, else by hypot itself.
@@ -133,14 +111,14 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
         if (!within(ci - static_cast<double>(i), cj - static_cast<double>(j))) continue;
         if (!dense)
           blocked.push_back(key(i, j));
-        else if (i >= i0 && i <= i1 && j >= j0 && j <= j1)
-          blocked_cell[(i - i0) * nj + (j - j0)] = 1;
+        else if (box.contains(i, j))
+          blocked_cell[box.slot(i, j)] = 1;
       }
   }
   std::sort(blocked.begin(), blocked.end());
   blocked.erase(std::unique(blocked.begin(), blocked.end()), blocked.end());
   auto is_blocked = [&](Key k) {
-    return dense ? blocked_cell[(key_i(k) - i0) * nj + (key_j(k) - j0)] != 0
+    return dense ? blocked_cell[box.slot(key_i(k), key_j(k))] != 0
                  : std::binary_search(blocked.begin(), blocked.end(), k);
   };
   // The graded margin's eight directions, once.

@@ -240,34 +240,84 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
                                          const BoundaryIndex& index, const SizeField& size,
                                          LatticeOut* lattice = nullptr);
 
+/// A box of lattice nodes [i0, i0 + ni) × [j0, j0 + nj), for arrays with an entry per node.
+struct LatticeBox {
+  std::int64_t i0 = 0, j0 = 0, ni = 0, nj = 0;
+  /// The box of the cell keys (lattice_cell_key) that `key_of` gives for each of `items`,
+  /// grown by `margin` nodes on every side; empty for no items.
+  template <class Items, class KeyOf>
+  static LatticeBox of_keys(const Items& items, KeyOf key_of, std::int64_t margin = 0);
+  bool contains(std::int64_t i, std::int64_t j) const {
+    return i >= i0 && j >= j0 && i < i0 + ni && j < j0 + nj;
+  }
+  /// The entry of node (i, j), which must be in the box.
+  std::size_t slot(std::int64_t i, std::int64_t j) const {
+    return static_cast<std::size_t>((i - i0) * nj + (j - j0));
+  }
+  std::size_t nodes() const { return static_cast<std::size_t>(ni * nj); }
+  /// Whether an entry per node is worth it for `members` members: a non-empty box with at
+  /// most kDenseCellsPerPoint nodes per member (and 4096 more), a region that fills a
+  /// fair part of its box.
+  bool dense_for(std::size_t members) const;
+};
+
 /// The lattice points of `lattice` by index, sorted (a binary search, 16 bytes a point).
 class LatticePoints {
  public:
   explicit LatticePoints(const LatticeOut& lattice);
   /// The interior index of lattice point (i, j), or -1.
   std::int64_t operator()(std::int64_t i, std::int64_t j) const {
-    if (!dense_.empty()) {
-      const auto di = i - i0_, dj = j - j0_;
-      return di < 0 || dj < 0 || di >= ni_ || dj >= nj_ ? -1 : dense_[di * nj_ + dj];
-    }
+    if (!dense_.empty()) return box_.contains(i, j) ? dense_[box_.slot(i, j)] : -1;
     return sparse(i, j);
   }
   /// (cell key of (i, j), interior index) of every lattice point, by key.
   const std::vector<std::pair<std::int64_t, std::int64_t>>& all() const { return at_; }
+  /// The lattice points' box.
+  const LatticeBox& box() const { return box_; }
 
  private:
   std::int64_t sparse(std::int64_t i, std::int64_t j) const;
   std::vector<std::pair<std::int64_t, std::int64_t>> at_;
-  // The index over the points' box, when it has at most kDenseCellsPerPoint nodes per
-  // point (the lookups of the core were binary searches, a tenth of the mesher's time on
-  // the Gulf of Mexico at 2 km); else the lookups search at_.
-  std::int64_t i0_ = 0, j0_ = 0, ni_ = 0, nj_ = 0;
+  // The index over the points' box where it is dense (LatticeBox::dense_for: the lookups of
+  // the core were binary searches, a tenth of the mesher's time on the Gulf of Mexico at
+  // 2 km); else the lookups search at_.
+  LatticeBox box_;
   std::vector<std::int32_t> dense_;
 };
 
 /// A box of lattice nodes with a byte per node is used where it has at most this many
 /// nodes per member (a region that fills a fair part of its box); else sorted keys.
 inline constexpr std::int64_t kDenseCellsPerPoint = 8;
+
+inline std::int64_t lattice_cell_key(std::int64_t i, std::int64_t j) {
+  return (i << 32) | static_cast<std::uint32_t>(static_cast<std::int32_t>(j));
+}
+inline std::int64_t lattice_key_i(std::int64_t k) { return k >> 32; }
+inline std::int64_t lattice_key_j(std::int64_t k) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(k));
+}
+
+template <class Items, class KeyOf>
+LatticeBox LatticeBox::of_keys(const Items& items, KeyOf key_of, std::int64_t margin) {
+  LatticeBox box;
+  if (items.empty()) return box;
+  std::int64_t imin = INT64_MAX, imax = INT64_MIN, jmin = INT64_MAX, jmax = INT64_MIN;
+  for (const auto& item : items) {
+    const std::int64_t k = key_of(item), i = lattice_key_i(k), j = lattice_key_j(k);
+    imin = std::min(imin, i), imax = std::max(imax, i);
+    jmin = std::min(jmin, j), jmax = std::max(jmax, j);
+  }
+  box.i0 = imin - margin;
+  box.j0 = jmin - margin;
+  box.ni = imax + 1 + margin - box.i0;
+  box.nj = jmax + 1 + margin - box.j0;
+  return box;
+}
+
+inline bool LatticeBox::dense_for(std::size_t members) const {
+  return ni > 0 && nj > 0 &&
+         ni * nj <= kDenseCellsPerPoint * static_cast<std::int64_t>(members) + 4096;
+}
 
 /// No point but lattice points within this many h of a core cell's centre: 0.71 would
 /// keep every other point out of the cell; 2.75 leaves two lattice cells between the
@@ -289,10 +339,6 @@ std::vector<std::int64_t> lattice_core_cells(const std::vector<Point>& interior,
                                              const LatticeOut& lattice,
                                              const LatticePoints& point_at,
                                              const BoundaryIndex& index, const SizeField& size);
-inline std::int64_t lattice_cell_key(std::int64_t i, std::int64_t j) {
-  return (i << 32) | static_cast<std::uint32_t>(static_cast<std::int32_t>(j));
-}
-
 /// Removes from `cells` (sorted keys) the cells around every lattice point of the L-shaped
 /// path from lattice point a to b (first along i, then along j): a corridor two cells wide
 /// that joins the band on both sides.
