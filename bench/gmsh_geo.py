@@ -7,7 +7,12 @@ Gmsh's full-quad mode (blossom recombination, Mesh.RecombinationAlgorithm 3) sub
 mesh once, halving the edge length. So that Gmsh ends with the same boundary and size as
 paraquad, it gets every other boundary vertex of each ring (a ring with an odd count keeps
 one vertex more) and the size 2H; after subdivision its boundary has the same number of
-segments, and its quads the edge length H.
+segments, and its quads the edge length H. Where two of the halved rings' chords would cross
+(a spike or a pinch of the coastline, one vertex wide), the dropped vertex of each crossing
+chord is kept, until no chords cross: on a boundary that crosses itself Gmsh splits edges and
+retries, then leaves the surface empty (the Gulf at 400 m: 20 minutes of retries); there its
+boundary is finer than paraquad's.
+The count of vertices kept back is printed on stderr.
 ALGORITHM: 8 (frontal-Delaunay for quads) or 6 (Delaunay).
 """
 import sys
@@ -29,16 +34,89 @@ def read_poly(path):
     return rings
 
 
+def _orient(a, b, c):
+    d = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    return (d > 0) - (d < 0)
+
+
+def _cross(a, b, c, d):
+    """Whether segments ab and cd meet (touching included), given that they share no end."""
+    o1, o2, o3, o4 = _orient(a, b, c), _orient(a, b, d), _orient(c, d, a), _orient(c, d, b)
+    if o1 != o2 and o3 != o4:
+        return True
+
+    def on(p, q, r):  # r on segment pq, given collinear
+        return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+    return ((o1 == 0 and on(a, b, c)) or (o2 == 0 and on(a, b, d)) or
+            (o3 == 0 and on(c, d, a)) or (o4 == 0 and on(c, d, b)))
+
+
+def crossing_segments(segs):
+    """Indices of the segments (pairs of points with vertex ids) that meet another segment
+    other than at a shared end: a uniform grid of the segments' boxes."""
+    if not segs:
+        return set()
+    xs = [c for (p, q, _, _) in segs for c in (p[0], q[0])]
+    ys = [c for (p, q, _, _) in segs for c in (p[1], q[1])]
+    x0, y0 = min(xs), min(ys)
+    cell = max(max(xs) - x0, max(ys) - y0) / max(1.0, len(segs) ** 0.5) or 1.0
+    grid = {}
+    for s, (p, q, _, _) in enumerate(segs):
+        for i in range(int((min(p[0], q[0]) - x0) / cell), int((max(p[0], q[0]) - x0) / cell) + 1):
+            for j in range(int((min(p[1], q[1]) - y0) / cell), int((max(p[1], q[1]) - y0) / cell) + 1):
+                grid.setdefault((i, j), []).append(s)
+    bad = set()
+    for members in grid.values():
+        for x, s in enumerate(members):
+            p, q, u, v = segs[s]
+            for t in members[x + 1:]:
+                r, w, m, n = segs[t]
+                if {u, v} & {m, n}:
+                    continue
+                if _cross(p, q, r, w):
+                    bad.update((s, t))
+    return bad
+
+
+def halved_rings(rings):
+    """Every other vertex of each ring (index 0, 2, ...), with the dropped vertex kept back
+    in every chord that crosses another, until none does. Returns (rings, kept back)."""
+    keep = [[k % 2 == 0 for k in range(len(r))] for r in rings]
+    kept_back = 0
+    while True:
+        segs = []
+        for ri, ring in enumerate(rings):
+            ids = [k for k in range(len(ring)) if keep[ri][k]]
+            for a, b in zip(ids, ids[1:] + ids[:1]):
+                segs.append((ring[a], ring[b], (ri, a), (ri, b)))
+        bad = crossing_segments(segs)
+        added = 0
+        for s in bad:
+            (ri, a), (_, b) = segs[s][2], segs[s][3]
+            n = len(rings[ri])
+            k = (a + 1) % n
+            while k != b:  # the chord's dropped vertices
+                if not keep[ri][k]:
+                    keep[ri][k] = True
+                    added += 1
+                k = (k + 1) % n
+        if not added:
+            return [[p for k, p in enumerate(r) if keep[ri][k]] for ri, r in enumerate(rings)], kept_back
+        kept_back += added
+
+
 def main():
     poly, out, h, algo = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
-    rings = read_poly(poly)
+    rings, kept_back = halved_rings(read_poly(poly))
+    if kept_back:
+        print(f"gmsh_geo.py: {kept_back} dropped vertices kept back where halved chords crossed",
+              file=sys.stderr)
     lines = ['SetFactory("Built-in");', f"lc = {2 * h!r};"]
     p = l = 0
     loops = []
     for ring in rings:
-        keep = ring[::2]
         first = p + 1
-        for x, y in keep:
+        for x, y in ring:
             p += 1
             lines.append(f"Point({p}) = {{{x!r}, {y!r}, 0, lc}};")
         ids = list(range(first, p + 1))

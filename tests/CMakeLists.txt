@@ -27,3 +27,9 @@ foreach(dir core region quadmesh cvt partition pipeline io render cli)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The benchmark's own scripts (bench/): the Gmsh comparison's boundary for Gmsh.
+add_test(NAME GmshGeo.HalvedChordsCrossAtAHook
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_gmsh_geo.py
+                 ${PROJECT_SOURCE_DIR}/bench ${GMSH_EXECUTABLE})
+set_tests_properties(GmshGeo.HalvedChordsCrossAtAHook PROPERTIES TIMEOUT 300)
