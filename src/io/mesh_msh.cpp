@@ -362,17 +362,25 @@ constexpr int kLine = 1, kQuad = 3;
 /// are dense (the usual case), a binary search in the sorted tags when they are sparse.
 class NodeIndex {
  public:
-  /// Numbers the nodes and reorders `coords` (given in file order) to match. Returns the
-  /// tag of a duplicate, or 0 when the tags are unique.
+  /// Numbers the nodes and reorders `coords` (given in file order) to match. A tag given
+  /// twice with the very same coordinates is one node (Gmsh 4.8 writes a few curve nodes
+  /// twice in a block: the Gulf of Mexico's mesh had 4 in 5 million). Returns the tag of a
+  /// duplicate with other coordinates, or 0 when there is none.
   std::uint64_t build(const std::vector<std::uint64_t>& tags, std::vector<Point>& coords) {
     std::uint64_t max_tag = 0;
     for (auto t : tags) max_tag = std::max(max_tag, t);
     dense_ = max_tag <= 2 * tags.size() + 1024;
+    auto same = [&](std::size_t a, std::size_t b) {
+      return coords[a].x == coords[b].x && coords[a].y == coords[b].y;
+    };
     std::vector<Point> sorted;
     if (dense_) {
       table_.assign(max_tag + 1, -1);
       for (std::size_t i = 0; i < tags.size(); ++i) {
-        if (table_[tags[i]] >= 0) return tags[i];
+        if (const auto first = table_[tags[i]]; first >= 0) {
+          if (!same(static_cast<std::size_t>(first), i)) return tags[i];
+          continue;
+        }
         table_[tags[i]] = static_cast<std::int64_t>(i);
       }
       std::int64_t next = 0;
@@ -382,20 +390,25 @@ class NodeIndex {
           identity = identity && slot == next;
           slot = next++;
         }
-      if (identity) return 0;
-      sorted.resize(coords.size());
+      if (identity && static_cast<std::size_t>(next) == coords.size()) return 0;
+      sorted.resize(static_cast<std::size_t>(next));
       for (std::size_t i = 0; i < tags.size(); ++i)
         sorted[static_cast<std::size_t>(table_[tags[i]])] = coords[i];
     } else {
       std::vector<std::size_t> order(tags.size());
       std::iota(order.begin(), order.end(), std::size_t{0});
-      std::sort(order.begin(), order.end(), [&](auto a, auto b) { return tags[a] < tags[b]; });
-      sorted_tags_.resize(tags.size());
-      sorted.resize(coords.size());
+      std::stable_sort(order.begin(), order.end(),
+                       [&](auto a, auto b) { return tags[a] < tags[b]; });
+      sorted_tags_.clear();
+      sorted_tags_.reserve(tags.size());
+      sorted.reserve(coords.size());
       for (std::size_t k = 0; k < order.size(); ++k) {
-        sorted_tags_[k] = tags[order[k]];
-        if (k > 0 && sorted_tags_[k] == sorted_tags_[k - 1]) return sorted_tags_[k];
-        sorted[k] = coords[order[k]];
+        if (k > 0 && tags[order[k]] == tags[order[k - 1]]) {
+          if (!same(order[k], order[k - 1])) return tags[order[k]];
+          continue;
+        }
+        sorted_tags_.push_back(tags[order[k]]);
+        sorted.push_back(coords[order[k]]);
       }
     }
     coords = std::move(sorted);

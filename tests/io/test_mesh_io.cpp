@@ -477,6 +477,34 @@ $EndElements
               ::testing::ThrowsMessage<InputError>(HasSubstr("line 4: duplicate node tag 1")));
 }
 
+TEST_F(MshReader, GmshWritesANodeTwice) {
+  // Gmsh 4.8's mesh of the Gulf of Mexico gave 4 of its 5 million nodes twice, the same tag
+  // and coordinates in one curve's block; "duplicate node tag 106767" refused the file. A
+  // node given twice the same is one node, with dense tags and with sparse ones; a tag
+  // given twice with other coordinates is still refused.
+  for (const std::uint64_t scale : {1ull, 1000000000ull}) {
+    auto tag = [&](int t) { return std::to_string(t * scale); };
+    const std::string msh =
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n2 6 1 " + tag(4) + "\n1 1 0 3\n" + tag(1) +
+        "\n" + tag(2) + "\n" + tag(2) + "\n0 0 0\n1 0 0\n1 0 0\n2 1 0 3\n" + tag(3) + "\n" +
+        tag(4) + "\n" + tag(1) +
+        "\n1 1 0\n0 1 0\n0 0 0\n$EndNodes\n$Elements\n1 1 1 1\n"
+        "2 1 3 1\n1 " +
+        tag(1) + " " + tag(2) + " " + tag(3) + " " + tag(4) + "\n$EndElements\n";
+    write_text(dir_ / "twice.msh", msh);
+    const auto m = read_msh(dir_ / "twice.msh");
+    EXPECT_EQ(m.coords, (std::vector<Point>{{0, 0}, {1, 0}, {1, 1}, {0, 1}})) << scale;
+    ASSERT_EQ(m.n_quads(), 1);
+    EXPECT_EQ(m.quads[0], (std::array<std::int64_t, 4>{0, 1, 2, 3}));
+    auto other = msh;
+    other.replace(other.rfind("0 0 0\n$EndNodes"), 5, "0 0.5 0");
+    write_text(dir_ / "other.msh", other);
+    EXPECT_THAT([&] { read_msh(dir_ / "other.msh"); },
+                ::testing::ThrowsMessage<InputError>(HasSubstr("duplicate node tag " + tag(1))))
+        << scale;
+  }
+}
+
 TEST_F(MshReader, Msh22TagsFallBackToElementary) {
   const std::string msh = R"($MeshFormat
 2.2 0 8
