@@ -74,9 +74,17 @@ for case in $CASES; do
         label="$label, $GMSH_STRING"
       fi
       /usr/bin/python3 bench/gmsh_geo.py "$base.prepared.poly" "$base.$alg.geo" "$h" "$alg"
-      if ! timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "${gmsh_string[@]}" "$base.$alg.geo" -2 -o "$base.gm$alg.msh"; then
-        echo "| $name | $label | stopped after ${WALL} s at ${RSS} kB (timeout ${GMSH_TIMEOUT} s, or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')); last: $(grep -a 'Info' "$base.gm$alg.out" | tail -n 1 | tr -d '|') |"
-        continue
+      status=0
+      timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "${gmsh_string[@]}" "$base.$alg.geo" -2 -o "$base.gm$alg.msh" || status=$?
+      if [[ $status != 0 ]]; then
+        # Gmsh 4.8 can crash on exit after writing its mesh (the Gulf of Mexico at 2 km and
+        # 400 m: signal 11): the file written is measured, and the label says so.
+        if [[ $status != 124 && -s $base.gm$alg.msh ]] && grep -aq "Stopped on" "$base.gm$alg.out"; then
+          label="$label (crashed on exit after writing, status $status)"
+        else
+          echo "| $name | $label | stopped after ${WALL} s at ${RSS} kB (timeout ${GMSH_TIMEOUT} s, or failed: $(tail -c 100 "$base.gm$alg.err" | tr '\n' ' ')); last: $(grep -a 'Info' "$base.gm$alg.out" | tail -n 1 | tr -d '|') |"
+          continue
+        fi
       fi
       if ! $BIN quality "$base.gm$alg.msh" --report "$base.gm$alg.json" 2> "$base.gm$alg.qerr" ||
         [[ ! -s $base.gm$alg.json ]]; then
