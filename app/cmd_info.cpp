@@ -11,6 +11,7 @@ namespace paraquad::cli {
 int run_info(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
+  if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
 
   ValidationSummary summary;
   const Region region = load_region(options.input, options, session, timing, &summary);

@@ -32,6 +32,7 @@ MshFormat msh_format(const Options& options) {
 int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
+  if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
 
   const Region region = load_region(options.input, options, session, timing);
 

@@ -46,6 +46,7 @@ nlohmann::json cvt_json(const CvtResult& c, std::int64_t pieces) {
 int run_partition(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
+  if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
   const Region region = load_region(options.input, options, session, timing);
 
   PartitionOptions po;

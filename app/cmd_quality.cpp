@@ -14,6 +14,7 @@ namespace paraquad::cli {
 int run_quality(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
+  if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
 
   Stopwatch clock;
   session.progress.update("reading mesh");

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "render/render.hpp"
 
 namespace paraquad::render_detail {
 
@@ -227,3 +228,9 @@ void PolylinePath::finish() {
 }
 
 }  // namespace paraquad::render_detail
+
+namespace paraquad {
+
+void check_picture_path(const std::filesystem::path& path) { render_detail::format_for(path); }
+
+}  // namespace paraquad

@@ -19,6 +19,11 @@ struct PictureOptions {
   std::string caption;      ///< a line under the drawing; empty for none
 };
 
+/// Throws InputError naming the file unless its extension is a picture format (.png, .svg,
+/// .pdf, any case): the commands call it before any work, so that a bad --picture leaves
+/// no other output behind either.
+void check_picture_path(const std::filesystem::path& path);
+
 /// Draws the region: outer rings filled (light blue, even-odd over all rings, so holes are
 /// cut out), every ring in black ~1 px, and the caption (e.g. "builtin:key — 2 rings, 4000
 /// vertices"). Atomic write; throws InputError for an unknown extension or a bad size,

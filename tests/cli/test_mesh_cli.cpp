@@ -109,6 +109,37 @@ TEST(MeshCli, VtuAndMsh22AndBinaryOutputs) {
     EXPECT_EQ(run(kBinary + " quality '" + (dir / f).string() + "'").status, 0) << f;
 }
 
+TEST(MeshCli, PictureOfTheMeshPngAndSvg) {
+  // mesh --picture (issue 3, item 5): the mesh's quads coloured by SJ, beside the mesh.
+  TempDir dir;
+  const auto png = dir / "k.png", svg = dir / "k.svg", msh = dir / "k.msh";
+  auto r = run(kBinary + " mesh builtin:key:400 --method none -o '" + msh.string() +
+               "' --picture '" + png.string() + "' --picture-size 300");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+  EXPECT_TRUE(std::filesystem::exists(msh));
+  r = run(kBinary + " mesh builtin:key:400 --method none --picture '" + svg.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(svg).find("<svg"), std::string::npos);
+}
+
+TEST(MeshCli, BadPictureExtensionLeftTheMeshBehind) {
+  // The bug: `mesh -o k.msh --picture k.bmp` meshed, wrote k.msh and its report, then
+  // refused the picture with exit status 2, leaving those files behind. Now every command
+  // checks --picture before any work: exit 2, the file named, nothing written.
+  TempDir dir;
+  const auto bad = dir / "k.bmp", msh = dir / "k.msh", report = dir / "k.json",
+             region = dir / "k.geojson";
+  auto r = run(kBinary + " mesh builtin:key:400 --method none -o '" + msh.string() +
+               "' --report '" + report.string() + "' --picture '" + bad.string() + "'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(bad.string()), std::string::npos) << r.err;
+  r = run(kBinary + " info builtin:key:400 -o '" + region.string() + "' --picture '" +
+          bad.string() + "'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  for (const auto& f : {bad, msh, report, region}) EXPECT_FALSE(std::filesystem::exists(f)) << f;
+}
+
 TEST(MeshCli, BadOutputExtensionLeavesNothing) {
   TempDir dir;
   const auto r = run(kBinary + " mesh builtin:key:200 -o '" + (dir / "k.stl").string() + "'");
