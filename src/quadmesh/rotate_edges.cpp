@@ -253,24 +253,19 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps) {
         // them after it; rare: neither the Gulf of Mexico nor RotateEdges' scrambled meshes
         // rotate one of them, but without them the order would be the full sweeps' only
         // in practice).
+        // The quads around w: quads_around's (`around` is free again here) and the two
+        // just rotated, which join `joined` only at the next sweep.
+        auto push_later = [&](std::int64_t q) {
+          edges_of(q, [&](Edge f) {
+            if (f > e) pending.push(f);
+          });
+        };
         for (auto j = before; j < changed.size(); ++j) {
           const auto w = changed[j];
-          for (auto i2 = base.start[w]; i2 < base.start[w + 1]; ++i2)
-            if (has(base.quad[i2], w))
-              edges_of(base.quad[i2], [&](Edge f) {
-                if (f > e) pending.push(f);
-              });
+          quads_around(w);
+          for (auto q : around) push_later(q);
           for (const auto q : {halves[i] / 4, halves[i + 1] / 4})
-            if (has(q, w))
-              edges_of(q, [&](Edge f) {
-                if (f > e) pending.push(f);
-              });
-          if (const auto it = joined.find(w); it != joined.end())
-            for (auto q : it->second)
-              if (has(q, w))
-                edges_of(q, [&](Edge f) {
-                  if (f > e) pending.push(f);
-                });
+            if (has(q, w)) push_later(q);
         }
       }
     }
