@@ -8,7 +8,7 @@
 #include "core/resources.hpp"
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
-#include "pipeline/mesh_partitioned.hpp"
+#include "pipeline/distributed.hpp"
 #include "quadmesh/mesher.hpp"
 #include "render/render.hpp"
 
@@ -45,8 +45,7 @@ int run_mesh(const Options& options, Session& session) {
   Region prepared;
   QuadMesh mesh;
   MeshQuality quality;
-  bool distributed = false;        // meshed, measured and written by every process (mpirun)
-  bool measured = false;           // quality already assessed
+  bool distributed = false;        // meshed, measured and written part by part
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   if (options.method == "none") {
@@ -63,40 +62,27 @@ int run_mesh(const Options& options, Session& session) {
     po.partition.cvt.cells = options.cells;
     po.partition.cvt.iterations = options.cvt_iterations;
     session.progress.update("meshing subregions");
-    PipelineResult r;
-    std::vector<RankTiming> ranks;
-    if (session.world.size > 1) {
-      // Every process plans the same partition and meshes, relaxes, measures and writes its
-      // parts; rank 0 reports.
-      r = plan_partitioned(region, po, session.ctx);
-      DistributedMesh dm = mesh_parts_distributed(session.world, r, po, session.ctx);
-      relax_distributed(session.world, r, po, session.ctx, dm);
-      clock = Stopwatch();
-      quality = assess_quality_distributed(session.world, r, dm);
-      timing["quality"] = clock.seconds();
-      if (!quality.valid) throw_invalid(options.input, quality);
-      clock = Stopwatch();
-      if (!options.output.empty())
-        write_mesh_distributed(session.world, r, dm, options.output, msh_format(options),
-                               options.split);
-      timing["write"] = clock.seconds();
-      if (!options.picture.empty()) mesh = gather_mesh(session.world, r, dm);
-      ranks = gather_timings(session.world, dm.own);
-      if (session.world.rank != 0) return 0;
-      distributed = true;
-      for (const auto& t : ranks) halo_vertices += t.halo_vertices;
-    } else {
-      r = mesh_partitioned(region, po, session.ctx);
-      mesh = std::move(r.mesh);
-      // Part by part on the threads (the picture needs assess_quality's singular vertices).
-      if (options.picture.empty()) {
-        clock = Stopwatch();
-        session.progress.update("measuring");
-        quality = assess_quality_parts(r, mesh, session.ctx.threads);
-        timing["quality"] = clock.seconds();
-        measured = true;
-      }
-    }
+    // Every process plans the same partition and meshes, relaxes, measures and writes its
+    // parts (one process: all of them); rank 0 reports.
+    Exchange& ex = *session.exchange;
+    PipelineResult r = plan_partitioned(region, po, session.ctx);
+    DistributedMesh dm = mesh_parts_distributed(ex, r, po, session.ctx);
+    relax_distributed(ex, r, po, session.ctx, dm);
+    clock = Stopwatch();
+    session.progress.update("measuring");
+    quality = assess_quality_distributed(ex, r, dm, session.ctx);
+    timing["quality"] = clock.seconds();
+    session.progress.finish();
+    if (!quality.valid) throw_invalid(options.input, quality);
+    clock = Stopwatch();
+    if (!options.output.empty())
+      write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split);
+    timing["write"] = clock.seconds();
+    if (!options.picture.empty()) mesh = gather_mesh(ex, r, dm);
+    const std::vector<RankTiming> ranks = gather_timings(ex, dm.own);
+    if (ex.rank() != 0) return 0;
+    distributed = true;
+    for (const auto& t : ranks) halo_vertices += t.halo_vertices;
     prepared = std::move(r.prepared);
     stats.size = r.size;
     stats.n_boundary_segments = prepared.n_points();
@@ -145,11 +131,6 @@ int run_mesh(const Options& options, Session& session) {
                           {"relax_s", t.relax_s},
                           {"halo_vertices", t.halo_vertices},
                           {"bytes_written", t.bytes_written}});
-    if (ranks.empty())
-      per_rank.push_back({{"rank", 0},
-                          {"parts", r.per_part.size()},
-                          {"mesh_s", r.seconds_mesh},
-                          {"relax_s", r.seconds_relax}});
     pipeline_block["per_rank"] = per_rank;
     pipeline_block["halo_vertices"] = halo_vertices;
     if (r.partition.cvt)
@@ -157,12 +138,10 @@ int run_mesh(const Options& options, Session& session) {
   }
 
   if (!distributed) {
-    if (!measured) {
-      clock = Stopwatch();
-      session.progress.update("measuring");
-      quality = assess_quality(mesh, &prepared);
-      timing["quality"] = clock.seconds();
-    }
+    clock = Stopwatch();
+    session.progress.update("measuring");
+    quality = assess_quality(mesh, &prepared);
+    timing["quality"] = clock.seconds();
     session.progress.finish();
     if (!quality.valid) throw_invalid(options.input, quality);
     clock = Stopwatch();
@@ -179,7 +158,7 @@ int run_mesh(const Options& options, Session& session) {
         fmt::format("{} — {} quads, h = {:.4g}, SJ mean {:.3f} min {:.3f}, {} singular vertices",
                     region.source, quality.n_quads, stats.size, quality.sj_mean, quality.sj_min,
                     quality.singularities)};
-    // A distributed run keeps no per-quad figures: measure the gathered mesh for the picture.
+    // A partitioned run keeps no per-quad figures: measure the gathered mesh for the picture.
     draw_mesh(mesh, distributed ? assess_quality(mesh, &prepared) : quality, options.picture,
               picture);
   }
@@ -191,7 +170,7 @@ int run_mesh(const Options& options, Session& session) {
   nlohmann::json params = params_json("mesh", options);
   params["size"] = stats.size;
   params["threads"] = session.ctx.threads;
-  params["ranks"] = session.world.size;
+  params["ranks"] = session.exchange->size();
   params["huge_pages"] = huge_pages_requested();
   auto mesh_block = mesh_json(quality);
   mesh_block["fallback_fronts"] = stats.fallback_fronts;

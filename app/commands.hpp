@@ -8,9 +8,9 @@
 
 #include "core/context.hpp"
 #include "cvt/cvt.hpp"
-#include "mpi_driver.hpp"
 #include "options.hpp"
 #include "partition/partition.hpp"
+#include "pipeline/exchange.hpp"
 #include "progress.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
@@ -24,7 +24,8 @@ struct Session {
   Context ctx;
   ProgressDisplay progress;
   std::vector<std::string> notes;
-  MpiWorld world;  ///< the processes of an mpirun job (inactive without mpirun)
+  /// The processes of the job: one (InProcessExchange), or the ranks of mpirun.
+  Exchange* exchange = nullptr;
   Session();
 };
 

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "huge_pages.hpp"
+#include "pipeline/mpi_exchange.hpp"
 
 namespace {
 
@@ -18,7 +19,7 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
 // The whole command line; under mpirun every process runs it, rank 0 alone speaks.
-int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
+int run(int argc, char** argv, paraquad::Exchange& exchange) {
   using namespace paraquad;
   CLI::App app{"paraquad — parallel all-quadrilateral meshing of large 2D regions"};
   app.set_version_flag("--version", std::string("paraquad ") + PARAQUAD_VERSION);
@@ -58,8 +59,8 @@ int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
 
   try {
     cli::Session session;
-    session.world = world;
-    if (world.rank != 0) {
+    session.exchange = &exchange;
+    if (exchange.rank() != 0) {
       session.ctx.log = [](std::string_view) {};
       session.ctx.progress = [](std::string_view, double) {};
       // Only a partitioned mesh job needs the other processes.
@@ -74,13 +75,13 @@ int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
     if (quality->parsed()) return cli::run_quality(options, session);
     if (mesh->parsed()) return cli::run_mesh(options, session);
   } catch (const InputError& e) {
-    if (world.rank == 0) std::fprintf(stderr, "paraquad: %s\n", e.what());
+    if (exchange.rank() == 0) std::fprintf(stderr, "paraquad: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "paraquad: out of memory\n");
     return kExitInternal;
   } catch (const std::exception& e) {
-    if (world.rank == 0) std::fprintf(stderr, "paraquad: internal error: %s\n", e.what());
+    if (exchange.rank() == 0) std::fprintf(stderr, "paraquad: internal error: %s\n", e.what());
     return kExitInternal;
   }
   return kExitInternal;
@@ -90,8 +91,11 @@ int run(int argc, char** argv, const paraquad::cli::MpiWorld& world) {
 
 int main(int argc, char** argv) {
   paraquad::cli::restart_with_huge_pages(argv);  // may start this program again, at once
-  const paraquad::cli::MpiWorld world = paraquad::cli::mpi_start(&argc, &argv);
-  const int status = run(argc, argv, world);
-  paraquad::cli::mpi_stop(world);
-  return status;
+  // MPI is initialised only when mpirun started this process.
+  if (!paraquad::MpiExchange::launched_by_mpirun()) {
+    paraquad::InProcessExchange exchange;
+    return run(argc, argv, exchange);
+  }
+  paraquad::MpiExchange exchange(&argc, &argv);
+  return run(argc, argv, exchange);
 }

@@ -21,7 +21,7 @@ struct Options {
   std::string crs;
   std::string region;
   double area_rtol = 1e-9;  ///< quality --region: the area difference still valid
-  std::string method;  ///< "" until parsed: then the command's default (default_method)
+  std::string method;       ///< "" until parsed: then the command's default (default_method)
   int k = 16;
   std::int64_t cells = 4000;
   int cvt_iterations = 100;

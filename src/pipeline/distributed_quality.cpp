@@ -1,43 +1,43 @@
-// paraquad CLI — the mesh figures of a partitioned mesh (see mpi_driver.hpp): per-part
-// figures reduced in part order, node valences summed over the parts; over the ranks of
-// mpirun, or over threads in one process.
+// paraquad — the mesh figures of a distributed mesh (assess_quality_distributed,
+// distributed.hpp): per-part figures reduced in part order, node valences summed over the
+// parts, so that every figure is bitwise what assess_quality gives on the merged mesh.
 #include <fmt/format.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <unordered_map>
 
-#include "mpi_driver.hpp"
-#include "mpi_util.hpp"
+#include "pipeline/distributed.hpp"
 
-namespace paraquad::cli {
-
+namespace paraquad {
 namespace {
 
-/// A left-to-right fold over the parts in part order across the ranks: rank 0 starts with
-/// `acc`, each part's rank applies `step(p, acc)` in turn (receiving acc from the previous
-/// part's rank), and every rank ends with the result. Floating-point sums then come out
-/// bitwise as one process adds them.
+/// A left-to-right fold over the parts in part order across the processes: rank 0 starts
+/// with `acc`, each part's process applies `step(p, acc)` in turn (receiving acc from the
+/// previous part's process), and every process ends with the result. Floating-point sums
+/// then come out bitwise as one process adds them.
 template <class F>
-void ordered_scan(const MpiWorld& world, const DistributedMesh& dm, std::vector<double>& acc,
+void ordered_scan(Exchange& ex, const DistributedMesh& dm, std::vector<double>& acc,
                   const F& step) {
   const auto k = static_cast<std::int32_t>(dm.part_rank.size());
-  const int n = static_cast<int>(acc.size());
-  int holder = 0;  // the rank holding acc
+  int holder = 0;  // the process holding acc
   for (std::int32_t p = 0; p < k; ++p) {
     const int r = dm.part_rank[p];
     if (r != holder) {
-      if (world.rank == holder) MPI_Send(acc.data(), n, MPI_DOUBLE, r, 7, MPI_COMM_WORLD);
-      if (world.rank == r)
-        MPI_Recv(acc.data(), n, MPI_DOUBLE, holder, 7, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (ex.rank() == holder || ex.rank() == r) ex.pass(acc, holder, r);
       holder = r;
     }
-    if (world.rank == r) step(p, acc);
+    if (ex.rank() == r) step(p, acc);
   }
-  MPI_Bcast(acc.data(), n, MPI_DOUBLE, holder, MPI_COMM_WORLD);
+  if (ex.size() == 1) return;
+  std::vector<char> bytes(acc.size() * sizeof(double));
+  std::memcpy(bytes.data(), acc.data(), bytes.size());
+  ex.broadcast(bytes, holder);
+  std::memcpy(acc.data(), bytes.data(), bytes.size());
 }
 
 /// The figures of the nodes (separator and boundary vertices: valences summed over the
@@ -153,22 +153,21 @@ PartFigures part_figures(const Subregions& sub, std::int32_t p, const QuadMesh& 
 
 }  // namespace
 
-MeshQuality assess_quality_distributed(const MpiWorld& world, const PipelineResult& plan,
-                                       DistributedMesh& dm) {
+MeshQuality assess_quality_distributed(Exchange& ex, const PipelineResult& plan,
+                                       const DistributedMesh& dm, const Context& ctx) {
   const auto& sub = plan.subregions;
   const auto k = static_cast<std::int32_t>(plan.per_part.size());
   const auto N = dm.n_nodes;
-  const auto& mine = dm.assignment[world.rank];
-  dm.sj.assign(k, {});
+  const auto& mine = dm.assignment[ex.rank()];
   MeshQuality out;
   out.n_vertices = dm.n_vertices;
   out.n_quads = dm.n_quads;
 
   // assess_quality works relative to the centroid of the vertices (a sum in vertex order).
   std::vector<double> acc{0.0, 0.0};
-  if (world.rank == 0)
+  if (ex.rank() == 0)
     for (const auto& c : dm.node_coords) acc[0] += c.x, acc[1] += c.y;
-  ordered_scan(world, dm, acc, [&](std::int32_t p, std::vector<double>& a) {
+  ordered_scan(ex, dm, acc, [&](std::int32_t p, std::vector<double>& a) {
     const auto& c = dm.meshes[p].coords;
     for (auto i = sub.part_node[p].size(); i < c.size(); ++i) {
       const Point s = Point{a[0], a[1]} + c[i];
@@ -179,136 +178,58 @@ MeshQuality assess_quality_distributed(const MpiWorld& world, const PipelineResu
                        Point{acc[0], acc[1]};
 
   // Per part: SJ and area of every quad on the shifted coordinates, valences, validity.
+  std::vector<PartFigures> figures(k);
+  tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, mine.size(), [&](std::size_t at) {
+      const auto p = mine[at];
+      figures[p] = part_figures(sub, p, dm.meshes[p], origin);
+    });
+  });
   std::vector<double> sj_min(k, INFINITY);
-  std::vector<std::vector<double>> quad_area(k);
-  std::vector<std::int64_t> inverted(k, 0), singular(k, 0), valid(k, 0);
+  std::vector<std::int64_t> counts(3 * k, 0);  // inverted, singular, valid per part
   std::vector<std::int64_t> node_valence(N, 0);
   std::string problems;
   for (const auto p : mine) {
-    const QuadMesh& m = dm.meshes[p];
-    dm.sj[p] = scaled_jacobians(m);  // for the .vtu writer: on the coordinates themselves
-    PartFigures f = part_figures(sub, p, m, origin);
-    quad_area[p] = std::move(f.area);
+    const PartFigures& f = figures[p];
     sj_min[p] = f.sj_min;
-    inverted[p] = f.inverted;
-    singular[p] = f.singular;
-    valid[p] = f.valid;
+    counts[3 * p] = f.inverted;
+    counts[3 * p + 1] = f.singular;
+    counts[3 * p + 2] = f.valid;
     for (std::size_t i = 0; i < f.node_valence.size(); ++i)
       node_valence[sub.part_node[p][i]] += f.node_valence[i];
     problems += f.problems;
   }
-  // Sums in quad order, as one process adds them: part by part along the ranks.
-  const auto shifted_sj = [&](std::int32_t p, std::size_t j) {
-    const auto& v = dm.meshes[p].quads[j];
-    const auto& c = dm.meshes[p].coords;
-    return scaled_jacobian(c[v[0]] - origin, c[v[1]] - origin, c[v[2]] - origin, c[v[3]] - origin);
-  };
+  // Sums in quad order, as one process adds them: part by part along the processes.
   acc = {0.0, 0.0};
-  ordered_scan(world, dm, acc, [&](std::int32_t p, std::vector<double>& a) {
-    for (std::size_t j = 0; j < quad_area[p].size(); ++j) {
-      a[0] += shifted_sj(p, j);
-      a[1] += quad_area[p][j];
-    }
+  ordered_scan(ex, dm, acc, [&](std::int32_t p, std::vector<double>& a) {
+    const PartFigures& f = figures[p];
+    for (std::size_t j = 0; j < f.sj.size(); ++j) a[0] += f.sj[j], a[1] += f.area[j];
   });
   out.sj_mean = acc[0] / static_cast<double>(out.n_quads);
   out.mesh_area = acc[1];
   acc = {0.0};
-  ordered_scan(world, dm, acc, [&](std::int32_t p, std::vector<double>& a) {
-    for (std::size_t j = 0; j < quad_area[p].size(); ++j) {
-      const double sj = shifted_sj(p, j);
-      a[0] += (sj - out.sj_mean) * (sj - out.sj_mean);
-    }
+  ordered_scan(ex, dm, acc, [&](std::int32_t p, std::vector<double>& a) {
+    for (const double sj : figures[p].sj) a[0] += (sj - out.sj_mean) * (sj - out.sj_mean);
   });
   out.sj_std = std::sqrt(acc[0] / static_cast<double>(out.n_quads));
-  mpi::allreduce(sj_min, MPI_DOUBLE, MPI_MIN);
-  mpi::allreduce(inverted, MPI_INT64_T, MPI_SUM);
-  mpi::allreduce(singular, MPI_INT64_T, MPI_SUM);
-  mpi::allreduce(valid, MPI_INT64_T, MPI_SUM);
-  mpi::allreduce(node_valence, MPI_INT64_T, MPI_SUM);
+  ex.min(sj_min);
+  ex.sum(counts);
+  ex.sum(node_valence);
   out.sj_min = INFINITY;
+  std::vector<std::int64_t> valid(k, 0);
   for (std::int32_t p = 0; p < k; ++p) {
     out.sj_min = std::fmin(out.sj_min, sj_min[p]);
-    out.inverted += inverted[p];
-    out.singularities += singular[p];
+    out.inverted += counts[3 * p];
+    out.singularities += counts[3 * p + 1];
+    valid[p] = counts[3 * p + 2];
   }
-  const auto all_problems = mpi::gather_strings(problems);
-  if (world.rank == 0)
-    node_figures(plan, dm.node_coords, dm.boundary.boundary_edges, origin, node_valence,
-                 all_problems, valid, out);
-  int ok = out.valid ? 1 : 0;
-  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  out.valid = ok != 0;
+  std::vector<std::string> all_problems;
+  for (const auto& bytes : ex.allgather(std::vector<char>(problems.begin(), problems.end())))
+    all_problems.emplace_back(bytes.begin(), bytes.end());
+  node_figures(plan, dm.node_coords, dm.boundary.boundary_edges, origin, node_valence, all_problems,
+               valid, out);
   return out;
 }
 
-MeshQuality assess_quality_parts(const PipelineResult& plan, const QuadMesh& mesh, int threads) {
-  const auto& sub = plan.subregions;
-  const auto k = static_cast<std::int32_t>(plan.per_part.size());
-  const auto N = static_cast<std::int64_t>(sub.node.size());
-  const auto& vertex_at = plan.part_vertex_at;
-  const auto& quad_at = plan.part_quad_at;
-  // Each part's mesh is rebuilt from the merged one; a part holding a node twice could
-  // not be, nor a mesh of another layout: those are measured whole.
-  bool by_parts = static_cast<std::int32_t>(vertex_at.size()) == k + 1 &&
-                  static_cast<std::int32_t>(quad_at.size()) == k + 1 && k > 0 &&
-                  vertex_at[k] == mesh.n_vertices() && quad_at[k] == mesh.n_quads() &&
-                  vertex_at[0] == N;
-  std::vector<std::unordered_map<std::int64_t, std::int64_t>> node_local(k);
-  for (std::int32_t p = 0; p < k && by_parts; ++p)
-    for (std::size_t i = 0; i < sub.part_node[p].size(); ++i)
-      by_parts = by_parts &&
-                 node_local[p].emplace(sub.part_node[p][i], static_cast<std::int64_t>(i)).second;
-  if (!by_parts) return assess_quality(mesh, &plan.prepared);
-
-  MeshQuality out;
-  out.n_vertices = mesh.n_vertices();
-  out.n_quads = mesh.n_quads();
-  Point origin{};
-  for (const auto& c : mesh.coords) origin = origin + c;
-  origin = (1.0 / static_cast<double>(std::max<std::int64_t>(1, out.n_vertices))) * origin;
-
-  std::vector<PartFigures> figures(k);
-  tbb::task_arena arena(std::clamp(threads, 1, tbb::info::default_concurrency()));
-  arena.execute([&] {
-    tbb::parallel_for(std::int32_t{0}, k, [&](std::int32_t p) {
-      const auto& nodes = sub.part_node[p];
-      const auto nb = static_cast<std::int64_t>(nodes.size());
-      QuadMesh m;
-      m.coords.resize(nb + vertex_at[p + 1] - vertex_at[p]);
-      for (std::int64_t i = 0; i < nb; ++i) m.coords[i] = mesh.coords[nodes[i]];
-      std::copy(mesh.coords.begin() + vertex_at[p], mesh.coords.begin() + vertex_at[p + 1],
-                m.coords.begin() + nb);
-      m.quads.assign(mesh.quads.begin() + quad_at[p], mesh.quads.begin() + quad_at[p + 1]);
-      for (auto& q : m.quads)
-        for (auto& v : q) v = v < N ? node_local[p].at(v) : v - vertex_at[p] + nb;
-      figures[p] = part_figures(sub, p, m, origin);
-    });
-  });
-
-  // Sums in quad order, as assess_quality adds them.
-  double sum = 0, sum2 = 0;
-  out.sj_min = INFINITY;
-  std::vector<std::int64_t> valid(k, 0), node_valence(N, 0);
-  std::vector<std::string> problems(1);
-  out.quad_sj.reserve(mesh.quads.size());
-  for (std::int32_t p = 0; p < k; ++p) {
-    const auto& f = figures[p];
-    for (std::size_t j = 0; j < f.sj.size(); ++j) sum += f.sj[j], out.mesh_area += f.area[j];
-    out.quad_sj.insert(out.quad_sj.end(), f.sj.begin(), f.sj.end());
-    out.sj_min = std::fmin(out.sj_min, f.sj_min);
-    out.inverted += f.inverted;
-    out.singularities += f.singular;
-    valid[p] = f.valid;
-    for (std::size_t i = 0; i < f.node_valence.size(); ++i)
-      node_valence[sub.part_node[p][i]] += f.node_valence[i];
-    problems[0] += f.problems;
-  }
-  out.sj_mean = sum / static_cast<double>(out.n_quads);
-  for (const auto sj : out.quad_sj) sum2 += (sj - out.sj_mean) * (sj - out.sj_mean);
-  out.sj_std = std::sqrt(sum2 / static_cast<double>(out.n_quads));
-  const std::vector<Point> node_coords(mesh.coords.begin(), mesh.coords.begin() + N);
-  node_figures(plan, node_coords, mesh.boundary_edges, origin, node_valence, problems, valid, out);
-  return out;
-}
-
-}  // namespace paraquad::cli
+}  // namespace paraquad

@@ -1,0 +1,178 @@
+// paraquad — writing a distributed mesh (write_mesh_distributed, distributed.hpp): the file
+// as a list of segments (io/mesh_sections.hpp), each formatted by the process holding its
+// vertices or quads, laid out by part id.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <string>
+#include <system_error>
+
+#include "core/error.hpp"
+#include "io/mesh_sections.hpp"
+#include "pipeline/distributed.hpp"
+
+namespace paraquad {
+namespace {
+
+using Sink = std::function<void(const char*, std::size_t)>;
+
+/// Every segment of the file, in file order; each process produces only its own.
+std::vector<FileSegment> file_segments(const PipelineResult& plan, const DistributedMesh& dm,
+                                       MeshFileFormat format, const MeshOutline& outline) {
+  const auto& sub = plan.subregions;
+  const auto k = static_cast<std::int32_t>(plan.per_part.size());
+  std::vector<FileSegment> segments;
+  const auto add = [&](int rank, auto fill) {
+    segments.push_back({rank, [fill](const Sink& sink) {
+                          ChunkedOut out(sink);
+                          fill(out);
+                          out.flush();
+                        }});
+  };
+  for (const auto& section : mesh_file_sections(format)) {
+    if (section.kind == SectionKind::header) {
+      add(0, [&, format, id = section.id](ChunkedOut& o) {
+        format_header_section(format, id, outline, o);
+      });
+    } else if (section.kind == SectionKind::vertices) {
+      add(0, [&, format, id = section.id](ChunkedOut& o) {
+        format_vertex_section(format, id, outline, 0, dm.node_coords, sub.node_tag, o);
+      });
+      for (std::int32_t p = 0; p < k; ++p)
+        add(dm.part_rank[p], [&, format, p, id = section.id](ChunkedOut& o) {
+          const auto& c = dm.meshes[p].coords;
+          const auto nb = sub.part_node[p].size();
+          const std::span<const Point> interior(c.data() + nb, c.size() - nb);
+          const std::vector<std::int32_t> zeros(interior.size(), 0);
+          format_vertex_section(format, id, outline, dm.vertex_offset[p], interior, zeros, o);
+        });
+    } else {
+      for (std::int32_t p = 0; p < k; ++p)
+        add(dm.part_rank[p], [&, format, p, id = section.id](ChunkedOut& o) {
+          // The part's quads in global numbering; the .vtu's SJ on the coordinates themselves.
+          const auto& m = dm.meshes[p];
+          const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
+          std::vector<std::array<std::int64_t, 4>> quads(m.quads.size());
+          for (std::size_t j = 0; j < quads.size(); ++j)
+            for (int c = 0; c < 4; ++c) {
+              const auto v = m.quads[j][c];
+              quads[j][c] = v < nb ? sub.part_node[p][v] : dm.vertex_offset[p] + (v - nb);
+            }
+          const std::vector<std::int32_t> part(quads.size(), p);
+          const std::vector<double> sj =
+              format == MeshFileFormat::vtu ? scaled_jacobians(m) : std::vector<double>();
+          format_quad_section(format, id, outline, dm.quad_offset[p], quads, part, sj, o);
+        });
+    }
+  }
+  return segments;
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/// Writes `segments` into a temporary file beside `path` (rank 0's name), renamed onto
+/// `path` once every process has written. Returns the bytes this process wrote.
+std::int64_t write_atomically(Exchange& ex, const std::filesystem::path& path,
+                              std::span<const FileSegment> segments) {
+  auto tmp = path;
+  tmp.replace_filename(
+      fmt::format(".{}.{}.tmp{}", path.stem().string(), ::getpid(), path.extension().string()));
+  std::string name = tmp.string();
+  std::vector<char> bytes(name.begin(), name.end());
+  ex.broadcast(bytes, 0);
+  name.assign(bytes.begin(), bytes.end());
+  std::int64_t mine = 0;
+  std::string error;
+  try {
+    mine = ex.write_file(name, segments);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  std::error_code ec;
+  if (ex.rank() == 0) {
+    if (error.empty()) {
+      std::filesystem::rename(name, path, ec);
+      if (ec) error = fmt::format("{}: cannot write the file: {}", path.string(), ec.message());
+    }
+    if (!error.empty()) std::filesystem::remove(name, ec);
+  }
+  ex.throw_if_any(error);
+  return mine;
+}
+
+}  // namespace
+
+void write_mesh_distributed(Exchange& ex, const PipelineResult& plan, DistributedMesh& dm,
+                            const std::filesystem::path& path, MshFormat msh, bool split) {
+  const auto ext = lower_extension(path);
+  if (ext != ".msh" && ext != ".vtu")
+    throw InputError(fmt::format("{}: unsupported mesh file extension '{}' (use .msh or .vtu)",
+                                 path.string(), ext));
+  const MeshFileFormat format = ext == ".vtu"                  ? MeshFileFormat::vtu
+                                : msh == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
+                                : msh == MshFormat::v22_ascii  ? MeshFileFormat::msh22_ascii
+                                                               : MeshFileFormat::msh41_ascii;
+  const auto& sub = plan.subregions;
+  const auto N = dm.n_nodes;
+  std::string error;
+  std::vector<FileSegment> segments;
+  MeshOutline outline;
+  try {
+    // The bounding box of every vertex: the minimum and maximum are exact reductions.
+    Box box;
+    for (const auto p : dm.assignment[ex.rank()])
+      for (const auto& c : dm.meshes[p].coords) box.add(c);
+    for (const auto& c : dm.node_coords) box.add(c);
+    std::vector<double> lo{box.xmin, box.ymin}, hi{box.xmax, box.ymax};
+    ex.min(lo);
+    ex.max(hi);
+    box = Box{lo[0], lo[1], hi[0], hi[1]};
+    QuadMesh boundary = dm.boundary;
+    boundary.coords = dm.node_coords;
+    outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
+    segments = file_segments(plan, dm, format, outline);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ex.throw_if_any(error);
+  dm.own.bytes_written = write_atomically(ex, path, segments);
+  if (!split) return;
+
+  // --split: each part's file by its process, as write_mesh_parts writes it.
+  const auto k = static_cast<std::int32_t>(plan.per_part.size());
+  try {
+    for (const auto p : dm.assignment[ex.rank()]) {
+      const auto& m = dm.meshes[p];
+      const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
+      // The part in ids that keep the global order: nodes by node id, interior after them.
+      QuadMesh g;
+      g.crs = plan.prepared.crs;
+      g.coords.assign(N + (m.n_vertices() - nb), Point{0, 0});
+      g.vertex_tag.assign(g.coords.size(), 0);
+      const auto id = [&](std::int64_t i) { return i < nb ? sub.part_node[p][i] : N + (i - nb); };
+      for (std::int64_t i = 0; i < m.n_vertices(); ++i) {
+        g.coords[id(i)] = m.coords[i];
+        if (i < nb) g.vertex_tag[id(i)] = sub.node_tag[id(i)];
+      }
+      for (const auto& q : m.quads) g.quads.push_back({id(q[0]), id(q[1]), id(q[2]), id(q[3])});
+      g.quad_part.assign(g.quads.size(), p);
+      g.boundary_edges = dm.boundary.boundary_edges;
+      g.boundary_edge_tag = dm.boundary.boundary_edge_tag;
+      g.boundary_edge_ring = dm.boundary.boundary_edge_ring;
+      write_mesh(extract_part(g, p), part_file_name(path, p), msh);
+    }
+    if (ex.rank() == 0 && ext == ".vtu") write_pvtu_index(path, k);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ex.throw_if_any(error);
+}
+
+}  // namespace paraquad
