@@ -1,5 +1,5 @@
-// Region kernels: reading and validating the Gulf of Mexico (182 455 vertices, 2 841 rings)
-// and a large built-in shape.
+// Region kernels: reading and validating the Gulf of Mexico (182 455 vertices, 2 841 rings),
+// building and validating a large built-in shape.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -47,6 +47,17 @@ void BM_ValidateGulf(benchmark::State& state) {
       double(original.n_points()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ValidateGulf)->Unit(benchmark::kMillisecond);
+
+void BM_MakeBuiltinKey(benchmark::State& state) {
+  const std::string name = "builtin:key:" + std::to_string(state.range(0));
+  for (auto _ : state) {
+    Region r = make_builtin(name);
+    benchmark::DoNotOptimize(r.points.data());
+  }
+  state.counters["vertices/s"] =
+      benchmark::Counter(double(state.range(0)) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MakeBuiltinKey)->Arg(1000000)->Arg(10000000)->Unit(benchmark::kMillisecond);
 
 void BM_ValidateBuiltinKey(benchmark::State& state) {
   const Region original = make_builtin("builtin:key:" + std::to_string(state.range(0)));

@@ -28,6 +28,15 @@ foreach(dir core region quadmesh cvt partition pipeline io render cli)
   endif()
 endforeach()
 
+# A development tool (tests/tools/diagnose_worst_quads.cpp: where a partitioned mesh's
+# worst quads sit relative to the separators); built with the tests so that it keeps
+# compiling, and run once on a small job so that it keeps working.
+add_executable(diagnose_worst_quads tools/diagnose_worst_quads.cpp)
+target_link_libraries(diagnose_worst_quads PRIVATE paraquad_pipeline)
+add_test(NAME Tools.DiagnoseWorstQuads COMMAND diagnose_worst_quads builtin:key:400 4)
+set_tests_properties(Tools.DiagnoseWorstQuads PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "pass 1 [(]relax 50 it.*SJ mean")
+
 # The benchmark's own scripts (bench/): the Gmsh comparison's boundary for Gmsh.
 add_test(NAME GmshGeo.HalvedChordsCrossAtAHook
          COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_gmsh_geo.py

@@ -4,7 +4,6 @@
 #include <metis.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -588,35 +587,28 @@ TEST(RemovalCheck, DetectsNodesThatHoldTheirPartTogether) {
   EXPECT_FALSE(small.safe(ring, zero.data(), 5));
 }
 
-TEST(RecursiveBisection, Speed) {
+// Connected parts at scale, against METIS k-way's cut for reference (printed). The time of
+// the same partitions is measured by bench/bench_partition.cpp (BM_RecursiveBisection at
+// 4000 and 40 000 nodes), not asserted here.
+TEST(RecursiveBisection, ConnectedAtScale) {
   const DualGraph small = random_grid(64, 63, 3);  // 4032 nodes
   for (const int k : {16, 128, 1024}) {
     PartitionReport rep;
-    const auto t0 = std::chrono::steady_clock::now();
     const Partition p = partition_recursive_bisection(small, k, 0.10, Context{}, &rep);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     PartitionReport mrep;
-    const auto t1 = std::chrono::steady_clock::now();
     partition_metis_kway(small, k, 0.10, &mrep);
-    const double ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     std::printf(
-        "4032 nodes, k = %4d: cut %.1f  R_W %.3f  max dev %.3f  %.3f s"
-        "   (METIS k-way: cut %.1f  R_W %.3f  %.3f s)\n",
-        k, rep.cut, rep.R_W, rep.max_imbalance, s, mrep.cut, mrep.R_W, ms);
+        "4032 nodes, k = %4d: cut %.1f  R_W %.3f  max dev %.3f   (METIS k-way: cut %.1f  R_W "
+        "%.3f)\n",
+        k, rep.cut, rep.R_W, rep.max_imbalance, mrep.cut, mrep.R_W);
     EXPECT_TRUE(parts_connected(small, p));
-    if (k == 1024) {
-      EXPECT_LT(s, 1.0);
-    }
   }
   const DualGraph big = random_grid(200, 200, 4);
-  const auto t0 = std::chrono::steady_clock::now();
   PartitionReport rep;
   const Partition p = partition_recursive_bisection(big, 128, 0.10, Context{}, &rep);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("40000 nodes, k = 128: cut %.1f  R_W %.3f  %.3f s\n", rep.cut, rep.R_W, s);
+  std::printf("40000 nodes, k = 128: cut %.1f  R_W %.3f\n", rep.cut, rep.R_W);
   EXPECT_TRUE(parts_connected(big, p));
   EXPECT_LE(max_deviation(big, p), 0.10);
-  EXPECT_LT(s, 10.0);
 }
 
 }  // namespace

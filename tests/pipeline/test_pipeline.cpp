@@ -7,7 +7,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "../support/gulf.hpp"
@@ -362,97 +361,6 @@ TEST(Pipeline, WorstQuadOfCvtGpWithin005OfSequential) {
       expect_valid(r, std::string(name) + " k " + std::to_string(k));
       EXPECT_GE(assess_quality(r.mesh, &r.prepared).sj_min, sj_sequential - 0.05)
           << name << " k " << k;
-    }
-  }
-}
-
-// Diagnostic (run by hand: --gtest_also_run_disabled_tests --gtest_filter='*Diagnose*';
-// PQ_DIAG_INPUT and PQ_DIAG_K choose the job, default builtin:key:4000 at k = 64): where
-// the quads below SJ 0.45 sit relative to the separators — which of their corners are
-// separator nodes, junctions of three or more parts, separator ends on the region boundary.
-TEST(Pipeline, DISABLED_DiagnoseWorstQuads) {
-  const char* in = std::getenv("PQ_DIAG_INPUT");
-  const char* kk = std::getenv("PQ_DIAG_K");
-  Region region = make_builtin(in ? in : "builtin:key:4000");
-  validate_region(region, Context{});
-  PipelineOptions o;
-  o.partition.k = kk ? std::atoi(kk) : 64;
-  if (const char* f = std::getenv("PQ_DIAG_FLOOR")) o.relax_floor = std::atof(f);
-  if (const char* f = std::getenv("PQ_DIAG_ROUNDS")) o.optimize_rounds = std::atoi(f);
-  if (const char* f = std::getenv("PQ_DIAG_BELOW")) o.optimize_below = std::atof(f);
-  const int rounds = o.optimize_rounds;
-  std::vector<double> sj0;
-  for (int pass = 0; pass < 2; ++pass) {
-    o.relax_iterations = pass == 0 ? 0 : 50;
-    o.optimize_rounds = pass == 0 ? 0 : rounds;
-    const auto r = mesh_partitioned(region, o, Context{});
-    const auto& sub = r.subregions;
-    const auto N = static_cast<std::int64_t>(sub.node.size());
-    std::vector<int> parts_of(N, 0);
-    for (const auto& nodes : sub.part_node) {
-      std::vector<std::int64_t> u(nodes.begin(), nodes.end());
-      std::sort(u.begin(), u.end());
-      u.erase(std::unique(u.begin(), u.end()), u.end());
-      for (auto n : u) ++parts_of[n];
-    }
-    const auto sj = scaled_jacobians(r.mesh);
-    if (pass == 0) sj0 = sj;
-    // Rings of quads from the separator nodes (0: a corner is a separator node).
-    std::vector<int> depth(r.mesh.n_vertices(), 99);
-    for (std::int64_t v = 0; v < N; ++v)
-      if (sub.node_on_separator[v]) depth[v] = 0;
-    for (int d = 1; d < 12; ++d)
-      for (const auto& c : r.mesh.quads) {
-        bool t = false;
-        for (auto w : c) t = t || depth[w] == d - 1;
-        if (t)
-          for (auto w : c) depth[w] = std::min(depth[w], d);
-      }
-    double mn = 1, mean = 0;
-    for (double v : sj) mn = std::min(mn, v), mean += v;
-    std::printf(
-        "pass %d (relax %d it, floor %.2f, moved %lld; optimised %lld in %d rounds): "
-        "SJ mean %.4f min %.4f, relax %.3f s\n",
-        pass, o.relax_iterations, o.relax_floor, static_cast<long long>(r.relaxed_vertices),
-        static_cast<long long>(r.optimized_vertices), r.optimize_rounds_done, mean / sj.size(), mn,
-        r.seconds_relax);
-    std::map<std::string, int> kinds;
-    for (std::int64_t q = 0; q < r.mesh.n_quads(); ++q) {
-      if (!(sj[q] < 0.45)) continue;
-      int nodes = 0, sep = 0, junction = 0, sep_end_bdry = 0, bdry = 0;
-      for (auto v : r.mesh.quads[q]) {
-        if (v >= N) continue;
-        ++nodes;
-        sep += sub.node_on_separator[v];
-        junction += parts_of[v] >= 3;
-        bdry += sub.node_tag[v] > 0;
-        sep_end_bdry += sub.node_on_separator[v] && sub.node_tag[v] > 0;
-      }
-      std::string kind = junction       ? "junction(3+ parts)"
-                         : sep_end_bdry ? "separator end on region boundary"
-                         : sep          ? "separator interior"
-                         : bdry         ? "region boundary only"
-                                        : "no node (part interior)";
-      ++kinds[kind];
-      int ring = 99;
-      for (auto v : r.mesh.quads[q]) ring = std::min(ring, depth[v]);
-      Point c{0, 0};
-      for (auto v : r.mesh.quads[q]) c = c + 0.25 * r.mesh.coords[v];
-      std::printf(
-          "  quad %lld part %d SJ %.3f (unrelaxed %.3f) at (%.4g, %.4g), ring %d: %s; "
-          "%d nodes, %d sep, %d bdry\n",
-          static_cast<long long>(q), r.mesh.quad_part[q], sj[q], sj0[q], c.x, c.y, ring,
-          kind.c_str(), nodes, sep, bdry);
-    }
-    for (const auto& [kind, n] : kinds)
-      std::printf("  %-36s %d quads below 0.45\n", kind.c_str(), n);
-    if (std::getenv("PQ_DIAG_GLOBAL")) {
-      QuadMesh m = r.mesh;
-      const auto moves = optimize_quads(m, 0.5, 50);
-      double gmin = 1;
-      for (double v : scaled_jacobians(m)) gmin = std::min(gmin, v);
-      std::printf("  optimize_quads on the whole mesh: %lld moves, SJ min %.4f\n",
-                  static_cast<long long>(moves), gmin);
     }
   }
 }

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <iomanip>
@@ -269,15 +268,13 @@ TEST(Builtin, BadInputThrows) {
   EXPECT_NO_THROW(make_builtin("builtin:key:100"));
 }
 
-// 10^7 segments must be quick (well under a second in Release; generous here for Debug
-// builds on a loaded machine).
-TEST(Builtin, TenMillionSegmentsQuickly) {
-  const auto t0 = std::chrono::steady_clock::now();
+// 10^7 segments: the shape is built with every point (its speed is measured by
+// bench/bench_region.cpp's BM_MakeBuiltinKey, not here).
+TEST(Builtin, TenMillionSegments) {
   const Region g = make_builtin("builtin:key:10000000");
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "builtin:key:10000000 in " << s << " s\n";
   EXPECT_EQ(g.n_points(), 10'000'000);
-  EXPECT_LT(s, 10.0);
+  EXPECT_EQ(g.n_rings(), 2);
+  EXPECT_EQ(g.ring_start.back(), 10'000'000);
 }
 
 }  // namespace
