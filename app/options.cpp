@@ -117,12 +117,13 @@ const std::vector<OptionSpec>& option_table() {
                     "Check the mesh against this region (boundary on it, one loop per ring, "
                     "same area).",
                     "", {"quality"}, "region"));
-    t.push_back(row(&Options::area_rtol, "--area-rtol", "R",
-                    "With --region: the largest relative difference of the mesh's area from "
-                    "the region's that is valid. 1e-9 for a boundary kept as given; a "
-                    "resampled boundary cuts chords across the input (the Gulf at h = 2 km: "
-                    "3.5e-5), so pass about 1e-4 there (as ../shared/tools/check.py's option).",
-                    "1e-9", {"quality"}, "area_rtol"));
+    t.push_back(
+        row(&Options::area_rtol, "--area-rtol", "R",
+            "With --region: the largest relative difference of the mesh's area from "
+            "the region's that is valid. 1e-9 for a boundary kept as given; a "
+            "resampled boundary cuts chords across the input (the Gulf at h = 2 km: "
+            "3.5e-5), so pass about 1e-4 there (as with tests/tools/check.py's --area-rtol).",
+            "1e-9", {"quality"}, "area_rtol"));
     t.push_back(row(&Options::layer, "--layer", "NAME",
                     "The OGR layer to read (default: the first).", "",
                     {"info", "quality", "mesh", "partition"}, "layer"));

@@ -2,7 +2,7 @@
 // include it to check the energy and its gradient).
 //
 // Why this shape: the L_p-CVT energy and its gradient need, for every clipped cell, its
-// boundary loops and, for every loop vertex, what moves it (SPEC §1.2; ALGORITHMS.md):
+// boundary loops and, for every loop vertex, what moves it (SPEC §1.2, §7.1):
 //   - a Voronoi vertex moves with the three sites of its Delaunay triangle,
 //   - a crossing of a bisector (i, j) with a boundary segment moves with sites i and j,
 //   - a vertex of the region's boundary never moves.

@@ -7,7 +7,7 @@
 // make the fan exact for non-convex and holed cells. The gradient adds, to the direct term
 // (the site moving with C fixed), every loop vertex's motion: Voronoi vertices move with
 // their three sites, bisector–boundary crossings with their two; region vertices are fixed.
-// For p ≠ 2 these boundary terms do not cancel (ALGORITHMS.md).
+// For p ≠ 2 these boundary terms do not cancel (SPEC §7.1).
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>

@@ -1,6 +1,6 @@
 // The separator angle term of the cvt-gp partitioner (issue 5 item 2): pairs of interior
 // tessellation edges at shared vertices, their angle deviations, exact move deltas and the
-// folding of the term into bisection arc weights (ALGORITHMS.md).
+// folding of the term into bisection arc weights (SPEC §7.2).
 #include <fmt/format.h>
 
 #include <algorithm>

@@ -15,7 +15,7 @@
 // - both edges between the same two cells: φ·y_a;
 // - the edges share a cell s, e = (o1, s), f = (s, o2), and o1, o2 are neighbours (every pair
 //   at a vertex of three cells): φ·(y_e + y_f − y_g)/2, linear and exact for two labels
-//   (ALGORITHMS.md's fold); with the triangle rows of (e, f, g) as tight in the LP as the
+//   (the fold of SPEC §7.2); with the triangle rows of (e, f, g) as tight in the LP as the
 //   product's own linearisation;
 // - otherwise (opposite edges at a vertex of ≥ 4 cells, outer cells not neighbours):
 //   an auxiliary z ≥ y_e + y_f − 1, z ≥ 0 with cost φ, which is y_e·y_f at the optimum.

@@ -109,7 +109,7 @@ std::int64_t repair_pieces(const LocalGraph& g, std::vector<std::int32_t>& part,
 
 /// The separator angle term D_θ (SPEC §2's δ summed over every pair of separator edges at
 /// every tessellation vertex) of a partition of a tessellation's cells, weighted by μ, in
-/// the two forms the partitioner needs (ALGORITHMS.md, "Folding the angle term"):
+/// the two forms the partitioner needs (SPEC §7.2, folding the angle term):
 /// - exact change of D_θ when one cell changes part (k-way refinement gains);
 /// - within one bisection, the term folded into arc weights.
 /// Graph node i is tessellation cell i.

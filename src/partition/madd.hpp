@@ -1,6 +1,6 @@
 // paraquad — the MADD baseline (SPEC §1 `madd`; issue 5 item 4): medial axis domain
 // decomposition after Linardakis & Chrisochoides (ACM TOMS Algorithm 870, 2008), as
-// summarised in ALGORITHMS.md, "Medial axis domain decomposition".
+// summarised in SPEC §7.3.
 //
 // What is followed
 // - Repeated bisection until k parts, the subdomain of largest weight (area) first.

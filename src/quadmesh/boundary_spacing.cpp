@@ -1,4 +1,5 @@
-// The boundary spacing for resampling: h, or less where the region is thinner than h.
+// Mesher step 1: the boundary spacing for resampling: h, or less where the region is thinner than
+// h.
 #include <algorithm>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>

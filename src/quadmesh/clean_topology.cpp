@@ -1,5 +1,5 @@
-// Topological clean-up of a quad mesh by edge rotations and diagonal collapses, searched
-// two operations deep around every irregular interior vertex (fewer singularities).
+// Mesher step 6a: topological clean-up of a quad mesh by edge rotations and diagonal collapses,
+// searched two operations deep around every irregular interior vertex (fewer singularities).
 //
 // Where the rows of the front meet the core lattice, the closure leaves valence-3/5
 // vertices in clusters of two to a few dozen (pipe:4000: 2 707 singular vertices, 1 358 of

@@ -1,4 +1,4 @@
-// The quad mesher: orchestration of its steps (see mesher.hpp).
+// The quad mesher: orchestration of its steps (numbered as in mesher.hpp and docs/MESHER.md).
 #include "quadmesh/mesher.hpp"
 
 #include <fmt/format.h>
@@ -281,7 +281,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   // 11.3 s with patches, 3.2 s with whole rounds).
   constexpr std::int64_t kMendFromPoints = std::int64_t{1} << 13;
   bool mend_spots = false;  // set once the interior points are known
-  // The interior points: a function of the prepared boundary, h and the size field only,
+  // Step 2, the interior points: a function of the prepared boundary, h and the size field only,
   // so a later round can make them again instead of holding them beside the mesh.
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
     if (options.force_fallback) return std::vector<Point>{};
@@ -305,13 +305,13 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
                     options.trim_heap_points);  // the placement's hash and
   // R-tree queries, before the CDT
   stats.t_points = clock.seconds();
-  // Triangulate, pair, close; where the closure or the final check fails, refine the
-  // triangulation there (centroids of the cells at fault) and go again. A valid mesh with
-  // quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and up
-  // to kSoftRounds rounds refine around those quads (kSoftRoundsNearMiss when the best is
-  // within 10 % of the target: a Gulf of Mexico part at k = 64 went 0.193, 0.189, 0.190,
-  // 0.209, where a worst quad far below it seldom moves); the best valid mesh (by its
-  // minimum SJ) is the result, so the soft rounds can never make a region fail.
+  // The rounds of steps 3 to 7. Triangulate, pair, close; where the closure or the final check
+  // fails, refine the triangulation there (centroids of the cells at fault) and go again. A valid
+  // mesh with quads below the soft target (SJ 0.2, away from sharp boundary corners) is kept, and
+  // up to kSoftRounds rounds refine around those quads (kSoftRoundsNearMiss when the best is within
+  // 10 % of the target: a Gulf of Mexico part at k = 64 went 0.193, 0.189, 0.190, 0.209, where a
+  // worst quad far below it seldom moves); the best valid mesh (by its minimum SJ) is the result,
+  // so the soft rounds can never make a region fail.
   std::vector<Point> points = std::move(interior);
   std::vector<Point> added;  // every round's refinement points, in order
   bool points_released = false;
@@ -372,8 +372,9 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     const std::int64_t n_loop = core.n_loop, n_band = core.n_band;
     const auto n_points = points.size();
     const bool with_core = !core.quads.empty();
-    // Without the core the points are moved in (not held twice beside the CDT) and read
-    // back after the closure, which leaves them in place at the front of mixed.xy.
+    // Step 3 (the band's triangulation was made with the core). Without the core the points are
+    // moved in (not held twice beside the CDT) and read back after the closure, which leaves them
+    // in place at the front of mixed.xy.
     auto triangulation =
         with_core ? std::move(core.band)
                   : detail::triangulate(prepared, std::move(points), options.trim_heap_points);
@@ -381,7 +382,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     stats.t_triangulate += clock.seconds();
     clock = Stopwatch();
     ctx.progress("meshing: fronts", 0.5);
-    // With force_fallback nothing is paired: every triangle goes through the closure.
+    // Step 4. With force_fallback nothing is paired: every triangle goes through the closure.
     mixed = detail::merge_triangles(std::move(triangulation), options.force_fallback ? 2.0 : 0.3);
     stats.leftover_triangles = mixed.n_triangles();
     detail::trim_heap(static_cast<std::int64_t>(n_points),
@@ -389,7 +390,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     // the candidates, before the closure
     stats.t_pair += clock.seconds();
     clock = Stopwatch();
-    std::vector<Point> trouble;
+    std::vector<Point> trouble;  // step 5
     std::int64_t closed = 0;
     const bool closed_all = detail::close_triangles(mixed, quads, closed, trouble, mend_spots);
     stats.t_close += clock.seconds();
@@ -444,6 +445,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
       // The guarantee: no quad with SJ <= 0 leaves the mesher. Checked before the global
       // smoothing (which never lowers the minimum below min(it, 0.5)), so that a round that
       // must refine again does not pay for it.
+      // Step 6a, then a first pass of 6b's optimisation.
       stats.edge_rotations = rotate_edges(mesh, 6);
       stats.edge_rotations += clean_topology(mesh, 4);
       detail::trim_heap(mesh.n_vertices(),
@@ -478,12 +480,13 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
           for (auto v : mesh.quads[q]) trouble.push_back(mesh.coords[v]);
       double sj_min = INFINITY;
       if (trouble.empty()) {
+        // Steps 6b and 6c.
         stats.smoothing_moves += smooth_mesh(mesh, options.smoothing_iterations);
         stats.smoothing_moves += optimize_quads(mesh, 0.5, 4);
         stats.smoothing_moves += optimize_quads_jointly(mesh, 0.5);
         detail::trim_heap(mesh.n_vertices(),
                           options.trim_heap_points);  // the smoothing's arrays, before the repair's
-        // What moving vertices cannot lift (all-boundary quads, flat boundary vertices
+        // Step 6d: what moving vertices cannot lift (all-boundary quads, flat boundary vertices
         // one quad covers), local re-pairing and refinement can, before a soft round.
         stats.edge_rotations += detail::repair_quads(mesh, kSoftSj, 4);
         sj = scaled_jacobians(mesh);

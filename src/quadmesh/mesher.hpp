@@ -1,25 +1,33 @@
 // paraquad — the quad mesher: all-quadrilateral meshing of one region (SPEC §1.6).
 //
-// Design (see docs/MESHER.md for the argument): a Q-Morph-style advancing front on a
-// background triangulation.
-//  1. The boundary is prepared (prepare_boundary): kept or resampled at spacing h, every
-//     connected component with an even number of segments. The mesh never adds, moves or
-//     drops a prepared boundary vertex.
-//  2. Interior points are placed by an advancing front of rows: each boundary ring is
-//     offset inward row by row at distance h (vertices classified as end, side, corner or
-//     reversal by their angle; corners and reversals get the extra nodes of paving), points
-//     that collide with another front, with the boundary, or with points already placed
-//     are dropped (spatial hash), so that fronts merge and split where they meet; the core
-//     that no row reaches is filled with a square lattice aligned with the boundary.
+// Design (see docs/MESHER.md, which uses the same step numbers as this list, the steps'
+// file headers and mesher.cpp): a Q-Morph-style advancing front on a background
+// triangulation.
+//  1. Boundary preparation (prepare_boundary): every ring kept or resampled at spacing h,
+//     every connected component with an even number of segments. The mesh never adds,
+//     moves or drops a prepared boundary vertex.
+//  2. Interior points: rows of an advancing front offset inward from every ring at
+//     distance h (paving's end, side, corner and reversal classes), points that collide
+//     with another front, the boundary or points already placed dropped, so that fronts
+//     merge and split where they meet; a square lattice aligned with the boundary where no
+//     row reaches; Delaunay refinement where the boundary is finer than h (the size field).
 //  3. A constrained Delaunay triangulation (CGAL) of the boundary and the points.
-//  4. Triangles are merged in pairs into quads, front by front from the boundary inward
-//     (Lee & Lo; the Q-Morph front order), best quad first.
-//  5. The triangles left over are closed (an even number, by parity): each is joined to
-//     its nearest partner by a path of edges split through quads, and every element is
-//     replaced by a template (a triangle with one split edge becomes one quad; a quad with
-//     two or four split edges becomes two, three or four quads). Always all-quad.
-//  6. Smoothing that never moves the boundary, never inverts a quad and never lowers the
-//     minimum scaled Jacobian.
+//     3b. The lattice's core: lattice cells deep inside are quads as they are, and only the
+//     band between the region's rings and the core's loops is triangulated.
+//  4. Pairing: triangles merged in pairs into quads, front by front from the boundary
+//     inward (Lee & Lo; the Q-Morph front order), best quad first.
+//  5. Closure: the leftover triangles (an even number per component, by parity) joined in
+//     pairs by paths of split edges, every element replaced by a template. Always all-quad.
+//  6. Clean-up and smoothing, never moving the boundary, never inverting a quad and never
+//     lowering the minimum scaled Jacobian: 6a. topological clean-up (rotate_edges,
+//     clean_topology); 6b. Laplacian smoothing (smooth_mesh) and single-vertex
+//     optimisation of the worst quads (optimize_quads); 6c. joint optimisation
+//     (optimize_quads_jointly); 6d. local repair of what moving vertices cannot lift.
+//  7. Mending in patches: in large regions, the quads a round leaves below a target are
+//     meshed again locally, a patch's new quads kept only when they are better.
+// Steps 3 to 7 form a round; a round whose closure or SJ floor fails (or, a few times, one
+// that leaves quads below the soft target) refines the points there and runs again, and
+// the best valid round is the result.
 #pragma once
 
 #include <cstdint>
@@ -96,14 +104,14 @@ QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options
 QuadMesh mesh_region(const Region& region, const MeshOptions& options, const Context& ctx,
                      MeshStats& stats);
 
-/// Topological clean-up: rotates interior edges (the shared edge of two quads is replaced
+/// Topological clean-up (step 6a): rotates interior edges (the shared edge of two quads is replaced
 /// by another diagonal of their hexagon) when that brings the vertices' quad counts closer
 /// to regular (4 inside; on the boundary the count its angle calls for) and keeps both new
 /// quads' SJ at least min(their SJ before, 0.35). Boundary edges never change. Returns the
 /// number of rotations. Deterministic.
 std::int64_t rotate_edges(QuadMesh& mesh, int sweeps);
 
-/// Topological clean-up around every irregular interior vertex (valence != 4): edge
+/// Topological clean-up (step 6a) around every irregular interior vertex (valence != 4): edge
 /// rotations and diagonal collapses (a quad's two opposite corners merged), one that lowers
 /// Σ|valence − 4| at once or a neutral one followed by one that does; a change is kept when,
 /// after local Laplacian passes, no quad around it is below min(0.3, the smallest SJ there
@@ -116,14 +124,14 @@ std::int64_t rotate_edges(QuadMesh& mesh, int sweeps);
 /// irregular vertex in every sweep (tests: the result is the same). Deterministic.
 std::int64_t clean_topology(QuadMesh& mesh, int sweeps, bool search_all = false);
 
-/// Smoothing (step 6) of the free vertices (those on no boundary edge: mesh.boundary_edges,
+/// Smoothing (step 6b) of the free vertices (those on no boundary edge: mesh.boundary_edges,
 /// or the edges used by one quad when that list is empty): Gauss–Seidel passes in vertex
 /// order moving each vertex toward the centroid of its edge neighbours, a move kept only if
 /// no incident quad ends below min(its SJ before, 0.5) — so no quad is inverted and the
 /// minimum never falls. Returns the number of moves kept. Deterministic.
 std::int64_t smooth_mesh(QuadMesh& mesh, int iterations);
 
-/// Optimisation of the worst quads (after smoothing): every free vertex of a quad with SJ
+/// Optimisation of the worst quads (step 6b, after smoothing): every free vertex of a quad with SJ
 /// below `below` moves, by pattern search, to where the smallest SJ of its quads is largest,
 /// in vertex order, for up to `sweeps` sweeps. No vertex's local minimum falls, so neither
 /// does the mesh's; boundary vertices never move. Returns the moves kept. Deterministic.

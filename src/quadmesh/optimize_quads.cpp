@@ -1,6 +1,8 @@
 // Mesher step 6b: the worst quads, improved by moving their free vertices (pattern search
 // on the smallest scaled Jacobian around each vertex). Never lowers any vertex's local
-// minimum, so the mesh minimum never falls and nothing is inverted.
+// minimum, so the mesh minimum never falls and nothing is inverted. Also step 6d
+// (repair_quads): local changes of the topology around the quads that moving vertices
+// cannot lift, each kept only when it raises the smallest SJ around it.
 #include <algorithm>
 #include <cmath>
 #include <numbers>

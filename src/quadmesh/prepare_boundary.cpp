@@ -1,4 +1,4 @@
-// Boundary preparation (mesher step 1).
+// Mesher step 1: boundary preparation.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 

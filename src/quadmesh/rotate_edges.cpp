@@ -1,4 +1,4 @@
-// Topological clean-up of a quad mesh by edge rotation (fewer irregular vertices).
+// Mesher step 6a: topological clean-up of a quad mesh by edge rotation (fewer irregular vertices).
 #include <algorithm>
 #include <boost/container/small_vector.hpp>
 #include <cmath>

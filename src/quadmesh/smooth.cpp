@@ -1,4 +1,4 @@
-// Mesher step 6: smoothing that never inverts a quad and never lowers the minimum SJ.
+// Mesher step 6b: Laplacian smoothing that never inverts a quad and never lowers the minimum SJ.
 #include <algorithm>
 #include <cmath>
 
