@@ -49,8 +49,9 @@ int run_mesh(const Options& options, Session& session) {
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   if (options.method == "none") {
-    prepared = prepare_boundary(region, mesh_options, stats);
-    mesh = mesh_prepared_region(prepared, mesh_options, session.ctx, stats);
+    PreparedRegion p = prepare_boundary(region, mesh_options, stats);
+    mesh = mesh_prepared_region(p, mesh_options, session.ctx, stats);
+    prepared = std::move(p.region);
     timing["mesh"] = clock.seconds();
   } else {
     PipelineOptions po;
@@ -84,7 +85,7 @@ int run_mesh(const Options& options, Session& session) {
     distributed = true;
     for (const auto& t : ranks) halo_vertices += t.halo_vertices;
     prepared = std::move(r.prepared);
-    stats.size = r.size;
+    stats.size = r.sizing.h;
     stats.n_boundary_segments = prepared.n_points();
     for (const auto& p : r.per_part) {
       stats.fallback_fronts += p.stats.fallback_fronts;

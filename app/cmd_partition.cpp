@@ -54,11 +54,11 @@ int run_partition(const Options& options, Session& session) {
   po.k = options.k;
   po.imbalance = options.imbalance;
   po.angle_weight = options.angle_weight;
-  po.size = options.size;
   po.cvt.cells = options.cells;
   po.cvt.iterations = options.cvt_iterations;
   session.progress.update("partitioning");
-  const RegionPartition rp = partition_region(region, po, session.ctx);
+  const RegionPartition rp =
+      partition_region(region, settle_sizing(region, options.size), po, session.ctx);
   session.progress.finish();
   timing["cvt"] = rp.seconds_cvt;
   timing["partition"] = rp.seconds_partition;

@@ -692,10 +692,10 @@ std::vector<std::int32_t> apportion(const std::vector<double>& weight, int k) {
 
 }  // namespace
 
-MaddResult partition_madd(const Region& region, int k, double h, double imbalance,
+MaddResult partition_madd(const Region& region, int k, const Sizing& sizing, double imbalance,
                           const Context& ctx) {
   if (k < 1) throw InputError(fmt::format("madd: -k {} must be at least 1", k));
-  if (h <= 0) h = mean_segment_length(region);
+  const double h = sizing.h;
   if (!(h > 0) || !std::isfinite(h)) throw InputError(fmt::format("madd: invalid size h = {}", h));
   if (region.n_rings() < 1) throw InputError(region.source + ": the region is empty");
   MaddResult result;

@@ -69,6 +69,7 @@
 #include "partition/graph_partition.hpp"
 #include "partition/partition.hpp"
 #include "region/region.hpp"
+#include "region/sizing.hpp"
 
 namespace paraquad {
 
@@ -86,7 +87,7 @@ struct MaddResult {
 /// Throws InputError when a subdomain's triangulation has too few nodes for its part
 /// budget (k too large for the boundary sampling: lower h), InternalError on a geometric
 /// failure (constraints that cross).
-MaddResult partition_madd(const Region& region, int k, double h, double imbalance,
+MaddResult partition_madd(const Region& region, int k, const Sizing& sizing, double imbalance,
                           const Context& ctx);
 
 }  // namespace paraquad

@@ -26,8 +26,8 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 }  // namespace
 
-Tessellation triangle_tessellation(const Region& region, double h) {
-  if (h <= 0) h = mean_segment_length(region);
+Tessellation triangle_tessellation(const Region& region, const Sizing& sizing) {
+  const double h = sizing.h;
   CDT cdt;
   for (std::int64_t r = 0; r < region.n_rings(); ++r) {
     std::vector<CDT::Vertex_handle> vs;

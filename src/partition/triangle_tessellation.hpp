@@ -4,6 +4,7 @@
 
 #include "cvt/tessellation.hpp"
 #include "region/region.hpp"
+#include "region/sizing.hpp"
 
 namespace paraquad {
 
@@ -11,6 +12,6 @@ namespace paraquad {
 /// ≈ h (the quad mesher's boundary preparation and interior points, then CGAL's
 /// constrained Delaunay triangulation): cells are the triangles (counter-clockwise), their
 /// vertices shared. h <= 0: the mean boundary segment length.
-Tessellation triangle_tessellation(const Region& region, double h);
+Tessellation triangle_tessellation(const Region& region, const Sizing& sizing);
 
 }  // namespace paraquad

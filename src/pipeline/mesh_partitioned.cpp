@@ -143,17 +143,16 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   PipelineResult out;
   auto t0 = std::chrono::steady_clock::now();
   MeshStats prep;
-  out.prepared = prepare_boundary(region, options.mesh, prep);
-  out.size = prep.size;
+  PreparedRegion prepared = prepare_boundary(region, options.mesh, prep);
+  out.prepared = std::move(prepared.region);
+  out.sizing = prepared.sizing;
   out.seconds_prepare = seconds_since(t0);
 
-  PartitionOptions partition_options = options.partition;
-  partition_options.size = out.size;
-  out.partition = partition_region(out.prepared, partition_options, ctx);
+  out.partition = partition_region(out.prepared, out.sizing, options.partition, ctx);
 
   t0 = std::chrono::steady_clock::now();
   out.subregions = build_subregions(out.prepared, out.partition.tessellation,
-                                    out.partition.partition, out.size, &region);
+                                    out.partition.partition, out.sizing.h, &region);
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);
@@ -173,7 +172,6 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
   std::stable_sort(order.begin(), order.end(),
                    [&](auto a, auto b) { return out.per_part[a].area > out.per_part[b].area; });
   MeshOptions mesh_options = options.mesh;
-  mesh_options.size = out.size;
   // Parts are meshed two or more at a time: trimming the heap between their steps costs
   // page faults on every core and saves little of the whole process's peak.
   mesh_options.trim_heap_points = std::max(mesh_options.trim_heap_points, kPartTrimHeapPoints);
@@ -197,7 +195,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
       Context part_ctx;
       part_ctx.threads = 1;
       part_ctx.seed = ctx.seed;
-      meshes[p] = mesh_prepared_region(sub, mesh_options, part_ctx, rep.stats);
+      meshes[p] = mesh_prepared_region(sub, out.sizing, mesh_options, part_ctx, rep.stats);
       rep.n_quads = meshes[p].n_quads();
     } catch (const std::exception& e) {
       rep.error = e.what();

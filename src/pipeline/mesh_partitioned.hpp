@@ -25,7 +25,7 @@ struct PipelineOptions {
   /// quads itself (builtin:key:4000, k = 64: part-mesh quads of SJ 0.50–0.56 at the band's
   /// edge ended at 0.30–0.45).
   double relax_floor = 0.5;
-  /// Worst-quad optimisation of the band after the Laplacian (relax_separators): band
+  /// Worst-quad optimisation of the band after the Laplacian (relax_distributed): band
   /// vertices of a quad below this SJ move (worst first). Above the floor so that it also
   /// lifts the quads the floor kept from falling further, not only the ones below it.
   double optimize_below = 0.7;
@@ -45,10 +45,10 @@ struct PartMeshReport {
 struct PipelineResult {
   QuadMesh mesh;
   Region prepared;  ///< the region's boundary as meshed (resampled where needed)
+  Sizing sizing;    ///< settled by boundary preparation; what every later stage reads
   RegionPartition partition;
   Subregions subregions;
   std::vector<PartMeshReport> per_part;
-  double size = 0.0;
   /// seconds_merge: the global numbering of the parts (and, in mesh_partitioned, the merge)
   double seconds_prepare = 0.0, seconds_subregions = 0.0, seconds_mesh = 0.0, seconds_merge = 0.0,
          seconds_relax = 0.0;

@@ -24,8 +24,8 @@ void repair_pinches(RegionPartition& out, double imbalance, const Context& ctx) 
   if (moved == 0) return;
   out.report.pinch_moves += moved;
   measure_partition(out.graph, out.partition, imbalance, out.report);
-  const std::string note = std::to_string(moved) +
-                           " cells moved so that no part touches itself at a vertex";
+  const std::string note =
+      std::to_string(moved) + " cells moved so that no part touches itself at a vertex";
   out.report.notes.push_back(note);
   ctx.log(note);
 }
@@ -37,8 +37,8 @@ const std::vector<std::string>& partition_methods() {
   return methods;
 }
 
-RegionPartition partition_region(const Region& region, const PartitionOptions& options,
-                                 const Context& ctx) {
+RegionPartition partition_region(const Region& region, const Sizing& sizing,
+                                 const PartitionOptions& options, const Context& ctx) {
   const auto& methods = partition_methods();
   if (std::find(methods.begin(), methods.end(), options.method) == methods.end())
     throw InputError("unknown partition method '" + options.method + "'");
@@ -46,7 +46,7 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
   RegionPartition out;
   auto start = std::chrono::steady_clock::now();
   if (options.method == "madd") {
-    MaddResult madd = partition_madd(region, options.k, options.size, options.imbalance, ctx);
+    MaddResult madd = partition_madd(region, options.k, sizing, options.imbalance, ctx);
     out.tessellation = std::move(madd.tessellation);
     out.partition = std::move(madd.partition);
     out.report = std::move(madd.report);
@@ -57,7 +57,7 @@ RegionPartition partition_region(const Region& region, const PartitionOptions& o
     return out;
   }
   if (options.method == "metis") {
-    out.tessellation = triangle_tessellation(region, options.size);
+    out.tessellation = triangle_tessellation(region, sizing);
     out.seconds_cvt = 0.0;
     if (options.k > out.tessellation.n_cells())
       throw InputError("-k " + std::to_string(options.k) + " exceeds the number of triangles (" +

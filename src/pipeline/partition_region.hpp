@@ -12,6 +12,7 @@
 #include "partition/graph_partition.hpp"
 #include "partition/partition.hpp"
 #include "region/region.hpp"
+#include "region/sizing.hpp"
 
 namespace paraquad {
 
@@ -21,7 +22,6 @@ struct PartitionOptions {
   CvtOptions cvt;                 ///< the tessellation (cells = n for cvt-gp, k for cvt)
   double imbalance = 0.045;       ///< ±imbalance around each part's target area (R_W ≤ 1.094)
   double angle_weight = 0.2;      ///< cvt-gp, exact: weight λ of the separator-angle term (0: off)
-  double size = 0.0;              ///< metis: triangle size h (<= 0: mean boundary segment)
 };
 
 /// The methods partition_region accepts.
@@ -44,11 +44,11 @@ struct RegionPartition {
 ///  - cvt-gp: the L_p-CVT with options.cvt.cells sites, its dual graph cut into k connected
 ///    parts by recursive bisection (partition/graph_partition.hpp), with the angle term
 ///    when options.angle_weight > 0.
-///  - metis: a boundary-conforming Delaunay triangulation at size h, its dual graph cut by
+///  - metis: a boundary-conforming Delaunay triangulation at sizing.h, its dual graph cut by
 ///    METIS k-way (contiguity requested, repaired by region growing where METIS fails).
-///  - madd: medial-axis domain decomposition (partition/madd.hpp).
+///  - madd: medial-axis domain decomposition (partition/madd.hpp) at sizing.h.
 /// Throws InputError for an unknown method or k outside [1, cells].
-RegionPartition partition_region(const Region& region, const PartitionOptions& options,
-                                 const Context& ctx);
+RegionPartition partition_region(const Region& region, const Sizing& sizing,
+                                 const PartitionOptions& options, const Context& ctx);
 
 }  // namespace paraquad

@@ -150,7 +150,8 @@ std::vector<Patch> patches_around(const QuadMesh& mesh, const VertexQuads& aroun
 }  // namespace
 
 MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, int rings,
-                       const std::string& source, const MeshOptions& options) {
+                       const std::string& source, const Sizing& sizing,
+                       const MeshOptions& options) {
   MendFigures figures;
   if (seeds.empty()) return figures;
   auto patches = [&] {
@@ -158,8 +159,7 @@ MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, i
     return patches_around(mesh, around, seeds, rings);
   }();
   MeshOptions sub = options;
-  sub.mend_patches = false;  // the patch's own rounds refine it; no patch of a patch
-  sub.replay_best_round = false;
+  sub.mend_patches = false;          // the patch's own rounds refine it; no patch of a patch
   sub.trim_heap_points = INT64_MAX;  // small meshes: nothing worth giving back
   struct Replacement {
     std::size_t patch;
@@ -194,8 +194,7 @@ MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, i
       const auto summary = validate_region(region, quiet);
       if (region.n_points() != n_before || summary.rings_reversed != 0) continue;
       MeshStats stats;
-      stats.size = options.size;
-      QuadMesh remeshed = mesh_prepared_region(region, sub, quiet, stats);
+      QuadMesh remeshed = mesh_prepared_region(region, sizing, sub, quiet, stats);
       // The patch's boundary, exactly (the mesher never moves it; checked, not assumed).
       bool same = region.n_points() == static_cast<std::int64_t>(ring_vertex.size()) &&
                   remeshed.n_vertices() >= region.n_points();

@@ -230,11 +230,11 @@ CoreSplit settle_core(const Region& prepared, const std::vector<Point>& interior
   return {};
 }
 
-QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& options,
-                                    const Context& ctx, MeshStats& stats) {
-  const double h = stats.size > 0
-                       ? stats.size
-                       : (options.size > 0 ? options.size : mean_segment_length(prepared));
+QuadMesh mesh_prepared_region_steps(const Region& prepared, const Sizing& sizing,
+                                    const MeshOptions& options,
+                                    const detail::MesherTestSwitches& switches, const Context& ctx,
+                                    MeshStats& stats) {
+  const double h = sizing.h;
   stats.size = h;
   stats.n_boundary_segments = prepared.n_points();
   // The boundary's R-tree and the size field are made again for each round rather than
@@ -274,8 +274,6 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
       if (i < static_cast<std::int64_t>(sharp.size()) && sharp[i]) return true;
     return false;
   };
-  MeshOptions mend_options = options;
-  mend_options.size = h;
   // Step 7 from kMendFromPoints points (boundary and interior): below, a whole round costs
   // less than the patches' own rounds (60 random star polygons of 1 000 to 2 000 quads took
   // 11.3 s with patches, 3.2 s with whole rounds).
@@ -284,7 +282,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   // Step 2, the interior points: a function of the prepared boundary, h and the size field only,
   // so a later round can make them again instead of holding them beside the mesh.
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
-    if (options.force_fallback) return std::vector<Point>{};
+    if (switches.force_fallback) return std::vector<Point>{};
     auto pts = detail::place_interior_points(prepared, h, options.boundary_rows, *index, *size,
                                              lattice_out);
     const auto graded = detail::refine_points(prepared, pts, *size, *index);
@@ -299,7 +297,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
   interior.shrink_to_fit();
   lattice.index.resize(interior.size(), detail::kNotLattice);
   lattice.index.shrink_to_fit();
-  const bool use_core = !options.force_fallback && !options.full_triangulation;
+  const bool use_core = !switches.force_fallback && !switches.full_triangulation;
   if (!use_core) lattice = {};
   detail::trim_heap(prepared.n_points() + stats.interior_points,
                     options.trim_heap_points);  // the placement's hash and
@@ -383,7 +381,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
     clock = Stopwatch();
     ctx.progress("meshing: fronts", 0.5);
     // Step 4. With force_fallback nothing is paired: every triangle goes through the closure.
-    mixed = detail::merge_triangles(std::move(triangulation), options.force_fallback ? 2.0 : 0.3);
+    mixed = detail::merge_triangles(std::move(triangulation), switches.force_fallback ? 2.0 : 0.3);
     stats.leftover_triangles = mixed.n_triangles();
     detail::trim_heap(static_cast<std::int64_t>(n_points),
                       options.trim_heap_points);  // the triangulation and
@@ -462,7 +460,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
             if (is_bad(q)) seeds.push_back(static_cast<std::int64_t>(q));
           if (seeds.empty()) return;
           const auto figures =
-              detail::mend_quads(mesh, seeds, rings, prepared.source, mend_options);
+              detail::mend_quads(mesh, seeds, rings, prepared.source, sizing, options);
           ctx.log(fmt::format(
               "mesher: {}: {} quads below SJ {}: {} of {} patches ({} rings) "
               "meshed again",
@@ -505,7 +503,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
       if (trouble.empty()) {
         const bool near_miss = std::max(best_min, sj_min) >= 0.9 * kSoftSj;
         if (soft_rounds < (near_miss ? kSoftRoundsNearMiss : kSoftRounds) &&
-            !options.force_fallback && !replaying)
+            !switches.force_fallback && !replaying)
           for (std::size_t q = 0; q < sj.size(); ++q) {
             if (!(sj[q] < kSoftSj) || at_sharp_corner(q)) continue;
             // One point inside the quad: a boundary vertex that the quad alone covers (a
@@ -521,7 +519,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
           best_min = sj_min;
           have_best = true;
           best_held = (trouble.empty() || mesh.n_vertices() < kHoldBestVertices) &&
-                      (replaying || !options.replay_best_round);
+                      (replaying || !switches.replay_best_round);
           // (points may be released by now: counted from what makes them again)
           best_n_points = static_cast<std::size_t>(stats.interior_points) + added.size();
           best_fallback_fronts = closed;
@@ -611,19 +609,30 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const MeshOptions& o
 
 }  // namespace
 
-QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
-                              const Context& ctx, MeshStats& stats) {
-  auto mesh = mesh_prepared_region_steps(prepared, options, ctx, stats);
+QuadMesh detail::mesh_prepared_region_with(const Region& prepared, const Sizing& sizing,
+                                           const MeshOptions& options,
+                                           const MesherTestSwitches& switches, const Context& ctx,
+                                           MeshStats& stats) {
+  auto mesh = mesh_prepared_region_steps(prepared, sizing, options, switches, ctx, stats);
   // The steps' freed pages (their points, R-tree and size field included, freed on their
   // return), before the caller's checks.
   detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);
   ctx.progress("meshing", 1.0);
   return mesh;
 }
+QuadMesh mesh_prepared_region(const Region& prepared, const Sizing& sizing,
+                              const MeshOptions& options, const Context& ctx, MeshStats& stats) {
+  return detail::mesh_prepared_region_with(prepared, sizing, options, {}, ctx, stats);
+}
+
+QuadMesh mesh_prepared_region(const PreparedRegion& prepared, const MeshOptions& options,
+                              const Context& ctx, MeshStats& stats) {
+  return mesh_prepared_region(prepared.region, prepared.sizing, options, ctx, stats);
+}
+
 QuadMesh mesh_region(const Region& region, const MeshOptions& options, const Context& ctx,
                      MeshStats& stats) {
-  const Region prepared = prepare_boundary(region, options, stats);
-  return mesh_prepared_region(prepared, options, ctx, stats);
+  return mesh_prepared_region(prepare_boundary(region, options, stats), options, ctx, stats);
 }
 
 }  // namespace paraquad

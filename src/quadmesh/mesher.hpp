@@ -35,6 +35,7 @@
 #include "core/context.hpp"
 #include "quadmesh/quad_mesh.hpp"
 #include "region/region.hpp"
+#include "region/sizing.hpp"
 
 namespace paraquad {
 
@@ -43,17 +44,13 @@ namespace paraquad {
 inline constexpr std::int64_t kMeshTrimHeapPoints = std::int64_t{1} << 16;
 
 struct MeshOptions {
-  double size = 0.0;              ///< target edge length h; <= 0: the mean input segment length
+  /// The requested target edge length h (<= 0: the default, settle_sizing); read by
+  /// prepare_boundary alone, which settles the Sizing every later stage is given.
+  double size = 0.0;
   bool resample = false;          ///< resample every ring even when its segments fit [h/2, 2h]
   double feature_angle_deg = 20;  ///< boundary vertices turning more than this are kept
   int boundary_rows = 2;          ///< rows of the front before the lattice takes over
   int smoothing_iterations = 8;   ///< global smoothing passes
-  bool force_fallback = false;    ///< tests: skip the front and close everything by templates
-  /// Tests and benchmarks: triangulate the lattice's core too (step 3b off), as before it.
-  bool full_triangulation = false;
-  /// Tests: drop the final mesh and make it again from its round's points (the replay that
-  /// follows a soft round which did not beat the best mesh), to show the replay is exact.
-  bool replay_best_round = false;
   /// Quads left below the SJ floor or the soft target (SJ 0.2) by a whole-region round are
   /// meshed again in patches around them (step 7) before any further round, in regions of
   /// 2^13 points or more (below, a whole round costs less); off for the patches themselves
@@ -72,7 +69,7 @@ inline constexpr std::int64_t kPartTrimHeapPoints = std::int64_t{1} << 20;
 
 /// Figures of one meshing run, for the report.
 struct MeshStats {
-  double size = 0.0;                     ///< h used
+  double size = 0.0;                     ///< h used (a figure for the report, never read)
   std::int64_t n_boundary_segments = 0;  ///< after preparation
   std::int64_t rings_resampled = 0;
   std::int64_t segments_split_for_parity = 0;
@@ -88,16 +85,27 @@ struct MeshStats {
   double t_points = 0, t_triangulate = 0, t_pair = 0, t_close = 0, t_smooth = 0, t_check = 0;
 };
 
+/// What boundary preparation hands to every later stage: the boundary as it will be
+/// meshed, and the sizing settled for it.
+struct PreparedRegion {
+  Region region;
+  Sizing sizing;
+};
+
 /// The prepared boundary (step 1): a copy of `region` with rings resampled where needed and
 /// every connected component (an outer ring, its holes) holding an even number of segments
-/// (the longest segment of an odd component is split). `h` is set to the size used.
-/// Requires a validated region.
-Region prepare_boundary(const Region& region, const MeshOptions& options, MeshStats& stats);
+/// (the longest segment of an odd component is split), and the sizing settled from
+/// options.size (settle_sizing on the input region). Requires a validated region.
+PreparedRegion prepare_boundary(const Region& region, const MeshOptions& options, MeshStats& stats);
 
-/// Meshes a region whose boundary is already prepared (even segment count per component).
-/// The result is all-quad, conforming, with no quad of SJ <= 0 and exactly the prepared
-/// boundary; throws InternalError if that cannot be achieved (never expected).
-QuadMesh mesh_prepared_region(const Region& prepared, const MeshOptions& options,
+/// Meshes a region whose boundary is already prepared (even segment count per component)
+/// at `sizing` (options.size is not read). The result is all-quad, conforming, with no quad
+/// of SJ <= 0 and exactly the prepared boundary; throws InternalError if that cannot be
+/// achieved (never expected).
+QuadMesh mesh_prepared_region(const Region& prepared, const Sizing& sizing,
+                              const MeshOptions& options, const Context& ctx, MeshStats& stats);
+/// The same for what prepare_boundary returned.
+QuadMesh mesh_prepared_region(const PreparedRegion& prepared, const MeshOptions& options,
                               const Context& ctx, MeshStats& stats);
 
 /// prepare_boundary then mesh_prepared_region.

@@ -460,13 +460,29 @@ struct MendFigures {
 /// Step 7: local re-meshing. The quads within `rings` vertex rings of the `seeds` (quad ids)
 /// form patches (grown where their boundary would touch itself; one per edge-connected
 /// component; none of more than half the mesh); each patch's boundary, mesh edges, is
-/// meshed again by mesh_prepared_region (with MeshOptions::mend_patches off and the same
-/// size, `options.size`), and its quads replace the patch's when their smallest SJ is
+/// meshed again by mesh_prepared_region (with MeshOptions::mend_patches off, at `sizing`),
+/// and its quads replace the patch's when their smallest SJ is
 /// larger than the patch's. Boundary edges and vertices outside the replaced patches keep
 /// their order (ids shift past removed inner vertices); the new vertices and quads follow.
 /// Patches that fail (an invalid ring, a mesher error) are left as they were. `source`
 /// names the region in the patches' messages. Deterministic.
 MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, int rings,
-                       const std::string& source, const MeshOptions& options);
+                       const std::string& source, const Sizing& sizing, const MeshOptions& options);
+
+/// Switches of the mesher that only tests set (no user option): they take paths that
+/// the options never take, to show what those paths guarantee.
+struct MesherTestSwitches {
+  bool force_fallback = false;  ///< skip the front and close everything by templates
+  /// Triangulate the lattice's core too (step 3b off), as before it.
+  bool full_triangulation = false;
+  /// Drop the final mesh and make it again from its round's points (the replay that
+  /// follows a soft round which did not beat the best mesh), to show the replay is exact.
+  bool replay_best_round = false;
+};
+
+/// mesh_prepared_region with test switches; mesh_prepared_region is this with none.
+QuadMesh mesh_prepared_region_with(const Region& prepared, const Sizing& sizing,
+                                   const MeshOptions& options, const MesherTestSwitches& switches,
+                                   const Context& ctx, MeshStats& stats);
 
 }  // namespace paraquad::detail

@@ -302,12 +302,13 @@ Region prepare(const Region& region, double h, const MeshOptions& options, MeshS
 
 }  // namespace
 
-Region prepare_boundary(const Region& input, const MeshOptions& options, MeshStats& stats) {
+PreparedRegion prepare_boundary(const Region& input, const MeshOptions& options, MeshStats& stats) {
   // Resampling replaces pieces of a ring by chords, which can cut across a narrow feature
   // or a nearby ring: such rings (and those they cross) are kept with every input vertex
   // instead, ring by ring, until no ring crosses another. The spacing follows the local
   // width of the region (boundary_spacing), with the feet of pinches inserted first.
-  const double h = options.size > 0 ? options.size : mean_segment_length(input);
+  const Sizing sizing = settle_sizing(input, options.size);
+  const double h = sizing.h;
   const Region region = detail::with_pinch_points(input, h);
   std::vector<std::uint8_t> subdivide(region.n_rings(), 0);
   const MeshStats before = stats;
@@ -328,7 +329,7 @@ Region prepare_boundary(const Region& input, const MeshOptions& options, MeshSta
     out =
         prepare(region, h, options, stats, std::vector<std::uint8_t>(region.n_rings(), 1), spacing);
   }
-  return out;
+  return {std::move(out), sizing};
 }
 
 namespace {

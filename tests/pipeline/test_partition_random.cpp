@@ -61,8 +61,8 @@ TEST(RandomRegions, EveryPartConnectedForEveryMethodAndK) {
       o.cvt.cells = c.cells;
       o.cvt.iterations = 30;
       o.cvt.jitter = 0.5;  // with the context's seed: a different start per case
-      const RegionPartition rp =
-          partition_region(c.region, o, Context{1, static_cast<std::uint64_t>(seed)});
+      const RegionPartition rp = partition_region(c.region, settle_sizing(c.region, 0.0), o,
+                                                  Context{1, static_cast<std::uint64_t>(seed)});
       const PartitionFigures& f = rp.figures;
       EXPECT_TRUE(f.connected);
       // Computed, not assumed: one component per part from the tessellation itself.
@@ -96,9 +96,9 @@ TEST(RandomRegions, AngleTermNeverCostsTheBalanceOfThePlainPartition) {
   o.cvt.iterations = 30;
   o.cvt.jitter = 0.5;
   const Context ctx{1, 4};
-  const RegionPartition plain = partition_region(c.region, o, ctx);
+  const RegionPartition plain = partition_region(c.region, settle_sizing(c.region, 0.0), o, ctx);
   o.angle_weight = 0.5;
-  const RegionPartition angle = partition_region(c.region, o, ctx);
+  const RegionPartition angle = partition_region(c.region, settle_sizing(c.region, 0.0), o, ctx);
   ASSERT_TRUE(plain.report.balanced);
   EXPECT_TRUE(angle.report.balanced);
   EXPECT_LE(max_area_deviation(angle.figures), o.imbalance + 1e-9);

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     const bool as_given = argc > 3 && std::string(argv[3]) == "prepared";
     const auto t0 = std::chrono::steady_clock::now();
     MeshStats stats;
-    const Region prepared = as_given ? region : prepare_boundary(region, options, stats);
+    const Region prepared = as_given ? region : prepare_boundary(region, options, stats).region;
     const auto t1 = std::chrono::steady_clock::now();
     Context ctx;
     ctx.log = [&](std::string_view note) {
@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
       std::cerr << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
                 << " s: " << stage << "\n";
     };
-    const QuadMesh mesh = mesh_prepared_region(prepared, options, ctx, stats);
+    const QuadMesh mesh =
+        mesh_prepared_region(prepared, settle_sizing(region, options.size), options, ctx, stats);
     const auto t2 = std::chrono::steady_clock::now();
     const auto q = assess_quality(mesh, &prepared, 1e-6);
     std::cout << argv[1] << ": input " << region.n_points() << " points, prepared "

@@ -85,7 +85,7 @@ TEST(BandParity, RandomStarPolygonsForeseenAsCounted) {
     MeshOptions options;
     options.size = 0.25;
     MeshStats stats;
-    const Region prepared = prepare_boundary(region, options, stats);
+    const Region prepared = prepare_boundary(region, options, stats).region;
     with_odd += attempts_with_odd_components(prepared, 0.25) > 0;
   }
   EXPECT_GE(with_odd, 3);  // the foresight was tested where it matters
@@ -98,7 +98,7 @@ TEST(BandParity, GulfOfMexicoForeseenAsCounted) {
   MeshOptions options;
   options.size = 2000;
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, options, stats);
+  const Region prepared = prepare_boundary(region, options, stats).region;
   EXPECT_EQ(attempts_with_odd_components(prepared, 2000), 1);
 }
 

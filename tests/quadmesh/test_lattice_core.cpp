@@ -30,9 +30,9 @@ struct Meshed {
 Meshed mesh_of(const Region& region, double h, bool full = false) {
   MeshOptions o;
   o.size = h;
-  o.full_triangulation = full;
   Meshed m;
-  m.mesh = mesh_prepared_region(region, o, Context{}, m.stats);
+  m.mesh = detail::mesh_prepared_region_with(region, settle_sizing(region, o.size), o,
+                                             {.full_triangulation = full}, Context{}, m.stats);
   m.q = assess_quality(m.mesh, &region);
   return m;
 }

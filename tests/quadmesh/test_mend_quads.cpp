@@ -75,7 +75,7 @@ TEST(MendQuads, InvertedSpotIsMeshedAgainAndTheRestKept) {
   m.coords[vertex_at(m, 7, 7)] = {8.6, 8.6};
   const auto seeds = quads_below(m, 0.0);
   ASSERT_FALSE(seeds.empty());
-  const auto f = detail::mend_quads(m, seeds, 2, "grid", unit_size());
+  const auto f = detail::mend_quads(m, seeds, 2, "grid", Sizing{1.0}, unit_size());
   EXPECT_EQ(f.patches, 1);
   EXPECT_EQ(f.replaced, 1);
   const auto q = assess_quality(m, &region);
@@ -100,7 +100,7 @@ TEST(MendQuads, PatchThatCannotBeBetteredIsLeftAsItWas) {
   QuadMesh m = grid(14);
   const QuadMesh before = m;
   // Every quad is a unit square (SJ 1): no re-meshing beats it.
-  const auto f = detail::mend_quads(m, {7 * 14 + 7}, 2, "grid", unit_size());
+  const auto f = detail::mend_quads(m, {7 * 14 + 7}, 2, "grid", Sizing{1.0}, unit_size());
   EXPECT_EQ(f.patches, 1);
   EXPECT_EQ(f.replaced, 0);
   EXPECT_EQ(m.quads, before.quads);
@@ -111,7 +111,7 @@ TEST(MendQuads, PatchOfHalfTheMeshIsLeftToAWholeRound) {
   QuadMesh m = grid(4);
   m.coords[vertex_at(m, 2, 2)] = {3.5, 3.5};
   const QuadMesh before = m;
-  const auto f = detail::mend_quads(m, quads_below(m, 0.0), 2, "grid", unit_size());
+  const auto f = detail::mend_quads(m, quads_below(m, 0.0), 2, "grid", Sizing{1.0}, unit_size());
   EXPECT_EQ(f.patches, 0);
   EXPECT_EQ(f.replaced, 0);
   EXPECT_EQ(m.quads, before.quads);
@@ -125,13 +125,13 @@ TEST(MendQuads, TwoSpotsTwoPatchesDeterministic) {
   m.coords[vertex_at(m, 22, 20)] = {20.5, 21.4};
   QuadMesh again = m;
   const auto seeds = quads_below(m, 0.0);
-  const auto f = detail::mend_quads(m, seeds, 2, "grid", unit_size());
+  const auto f = detail::mend_quads(m, seeds, 2, "grid", Sizing{1.0}, unit_size());
   EXPECT_EQ(f.patches, 2);
   EXPECT_EQ(f.replaced, 2);
   const auto q = assess_quality(m, &region);
   EXPECT_TRUE(q.valid) << (q.problems.empty() ? "" : q.problems[0]);
   EXPECT_GT(q.sj_min, 0.4);
-  detail::mend_quads(again, seeds, 2, "grid", unit_size());
+  detail::mend_quads(again, seeds, 2, "grid", Sizing{1.0}, unit_size());
   EXPECT_EQ(again.quads, m.quads);
   EXPECT_EQ(again.coords, m.coords);
 }
@@ -225,7 +225,7 @@ TEST(MesherMend, GulfPartMeshedInOneRound) {
   MeshStats stats;
   const auto prepared = prepare_boundary(region, options, stats);
   const auto mesh = mesh_prepared_region(prepared, options, Context{}, stats);
-  const auto q = assess_quality(mesh, &prepared);
+  const auto q = assess_quality(mesh, &prepared.region);
   EXPECT_TRUE(q.valid);
   EXPECT_GE(q.sj_min, 0.2);
   EXPECT_EQ(stats.refinements, 0);
@@ -233,11 +233,10 @@ TEST(MesherMend, GulfPartMeshedInOneRound) {
   // Without step 7 the same region takes whole rounds.
   options.mend_patches = false;
   MeshStats unmended;
-  unmended.size = stats.size;
   const auto plain = mesh_prepared_region(prepared, options, Context{}, unmended);
   EXPECT_GE(unmended.refinements, 1);
   EXPECT_EQ(unmended.mended_patches, 0);
-  EXPECT_TRUE(assess_quality(plain, &prepared).valid);
+  EXPECT_TRUE(assess_quality(plain, &prepared.region).valid);
 }
 
 }  // namespace

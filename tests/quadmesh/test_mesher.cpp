@@ -109,7 +109,7 @@ std::string describe(const MeshOptions& o) {
   std::ostringstream s;
   s << "size=" << num(o.size) << " resample=" << o.resample
     << " feature_angle_deg=" << o.feature_angle_deg << " boundary_rows=" << o.boundary_rows
-    << " smoothing_iterations=" << o.smoothing_iterations << " force_fallback=" << o.force_fallback;
+    << " smoothing_iterations=" << o.smoothing_iterations;
   return s.str();
 }
 
@@ -248,12 +248,12 @@ struct Outcome {
   bool refused() const { return kind.find("could not be closed after") != std::string::npos; }
 };
 
-/// Prepares, meshes (mesh_region, the public path) and checks a validated region.
-Outcome run_case(const Region& region, const MeshOptions& options) {
+/// Prepares, meshes (the public path's steps, with `switches`) and checks a validated region.
+Outcome run_case(const Region& region, const MeshOptions& options,
+                 const detail::MesherTestSwitches& switches = {}) {
   Outcome o;
-  MeshStats prep_stats;
   try {
-    o.prepared = prepare_boundary(region, options, prep_stats);
+    o.prepared = prepare_boundary(region, options, o.stats).region;
   } catch (const std::exception& e) {
     o.failures.push_back(std::string("prepare_boundary threw: ") + e.what());
     o.kind = mask_digits(o.failures[0]);
@@ -261,7 +261,8 @@ Outcome run_case(const Region& region, const MeshOptions& options) {
   }
   o.failures = check_prepared(o.prepared);
   try {
-    o.mesh = mesh_region(region, options, Context{}, o.stats);
+    o.mesh = detail::mesh_prepared_region_with(o.prepared, settle_sizing(region, options.size),
+                                               options, switches, Context{}, o.stats);
     for (auto& f : check_mesh(o.mesh, o.prepared)) o.failures.push_back(std::move(f));
   } catch (const InternalError& e) {
     o.failures.push_back(std::string("InternalError: ") + e.what());
@@ -374,7 +375,8 @@ void print_shrunk(const Shape& shape, const MeshOptions& options, const std::str
 }
 
 /// Asserts every property for `shape` meshed with `options`; returns the outcome.
-Outcome expect_valid(const Shape& shape, const MeshOptions& options) {
+Outcome expect_valid(const Shape& shape, const MeshOptions& options,
+                     const detail::MesherTestSwitches& switches = {}) {
   Region region;
   try {
     region = validated(shape);
@@ -382,7 +384,7 @@ Outcome expect_valid(const Shape& shape, const MeshOptions& options) {
     ADD_FAILURE() << shape.name << ": the test shape is not a valid region: " << e.what();
     return {};
   }
-  Outcome o = run_case(region, options);
+  Outcome o = run_case(region, options, switches);
   EXPECT_TRUE(o.ok()) << shape.name << " (" << describe(options) << "): " << joined(o.failures);
   if (!o.ok() && std::getenv("PARAQUAD_MESHER_SHRINK")) print_shrunk(shape, options, o.kind);
   return o;
@@ -747,11 +749,7 @@ TEST(MesherHard, NoSmoothingStillValid) {
 // ---------------------------------------------------------------------------------------
 // The fallback: everything closed by templates.
 
-MeshOptions fallback(double h, bool resample = false) {
-  MeshOptions o = with_size(h, resample);
-  o.force_fallback = true;
-  return o;
-}
+constexpr detail::MesherTestSwitches kForceFallback{.force_fallback = true};
 
 TEST(MesherFallback, ForcedFallbackGivesValidMeshes) {
   for (const Shape& s : {narrow_channel(1.0), islands(), spiky_star(5, 10.0), thin_bay(0.5),
@@ -760,11 +758,11 @@ TEST(MesherFallback, ForcedFallbackGivesValidMeshes) {
     SCOPED_TRACE(s.name);
     // Known refusal (issue 3): the 0.5 h bay has only boundary points and slivers.
     if (s.name == "bay:w=0.500000") {
-      const auto o = run_case(validated(s), fallback(1.0));
+      const auto o = run_case(validated(s), with_size(1.0), kForceFallback);
       EXPECT_TRUE(o.ok() || o.refused()) << joined(o.failures);
       continue;
     }
-    const auto o = expect_valid(s, fallback(1.0));
+    const auto o = expect_valid(s, with_size(1.0), kForceFallback);
     if (o.ok()) {
       EXPECT_GT(o.stats.fallback_fronts, 0) << s.name;
     }
@@ -824,7 +822,7 @@ TEST(MesherPrepare, OddTotalIsSplitOnce) {
   const Region region = validated(s);
   ASSERT_EQ(region.n_points(), 15);
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
   EXPECT_EQ(stats.segments_split_for_parity, 1);
   EXPECT_EQ(prepared.n_points(), region.n_points() + 1);
   EXPECT_EQ(prepared.n_points() % 2, 0);
@@ -836,7 +834,7 @@ TEST(MesherPrepare, EveryComponentEven) {
   const Region region = validated(two_odd_components());
   for (bool resample : {false, true}) {
     MeshStats stats;
-    const Region prepared = prepare_boundary(region, with_size(1.0, resample), stats);
+    const Region prepared = prepare_boundary(region, with_size(1.0, resample), stats).region;
     if (!resample) {
       EXPECT_EQ(stats.segments_split_for_parity, 2);
       EXPECT_EQ(prepared.n_points(), region.n_points() + 2);
@@ -850,7 +848,7 @@ TEST(MesherPrepare, EveryComponentEven) {
   const Region r2 = validated(s);
   ASSERT_EQ(r2.n_points() % 2, 0);
   MeshStats stats;
-  const Region p2 = prepare_boundary(r2, with_size(1.0), stats);
+  const Region p2 = prepare_boundary(r2, with_size(1.0), stats).region;
   EXPECT_EQ(stats.segments_split_for_parity, 0);
   EXPECT_EQ(p2.n_points(), r2.n_points());
   expect_valid(s, with_size(1.0));
@@ -864,7 +862,7 @@ TEST(MesherPrepare, IslandInALakeIsItsOwnComponent) {
   const Region region = validated(s);
   ASSERT_EQ(region.ring_parent[2], 1);
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
   EXPECT_EQ(stats.segments_split_for_parity, 1);
   EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
   expect_valid(s, with_size(1.0));
@@ -879,7 +877,7 @@ TEST(MesherPrepare, ResampleKeepsFeatureVertices) {
   MeshOptions options = with_size(2.0, true);
   options.feature_angle_deg = 20;
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, options, stats);
+  const Region prepared = prepare_boundary(region, options, stats).region;
   EXPECT_EQ(stats.rings_resampled, 1);
   EXPECT_GT(prepared.n_points(), region.n_points());
   for (const Point c : corners) {
@@ -906,7 +904,7 @@ TEST(MesherPrepare, ResampleKeepsFeatureVertices) {
   const Shape kite{"bend30", {{polyline(kc, 1.0), false}}};
   const Region kr = validated(kite);
   MeshStats ks;
-  const Region kp = prepare_boundary(kr, with_size(0.7, true), ks);
+  const Region kp = prepare_boundary(kr, with_size(0.7, true), ks).region;
   for (const Point c : kc)
     EXPECT_TRUE(
         std::any_of(kp.points.begin(), kp.points.end(), [&](Point p) { return same_bits(p, c); }))
@@ -999,10 +997,10 @@ TEST(MesherRegression, ResampledHoleCrossesNeighbourHole) {
 // closure only merges convex adjacent pairs and its paths only cross quads, so any
 // triangle left has no partner (and fallback_fronts can never become > 0).
 TEST(MesherRegression, ForcedFallbackSquareHasNoPartner) {
-  MeshOptions o = options_of(1.0);
-  o.force_fallback = true;
+  const MeshOptions o = options_of(1.0);
   const auto out =
-      expect_valid(Shape{"fallback-square", {Ring{polyline(rect(0, 0, 3, 3), 1.0), false, 0}}}, o);
+      expect_valid(Shape{"fallback-square", {Ring{polyline(rect(0, 0, 3, 3), 1.0), false, 0}}}, o,
+                   kForceFallback);
   if (out.ok()) {
     EXPECT_GT(out.stats.fallback_fronts, 0);
   }
@@ -1018,7 +1016,8 @@ Outcome expect_valid_as_given(const Region& prepared, const MeshOptions& options
   o.prepared = prepared;
   o.failures = check_prepared(prepared);
   try {
-    o.mesh = mesh_prepared_region(prepared, options, Context{}, o.stats);
+    o.mesh = mesh_prepared_region(prepared, settle_sizing(prepared, options.size), options,
+                                  Context{}, o.stats);
     for (auto& f : check_mesh(o.mesh, prepared)) o.failures.push_back(std::move(f));
   } catch (const std::exception& e) {
     o.failures.push_back(std::string("exception: ") + e.what());
@@ -1068,8 +1067,9 @@ TEST(MesherReplay, BestRoundMadeAgainIsTheSame) {
     const auto prepared = prepare_boundary(region, options, held_stats);
     replayed_stats = held_stats;
     const auto held = mesh_prepared_region(prepared, options, Context{}, held_stats);
-    options.replay_best_round = true;
-    const auto replayed = mesh_prepared_region(prepared, options, Context{}, replayed_stats);
+    const auto replayed =
+        detail::mesh_prepared_region_with(prepared.region, prepared.sizing, options,
+                                          {.replay_best_round = true}, Context{}, replayed_stats);
     EXPECT_EQ(replayed_stats.refinements, held_stats.refinements + 1);
     ASSERT_EQ(held.coords.size(), replayed.coords.size());
     for (std::size_t i = 0; i < held.coords.size(); ++i)
@@ -1077,7 +1077,7 @@ TEST(MesherReplay, BestRoundMadeAgainIsTheSame) {
     EXPECT_EQ(held.quads, replayed.quads);
     EXPECT_EQ(held.boundary_edges, replayed.boundary_edges);
     EXPECT_EQ(held_stats.fallback_fronts, replayed_stats.fallback_fronts);
-    EXPECT_TRUE(assess_quality(replayed, &prepared).valid);
+    EXPECT_TRUE(assess_quality(replayed, &prepared.region).valid);
   }
 }
 
@@ -1132,7 +1132,7 @@ TEST(MesherPrepare, WigglyCoastIsResampledNearH) {
   // if they had fewer).
   const Region region = validated(wiggly_coast());
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(2.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(2.0), stats).region;
   EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
   const double perimeter = region_perimeter(region) - [&] {
     double islands = 0;
@@ -1171,7 +1171,7 @@ TEST(MesherRegression, PinchFootIsInserted) {
   const double gap = 1e-4;
   const Region region = validated(pinch(gap));
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
   EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
   int left = 0, right = 0;  // bottom points within 20 gaps of the foot, on either side
   for (std::int64_t i = 0; i < prepared.ring_size(0); ++i) {
@@ -1203,7 +1203,7 @@ TEST(MesherRegression, ThinChannelIsSampledAtItsWidth) {
   // sampled at about the channel's width, and the rest of the boundary still at about h.
   const Region region = validated(thin_channel());
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
   EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
   double in_channel = 0, elsewhere = INFINITY;
   for (std::int64_t r = 0; r < prepared.n_rings(); ++r)
@@ -1230,7 +1230,7 @@ TEST(MesherPrepare, ThinIslandIsNotRefined) {
   s.rings.push_back({{{5, 10}, {5, 10.05}, {25, 10.05}, {25, 10}}, true});
   const Region region = validated(s);
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
   ASSERT_EQ(prepared.n_rings(), 2);
   EXPECT_LT(prepared.ring_size(1), 2 * 40 / 0.5) << "the island's sides are refined";
   EXPECT_GT(prepared.ring_size(1), 30);
@@ -1254,7 +1254,7 @@ TEST(MesherPrepare, ParitySplitStaysOnTheInputBoundary) {
   int splits = 0;
   for (double h = 0.9; h < 2.2; h += 0.05) {
     MeshStats stats;
-    const Region prepared = prepare_boundary(region, with_size(h), stats);
+    const Region prepared = prepare_boundary(region, with_size(h), stats).region;
     splits += static_cast<int>(stats.segments_split_for_parity);
     for (const Point p : prepared.points) {
       double d = INFINITY;
@@ -1316,7 +1316,7 @@ TEST(MesherRegression, SpikeTipIsBluntedWhenResampling) {
   // sharper than 25° is replaced by two points on the input, about half a spacing from it.
   const Region region = validated(spike_box(0.25));
   MeshStats stats;
-  const Region prepared = prepare_boundary(region, with_size(1.0), stats);
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
   EXPECT_EQ(stats.rings_resampled, 1);
   EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
   EXPECT_GT(sharpest_corner_deg(prepared), 80.0);
@@ -1332,7 +1332,7 @@ TEST(MesherRegression, SpikeTipIsBluntedWhenResampling) {
   // is the user's.
   const Region given = validated(spike_box(1.0));
   MeshStats given_stats;
-  const Region kept = prepare_boundary(given, with_size(1.0), given_stats);
+  const Region kept = prepare_boundary(given, with_size(1.0), given_stats).region;
   EXPECT_EQ(given_stats.rings_resampled, 0);
   ASSERT_EQ(kept.n_points(), given.n_points());
   for (std::int64_t i = 0; i < kept.n_points(); ++i)
