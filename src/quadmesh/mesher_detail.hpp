@@ -16,6 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "quadmesh/boundary_index.hpp"
 #include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
 
@@ -52,14 +53,6 @@ inline void trim_heap(std::int64_t points, std::int64_t from = kTrimPoints) {
 /// mesher's time.
 inline double length(Point a) { return std::sqrt(dot(a, a)); }
 inline double length(Point a, Point b) { return length(b - a); }
-
-/// Distance from q to the segment [a, b] (a point when a == b).
-inline double point_segment_distance(Point q, Point a, Point b) {
-  const Point d = b - a;
-  const double l2 = dot(d, d);
-  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
-  return distance(q, a + t * d);
-}
 
 /// The quads around every vertex (CSR): quads of v are quad[start[v] .. start[v + 1]),
 /// in ascending quad order. Quad ids and offsets in 32 bits: four per quad, this is the
@@ -132,28 +125,10 @@ inline double vertex_min_sj(const QuadMesh& mesh, const VertexQuads& around, std
   return m;
 }
 
-/// The prepared boundary's segments in an R-tree: crossing and clearance queries.
-class BoundaryIndex {
- public:
-  explicit BoundaryIndex(const Region& boundary);
-  /// True when segment (a, b) crosses or touches a boundary segment that does not have
-  /// boundary point `skip` (a region point index, or -1) as an endpoint. Exact predicates.
-  bool crosses(Point a, Point b, std::int64_t skip) const;
-  /// True when no boundary segment comes closer to q than d.
-  bool clear_of(Point q, double d) const;
-  /// True when no boundary segment without boundary point `skip` (or -1) as an endpoint
-  /// comes closer than d to the segment (a, b).
-  bool segment_clear_of(Point a, Point b, double d, std::int64_t skip) const;
-
- private:
-  using BPoint = boost::geometry::model::point<double, 2, boost::geometry::cs::cartesian>;
-  using BBox = boost::geometry::model::box<BPoint>;
-  using Value = std::pair<BBox, std::int64_t>;  // segment from point i to its successor
-  const Region& boundary_;
-  std::vector<std::int64_t> next_;
-  boost::geometry::index::rtree<Value, boost::geometry::index::rstar<16>> tree_;
-  mutable std::vector<Value> hits_;
-};
+// The boundary index and point_segment_distance are shared with the subregion builder: a
+// public header of their own (quadmesh/boundary_index.hpp), named here as before.
+using paraquad::BoundaryIndex;
+using paraquad::point_segment_distance;
 
 /// The spacing to resample the boundary at, per region point: h, or less where the region
 /// is thinner than h there — the distance to the nearest segment of another ring, or of

@@ -10,15 +10,14 @@
 #include "../support/gulf.hpp"
 #include "../support/tessellations.hpp"
 #include "io/region_io.hpp"
-#include "pipeline/mesh_partitioned.hpp"
 #include "partition/part_geometry.hpp"
+#include "pipeline/mesh_partitioned.hpp"
 #include "pipeline/subregions.hpp"
-#include "quadmesh/mesher_detail.hpp"
+#include "quadmesh/boundary_index.hpp"
 #include "region/validate.hpp"
 
 namespace paraquad {
 namespace {
-
 
 // Every part ring of `sub` passes validate_region unchanged; returns the failures.
 int invalid_parts(const Subregions& sub) {
@@ -107,7 +106,7 @@ TEST(SubregionsRegression, GulfSeparatorGrazesAHeadland) {
   const Region region = test::gulf_region();
   const PipelineResult plan = plan_partitioned(region, test::gulf_options("cvt-gp", 64, 400), ctx);
   const Subregions& sub = plan.subregions;
-  const detail::BoundaryIndex index(plan.prepared);
+  const BoundaryIndex index(plan.prepared);
   // Every chord between two separator samples of a part ring, against the headland vertex.
   const Point headland{4358381.415, 1313796.441};
   double nearest = INFINITY;
@@ -118,7 +117,7 @@ TEST(SubregionsRegression, GulfSeparatorGrazesAHeadland) {
         if (sub.part_segment_on_boundary[p][i]) continue;
         const Point a = r.points[i], b = r.points[r.next_in_ring(ring, i)];
         if (distance(a, headland) < 1e-3 || distance(b, headland) < 1e-3) continue;
-        nearest = std::min(nearest, detail::point_segment_distance(headland, a, b));
+        nearest = std::min(nearest, point_segment_distance(headland, a, b));
       }
   }
   EXPECT_GT(nearest, 400.0 / 20);
@@ -169,7 +168,7 @@ TEST(SubregionsRegression, GulfCvtCellCollapsesOntoASegment) {
 TEST(SubregionsRegression, GulfCvtCollapseMovesAnEdgeAcrossAnIsland) {
   const PipelineResult plan = plan_gulf("cvt", 256);
   const Tessellation& t = plan.partition.tessellation;
-  const detail::BoundaryIndex index(plan.prepared);
+  const BoundaryIndex index(plan.prepared);
   std::int64_t crossing = 0;
   for (std::int64_t e = 0; e < t.n_edges(); ++e) {
     if (t.edge_cells[e][0] < 0 || t.edge_cells[e][1] < 0) continue;
