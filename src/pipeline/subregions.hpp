@@ -38,30 +38,24 @@ struct Subregions {
 };
 
 /// Builds the subregions of `partition` of `tessellation`, a tessellation of `region` (the
-/// prepared boundary: its vertices are tessellation vertices) at target size h.
-///  - A separator curve is a maximal chain of separator edges between the same two parts;
-///    it ends where three parts meet or at the region boundary. A curve of length l gets
-///    2·⌈l / (2h)⌉ equal segments along its polyline.
-///  - A curve that ends on the region boundary within h/3 of a region vertex ends at that
-///    vertex instead (no sliver segment) — unless another curve already ends there or
-///    takes that vertex, the curve's first edge from the vertex would cut the boundary, or
-///    the curve's other end lies within one region segment of the vertex (the part between
-///    them would close to nothing), or the first edge from the vertex would keep less than
-///    half the clearance from the boundary that the edge from the crossing had. A curve
-///    whose first edge passes within h/20 of the far end of its crossing's segment ends
-///    there instead, however far (no crescent between the edge and a headland).
-///  - Where an edge between two cells of the same part crosses the region boundary, that
-///    crossing is no node: the part's ring keeps the region's segment whole, so every
-///    boundary node that no separator ends at is a region vertex or a parity split.
-///  - Where a chord between two samples would cross the boundary or another curve (a
-///    polyline bending round an islet), that curve is sampled finer there (each pair of
-///    segments cut in four, at last the polyline's own vertices): a departure from
-///    SPEC §1.5's count that validity needs; both neighbours still share the samples and
-///    every curve keeps an even count. `repaired_curves` counts them.
-///  - Each part's rings are its polygons' rings (outer counter-clockwise, holes clockwise);
-///    a polygon whose segment count is odd has its longest region-boundary segment split —
-///    the longest whose midpoint lies on `input` when given (the region before its boundary
-///    was resampled: a chord's midpoint would put a mesh vertex off the input boundary).
+/// prepared boundary: its vertices are tessellation vertices) at target size h. In order
+/// (the passes of pipeline/subregions_detail.hpp, where each one's rules are written):
+///  - separator curves: maximal chains of separator edges between the same two parts,
+///    ending where three parts meet or at the region boundary;
+///  - snapping: a curve end on a region segment moves onto a nearby region vertex under one
+///    policy of tolerances relative to h (SnapPolicy: within h/3, or where its first edge
+///    grazes the vertex), unless that would squeeze a part or swing an edge onto the coast;
+///  - nodes: a crossing of the boundary by an edge inside one part is no node (the part's
+///    ring keeps the region's segment whole);
+///  - sampling: a curve of length l gets 2·⌈l/(2h)⌉ equal segments along its polyline;
+///  - ends at the boundary: turned to leave it at right angles where there is room;
+///  - chord repair: a curve whose chords cross the boundary or another curve is sampled
+///    finer there (a departure from SPEC §1.5's count that validity needs; counts stay
+///    even, both neighbours share the samples);
+///  - part rings: each part's polygons' rings (outer counter-clockwise, holes clockwise);
+///  - parity: an odd polygon has its longest region-boundary segment split — the longest
+///    whose midpoint lies on `input` when given (the region before its boundary was
+///    resampled).
 /// Throws InternalError when the part geometry is inconsistent.
 Subregions build_subregions(const Region& region, const Tessellation& tessellation,
                             const Partition& partition, double h, const Region* input = nullptr);

@@ -1,0 +1,355 @@
+// Subregion passes: sampling the separator curves, turning their ends at the boundary, and
+// repairing chords that cross (pipeline/subregions_detail.hpp).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <cmath>
+#include <unordered_map>
+
+#include "pipeline/subregions_detail.hpp"
+
+namespace paraquad::subregions_detail {
+namespace {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+using BBox = bg::model::box<BPoint>;
+
+/// The point at arc length s along the polyline: the same interpolation as the first
+/// sampling, and exactly a polyline vertex at its own length.
+Point point_along(const Polyline& line, double s) {
+  const auto& pts = line.pts;
+  const auto& along = line.along;
+  std::size_t seg = 1;
+  while (seg + 1 < pts.size() && along[seg] < s) ++seg;
+  if (s == along[seg]) return pts[seg];
+  const double l = along[seg] - along[seg - 1];
+  const double f = l > 0 ? (s - along[seg - 1]) / l : 0.0;
+  return pts[seg - 1] + f * (pts[seg] - pts[seg - 1]);
+}
+
+/// Node grid of cell h for the clearance test of orthogonalise_curve_ends.
+class NodeGrid {
+ public:
+  NodeGrid(const std::vector<Point>& nodes, double h) : h_(h) {
+    for (std::size_t id = 0; id < nodes.size(); ++id) {
+      const auto [ix, iy] = cell_of(nodes[id]);
+      grid_[key_of(ix, iy)].push_back(static_cast<std::int64_t>(id));
+    }
+  }
+  /// True when accept(id) holds for every node id in the 3 × 3 cells around p (stops at the
+  /// first refusal).
+  template <class Accept>
+  bool all_near(Point p, Accept&& accept) const {
+    const auto [ix, iy] = cell_of(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = grid_.find(key_of(ix + dx, iy + dy));
+        if (it == grid_.end()) continue;
+        for (const auto id : it->second)
+          if (!accept(id)) return false;
+      }
+    return true;
+  }
+
+ private:
+  std::pair<std::int64_t, std::int64_t> cell_of(Point p) const {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x / h_)) + (1 << 30);
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y / h_)) + (1 << 30);
+    return {ix, iy};
+  }
+  static std::uint64_t key_of(std::int64_t ix, std::int64_t iy) {
+    return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy);
+  }
+  double h_;
+  std::unordered_map<std::uint64_t, std::vector<std::int64_t>> grid_;
+};
+
+/// A chord between two nodes: of curve `curve` (its `index`-th segment), or of the boundary
+/// (curve -1).
+struct Chord {
+  std::int64_t a, b;
+  std::int64_t curve;
+  std::int64_t index;
+};
+
+/// The boundary between consecutive nodes, over the boundary vertices that are no node
+/// (where a cell edge inside one part meets the boundary).
+std::vector<Chord> boundary_chords(const Tessellation& t, const BoundaryLinks& links,
+                                   const std::vector<std::int64_t>& vertex_node) {
+  std::vector<Chord> boundary;
+  for (std::int64_t v = 0; v < t.n_vertices(); ++v) {
+    if (vertex_node[v] < 0 || links.next[v] < 0) continue;
+    std::int64_t w = links.next[v];
+    for (std::int64_t guard = 0; w >= 0 && vertex_node[w] < 0 && guard < t.n_vertices(); ++guard)
+      w = links.next[w];
+    if (w >= 0 && vertex_node[w] >= 0 && vertex_node[w] != vertex_node[v])
+      boundary.push_back({vertex_node[v], vertex_node[w], -1, 0});
+  }
+  return boundary;
+}
+
+/// True when chords g and o cross (exactly); chords sharing one node cross only when they
+/// overlap, chords sharing both never.
+bool chords_cross(const std::vector<Point>& node, const Chord& g, const Chord& o) {
+  auto kp = [&](std::int64_t id) { return K::Point_2(node[id].x, node[id].y); };
+  const int shared = (g.a == o.a || g.a == o.b) + (g.b == o.a || g.b == o.b);
+  if (shared == 2) return false;
+  if (shared == 1) {
+    const auto p = (g.a == o.a || g.a == o.b) ? g.a : g.b;
+    const auto q = g.a == p ? g.b : g.a, r = o.a == p ? o.b : o.a;
+    return CGAL::orientation(kp(p), kp(q), kp(r)) == CGAL::COLLINEAR &&
+           dot(node[q] - node[p], node[r] - node[p]) > 0;
+  }
+  return CGAL::do_intersect(K::Segment_2(kp(g.a), kp(g.b)), K::Segment_2(kp(o.a), kp(o.b)));
+}
+
+/// Per curve, per pair of segments: 1 when a chord of the pair crosses the boundary or
+/// another chord (a curve with none is left empty). Returns false when nothing crosses.
+bool flag_crossing_chords(const std::vector<Chord>& boundary,
+                          const std::vector<std::vector<std::int64_t>>& curve_nodes,
+                          const std::vector<Point>& node,
+                          std::vector<std::vector<std::uint8_t>>& flagged) {
+  std::vector<Chord> chords = boundary;
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+    for (std::size_t j = 0; j + 1 < curve_nodes[c].size(); ++j)
+      chords.push_back({curve_nodes[c][j], curve_nodes[c][j + 1], static_cast<std::int64_t>(c),
+                        static_cast<std::int64_t>(j)});
+  std::vector<std::pair<BBox, std::size_t>> values;
+  values.reserve(chords.size());
+  for (std::size_t i = 0; i < chords.size(); ++i) {
+    const Point p = node[chords[i].a], q = node[chords[i].b];
+    values.emplace_back(BBox(BPoint(std::min(p.x, q.x), std::min(p.y, q.y)),
+                             BPoint(std::max(p.x, q.x), std::max(p.y, q.y))),
+                        i);
+  }
+  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(values);
+  flagged.assign(curve_nodes.size(), {});
+  auto flag = [&](const Chord& g) {
+    auto& f = flagged[g.curve];
+    if (f.empty()) f.assign(curve_nodes[g.curve].size() / 2, 0);
+    f[g.index / 2] = 1;
+  };
+  bool any = false;
+  std::vector<std::pair<BBox, std::size_t>> hits;
+  for (std::size_t i = boundary.size(); i < chords.size(); ++i) {
+    hits.clear();
+    tree.query(bgi::intersects(values[i].first), std::back_inserter(hits));
+    for (const auto& [box, j] : hits) {
+      if (j == i || (j >= boundary.size() && j < i)) continue;  // each pair of chords once
+      if (!chords_cross(node, chords[i], chords[j])) continue;
+      flag(chords[i]);
+      if (chords[j].curve >= 0) flag(chords[j]);
+      any = true;
+    }
+  }
+  return any;
+}
+
+/// How a repaired curve is sampled: the arc length of every sample, and per pair of
+/// segments its level (times cut in four, or kPolyline: on the polyline's own vertices).
+struct CurveParams {
+  static constexpr std::uint8_t kMaxLevel = 4, kPolyline = 255;
+  std::vector<double> s;
+  std::vector<std::uint8_t> level;
+};
+
+/// The samples of one curve after one round: each flagged pair of segments cut in four, or
+/// (at kMaxLevel) replaced by the polyline's vertices inside it and the midpoints between.
+void refine_params(CurveParams& cp, const std::vector<std::uint8_t>& flagged,
+                   const std::vector<double>& along) {
+  std::vector<double> s2{0.0};
+  std::vector<std::uint8_t> lv2;
+  for (std::size_t i = 0; i < cp.level.size(); ++i) {
+    const double a = cp.s[2 * i], m = cp.s[2 * i + 1], b = cp.s[2 * i + 2];
+    if (!flagged[i] || cp.level[i] == CurveParams::kPolyline) {
+      s2.insert(s2.end(), {m, b});
+      lv2.push_back(cp.level[i]);
+    } else if (cp.level[i] < CurveParams::kMaxLevel) {
+      for (int q = 1; q <= 4; ++q) s2.push_back(q == 4 ? b : a + (b - a) * q / 4.0);
+      lv2.insert(lv2.end(), 2, static_cast<std::uint8_t>(cp.level[i] + 1));
+    } else {
+      std::vector<double> corner{a};
+      for (std::size_t k = 1; k + 1 < along.size(); ++k)
+        if (along[k] > a && along[k] < b) corner.push_back(along[k]);
+      corner.push_back(b);
+      for (std::size_t k = 1; k < corner.size(); ++k) {
+        s2.insert(s2.end(), {0.5 * (corner[k - 1] + corner[k]), corner[k]});
+        lv2.push_back(CurveParams::kPolyline);
+      }
+    }
+  }
+  cp.s = std::move(s2);
+  cp.level = std::move(lv2);
+}
+
+/// Removes the nodes that no vertex or curve uses any more; the others keep their order.
+void drop_unused_nodes(Subregions& out, std::vector<std::int64_t>& vertex_node,
+                       std::vector<std::vector<std::int64_t>>& curve_nodes) {
+  std::vector<std::int64_t> new_id(out.node.size(), -1);
+  for (const auto id : vertex_node)
+    if (id >= 0) new_id[id] = 0;
+  for (const auto& nodes : curve_nodes)
+    for (const auto id : nodes) new_id[id] = 0;
+  std::int64_t next = 0;
+  for (std::size_t id = 0; id < out.node.size(); ++id)
+    if (new_id[id] >= 0) {
+      new_id[id] = next;
+      out.node[next] = out.node[id];
+      out.node_tag[next] = out.node_tag[id];
+      out.node_on_separator[next] = out.node_on_separator[id];
+      ++next;
+    }
+  out.node.resize(next);
+  out.node_tag.resize(next);
+  out.node_on_separator.resize(next);
+  for (auto& id : vertex_node)
+    if (id >= 0) id = new_id[id];
+  for (auto& nodes : curve_nodes)
+    for (auto& id : nodes) id = new_id[id];
+}
+
+}  // namespace
+
+Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& vertices,
+                        const std::vector<std::int64_t>& snap_to) {
+  Polyline line;
+  for (const auto v : vertices) line.pts.push_back(t.vertices[snap_to[v] >= 0 ? snap_to[v] : v]);
+  line.along.assign(line.pts.size(), 0.0);
+  for (std::size_t k = 1; k < line.pts.size(); ++k)
+    line.along[k] = line.along[k - 1] + distance(line.pts[k - 1], line.pts[k]);
+  return line;
+}
+
+std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
+                                                     const SeparatorCurves& curves,
+                                                     const std::vector<std::int64_t>& snap_to,
+                                                     const std::vector<std::int64_t>& vertex_node,
+                                                     double h, Subregions& out) {
+  std::vector<std::vector<std::int64_t>> curve_nodes(curves.curve_vertices.size());
+  for (std::size_t c = 0; c < curves.curve_vertices.size(); ++c) {
+    const auto& vs = curves.curve_vertices[c];
+    const Polyline line = curve_polyline(t, vs, snap_to);
+    const auto& pts = line.pts;
+    const auto& along = line.along;
+    const double length = along.back();
+    const auto n =
+        2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
+    auto& nodes = curve_nodes[c];
+    nodes.push_back(vertex_node[vs.front()]);
+    // Incremental, and interpolating even at a polyline vertex (unlike point_along).
+    std::size_t seg = 1;
+    for (std::int64_t j = 1; j < n; ++j) {
+      const double s = length * static_cast<double>(j) / static_cast<double>(n);
+      while (seg + 1 < pts.size() && along[seg] < s) ++seg;
+      const double l = along[seg] - along[seg - 1];
+      const double f = l > 0 ? (s - along[seg - 1]) / l : 0.0;
+      nodes.push_back(add_node(out, pts[seg - 1] + f * (pts[seg] - pts[seg - 1]), 0, true));
+    }
+    nodes.push_back(vertex_node[vs.back()]);
+  }
+  return curve_nodes;
+}
+
+std::vector<std::uint8_t> orthogonalise_curve_ends(
+    const Tessellation& t, const SeparatorCurves& curves, const BoundaryLinks& links,
+    const std::vector<std::int64_t>& snap_to,
+    const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out) {
+  std::vector<std::uint8_t> turned(curve_nodes.size(), 0);
+  std::vector<std::int64_t> node_curve(out.node.size(), -1);
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+    for (const auto id : curve_nodes[c]) node_curve[id] = static_cast<std::int64_t>(c);
+  const NodeGrid grid(out.node, h);
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
+    const auto& nodes = curve_nodes[c];
+    if (nodes.size() < 3) continue;
+    for (int end = 0; end < 2; ++end) {
+      auto tv = end == 0 ? curves.curve_vertices[c].front() : curves.curve_vertices[c].back();
+      if (snap_to[tv] >= 0) tv = snap_to[tv];
+      if (!t.vertex_on_boundary[tv] || links.prev[tv] < 0 || links.next[tv] < 0) continue;
+      const Point e = t.vertices[tv];
+      const Point tangent = t.vertices[links.next[tv]] - t.vertices[links.prev[tv]];
+      const double tl = norm(tangent);
+      if (!(tl > 0)) continue;
+      const Point normal{-tangent.y / tl, tangent.x / tl};
+      const std::size_t m = nodes.size();
+      auto at = [&](std::size_t j) { return end == 0 ? nodes[j] : nodes[m - 1 - j]; };
+      const Point first = out.node[at(1)] - e;
+      // Only separators that leave the boundary inward, not along it.
+      if (dot(first, normal) < 0.25 * norm(first)) continue;
+      // Clear of every node but this curve's own samples and its end.
+      const auto c64 = static_cast<std::int64_t>(c);
+      std::vector<std::pair<std::int64_t, Point>> moved;
+      double s = 0.0;
+      bool clear = true;
+      for (std::size_t j = 1; j + 1 < m && clear; ++j) {
+        s += distance(out.node[at(j - 1)], out.node[at(j)]);
+        if (s >= 3 * h) break;
+        const double w = std::clamp((3 * h - s) / (2 * h), 0.0, 1.0);
+        const Point target = e + s * normal;
+        const Point p = (1 - w) * out.node[at(j)] + w * target;
+        clear = grid.all_near(p, [&](std::int64_t id) {
+          if (node_curve[id] == c64 && out.node_tag[id] == 0) return true;
+          return id == at(0) || !(distance(out.node[id], p) < 0.5 * h);
+        });
+        moved.emplace_back(at(j), p);
+      }
+      if (!clear) continue;
+      for (const auto& [id, p] : moved) out.node[id] = p;
+      if (!moved.empty()) ++out.orthogonalised_ends, turned[c] = 1;
+    }
+  }
+  return turned;
+}
+
+std::int64_t repair_crossing_chords(const Tessellation& t, const SeparatorCurves& curves,
+                                    const std::vector<std::int64_t>& snap_to,
+                                    const BoundaryLinks& links,
+                                    std::vector<std::int64_t>& vertex_node,
+                                    std::vector<std::uint8_t> curve_orthogonalised, Subregions& out,
+                                    std::vector<std::vector<std::int64_t>>& curve_nodes) {
+  const std::vector<Chord> boundary = boundary_chords(t, links, vertex_node);
+  std::vector<CurveParams> params(curve_nodes.size());
+  std::vector<std::uint8_t> changed(curve_nodes.size(), 0);
+  bool renumber = false;
+  std::vector<std::vector<std::uint8_t>> flagged;
+  for (int round = 0; round < 12; ++round) {
+    if (!flag_crossing_chords(boundary, curve_nodes, out.node, flagged)) break;
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
+      if (flagged[c].empty()) continue;
+      changed[c] = 1;
+      auto& nodes = curve_nodes[c];
+      const Polyline line = curve_polyline(t, curves.curve_vertices[c], snap_to);
+      const double length = line.along.back();
+      const auto n = static_cast<double>(nodes.size() - 1);
+      if (curve_orthogonalised[c]) {
+        // Back on the polyline, at the same arc lengths (the same node ids).
+        curve_orthogonalised[c] = 0;
+        for (std::size_t j = 1; j + 1 < nodes.size(); ++j)
+          out.node[nodes[j]] = point_along(line, length * static_cast<double>(j) / n);
+        continue;
+      }
+      auto& cp = params[c];
+      if (cp.s.empty()) {
+        for (std::size_t j = 0; j < nodes.size(); ++j)
+          cp.s.push_back(j + 1 == nodes.size() ? length : length * static_cast<double>(j) / n);
+        cp.level.assign(nodes.size() / 2, 0);
+      }
+      refine_params(cp, flagged[c], line.along);
+      std::vector<std::int64_t> fresh{nodes.front()};
+      for (std::size_t j = 1; j + 1 < cp.s.size(); ++j)
+        fresh.push_back(add_node(out, point_along(line, cp.s[j]), 0, true));
+      fresh.push_back(nodes.back());
+      nodes = std::move(fresh);
+      renumber = true;
+    }
+  }
+  if (renumber) drop_unused_nodes(out, vertex_node, curve_nodes);
+  return std::count(changed.begin(), changed.end(), 1);
+}
+
+}  // namespace paraquad::subregions_detail

@@ -1,0 +1,129 @@
+// Subregion pass: snapping separator ends onto nearby region vertices, under SnapPolicy
+// (pipeline/subregions_detail.hpp).
+#include <algorithm>
+
+#include "pipeline/subregions_detail.hpp"
+
+namespace paraquad::subregions_detail {
+
+SnapRules::SnapRules(const Tessellation& t, const Region& region, const SeparatorCurves& curves,
+                     const BoundaryLinks& links, const std::vector<std::int64_t>& snap_to, double h,
+                     const SnapPolicy& policy)
+    : t_(t),
+      curves_(curves),
+      links_(links),
+      snap_to_(snap_to),
+      h_(h),
+      policy_(policy),
+      region_index_(region) {}
+
+// The far end of separator edge e from its boundary end v (itself snapped, if it was).
+std::int64_t SnapRules::first_edge_end(std::int64_t v, std::int64_t e) const {
+  const auto x = t_.edge_vertices[e][0] == v ? t_.edge_vertices[e][1] : t_.edge_vertices[e][0];
+  return snap_to_[x] >= 0 ? snap_to_[x] : x;
+}
+
+bool SnapRules::free(std::int64_t w, const std::vector<std::uint8_t>& taken) const {
+  return w >= 0 && links_.vertex_region_point[w] >= 0 && !taken[w] && curves_.sep_at[w].empty();
+}
+
+bool SnapRules::first_edges_clear(std::int64_t v, std::int64_t w) const {
+  for (const auto e : curves_.sep_at[v]) {
+    const auto x = first_edge_end(v, e);
+    Point to = t_.vertices[x];
+    if (t_.vertex_on_boundary[x]) to = to + policy_.touch_offset * (t_.vertices[w] - to);
+    if (region_index_.crosses(t_.vertices[w], to, links_.vertex_region_point[w])) return false;
+  }
+  return true;
+}
+
+bool SnapRules::collapses(std::int64_t v, std::int64_t w) const {
+  const std::int64_t nv = t_.n_vertices();
+  for (const auto e : curves_.sep_at[v]) {
+    const auto& cv = curves_.curve_vertices[curves_.edge_curve[e]];
+    auto x = cv.front() == v ? cv.back() : cv.front();
+    if (snap_to_[x] >= 0) x = snap_to_[x];
+    if (x == w) return true;
+    for (const auto* step : {&links_.prev, &links_.next}) {
+      // Along the boundary from w over crossings (not region vertices) to the next region
+      // vertex, both included.
+      for (std::int64_t y = (*step)[w], guard = 0; y >= 0 && guard < nv; y = (*step)[y], ++guard) {
+        if (y != v && y == x) return true;
+        if (links_.vertex_region_point[y] >= 0) break;
+      }
+    }
+  }
+  return false;
+}
+
+double SnapRules::clearance(Point a, Point b, std::int64_t skip) const {
+  double lo = 0.0, hi = policy_.clearance_cap.of(h_);
+  if (region_index_.segment_clear_of(a, b, hi, skip)) return hi;
+  for (int k = 0; k < policy_.clearance_bisections; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (region_index_.segment_clear_of(a, b, mid, skip) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+bool SnapRules::keeps_clear(std::int64_t v, std::int64_t w) const {
+  for (const auto e : curves_.sep_at[v]) {
+    const auto x = first_edge_end(v, e);
+    Point to = t_.vertices[x];
+    if (t_.vertex_on_boundary[x]) {
+      const double l = distance(t_.vertices[v], to);
+      const double shortening =
+          std::min(policy_.boundary_end_shortening * l, policy_.boundary_end_shortening_cap.of(h_));
+      to = to + (shortening / std::max(l, 1e-300)) * (t_.vertices[v] - to);
+    }
+    const auto skip = links_.vertex_region_point[w];
+    if (clearance(t_.vertices[w], to, skip) <
+        policy_.clearance_kept * clearance(t_.vertices[v], to, skip))
+      return false;
+  }
+  return true;
+}
+
+bool SnapRules::grazes(std::int64_t v, std::int64_t w) const {
+  for (const auto e : curves_.sep_at[v]) {
+    const auto x = first_edge_end(v, e);
+    if (point_segment_distance(t_.vertices[w], t_.vertices[v], t_.vertices[x]) <
+        policy_.graze_radius.of(h_))
+      return true;
+  }
+  return false;
+}
+
+std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
+                                          const SeparatorCurves& curves, const BoundaryLinks& links,
+                                          double h, const SnapPolicy& policy,
+                                          std::int64_t& snapped) {
+  const std::int64_t nv = t.n_vertices();
+  std::vector<std::int64_t> snap_to(nv, -1);
+  std::vector<std::uint8_t> taken(nv, 0);
+  const SnapRules rules(t, region, curves, links, snap_to, h, policy);
+  const double radius = policy.snap_radius.of(h);
+  for (std::int64_t v = 0; v < nv; ++v) {
+    if (!t.vertex_on_boundary[v] || links.vertex_region_point[v] >= 0 || curves.sep_at[v].empty())
+      continue;
+    std::int64_t best = -1;
+    double best_d = radius;
+    bool best_grazed = false;
+    for (const auto w : {links.prev[v], links.next[v]}) {
+      if (!rules.free(w, taken)) continue;
+      const double d = distance(t.vertices[v], t.vertices[w]);
+      const bool grazed = d >= radius && rules.grazes(v, w);
+      if (!(grazed || d < best_d) || (best_grazed && !grazed)) continue;
+      if (rules.first_edges_clear(v, w) && !rules.collapses(v, w) && rules.keeps_clear(v, w))
+        best = w, best_d = grazed ? best_d : d, best_grazed = grazed;
+    }
+    if (best >= 0) {
+      snap_to[v] = best;
+      taken[best] = 1;
+      ++snapped;
+    }
+  }
+  return snap_to;
+}
+
+}  // namespace paraquad::subregions_detail

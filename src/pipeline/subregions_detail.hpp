@@ -1,0 +1,245 @@
+// paraquad — the passes of build_subregions (pipeline/subregions.hpp), one family per file:
+//   subregion_curves.cpp   separator curves, boundary links, nodes
+//   subregion_snap.cpp     snapping curve ends onto region vertices (SnapPolicy)
+//   subregion_samples.cpp  sampling, ends at the boundary, chord repair
+//   subregion_rings.cpp    part rings, parity
+// Internal to the pipeline (and its tests): not a public header.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "cvt/tessellation.hpp"
+#include "partition/partition.hpp"
+#include "pipeline/subregions.hpp"
+#include "quadmesh/boundary_index.hpp"
+#include "region/region.hpp"
+
+namespace paraquad::subregions_detail {
+
+/// The maximal chains of separator edges (edges between cells of two different parts).
+struct SeparatorCurves {
+  std::vector<std::vector<std::int64_t>> sep_at;  ///< per vertex: its separator edges
+  /// per vertex: 1 where a curve may end — on the region boundary, where the number of
+  /// separators is not two, where two separators divide different pairs of parts, and at
+  /// the first vertex of a closed curve
+  std::vector<std::uint8_t> is_break;
+  std::vector<std::int64_t> edge_curve;  ///< per edge: its curve, or -1 (no separator)
+  /// per curve: its tessellation vertices, first to last (a closed curve repeats its first)
+  std::vector<std::vector<std::int64_t>> curve_vertices;
+};
+
+/// Input: a tessellation with built edges and a partition of its cells.
+/// Output: its separator curves. A curve is walked from each break vertex (ascending) along
+/// each of its unvisited separators until the next break; what is left are closed curves,
+/// each walked from its smallest vertex, which becomes a break.
+SeparatorCurves separator_curves(const Tessellation& t, const Partition& partition);
+
+/// How the tessellation's boundary vertices sit on the prepared region.
+struct BoundaryLinks {
+  /// per vertex: the region point with bitwise the same coordinates (the CVT keeps region
+  /// vertices), or -1 (a crossing: where a cell edge meets a region segment)
+  std::vector<std::int64_t> vertex_region_point;
+  /// per boundary vertex: its neighbours along the boundary, region on the left
+  /// (prev → v → next); -1 elsewhere
+  std::vector<std::int64_t> prev, next;
+};
+
+/// Input: the prepared region and a tessellation of it. Output: its boundary links.
+BoundaryLinks boundary_links(const Region& region, const Tessellation& t);
+
+/// A tolerance as a fraction num/den of a length: of(x) = x·num/den, so that h/3 is computed
+/// as h/3 exactly (no double holds 1/3: h·(1/3) could differ from h/3 in its last bit, and
+/// the subregions with it).
+struct Fraction {
+  double num = 1.0, den = 1.0;
+  double of(double x) const { return x * num / den; }
+};
+
+/// When a separator end on the region boundary (a crossing of a region segment) moves onto
+/// a region vertex w next to it. Lengths are fractions of the target size h; the rules that
+/// refuse a snap are each a predicate of snap_curve_ends, named below.
+struct SnapPolicy {
+  /// Snap radius: an end within h/3 of w moves onto it, so that no segment shorter than
+  /// h/3 is left between the crossing and the vertex (a sliver for the part mesher).
+  Fraction snap_radius{1.0, 3.0};
+  /// Grazing (rule `grazes`): an end whose first edge passes within h/20 of w moves onto w
+  /// however far it is, since the part between the edge and the coast would be a crescent
+  /// thinner than its mesh could fill (gulf_separator_grazes_a_headland: an edge 3.4 m from
+  /// a headland at h = 400 m, SJ 0.003). A grazed vertex is preferred to a nearer one.
+  Fraction graze_radius{1.0, 20.0};
+  /// Clearance (rule `keeps_clear`): the clearance of a first edge from the boundary is
+  /// measured up to h/8 (12 bisections): farther than that no edge is a sliver's side, and
+  /// the cap keeps the R-tree queries small.
+  Fraction clearance_cap{1.0, 8.0};
+  int clearance_bisections = 12;
+  /// Clearance kept (rule `keeps_clear`): a snap is refused when the first edge from w
+  /// keeps less than half the clearance the edge from the crossing had: a snap 70 m toward
+  /// an islet swung a 3.6 km edge to within metres of it (gulf_snap_swings_a_separator_onto_
+  /// an_islet). Dimensionless.
+  double clearance_kept = 0.5;
+  /// Clearance of an edge to another boundary point (rule `keeps_clear`): measured short of
+  /// that end, where its own segment comes near, by a quarter of the edge's length but at
+  /// most h/4 (an edge much longer than h is shortened by h/4 only). Dimensionless, and a
+  /// fraction of h.
+  double boundary_end_shortening = 0.25;
+  Fraction boundary_end_shortening_cap{1.0, 4.0};
+  /// Touching (rule `first_edges_clear`): a first edge whose far end lies on the boundary
+  /// touches it there, so the crossing test moves that end toward w by 1e-7 of the edge's
+  /// length. This one is relative to the edge, not to h: an offset of 1e-7 of the edge
+  /// stays far above rounding (1e-16 relative) and far below any feature of the region,
+  /// whatever the edge's length against h; as a fraction of h it would be an absolute
+  /// offset of a different size per edge, and change the subregions.
+  double touch_offset = 1e-7;
+};
+
+/// The rules of one snap: may the separator end v (a crossing on the boundary, with
+/// separators) move onto region vertex w (a boundary neighbour of v)? Each rule reads the
+/// snaps made so far (`snap_to`, the far end of an already-snapped edge is its vertex).
+class SnapRules {
+ public:
+  SnapRules(const Tessellation& t, const Region& region, const SeparatorCurves& curves,
+            const BoundaryLinks& links, const std::vector<std::int64_t>& snap_to, double h,
+            const SnapPolicy& policy);
+  /// Refused when w already has a separator or a snapped end (two crossings either side of
+  /// an islet's corner snapping to it would squeeze the part between them to a point:
+  /// gulf_1e7_part_ring_touches_itself).
+  bool free(std::int64_t w, const std::vector<std::uint8_t>& taken) const;
+  /// Allowed only when no first edge of v's separators, from w instead of v, crosses the
+  /// boundary (an islet's corner between them). Edges ending on the boundary are tested
+  /// short of that end by policy.touch_offset.
+  bool first_edges_clear(std::int64_t v, std::int64_t w) const;
+  /// Refused when a curve from v has its other end at w or within one region segment of w
+  /// along the boundary: the curve would close onto that segment and squeeze a cell to
+  /// nothing (gulf_cvt_cell_collapses_onto_a_segment).
+  bool collapses(std::int64_t v, std::int64_t w) const;
+  /// The clearance of segment (a, b) from the boundary segments without region point `skip`,
+  /// capped at policy.clearance_cap (bisected below it).
+  double clearance(Point a, Point b, std::int64_t skip) const;
+  /// Refused when a first edge from w keeps less than policy.clearance_kept of the
+  /// clearance the edge from v had.
+  bool keeps_clear(std::int64_t v, std::int64_t w) const;
+  /// True when a first edge of v passes within policy.graze_radius of w.
+  bool grazes(std::int64_t v, std::int64_t w) const;
+
+ private:
+  std::int64_t first_edge_end(std::int64_t v, std::int64_t e) const;
+  const Tessellation& t_;
+  const SeparatorCurves& curves_;
+  const BoundaryLinks& links_;
+  const std::vector<std::int64_t>& snap_to_;
+  double h_;
+  SnapPolicy policy_;
+  BoundaryIndex region_index_;
+};
+
+/// Input: the tessellation, the prepared region, its curves and links, h and the policy.
+/// Output: per vertex, the region vertex its curves' end moves onto, or -1. Vertices in
+/// ascending order; of the two boundary neighbours (prev first) the nearest within the snap
+/// radius, or a grazed one, that the rules allow. Adds the snaps to `snapped`.
+std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
+                                          const SeparatorCurves& curves, const BoundaryLinks& links,
+                                          double h, const SnapPolicy& policy,
+                                          std::int64_t& snapped);
+
+/// Appends a node to `out` (coordinates, tag, on a separator or not); returns its id.
+std::int64_t add_node(Subregions& out, Point p, std::int32_t tag, bool on_separator);
+
+/// Input: the tessellation, the prepared region, curves, links and snaps. Output: per
+/// vertex its node (-1: none), nodes appended to `out` in vertex order: every boundary
+/// vertex and break is a node, but a snapped end takes its vertex's node, and a crossing
+/// without separators (an edge between two cells of one part) is dropped: its part's ring
+/// keeps the region's segment whole (gulf_cvt_gp_part_ring_has_a_2_cm_segment).
+std::vector<std::int64_t> place_nodes(const Tessellation& t, const Region& region,
+                                      const SeparatorCurves& curves, const BoundaryLinks& links,
+                                      const std::vector<std::int64_t>& snap_to, Subregions& out);
+
+/// A curve's polyline (its vertices, snapped ends moved) and cumulative arc lengths.
+struct Polyline {
+  std::vector<Point> pts;
+  std::vector<double> along;
+};
+Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& vertices,
+                        const std::vector<std::int64_t>& snap_to);
+
+/// Input: curves, snaps, vertex nodes, h. Output: per curve its node ids, first end to last:
+/// 2·⌈l/(2h)⌉ (at least 2) equal segments along its polyline, the inner samples appended to
+/// `out` as separator nodes, curve by curve.
+std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
+                                                     const SeparatorCurves& curves,
+                                                     const std::vector<std::int64_t>& snap_to,
+                                                     const std::vector<std::int64_t>& vertex_node,
+                                                     double h, Subregions& out);
+
+/// Separators should leave the region's boundary at right angles (a quad mesher meets an
+/// acute separator with a sliver). At each curve end on the boundary (with both boundary
+/// neighbours) whose first segment leaves inward (its component along the inward normal at
+/// least a quarter of its length), the samples within 3h are pulled toward the normal line —
+/// fully up to h, fading out by 3h — unless a moved sample would come within h/2 of a node
+/// of another curve or of the boundary. Output: per curve 1 when an end was turned (and
+/// out.orthogonalised_ends counts the ends); samples move in `out`.
+std::vector<std::uint8_t> orthogonalise_curve_ends(
+    const Tessellation& t, const SeparatorCurves& curves, const BoundaryLinks& links,
+    const std::vector<std::int64_t>& snap_to,
+    const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out);
+
+/// Chords between consecutive samples are tested against the boundary between nodes and
+/// against each other, exactly; a curve with a crossing chord first loses its right-angle
+/// ends (back on its polyline), then the pair of segments holding the chord is cut in four
+/// (up to four times), at last replaced by the polyline's own vertices and the midpoints
+/// between them — the polyline is inside the region, so the loop ends (at most 12 rounds).
+/// Every curve keeps an even number of segments; changed curves get new nodes and the unused
+/// ones are removed (ids kept in order). Returns the number of curves changed.
+std::int64_t repair_crossing_chords(const Tessellation& t, const SeparatorCurves& curves,
+                                    const std::vector<std::int64_t>& snap_to,
+                                    const BoundaryLinks& links,
+                                    std::vector<std::int64_t>& vertex_node,
+                                    std::vector<std::uint8_t> curve_orthogonalised, Subregions& out,
+                                    std::vector<std::vector<std::int64_t>>& curve_nodes);
+
+/// The rings of one part polygon, before they go into the part's Region: node ids, 1 for a
+/// segment on the region boundary, and the prepared region's ring of that segment (or -1).
+struct RingNodes {
+  std::vector<std::int64_t> node;
+  std::vector<std::uint8_t> on_boundary;
+  std::vector<std::int32_t> region_ring;
+};
+
+/// Input: a ring of tessellation vertices (a part polygon's ring), its curves, nodes and
+/// the edges by vertex pair (edge_key). Output: the ring's nodes — along a separator the
+/// curve's samples (emitted once, where the ring enters it at one end), along the boundary
+/// the vertices' nodes (dropped vertices skipped) — repeats from snapping dropped, and
+/// boundary segments between two crossings given their neighbours' region ring.
+/// Throws InternalError when a ring edge is no tessellation edge.
+RingNodes ring_nodes(const Region& region, const SeparatorCurves& curves,
+                     const BoundaryLinks& links,
+                     const std::unordered_map<std::uint64_t, std::int64_t>& edge_of,
+                     const std::vector<std::int64_t>& vertex_node,
+                     const std::vector<std::vector<std::int64_t>>& curve_nodes,
+                     const std::int64_t* ring, std::int64_t len);
+
+/// The key of the undirected edge (a, b) in `edge_of` maps.
+std::uint64_t edge_key(std::int64_t a, std::int64_t b);
+
+/// Input: the region on the input boundary when given (the region before its boundary was
+/// resampled) and its tolerance; part p's rings in `out` from point `first_point` on (one
+/// polygon). When the polygon's segment count is odd its longest region-boundary segment —
+/// the longest whose midpoint lies on `input` (within `tolerance`) when given, else the
+/// longest — is split at its midpoint (a new node, counted in out.parity_splits). Returns
+/// true when a segment was split; throws InternalError when the polygon is odd and has no
+/// region-boundary segment.
+bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
+                      const BoundaryIndex* input, double tolerance);
+
+/// Input: everything above, and the input region's index and tolerance (or null). Output:
+/// every part's Region, node ids, boundary flags and region rings in `out`: its polygons'
+/// rings (part_polygons: outer counter-clockwise, holes clockwise), each polygon made even
+/// by split_for_parity. Throws InternalError when the part geometry is inconsistent.
+void build_part_rings(const Region& region, const Tessellation& t, const Partition& partition,
+                      const SeparatorCurves& curves, const BoundaryLinks& links,
+                      const std::vector<std::int64_t>& vertex_node,
+                      const std::vector<std::vector<std::int64_t>>& curve_nodes,
+                      const BoundaryIndex* input, double tolerance, Subregions& out);
+
+}  // namespace paraquad::subregions_detail
