@@ -1,3 +1,4 @@
 paraquad_add_gtest(test_pipeline SOURCES test_pipeline.cpp LIBS paraquad_pipeline paraquad_io)
 paraquad_add_gtest(test_partition_random SOURCES test_partition_random.cpp LIBS paraquad_pipeline paraquad_io)
 paraquad_add_gtest(test_subregions SOURCES test_subregions.cpp LIBS paraquad_pipeline paraquad_io)
+paraquad_add_gtest(test_subregion_passes SOURCES test_subregion_passes.cpp LIBS paraquad_pipeline)
