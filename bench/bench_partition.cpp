@@ -12,7 +12,7 @@
 
 #include "bench_inputs.hpp"
 #include "cvt/cvt.hpp"
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "io/region_io.hpp"
 #include "partition/graph_partition.hpp"
 #include "region/builtin.hpp"

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "cvt/clipped_voronoi.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad::cvt_detail {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/context.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "region/region.hpp"
 
 namespace paraquad {

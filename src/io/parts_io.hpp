@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/part_geometry.hpp"
 #include "partition/partition.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "partition/partition.hpp"
 
 namespace paraquad {

@@ -44,8 +44,8 @@
 
 #include <cstdint>
 
-#include "cvt/dual_graph.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/dual_graph.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/graph_partition.hpp"
 #include "partition/partition.hpp"
 

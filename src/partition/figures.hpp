@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 
 namespace paraquad {

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "core/context.hpp"
-#include "cvt/dual_graph.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/dual_graph.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 
 namespace paraquad {

@@ -34,7 +34,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "partition/part_geometry.hpp"
 
 namespace paraquad {

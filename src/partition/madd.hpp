@@ -65,7 +65,7 @@
 #pragma once
 
 #include "core/context.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/graph_partition.hpp"
 #include "partition/partition.hpp"
 #include "region/region.hpp"

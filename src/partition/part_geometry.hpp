@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "cvt/dual_graph.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/dual_graph.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 
 namespace paraquad {

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "cvt/dual_graph.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/dual_graph.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad {
 

@@ -2,7 +2,7 @@
 // boundary-conforming Delaunay triangulation of the region at size h, one cell per triangle.
 #pragma once
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "region/region.hpp"
 #include "region/sizing.hpp"
 

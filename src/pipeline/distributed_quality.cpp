@@ -52,34 +52,17 @@ void node_figures(const PipelineResult& plan, const std::vector<Point>& coords,
 
   // Nodes: interior ones (separators) and the boundary loops, as assess_quality counts them.
   std::vector<std::uint8_t> on_boundary(N, 0);
-  std::unordered_map<std::int64_t, std::int64_t> succ;
-  for (const auto& e : edges) on_boundary[e[0]] = on_boundary[e[1]] = 1, succ.emplace(e[0], e[1]);
+  for (const auto& e : edges) on_boundary[e[0]] = on_boundary[e[1]] = 1;
   for (std::int64_t v = 0; v < N; ++v)
     if (!on_boundary[v] && node_valence[v] != 0 && node_valence[v] != 4) ++out.singularities;
-  std::vector<std::uint8_t> seen(N, 0);
-  std::vector<std::int64_t> loop;
-  for (const auto& e : edges) {
-    if (seen[e[0]]) continue;
-    loop.clear();
-    for (auto v = e[0]; !seen[v];) {
-      seen[v] = 1;
-      loop.push_back(v);
-      const auto it = succ.find(v);
-      if (it == succ.end()) break;
-      v = it->second;
-    }
+  walk_boundary_loops(edges, N, [&](std::span<const std::int64_t> loop) {
     ++out.n_boundary_loops;
     const auto n = loop.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Point p0 = coords[loop[(i + n - 1) % n]] - origin, p1 = coords[loop[i]] - origin,
-                  p2 = coords[loop[(i + 1) % n]] - origin;
-      const Point d1 = p0 - p1, d2 = p2 - p1;
-      const double ang = std::atan2(cross(d1, d2), dot(d1, d2));
-      const double alpha = 2 * std::numbers::pi - (ang > 0 ? ang : ang + 2 * std::numbers::pi);
-      const int ideal = std::max(1, static_cast<int>(std::lround(alpha / (std::numbers::pi / 2))));
-      if (node_valence[loop[i]] != ideal) ++out.singularities_boundary;
-    }
-  }
+    const auto at = [&](std::size_t i) { return coords[loop[i % n]] - origin; };
+    for (std::size_t i = 0; i < n; ++i)
+      if (node_valence[loop[i]] != ideal_boundary_valence(at(i + n - 1), at(i), at(i + 1)))
+        ++out.singularities_boundary;
+  });
   out.n_boundary_edges = static_cast<std::int64_t>(edges.size());
   out.has_region = true;
   Region shifted = plan.prepared;

@@ -7,7 +7,7 @@
 
 #include "core/context.hpp"
 #include "cvt/cvt.hpp"
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "partition/figures.hpp"
 #include "partition/graph_partition.hpp"
 #include "partition/partition.hpp"

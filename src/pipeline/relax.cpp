@@ -181,47 +181,38 @@ struct BandProblem {
   std::vector<std::vector<std::int32_t>> send, recv;
 
   std::int64_t n_local() const { return static_cast<std::int64_t>(gid.size()); }
+  /// A new local vertex (global id g at p); returns its local id.
+  std::int32_t add(std::int64_t g, Point p) {
+    if (gid.size() >= INT32_MAX / 2) throw InternalError("relaxation: the band is too large");
+    gid.push_back(g);
+    x.push_back(p);
+    return static_cast<std::int32_t>(gid.size() - 1);
+  }
   std::int64_t n_quads() const { return static_cast<std::int64_t>(lq.size()); }
 };
 
-BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth) {
+/// A band quad as the band problem takes it in: global ids, positions, and which corners
+/// are band vertices (of their owners). Sent as is to the owner of a band node it holds.
+struct BandQuad {
+  std::int64_t gid;
+  std::array<std::int64_t, 4> v;
+  std::array<Point, 4> x;
+  std::array<std::uint8_t, 4> band;
+};
+
+/// The band quads of this process's parts (a corner an owned band vertex: bp.node_lid or
+/// bp.part_lid set) and those other processes send of theirs at its band nodes, in
+/// ascending global quad id; its own quads at other processes' band nodes sent to them.
+std::vector<BandQuad> band_quads(Exchange& ex, const Numbering& num, const Depths& depth,
+                                 const BandProblem& bp) {
   const auto& sub = num.sub;
   const auto& dm = num.dm;
   const int me = ex.rank();
   const auto& mine = dm.assignment[me];
-  const auto N = dm.n_nodes;
   const auto node_in_band = [&](std::int64_t n) {
     return depth.node[n] != kUnset && sub.node_tag[n] == 0;
   };
-  BandProblem bp;
-  bp.node_lid.assign(N, -1);
-  bp.part_lid.resize(dm.part_rank.size());
-  // Owned band vertices, ascending global id: nodes, then the parts' interior vertices.
-  const auto add = [&](std::int64_t g, Point p) {
-    if (bp.gid.size() >= INT32_MAX / 2) throw InternalError("relaxation: the band is too large");
-    bp.gid.push_back(g);
-    bp.x.push_back(p);
-    return static_cast<std::int32_t>(bp.gid.size() - 1);
-  };
-  for (std::int64_t n = 0; n < N; ++n)
-    if (node_in_band(n) && num.owner(n) == me) bp.node_lid[n] = add(n, sub.node[n]);
-  for (const auto p : mine) {
-    const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
-    bp.part_lid[p].assign(dm.part_interior[p], -1);
-    for (std::int64_t i = 0; i < dm.part_interior[p]; ++i)
-      if (depth.interior[p][i] != kUnset)
-        bp.part_lid[p][i] = add(dm.vertex_offset[p] + i, dm.meshes[p].coords[nb + i]);
-  }
-  bp.nb = static_cast<std::int64_t>(bp.gid.size());
-
-  // The band quads of this process's parts, and the halo quads for the other processes.
-  struct Quad {
-    std::int64_t gid;
-    std::array<std::int64_t, 4> v;  // global ids
-    std::array<Point, 4> x;
-    std::array<std::uint8_t, 4> band;  // corner is a band vertex (of its owner)
-  };
-  std::vector<Quad> quads;
+  std::vector<BandQuad> quads;
   std::vector<std::vector<char>> out(ex.size());
   for (const auto p : mine) {
     const auto& m = dm.meshes[p];
@@ -233,7 +224,7 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
       return c < nb ? node_in_band(sub.part_node[p][c]) : depth.interior[p][c - nb] != kUnset;
     };
     const auto quad = [&](std::int64_t j) {
-      Quad q{dm.quad_offset[p] + j, {}, {}, {}};
+      BandQuad q{dm.quad_offset[p] + j, {}, {}, {}};
       for (int c = 0; c < 4; ++c) {
         const auto v = m.quads[j][c];
         q.v[c] = num.global(p, v), q.x[c] = m.coords[v], q.band[c] = in_band(v);
@@ -254,7 +245,7 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
         const int r = num.owner(sub.part_node[p][q[c]]);
         if (r == me || std::find(sent, sent + n_sent, r) != sent + n_sent) continue;
         sent[n_sent++] = r;
-        const Quad h = quad(j);
+        const BandQuad h = quad(j);
         const char* b = reinterpret_cast<const char*>(&h);
         out[r].insert(out[r].end(), b, b + sizeof h);
       }
@@ -263,18 +254,28 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
   if (ex.size() > 1) {
     const auto in = ex.alltoall(out);
     for (const auto& bytes : in) {
-      if (bytes.size() % sizeof(Quad))
+      if (bytes.size() % sizeof(BandQuad))
         throw InternalError("halo exchange: unexpected message size");
-      for (std::size_t at = 0; at < bytes.size(); at += sizeof(Quad)) {
-        Quad q;
+      for (std::size_t at = 0; at < bytes.size(); at += sizeof(BandQuad)) {
+        BandQuad q;
         std::memcpy(&q, bytes.data() + at, sizeof q);
         quads.push_back(q);
       }
     }
     std::sort(quads.begin(), quads.end(),
-              [](const Quad& a, const Quad& b) { return a.gid < b.gid; });
+              [](const BandQuad& a, const BandQuad& b) { return a.gid < b.gid; });
   }
 
+  return quads;
+}
+
+/// Local ids for the corners of `quads` that are not owned band vertices, in quad order,
+/// and the quads in local ids (bp.lq); the ghosts by owner (bp.recv).
+void number_corners(Exchange& ex, const Numbering& num, const std::vector<BandQuad>& quads,
+                    BandProblem& bp) {
+  const auto& dm = num.dm;
+  const int me = ex.rank();
+  const auto N = dm.n_nodes;
   // Local ids of the other corners, in quad order; a ghost is a corner that is a band
   // vertex of another process.
   std::unordered_map<std::int64_t, std::int32_t> ghost_lid;  // interior vertices of others
@@ -289,7 +290,7 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
                                       : &ghost_lid.emplace(g, -1).first->second;
     }
     if (*slot < 0) {
-      *slot = add(g, p);
+      *slot = bp.add(g, p);
       const int owner = num.owner(g);
       if (owner != me && band) ghosts[owner].push_back(*slot);
     }
@@ -298,11 +299,14 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
   bp.lq.resize(quads.size());
   for (std::size_t j = 0; j < quads.size(); ++j)
     for (int c = 0; c < 4; ++c) bp.lq[j][c] = local(quads[j].v[c], quads[j].x[c], quads[j].band[c]);
-  quads = {};
-  const auto nl = static_cast<std::int64_t>(bp.gid.size());
+  bp.recv = std::move(ghosts);
+}
 
+/// bp.start / bp.vq: every local vertex's quads; bp.nbr: the band vertices' neighbours.
+void index_band(BandProblem& bp) {
   // Vertex → its quads (ascending, one entry per corner occurrence), for every local
   // vertex; the band vertices' edge neighbours in that order.
+  const auto nl = bp.n_local();
   bp.start.assign(nl + 1, 0);
   for (const auto& c : bp.lq)
     for (auto w : c) ++bp.start[w + 1];
@@ -322,10 +326,16 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
       bp.nbr[k] = {c[(i + 1) % 4], c[(i + 3) % 4]};
     }
   });
+}
 
+/// bp.send: what each process asks this one for, the owned band vertices it holds as
+/// ghosts (bp.recv asked of their owners, once).
+void ask_owners(Exchange& ex, const Numbering& num, BandProblem& bp) {
+  const auto& dm = num.dm;
+  const int me = ex.rank();
+  const auto N = dm.n_nodes;
   // The halo: ask each ghost's owner for it once; the owner answers in that order.
   bp.send.resize(ex.size());
-  bp.recv = std::move(ghosts);
   if (ex.size() > 1) {
     std::vector<std::vector<char>> ask(ex.size());
     for (int r = 0; r < ex.size(); ++r)
@@ -352,6 +362,37 @@ BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth
         bp.send[r].push_back(l);
       }
   }
+}
+
+/// This process's band problem (file comment): its owned band vertices, then the rest.
+BandProblem band_problem(Exchange& ex, const Numbering& num, const Depths& depth) {
+  const auto& sub = num.sub;
+  const auto& dm = num.dm;
+  const int me = ex.rank();
+  const auto& mine = dm.assignment[me];
+  const auto N = dm.n_nodes;
+  const auto node_in_band = [&](std::int64_t n) {
+    return depth.node[n] != kUnset && sub.node_tag[n] == 0;
+  };
+  BandProblem bp;
+  bp.node_lid.assign(N, -1);
+  bp.part_lid.resize(dm.part_rank.size());
+  // Owned band vertices, ascending global id: nodes, then the parts' interior vertices.
+  const auto add = [&](std::int64_t g, Point p) { return bp.add(g, p); };
+  for (std::int64_t n = 0; n < N; ++n)
+    if (node_in_band(n) && num.owner(n) == me) bp.node_lid[n] = add(n, sub.node[n]);
+  for (const auto p : mine) {
+    const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
+    bp.part_lid[p].assign(dm.part_interior[p], -1);
+    for (std::int64_t i = 0; i < dm.part_interior[p]; ++i)
+      if (depth.interior[p][i] != kUnset)
+        bp.part_lid[p][i] = add(dm.vertex_offset[p] + i, dm.meshes[p].coords[nb + i]);
+  }
+  bp.nb = static_cast<std::int64_t>(bp.gid.size());
+
+  number_corners(ex, num, band_quads(ex, num, depth, bp), bp);
+  index_band(bp);
+  if (ex.size() > 1) ask_owners(ex, num, bp);
   return bp;
 }
 

@@ -10,7 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 #include "pipeline/subregions.hpp"
 #include "quadmesh/boundary_index.hpp"

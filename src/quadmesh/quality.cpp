@@ -165,6 +165,38 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
   return sj;
 }
 
+std::int64_t walk_boundary_loops(std::span<const std::array<std::int64_t, 2>> edges,
+                                 std::int64_t n_vertices,
+                                 const std::function<void(std::span<const std::int64_t>)>& visit) {
+  std::unordered_map<std::int64_t, std::int64_t> succ;
+  succ.reserve(edges.size() * 2);
+  std::int64_t branching = 0;
+  for (const auto& e : edges)
+    if (!succ.emplace(e[0], e[1]).second) ++branching;
+  std::vector<std::uint8_t> seen(n_vertices, 0);
+  std::vector<std::int64_t> loop;
+  for (const auto& e : edges) {
+    if (seen[e[0]]) continue;
+    loop.clear();
+    for (auto x = e[0]; !seen[x];) {
+      seen[x] = 1;
+      loop.push_back(x);
+      const auto it = succ.find(x);
+      if (it == succ.end()) break;
+      x = it->second;
+    }
+    visit(loop);
+  }
+  return branching;
+}
+
+int ideal_boundary_valence(Point p0, Point p1, Point p2) {
+  const Point d1 = p0 - p1, d2 = p2 - p1;
+  const double ang = std::atan2(cross(d1, d2), dot(d1, d2));
+  const double alpha = 2 * std::numbers::pi - (ang > 0 ? ang : ang + 2 * std::numbers::pi);
+  return std::max(1, static_cast<int>(std::lround(alpha / (std::numbers::pi / 2))));
+}
+
 MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double area_rtol) {
   MeshQuality out;
   out.n_vertices = mesh.n_vertices();
@@ -311,41 +343,21 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
                     conflicts));
 
   // Boundary loops, followed along the boundary edges (domain on their left).
-  std::unordered_map<std::int64_t, std::int64_t> succ;
-  succ.reserve(boundary.size() * 2);
-  std::int64_t branching = 0;
-  for (const auto& e : boundary)
-    if (!succ.emplace(e[0], e[1]).second) ++branching;
-  if (branching)
-    problem(fmt::format("{} boundary vertices have several outgoing boundary edges", branching));
   std::vector<std::uint8_t> on_boundary(xy.size(), 0);
   for (const auto& e : boundary) on_boundary[e[0]] = on_boundary[e[1]] = 1;
-  std::vector<std::uint8_t> seen(xy.size(), 0);
-  std::vector<std::int64_t> loop;
-  for (const auto& e : boundary) {
-    if (seen[e[0]]) continue;
-    loop.clear();
-    for (auto x = e[0]; !seen[x];) {
-      seen[x] = 1;
-      loop.push_back(x);
-      const auto it = succ.find(x);
-      if (it == succ.end()) break;
-      x = it->second;
-    }
-    ++out.n_boundary_loops;
-    const auto n = loop.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Point p0 = xy[loop[(i + n - 1) % n]], p1 = xy[loop[i]], p2 = xy[loop[(i + 1) % n]];
-      const Point d1 = p0 - p1, d2 = p2 - p1;
-      const double ang = std::atan2(cross(d1, d2), dot(d1, d2));
-      const double alpha = 2 * std::numbers::pi - (ang > 0 ? ang : ang + 2 * std::numbers::pi);
-      const int ideal = std::max(1, static_cast<int>(std::lround(alpha / (std::numbers::pi / 2))));
-      if (valence[loop[i]] != ideal) {
-        ++out.singularities_boundary;
-        out.singular_vertices.push_back({loop[i], valence[loop[i]], true});
-      }
-    }
-  }
+  const auto branching =
+      walk_boundary_loops(boundary, mesh.n_vertices(), [&](std::span<const std::int64_t> loop) {
+        ++out.n_boundary_loops;
+        const auto n = loop.size();
+        for (std::size_t i = 0; i < n; ++i)
+          if (valence[loop[i]] != ideal_boundary_valence(xy[loop[(i + n - 1) % n]], xy[loop[i]],
+                                                         xy[loop[(i + 1) % n]])) {
+            ++out.singularities_boundary;
+            out.singular_vertices.push_back({loop[i], valence[loop[i]], true});
+          }
+      });
+  if (branching)
+    problem(fmt::format("{} boundary vertices have several outgoing boundary edges", branching));
   for (std::size_t v = 0; v < xy.size(); ++v)
     if (!on_boundary[v] && valence[v] != 0 && valence[v] != 4) {
       ++out.singularities;

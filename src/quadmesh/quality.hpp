@@ -1,7 +1,10 @@
 // paraquad — mesh validity and quality figures, exactly as SPEC §2 defines them.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,6 +45,19 @@ struct MeshQuality {
   std::vector<double> quad_sj;        ///< per quad, after any flip
   std::vector<SingularVertex> singular_vertices;
 };
+
+/// The boundary loops of `edges` (each tail → head, the domain on its left) over the
+/// vertices 0 .. n_vertices - 1, as assess_quality walks them: from the tail of every edge
+/// not yet seen, along each vertex's first outgoing edge, until a vertex seen before or one
+/// with none; `visit` gets each loop's vertices in order. Returns the number of vertices
+/// with more than one outgoing edge.
+std::int64_t walk_boundary_loops(std::span<const std::array<std::int64_t, 2>> edges,
+                                 std::int64_t n_vertices,
+                                 const std::function<void(std::span<const std::int64_t>)>& visit);
+
+/// The quad count that a boundary vertex p1, between p0 and p2 in loop order, calls for:
+/// its interior angle over 90°, rounded, at least 1.
+int ideal_boundary_valence(Point p0, Point p1, Point p2);
 
 /// Measures `mesh`. With `region` (non-null) also checks that the mesh boundary lies on the
 /// region's boundary (to 1e-7 of the region's diagonal), has one loop per region ring, and

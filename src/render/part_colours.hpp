@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 #include "render/colormap.hpp"
 

@@ -6,8 +6,8 @@
 #include <set>
 
 #include "core/error.hpp"
-#include "cvt/dual_graph.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/dual_graph.hpp"
+#include "tessellation/tessellation.hpp"
 #include "support/tessellations.hpp"
 
 namespace paraquad {

@@ -15,7 +15,7 @@
 
 #include "core/error.hpp"
 #include "cvt/cvt.hpp"
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "partition/exact_partition.hpp"
 #include "partition/figures.hpp"
 #include "partition/graph_partition.hpp"

@@ -14,8 +14,8 @@
 #include <string_view>
 
 #include "core/error.hpp"
-#include "cvt/dual_graph.hpp"
-#include "cvt/tessellation.hpp"
+#include "tessellation/dual_graph.hpp"
+#include "tessellation/tessellation.hpp"
 #include "partition/connectivity.hpp"
 #include "partition/graph_partition.hpp"
 #include "partition/graph_partition_detail.hpp"

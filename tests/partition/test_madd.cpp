@@ -14,7 +14,7 @@
 
 #include "core/context.hpp"
 #include "core/error.hpp"
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "partition/figures.hpp"
 #include "partition/madd.hpp"
 #include "partition/part_geometry.hpp"

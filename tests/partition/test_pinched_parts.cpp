@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/tessellations.hpp"
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 #include "partition/figures.hpp"
 #include "partition/part_geometry.hpp"
 

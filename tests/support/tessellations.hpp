@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad::test {
 

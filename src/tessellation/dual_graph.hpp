@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad {
 

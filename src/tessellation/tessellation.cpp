@@ -1,6 +1,6 @@
 // build_tessellation_edges: every directed ring edge matched with its twin through a hash map
 // keyed by the sorted vertex pair; tessellation_area.
-#include "cvt/tessellation.hpp"
+#include "tessellation/tessellation.hpp"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 // build_dual_graph: the CSR dual graph of a tessellation, by sorting one (node, neighbour,
 // edge) record per direction of every interior edge.
-#include "cvt/dual_graph.hpp"
+#include "tessellation/dual_graph.hpp"
 
 #include <fmt/format.h>
 
