@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes a Gmsh .geo for a region given as a Triangle .poly, for the Gmsh comparison.
 
-  gmsh_geo.py REGION.poly OUT.geo H ALGORITHM
+  gmsh_geo.py REGION.poly OUT.geo H ALGORITHM [--whole] [--gmsh-defaults]
 
 Gmsh's full-quad mode (blossom recombination, Mesh.RecombinationAlgorithm 3) subdivides its
 mesh once, halving the edge length. So that Gmsh ends with the same boundary and size as
@@ -14,6 +14,13 @@ retries, then leaves the surface empty (the Gulf at 400 m: 20 minutes of retries
 boundary is finer than paraquad's.
 The count of vertices kept back is printed on stderr.
 ALGORITHM: 8 (frontal-Delaunay for quads) or 6 (Delaunay).
+--whole: Gmsh gets every vertex of the rings and the size H (bench/headline.sh: Gmsh meshes
+the boundary prepared at H, at H; its split gives edges of H/2, and paraquad meshes the same
+rings split at their midpoints, at H/2; bench/poly_midpoints.py).
+--gmsh-defaults: only the all-quad settings (algorithm, RecombineAll 1,
+RecombinationAlgorithm 3, one thread) are written, every other option left at Gmsh's default;
+without it the .geo also sets Mesh.CrossFieldClosestPoint = 0 (Gmsh 4.8's default is 1) as
+bench/mesh_vs_gmsh.sh always has.
 """
 import sys
 
@@ -106,12 +113,20 @@ def halved_rings(rings):
 
 
 def main():
-    poly, out, h, algo = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4])
-    rings, kept_back = halved_rings(read_poly(poly))
-    if kept_back:
-        print(f"gmsh_geo.py: {kept_back} dropped vertices kept back where halved chords crossed",
-              file=sys.stderr)
-    lines = ['SetFactory("Built-in");', f"lc = {2 * h!r};"]
+    flags = {a for a in sys.argv[1:] if a.startswith("--")}
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    if len(args) != 4 or flags - {"--whole", "--gmsh-defaults"}:
+        sys.exit(__doc__)
+    poly, out, h, algo = args[0], args[1], float(args[2]), int(args[3])
+    if "--whole" in flags:
+        rings, lc = read_poly(poly), h
+    else:
+        rings, kept_back = halved_rings(read_poly(poly))
+        lc = 2 * h
+        if kept_back:
+            print(f"gmsh_geo.py: {kept_back} dropped vertices kept back where halved chords crossed",
+                  file=sys.stderr)
+    lines = ['SetFactory("Built-in");', f"lc = {lc!r};"]
     p = l = 0
     loops = []
     for ring in rings:
@@ -129,10 +144,14 @@ def main():
         lines.append(f"Curve Loop({loops[-1]}) = {{{', '.join(map(str, seg))}}};")
     lines.append(f"Plane Surface(1) = {{{', '.join(map(str, loops))}}};")
     lines.append("Physical Surface(1) = {1};")
-    lines += [f"Mesh.Algorithm = {algo};", "Mesh.RecombineAll = 1;",
-              "Mesh.RecombinationAlgorithm = 3;", "Mesh.CrossFieldClosestPoint = 0;",
-              "Mesh.CharacteristicLengthExtendFromBoundary = 1;",
-              "Mesh.CharacteristicLengthFromPoints = 1;", "General.NumThreads = 1;"]
+    if "--gmsh-defaults" in flags:
+        lines += [f"Mesh.Algorithm = {algo};", "Mesh.RecombineAll = 1;",
+                  "Mesh.RecombinationAlgorithm = 3;", "General.NumThreads = 1;"]
+    else:
+        lines += [f"Mesh.Algorithm = {algo};", "Mesh.RecombineAll = 1;",
+                  "Mesh.RecombinationAlgorithm = 3;", "Mesh.CrossFieldClosestPoint = 0;",
+                  "Mesh.CharacteristicLengthExtendFromBoundary = 1;",
+                  "Mesh.CharacteristicLengthFromPoints = 1;", "General.NumThreads = 1;"]
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
 

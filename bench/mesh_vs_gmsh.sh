@@ -22,13 +22,8 @@ CASES=${CASES:-"builtin:key:4000 builtin:pipe:4000"}
 GMSH=${GMSH:-1}
 GMSH_ALGS=${GMSH_ALGS:-8}
 GMSH_TIMEOUT=${GMSH_TIMEOUT:-1800}
-if [[ -n ${KEEP:-} ]]; then
-  work=$KEEP
-  mkdir -p "$work"
-else
-  work=$(mktemp -d)
-  trap 'rm -rf "$work"' EXIT
-fi
+source bench/bench_lib.sh
+bench_workdir
 
 row() {  # name mesher wall rss report.json
   /usr/bin/python3 - "$@" <<'PY'
@@ -40,15 +35,6 @@ print(f"| {name} | {mesher} | {q} | {m['n_non_quads']} | {float(wall):.2f} | {q 
       f"{int(rss_kb) * 1024 / max(q, 1):.0f} | {m['sj_mean']:.4f} | {m['sj_std']:.4f} | {m['sj_min']:.3f} | "
       f"{m['singularities']} | {m['singularities_boundary']} | {m['valid']} |")
 PY
-}
-
-timed() {  # out_prefix command... -> sets WALL, RSS; returns the command's status
-  local status=0
-  /usr/bin/time -f "%e %M" -o "$1.time" "${@:2}" > "$1.out" 2> "$1.err" || status=$?
-  # On failure GNU time writes "Command exited with non-zero status N" first: the figures
-  # are on the last line.
-  read -r WALL RSS < <(tail -n 1 "$1.time")
-  return "$status"
 }
 
 echo "| input | mesher | quads | non-quads | wall s | quads/s | peak B/quad | SJ mean | SJ std | SJ min | singular | singular (bdry) | valid |"
