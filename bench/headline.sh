@@ -8,6 +8,7 @@
 #
 #   bash bench/headline.sh                 quick mode (about 5-15 minutes on 2 cores)
 #   FULL=1 bash bench/headline.sh          the large cases, with a timeout per Gmsh run
+#                                          (several hours: Gmsh took 1 000-8 000 s a case)
 #
 # A pair NAME=INPUT[@H] (PAIRS) is made as follows:
 #   1. paraquad prepares INPUT's boundary at size H (default: the input's mean segment), by
@@ -39,7 +40,7 @@
 #   GMSH_FALLBACK     added to a setting whose run did not finish in GMSH_TIMEOUT, and run
 #                     again (FULL default "Mesh.RecombineOptimizeTopology=0;", which finished
 #                     key:20000 where Gmsh's topology optimisation had not in 9 000 s); quick ""
-#   GMSH_TIMEOUT      seconds per Gmsh run (quick 1800, FULL 3600)
+#   GMSH_TIMEOUT      seconds per Gmsh run (quick 1800, FULL 5400)
 #   GMSH=0            paraquad's side of the pairs only
 #   CHECK=0           skip tests/tools/check.py (it takes about 6 s per 10^6 quads)
 #   OUT=FILE          write the Markdown there instead of stdout
@@ -54,7 +55,7 @@ if [[ $FULL == 1 ]]; then
   ALONE=${ALONE:-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400 key:52000=builtin:key:52000"}
   PIPELINE=${PIPELINE:-"gulf@400=data/gulf_of_mexico.poly.gz@400@64 key:20000=builtin:key:20000@0@64"}
   GMSH_FALLBACK=${GMSH_FALLBACK-"Mesh.RecombineOptimizeTopology=0;"}
-  GMSH_TIMEOUT=${GMSH_TIMEOUT:-3600}
+  GMSH_TIMEOUT=${GMSH_TIMEOUT:-5400}
   mode="FULL=1"
 else
   PAIRS=${PAIRS:-"key:4000=builtin:key:2000 pipe:4000=builtin:pipe:2000"}
@@ -157,7 +158,11 @@ run_gmsh() {  # case base label [string]: one Gmsh run on $base.geo; returns 124
       label="$label (crashed on exit after writing, status $status)"
     else
       local why="timeout ${GMSH_TIMEOUT} s"
-      [[ $status != 124 ]] && why="exit status $status: $(tail -c 100 "$tag.err" | tr '\n|' '  ')"
+      if ((status > 128 && status != 124)); then
+        why="crashed (signal $((status - 128))) before writing a mesh"
+      elif [[ $status != 124 ]]; then
+        why="exit status $status: $(tail -c 100 "$tag.err" | tr '\n|' '  ')"
+      fi
       stopped "$case" "$label" "$WALL" "$RSS" "$why; last: $(grep -a 'Info' "$tag.out" | tail -n 1 | tr -d '|')"
       return "$status"
     fi
@@ -217,7 +222,7 @@ cmd="bash bench/headline.sh"
 [[ $mode == FULL=1 ]] && cmd="FULL=1 $cmd"
 "$PY" bench/headline_table.py "$results" \
   --command "$cmd" \
-  --commit "$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- src app bench CMakeLists.txt || echo ' (+ uncommitted changes)')" \
+  --commit "$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- src app CMakeLists.txt 'bench/*.sh' 'bench/*.py' || echo ' (+ uncommitted changes)')" \
   --machine "nproc $(nproc), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(free -g | awk '/Mem:/ {print $2}') GiB RAM" \
   --gmsh "$(gmsh --version 2>&1 | tail -n 1)" \
   --when "$start_date" --load "$start_load" --load-end "$end_load" \

@@ -115,10 +115,14 @@ def main():
         notes = []
         for case, r in again.items():
             first = next(x for x in recs if x.get("case") == case and x["kind"] == "paraquad")
+            edges = [f"{x['mesher'].split(',')[0]} {x['mesh']['n_boundary_edges']}"
+                     for x in recs if x.get("case") == case and x.get("mesh")
+                     and x["kind"] in ("paraquad", "gmsh")]
             notes.append(f"{case} {first['wall']:.2f} s then {r['wall']:.2f} s "
-                         f"({r['same']} bytes)")
+                         f"({r['same']} bytes; boundary edges: {', '.join(edges)})")
         if notes:
-            out.append("paraquad before and after Gmsh: " + "; ".join(notes) + ".")
+            out.append("paraquad before and after Gmsh, and each mesh's boundary edges: " +
+                       "; ".join(notes) + ".")
             out.append("")
         out.append("Ratios (above 1 favours paraquad; singular vertices: Gmsh's count over "
                    "paraquad's; the SJ columns read paraquad / Gmsh: the side ahead):")
@@ -134,7 +138,8 @@ def main():
             for g in (x for x in recs if x.get("case") == case and x["kind"] == "gmsh"):
                 gm = g.get("mesh")
                 if gm is None or pm is None:
-                    out.append(f"| {case} | {g['mesher']} | not measured |" + " |" * 9)
+                    why = "stopped: " + g["stopped"].split(";")[0] if g.get("stopped") else "no figures"
+                    out.append(f"| {case} | {g['mesher']} | {why} |" + " |" * 9)
                     continue
                 pqs, gqs = pm["n_quads"] / pq["wall"], gm["n_quads"] / g["wall"]
                 out.append(
