@@ -52,7 +52,7 @@ BIN=${BIN:-build/release/paraquad}
 FULL=${FULL:-0}
 if [[ $FULL == 1 ]]; then
   PAIRS=${PAIRS:-"key:4000=builtin:key:2000 pipe:4000=builtin:pipe:2000 key:12000=builtin:key:6000 key:20000=builtin:key:10000 pipe:20000=builtin:pipe:10000 gulf@2000=data/gulf_of_mexico.poly.gz@4000 gulf@400=data/gulf_of_mexico.poly.gz@800"}
-  ALONE=${ALONE:-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400 key:52000=builtin:key:52000"}
+  ALONE=${ALONE:-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400 key:26000=builtin:key:26000"}
   PIPELINE=${PIPELINE:-"gulf@400=data/gulf_of_mexico.poly.gz@400@64 key:20000=builtin:key:20000@0@64"}
   GMSH_FALLBACK=${GMSH_FALLBACK-"Mesh.RecombineOptimizeTopology=0;"}
   GMSH_TIMEOUT=${GMSH_TIMEOUT:-5400}
