@@ -31,7 +31,7 @@
 # --threads 1`, its report's figures, check.py on its mesh. A row NAME=INPUT@H@K of PIPELINE
 # is the whole pipeline, `paraquad mesh INPUT -k K --size H` on every core (cvt-gp).
 #
-#   PAIRS, ALONE, PIPELINE   the cases (defaults below, by mode)
+#   PAIRS, ALONE, PIPELINE   the cases (defaults below, by mode; "" for none)
 #   GMSH_SETTINGS     Gmsh settings run one after the other on every pair, separated by '|',
 #                     each a `gmsh -string` command list, the empty one Gmsh's defaults; every
 #                     row names its non-default settings. Default
@@ -51,16 +51,16 @@ cd "$(dirname "$0")/.."
 BIN=${BIN:-build/release/paraquad}
 FULL=${FULL:-0}
 if [[ $FULL == 1 ]]; then
-  PAIRS=${PAIRS:-"key:4000=builtin:key:2000 pipe:4000=builtin:pipe:2000 key:12000=builtin:key:6000 key:20000=builtin:key:10000 pipe:20000=builtin:pipe:10000 gulf@2000=data/gulf_of_mexico.poly.gz@4000 gulf@400=data/gulf_of_mexico.poly.gz@800"}
-  ALONE=${ALONE:-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400 key:26000=builtin:key:26000"}
-  PIPELINE=${PIPELINE:-"gulf@400=data/gulf_of_mexico.poly.gz@400@64 key:20000=builtin:key:20000@0@64"}
+  PAIRS=${PAIRS-"key:4000=builtin:key:2000 pipe:4000=builtin:pipe:2000 key:12000=builtin:key:6000 key:20000=builtin:key:10000 pipe:20000=builtin:pipe:10000 gulf@2000=data/gulf_of_mexico.poly.gz@4000 gulf@400=data/gulf_of_mexico.poly.gz@800"}
+  ALONE=${ALONE-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400 key:26000=builtin:key:26000"}
+  PIPELINE=${PIPELINE-"gulf@400=data/gulf_of_mexico.poly.gz@400@64 key:20000=builtin:key:20000@0@64"}
   GMSH_FALLBACK=${GMSH_FALLBACK-"Mesh.RecombineOptimizeTopology=0;"}
   GMSH_TIMEOUT=${GMSH_TIMEOUT:-5400}
   mode="FULL=1"
 else
-  PAIRS=${PAIRS:-"key:4000=builtin:key:2000 pipe:4000=builtin:pipe:2000"}
-  ALONE=${ALONE:-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400"}
-  PIPELINE=${PIPELINE:-"gulf@400=data/gulf_of_mexico.poly.gz@400@64"}
+  PAIRS=${PAIRS-"key:4000=builtin:key:2000 pipe:4000=builtin:pipe:2000"}
+  ALONE=${ALONE-"gulf@2000=data/gulf_of_mexico.poly.gz@2000 gulf@400=data/gulf_of_mexico.poly.gz@400"}
+  PIPELINE=${PIPELINE-"gulf@400=data/gulf_of_mexico.poly.gz@400@64"}
   GMSH_FALLBACK=${GMSH_FALLBACK-}
   GMSH_TIMEOUT=${GMSH_TIMEOUT:-1800}
   mode="quick"
