@@ -85,7 +85,7 @@ const std::vector<OptionSpec>& option_table() {
                     "0.045", {"partition", "mesh"}, "imbalance"));
     t.push_back(row(&Options::angle_weight, "--angle-weight", "L",
                     "cvt-gp and exact: weight of the separator-angle term (0: off), in units of "
-                    "the mean shared edge length per radian. The default lowers δθ by 2-35 % on "
+                    "the mean shared edge length per radian. The default lowers δθ by 2-34 % on "
                     "the key, the pipe and the Gulf (k = 16-128) with R_W and R_C within 2 % "
                     "(bench/RESULTS.md).",
                     "0.2", {"partition", "mesh"}, "angle_weight"));
