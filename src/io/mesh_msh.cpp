@@ -28,6 +28,7 @@
 #include "io/mesh_io.hpp"
 #include "io/mesh_sections.hpp"
 #include "io/mesh_sections_detail.hpp"
+#include "io/read_text_file.hpp"
 
 namespace paraquad {
 
@@ -615,9 +616,12 @@ class MshReader {
       fail_at(at, fmt::format("{} {} is larger than the file allows", what, n));
     return n;
   }
-  std::uint64_t count_here(std::uint64_t n, std::size_t bin_bytes, std::size_t at,
-                           std::string_view what) const {
-    return count(n, binary_ ? bin_bytes : 2, at, what);
+  /// count() with the least bytes of one item in this file's encoding: `bin_bytes` in
+  /// binary, `ascii_tokens` tokens of at least 2 bytes each (a digit and a separator) in
+  /// ASCII, so that a count cannot size a buffer many times larger than the file either.
+  std::uint64_t count_here(std::uint64_t n, std::size_t bin_bytes, std::size_t ascii_tokens,
+                           std::size_t at, std::string_view what) const {
+    return count(n, binary_ ? bin_bytes : 2 * ascii_tokens, at, what);
   }
 
   void expect_end(std::string_view name) {
@@ -700,7 +704,7 @@ class MshReader {
     std::array<std::uint64_t, 4> n{};
     for (int d = 0; d < 4; ++d) {
       const std::size_t at = mark();
-      n[d] = count_here(size("number of entities"), 4 + 24 + 8, at, "number of entities");
+      n[d] = count_here(size("number of entities"), 4 + 24 + 8, 5, at, "number of entities");
     }
     for (int d = 0; d < 4; ++d)
       for (std::uint64_t i = 0; i < n[d]; ++i) {
@@ -708,15 +712,15 @@ class MshReader {
         for (int k = 0; k < (d == 0 ? 3 : 6); ++k) dbl("entity bounding box");
         std::size_t at = mark();
         const auto n_phys =
-            count_here(size("number of physical tags"), 4, at, "number of physical tags");
+            count_here(size("number of physical tags"), 4, 1, at, "number of physical tags");
         for (std::uint64_t k = 0; k < n_phys; ++k) {
           const auto p = int32("physical tag");
           if (k == 0) physical_of_[{d, tag}] = p;
         }
         if (d > 0) {
           at = mark();
-          const auto n_bound =
-              count_here(size("number of bounding entities"), 4, at, "number of bounding entities");
+          const auto n_bound = count_here(size("number of bounding entities"), 4, 1, at,
+                                          "number of bounding entities");
           for (std::uint64_t k = 0; k < n_bound; ++k) int32("bounding entity tag");
         }
       }
@@ -736,9 +740,9 @@ class MshReader {
     in_binary_ = binary_;
     std::size_t at = mark();
     const auto n_blocks =
-        count_here(size("number of node blocks"), 20, at, "number of node blocks");
+        count_here(size("number of node blocks"), 20, 4, at, "number of node blocks");
     at = mark();
-    const auto n_nodes = count_here(size("number of nodes"), 32, at, "number of nodes");
+    const auto n_nodes = count_here(size("number of nodes"), 32, 4, at, "number of nodes");
     size("min node tag");
     size("max node tag");
     node_tags_.reserve(n_nodes);
@@ -750,7 +754,7 @@ class MshReader {
       int32("entity tag");
       const auto parametric = int32("parametric flag");
       const auto n =
-          count_here(size("number of nodes in block"), 32, at, "number of nodes in block");
+          count_here(size("number of nodes in block"), 32, 4, at, "number of nodes in block");
       if (dim < 0 || dim > 3) fail_at(at, fmt::format("bad entity dimension {}", dim));
       const int extra = parametric != 0 ? dim : 0;  // u, (v, (w)) after x y z
       // All the block's tags come first, then all its coordinates.
@@ -829,7 +833,7 @@ class MshReader {
     in_binary_ = binary_;
     std::size_t at = mark();
     const auto n_blocks =
-        count_here(size("number of element blocks"), 20, at, "number of element blocks");
+        count_here(size("number of element blocks"), 20, 4, at, "number of element blocks");
     size("number of elements");
     size("min element tag");
     size("max element tag");
@@ -841,9 +845,9 @@ class MshReader {
       const auto type = int32("element type");
       const auto* t = element_type(type);
       if (t == nullptr) fail_at(at, fmt::format("unknown element type {}", type));
-      const auto n = count_here(size("number of elements in block"),
-                                8 * (1 + static_cast<std::size_t>(t->nodes)), at,
-                                "number of elements in block");
+      const auto n = count_here(
+          size("number of elements in block"), 8 * (1 + static_cast<std::size_t>(t->nodes)),
+          1 + static_cast<std::size_t>(t->nodes), at, "number of elements in block");
       if (t->type == kQuad && mesh_.quads.empty()) mesh_.quads.reserve(n);
       const auto phys = physical_of_.find({dim, entity});
       const std::int32_t tag = phys != physical_of_.end() && phys->second > 0 ? phys->second
@@ -1043,6 +1047,7 @@ void write_msh(const QuadMesh& mesh, const std::filesystem::path& path, MshForma
 }
 
 QuadMesh read_msh(const std::filesystem::path& path) {
+  check_input_file(path.string());  // "no such file" rather than open(2)'s wording
   const MappedFile file(path);
   return MshReader(path, file.data()).read();
 }

@@ -1,17 +1,22 @@
 // Triangle .poly reader. The format (Shewchuk's Triangle): a vertex section
 // "<n> <dim> <n_attr> <n_markers>" then n lines "<id> <x> <y> [attr...] [marker]"; a segment
 // section "<m> <n_markers>" then m lines "<id> <a> <b> [marker]"; a hole section "<h>" then
-// h lines "<id> <x> <y>". '#' starts a comment. Vertex ids start at 0 or 1.
+// h lines "<id> <x> <y>"; optionally a regional-attribute section "<r>" then r lines
+// "<id> <x> <y> <attribute> [<max area>]" (read and ignored). '#' starts a comment. Vertex ids
+// start at 0 or 1. Every count is checked against the bytes left in the file before anything
+// is sized by it: a corrupt header fails with its line named instead of allocating terabytes.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <string_view>
 #include <unordered_map>
 
 #include "core/error.hpp"
-#include "io/region_io.hpp"
 #include "io/read_text_file.hpp"
+#include "io/region_io.hpp"
 
 namespace paraquad {
 
@@ -52,6 +57,23 @@ class PolyTokens {
   }
   std::size_t size() const { return tokens_.size(); }
   long line() const { return line_no_; }
+  /// Bytes of the file after the current line.
+  std::size_t bytes_left() const { return text_.size() - pos_; }
+
+  /// `n` read from the current line as the number of records of `what` that follow, each a
+  /// line of at least `tokens` tokens (so at least 2 bytes per token: a digit and a space or
+  /// newline). Fails naming the line when the rest of the file cannot hold that many, so
+  /// that no allocation is ever sized by a corrupt count.
+  std::int64_t records(std::int64_t n, std::int64_t tokens, std::string_view what) const {
+    if (n < 0) fail(fmt::format("negative {} count {}", what, n));
+    const auto min_bytes = static_cast<std::uint64_t>(2 * std::max<std::int64_t>(tokens, 1));
+    if (static_cast<std::uint64_t>(n) > bytes_left() / min_bytes)
+      fail(fmt::format(
+          "{} count {} is larger than the file allows ({} bytes follow; each {} line takes at "
+          "least {})",
+          what, n, bytes_left(), what, min_bytes));
+    return n;
+  }
 
   template <class T>
   T get(std::size_t i, std::string_view what) const {
@@ -96,8 +118,19 @@ Region read_poly(const std::filesystem::path& path, const Context& ctx) {
     in.fail("the vertices must be in the .poly file itself (a separate .node file is not read)");
   const int dim = in.size() > 1 ? in.get<int>(1, "dimension") : 2;
   if (dim != 2) in.fail(fmt::format("dimension {} is not supported (only 2)", dim));
-  const int n_attr = in.size() > 2 ? in.get<int>(2, "attribute count") : 0;
-  const int n_vmark = in.size() > 3 ? in.get<int>(3, "marker count") : 0;
+  const auto n_attr = in.size() > 2 ? in.get<std::int64_t>(2, "attribute count") : 0;
+  const auto n_vmark = in.size() > 3 ? in.get<std::int64_t>(3, "marker count") : 0;
+  if (n_vmark != 0 && n_vmark != 1)
+    in.fail(fmt::format("vertex marker count {} must be 0 or 1", n_vmark));
+  // Attributes are bounded only by the file: every vertex line holds them all, so a count
+  // larger than the bytes left is refused before the token count 3 + attributes + markers
+  // (64-bit here) is formed or used.
+  if (n_attr < 0) in.fail(fmt::format("negative attribute count {}", n_attr));
+  if (static_cast<std::uint64_t>(n_attr) > in.bytes_left() / 2)
+    in.fail(fmt::format("attribute count {} is larger than the file allows ({} bytes follow)",
+                        n_attr, in.bytes_left()));
+  const std::int64_t vertex_tokens = 3 + n_attr + n_vmark;
+  in.records(n_vertices, vertex_tokens, "vertex");
 
   std::vector<Point> xy(n_vertices);
   std::vector<std::int64_t> file_id(n_vertices);
@@ -112,15 +145,18 @@ Region read_poly(const std::filesystem::path& path, const Context& ctx) {
     if (id != first_id + v)
       in.fail(fmt::format("vertex number {} out of order (expected {})", id, first_id + v));
     xy[v] = {in.get<double>(1, "x coordinate"), in.get<double>(2, "y coordinate")};
-    if (in.size() < static_cast<std::size_t>(3 + n_attr + n_vmark))
+    if (in.size() < static_cast<std::size_t>(vertex_tokens))
       in.fail("too few values on the vertex line");
     file_id[v] = id;
   }
 
   in.require_line("the segment count line");
   const auto n_segments = in.get<std::int64_t>(0, "segment count");
-  const int n_smark = in.size() > 1 ? in.get<int>(1, "marker count") : 0;
+  const auto n_smark = in.size() > 1 ? in.get<std::int64_t>(1, "marker count") : 0;
+  if (n_smark != 0 && n_smark != 1)
+    in.fail(fmt::format("segment marker count {} must be 0 or 1", n_smark));
   if (n_segments < 3) in.fail("a region needs at least 3 segments");
+  in.records(n_segments, 3 + n_smark, "segment");
   std::vector<PolySegment> segments(n_segments);
   std::vector<std::int32_t> degree(n_vertices, 0);
   for (std::int64_t s = 0; s < n_segments; ++s) {
@@ -170,10 +206,25 @@ Region read_poly(const std::filesystem::path& path, const Context& ctx) {
   // Holes: Triangle's hole points. Roles here come from nesting (even-odd); hole points
   // are only cross-checked by validation.
   if (in.next_line()) {
-    const auto n_holes = in.get<std::int64_t>(0, "hole count");
+    const auto n_holes = in.records(in.get<std::int64_t>(0, "hole count"), 3, "hole");
+    region.hole_points.reserve(static_cast<std::size_t>(n_holes));
     for (std::int64_t h = 0; h < n_holes; ++h) {
       in.require_line("a hole line");
       region.hole_points.push_back({in.get<double>(1, "hole x"), in.get<double>(2, "hole y")});
+    }
+    // Regional attributes and area constraints: Triangle's, not used by a quad mesher, but
+    // their count is checked like every other so that a corrupt one is reported.
+    if (in.next_line()) {
+      const auto n_regions =
+          in.records(in.get<std::int64_t>(0, "regional attribute count"), 4, "regional attribute");
+      for (std::int64_t r = 0; r < n_regions; ++r) {
+        in.require_line("a regional attribute line");
+        in.get<double>(1, "region x");
+        in.get<double>(2, "region y");
+        in.get<double>(3, "regional attribute");
+      }
+      if (n_regions > 0)
+        ctx.log(fmt::format("{}: {} regional attributes ignored", file, n_regions));
     }
   }
   std::int64_t unused = 0;

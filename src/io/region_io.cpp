@@ -9,11 +9,22 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/read_text_file.hpp"
 #include "region/builtin.hpp"
 
 namespace paraquad {
 
 namespace {
+
+/// Whether GDAL takes `input` as something other than a local path: a virtual file system
+/// path (/vsizip/..., /vsicurl/...) or a connection string or URL ("PG:...", "https://...":
+/// a prefix before ':' without a '/'). Those are not checked as local files.
+bool is_gdal_name(std::string_view input) {
+  if (input.rfind("/vsi", 0) == 0) return true;
+  const auto colon = input.find(':');
+  return colon != std::string_view::npos && colon > 0 &&
+         input.substr(0, colon).find('/') == std::string_view::npos;
+}
 
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
@@ -97,6 +108,9 @@ Region read_region(const std::string& input, const RegionReadOptions& options, c
   if (is_builtin(input)) return make_builtin(input);
   const std::string l = lower(input);
   if (ends_with(l, ".poly") || ends_with(l, ".poly.gz")) return read_poly(input, ctx);
+  // Checked here, not left to GDAL, whose answer for a missing file is "cannot read as vector
+  // data". A directory may be a dataset (a folder of shapefiles, a FileGDB).
+  if (!is_gdal_name(input)) check_input_file(input, /*directory_ok=*/true);
   return read_ogr(input, options, ctx);
 }
 

@@ -618,9 +618,10 @@ TEST_F(MshReader, MalformedFilesNameTheLine) {
     cases.push_back(
         {"bad end", fmt::format("line {}: expected $EndNodes, got '$EndNodez'", end + 1), l});
   }
-  {  // Truncated in the middle of $Elements.
+  {  // Truncated in the middle of $Elements: in the last block, whose count still fits in
+     // the bytes left (an earlier cut is refused at a count: see test_reader_limits.cpp).
     auto l = good;
-    l.resize(static_cast<std::size_t>(find_line(l, "$Elements") + 5));
+    l.resize(static_cast<std::size_t>(find_line(l, "$EndElements") - 2));
     cases.push_back({"truncated", "unexpected end of file", l});
   }
   {  // Node count that does not match the blocks.

@@ -1,0 +1,120 @@
+// paraquad — issue 21's measured input defects, through the command line: corrupt counts in
+// a .poly or an MSH file, and a missing input are exit 2
+// with a message naming the file (and the line), and leave no output file behind.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "support/run.hpp"
+
+namespace paraquad::test {
+namespace {
+
+const std::string kBinary = PARAQUAD_BINARY;
+
+std::string quoted(const std::filesystem::path& p) {
+  std::string q = "'";  // appended, not "'" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  q += p.string();
+  return q += "'";
+}
+
+/// A unit square as .poly, its vertex and segment header lines given.
+std::string square_poly(const std::string& vertex_header, const std::string& segment_header) {
+  return vertex_header + "\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n" + segment_header +
+         "\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n";
+}
+
+/// Meshes `poly` to OUT.msh and expects exit 2, `needle` in the message and no OUT.msh.
+void expect_refused(const std::string& poly, const std::string& needle) {
+  TempDir dir;
+  const auto input = dir / "region.poly", out = dir / "OUT.msh";
+  write_text(input, poly);
+  const auto r = run(kBinary + " mesh " + quoted(input) + " --method none -o " + quoted(out));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(input.string() + ": " + needle), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "no output file on invalid input";
+}
+
+TEST(PolyCountsCli, VertexCountOfTwoBillionIsExitTwoNamingTheLine) {
+  expect_refused("2000000000 2 0 1\n1 0 0 1\n",
+                 "line 1: vertex count 2000000000 is larger than the file allows");
+}
+
+TEST(PolyCountsCli, SegmentCountOf999999999999IsExitTwoNamingTheLine) {
+  expect_refused(square_poly("4 2 0 0", "999999999999 0"),
+                 "line 6: segment count 999999999999 is larger than the file allows");
+}
+
+TEST(PolyCountsCli, AttributeCountOfIntMaxIsExitTwoNamingTheLine) {
+  expect_refused(square_poly("4 2 2147483647 1", "4 0"),
+                 "line 1: attribute count 2147483647 is larger than the file allows");
+}
+
+TEST(MshCountsCli, QualityOfAnMshWithAHugeNodeCountIsExitTwoNamingTheLine) {
+  TempDir dir;
+  const auto mesh = dir / "m.msh", report = dir / "r.json";
+  write_text(mesh,
+             "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n999999999999\n1 0 0 0\n$EndNodes\n");
+  const auto r = run(kBinary + " quality " + quoted(mesh) + " --report " + quoted(report));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(
+      r.err.find(mesh.string() + ": line 5: number of nodes 999999999999 is larger than the file"),
+      std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(report));
+}
+
+// Was: "cannot read as vector data" (GDAL's answer) for a missing GeoJSON, open(2)'s words
+// for a missing mesh.
+TEST(MissingInputCli, EveryCommandSaysNoSuchFile) {
+  TempDir dir;
+  const auto geojson = dir / "absent.geojson", poly = dir / "absent.poly", msh = dir / "absent.msh";
+  for (const std::string command : {"info", "mesh", "partition"})
+    for (const auto& input : {geojson, poly}) {
+      const auto r =
+          run(kBinary + " " + command + " " + quoted(input) + " -o " + quoted(dir / "out.geojson"));
+      EXPECT_EQ(r.status, 2) << command << " " << input;
+      EXPECT_NE(r.err.find(input.string() + ": no such file"), std::string::npos)
+          << command << ": " << r.err;
+      EXPECT_EQ(r.err.find("vector data"), std::string::npos) << r.err;
+    }
+  const auto q = run(kBinary + " quality " + quoted(msh));
+  EXPECT_EQ(q.status, 2);
+  EXPECT_NE(q.err.find(msh.string() + ": no such file"), std::string::npos) << q.err;
+
+  const auto mesh = dir / "m.msh";
+  write_text(mesh,
+             "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n"
+             "4 0 1 0\n$EndNodes\n$Elements\n1\n1 3 2 1 1 1 2 3 4\n$EndElements\n");
+  const auto g = run(kBinary + " quality " + quoted(mesh) + " --region " + quoted(geojson));
+  EXPECT_EQ(g.status, 2);
+  EXPECT_NE(g.err.find(geojson.string() + ": no such file"), std::string::npos) << g.err;
+}
+
+TEST(MissingInputCli, DirectoryInputSaysSo) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "d.msh");
+  const auto d = run(kBinary + " quality " + quoted(dir / "d.msh"));
+  EXPECT_EQ(d.status, 2);
+  EXPECT_NE(d.err.find("d.msh: is a directory, not a file"), std::string::npos) << d.err;
+  std::filesystem::create_directories(dir / "d.poly");
+  const auto p = run(kBinary + " info " + quoted(dir / "d.poly"));
+  EXPECT_EQ(p.status, 2);
+  EXPECT_NE(p.err.find("d.poly: is a directory, not a file"), std::string::npos) << p.err;
+}
+
+TEST(MissingInputCli, UnreadableFileSaysSo) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root reads any file";
+  TempDir dir;
+  const auto poly = dir / "u.poly";
+  write_text(poly, square_poly("4 2 0 0", "4 0"));
+  std::filesystem::permissions(poly, std::filesystem::perms::none);
+  const auto u = run(kBinary + " info " + quoted(poly));
+  EXPECT_EQ(u.status, 2);
+  EXPECT_NE(u.err.find(poly.string() + ": cannot be read"), std::string::npos) << u.err;
+}
+
+}  // namespace
+}  // namespace paraquad::test
