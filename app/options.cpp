@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "pipeline/partition_region.hpp"
+#include "render/render.hpp"
 
 namespace paraquad::cli {
 
@@ -137,8 +138,9 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::picture, "--picture", "FILE", "Draw a picture: .png, .svg or .pdf.",
                     "", {"info", "quality", "mesh", "partition"}));
     t.push_back(row(&Options::picture_size, "--picture-size", "PX",
-                    "Long side of the picture in pixels.", "1600",
-                    {"info", "quality", "mesh", "partition"}));
+                    fmt::format("Long side of the picture in pixels ({} to {}).", kMinPictureSide,
+                                kMaxPictureSide),
+                    "1600", {"info", "quality", "mesh", "partition"}));
     return t;
   }();
   return table;
@@ -161,6 +163,8 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
     if (spec.flags == "--size") opt->check(CLI::NonNegativeNumber);
     if (spec.flags == "--feature-angle") opt->check(CLI::Range(0.0, 180.0));
     if (spec.flags == "--area-rtol") opt->check(CLI::Range(0.0, 1.0));
+    // At parse time, not when drawing: a refusal then would leave the mesh file written.
+    if (spec.flags == "--picture-size") opt->check(CLI::Range(kMinPictureSide, kMaxPictureSide));
   }
 }
 

@@ -29,11 +29,11 @@ Format format_for(const std::filesystem::path& path) {
 Layout make_layout(const Box& bounds, const PictureOptions& options, bool with_legend,
                    const std::filesystem::path& path) {
   const int L = options.long_side_px;
-  // 16384 keeps the whole picture (legend and margins included) inside Cairo's 32767
-  // pixel limit for image surfaces, and its buffer within a few gigabytes.
-  if (L < 16 || L > 16384)
-    throw InputError(fmt::format(
-        "{}: picture size {} px: the long side must be between 16 and 16384", path.string(), L));
+  // Kept for callers other than the command line (which checks first): the buffer must stay
+  // within Cairo's limits and a few gigabytes.
+  if (L < kMinPictureSide || L > kMaxPictureSide)
+    throw InputError(fmt::format("{}: picture size {} px: the long side must be between {} and {}",
+                                 path.string(), L, kMinPictureSide, kMaxPictureSide));
   Box b = bounds;
   if (b.empty()) b = Box{0, 0, 1, 1};
   if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) ||

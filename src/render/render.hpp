@@ -4,14 +4,19 @@
 #include <filesystem>
 #include <string>
 
-#include "tessellation/tessellation.hpp"
 #include "partition/part_geometry.hpp"
 #include "partition/partition.hpp"
 #include "quadmesh/quad_mesh.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad {
+
+/// The picture's long side in pixels: 16384 keeps the whole picture (legend and margins
+/// included) inside Cairo's 32767-pixel limit for image surfaces. The command line refuses
+/// other values when it parses them, before any work.
+inline constexpr int kMinPictureSide = 16, kMaxPictureSide = 16384;
 
 /// Layout (margins, legend and caption bands, exact sizes): render/canvas.hpp.
 struct PictureOptions {

@@ -1,5 +1,5 @@
 // paraquad — issue 21's measured input defects, through the command line: corrupt counts in
-// a .poly or an MSH file, and a missing input are exit 2
+// a .poly or an MSH file, an out-of-range --picture-size and a missing input are exit 2
 // with a message naming the file (and the line), and leave no output file behind.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -64,6 +64,39 @@ TEST(MshCountsCli, QualityOfAnMshWithAHugeNodeCountIsExitTwoNamingTheLine) {
       std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(report));
+}
+
+// Was: refused only when drawing, after OUT.msh had been written.
+TEST(PictureSizeCli, OutOfRangeIsRefusedBeforeAnyOutput) {
+  for (const std::string size : {"15", "16385", "-1"}) {
+    TempDir dir;
+    const auto out = dir / "OUT.msh", picture = dir / "p.png";
+    const auto r = run(kBinary + " mesh builtin:key:200 --method none -o " + quoted(out) +
+                       " --picture " + quoted(picture) + " --picture-size=" + size);
+    EXPECT_EQ(r.status, 2) << size << ": " << r.err;
+    EXPECT_NE(r.err.find("--picture-size"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("16384"), std::string::npos) << "names the range: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << size << ": no mesh file left behind";
+    EXPECT_FALSE(std::filesystem::exists(picture));
+  }
+  for (const std::string command : {"info builtin:key", "partition builtin:key"}) {
+    TempDir dir;
+    const auto out = dir / "OUT.geojson";
+    const auto r = run(kBinary + " " + command + " -o " + quoted(out) +
+                       " --picture p.png --picture-size 99999");
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << command;
+  }
+}
+
+TEST(PictureSizeCli, TheBoundsAreAccepted) {
+  TempDir dir;
+  const auto picture = dir / "p.svg";
+  EXPECT_EQ(
+      run(kBinary + " info builtin:key:200 --picture " + quoted(picture) + " --picture-size 16")
+          .status,
+      0);
+  EXPECT_TRUE(std::filesystem::exists(picture));
 }
 
 // Was: "cannot read as vector data" (GDAL's answer) for a missing GeoJSON, open(2)'s words
