@@ -12,19 +12,27 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 Kernel::Point_2 kp(Point p) { return {p.x, p.y}; }
 }  // namespace
 
-BoundaryIndex::BoundaryIndex(const Region& boundary) : boundary_(boundary) {
-  next_.resize(boundary.points.size());
-  std::vector<Value> values;
-  values.reserve(boundary.points.size());
-  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
-    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
-      next_[i] = boundary.next_in_ring(r, i);
-      const Point a = boundary.points[i], b = boundary.points[next_[i]];
-      values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
-                               BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
-                          i);
+SegmentBoxes segment_boxes(const Region& region) {
+  using BPoint = SegmentBoxes::BPoint;
+  using BBox = SegmentBoxes::BBox;
+  SegmentBoxes out;
+  out.next.resize(region.points.size());
+  out.values.reserve(region.points.size());
+  for (std::int64_t r = 0; r < region.n_rings(); ++r)
+    for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
+      out.next[i] = region.next_in_ring(r, i);
+      const Point a = region.points[i], b = region.points[out.next[i]];
+      out.values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
+                                   BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
+                              i);
     }
-  tree_ = decltype(tree_)(values.begin(), values.end());
+  return out;
+}
+
+BoundaryIndex::BoundaryIndex(const Region& boundary) : boundary_(boundary) {
+  SegmentBoxes boxes = segment_boxes(boundary);
+  next_ = std::move(boxes.next);
+  tree_ = decltype(tree_)(boxes.values.begin(), boxes.values.end());
 }
 
 bool BoundaryIndex::crosses(Point a, Point b, std::int64_t skip) const {

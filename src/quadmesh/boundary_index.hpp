@@ -24,6 +24,18 @@ inline double point_segment_distance(Point q, Point a, Point b) {
   return distance(q, a + t * d);
 }
 
+/// What an R-tree of a region's segments is built from: the bounding box of every segment
+/// (point i → its successor in its ring), tagged with i, in point order, and every point's
+/// successor.
+struct SegmentBoxes {
+  using BPoint = boost::geometry::model::point<double, 2, boost::geometry::cs::cartesian>;
+  using BBox = boost::geometry::model::box<BPoint>;
+  using Value = std::pair<BBox, std::int64_t>;
+  std::vector<Value> values;
+  std::vector<std::int64_t> next;
+};
+SegmentBoxes segment_boxes(const Region& region);
+
 /// The segments of a region (held by reference: it must outlive the index) in an R-tree.
 /// Queries are not thread-safe (they share a buffer of hits).
 class BoundaryIndex {
@@ -39,9 +51,9 @@ class BoundaryIndex {
   bool segment_clear_of(Point a, Point b, double d, std::int64_t skip) const;
 
  private:
-  using BPoint = boost::geometry::model::point<double, 2, boost::geometry::cs::cartesian>;
-  using BBox = boost::geometry::model::box<BPoint>;
-  using Value = std::pair<BBox, std::int64_t>;  // segment from point i to its successor
+  using BPoint = SegmentBoxes::BPoint;
+  using BBox = SegmentBoxes::BBox;
+  using Value = SegmentBoxes::Value;  // segment from point i to its successor
   const Region& boundary_;
   std::vector<std::int64_t> next_;
   boost::geometry::index::rtree<Value, boost::geometry::index::rstar<16>> tree_;

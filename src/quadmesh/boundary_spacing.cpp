@@ -8,28 +8,23 @@
 #include "quadmesh/mesher_detail.hpp"
 
 namespace paraquad::detail {
+namespace {
+namespace bgi = boost::geometry::index;
+using BPoint = SegmentBoxes::BPoint;
+using BBox = SegmentBoxes::BBox;
+using Value = SegmentBoxes::Value;
+}  // namespace
 
 std::vector<double> boundary_spacing(const Region& region, double h) {
-  namespace bg = boost::geometry;
-  namespace bgi = boost::geometry::index;
-  using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
-  using BBox = bg::model::box<BPoint>;
-  using Value = std::pair<BBox, std::int64_t>;
   const auto n = region.n_points();
-  std::vector<std::int64_t> ring_of(n), next(n);
+  const auto [values, next] = segment_boxes(region);
+  std::vector<std::int64_t> ring_of(n);
   std::vector<double> arc(n), perimeter(region.n_rings(), 0.0);
-  std::vector<Value> values;
-  values.reserve(n);
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
     for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
       ring_of[i] = r;
-      next[i] = region.next_in_ring(r, i);
       arc[i] = perimeter[r];
-      const Point a = region.points[i], b = region.points[next[i]];
-      perimeter[r] += distance(a, b);
-      values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
-                               BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
-                          i);
+      perimeter[r] += distance(region.points[i], region.points[next[i]]);
     }
   const bgi::rtree<Value, bgi::rstar<16>> tree(values.begin(), values.end());
   // Distance along ring r between arc positions a and b (the shorter way round).
@@ -99,23 +94,8 @@ std::vector<double> boundary_spacing(const Region& region, double h) {
 }
 
 Region with_pinch_points(const Region& region, double h) {
-  namespace bg = boost::geometry;
-  namespace bgi = boost::geometry::index;
-  using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
-  using BBox = bg::model::box<BPoint>;
-  using Value = std::pair<BBox, std::int64_t>;
   const auto n = region.n_points();
-  std::vector<std::int64_t> next(n);
-  std::vector<Value> values;
-  values.reserve(n);
-  for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
-      next[i] = region.next_in_ring(r, i);
-      const Point a = region.points[i], b = region.points[next[i]];
-      values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
-                               BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
-                          i);
-    }
+  const auto [values, next] = segment_boxes(region);
   const bgi::rtree<Value, bgi::rstar<16>> tree(values.begin(), values.end());
   // (segment, parameter) of every foot point to insert.
   std::vector<std::pair<std::int64_t, double>> feet;

@@ -247,25 +247,15 @@ bool still_valid(const Region& prepared) {
 /// The rings of `p` with a segment that crosses or touches a segment other than its two
 /// neighbours (of its own ring or another), or with fewer than 3 points (sorted, unique).
 std::vector<std::int64_t> rings_in_trouble(const Region& p) {
-  namespace bg = boost::geometry;
   namespace bgi = boost::geometry::index;
-  using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
-  using BBox = bg::model::box<BPoint>;
-  using Value = std::pair<BBox, std::int64_t>;
+  using Value = SegmentBoxes::Value;
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-  std::vector<std::int64_t> ring_of(p.points.size()), next(p.points.size());
+  const auto [values, next] = segment_boxes(p);
+  std::vector<std::int64_t> ring_of(p.points.size());
   std::vector<std::int64_t> bad;
-  std::vector<Value> values;
   for (std::int64_t r = 0; r < p.n_rings(); ++r) {
     if (p.ring_size(r) < 3) bad.push_back(r);
-    for (auto i = p.ring_start[r]; i < p.ring_start[r + 1]; ++i) {
-      ring_of[i] = r;
-      next[i] = p.next_in_ring(r, i);
-      const Point a = p.points[i], b = p.points[next[i]];
-      values.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)),
-                               BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
-                          i);
-    }
+    for (auto i = p.ring_start[r]; i < p.ring_start[r + 1]; ++i) ring_of[i] = r;
   }
   const bgi::rtree<Value, bgi::rstar<16>> tree(values.begin(), values.end());
   std::vector<Value> hits;
