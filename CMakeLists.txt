@@ -8,6 +8,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PARAQUAD_BUILD_TESTS "Build the test suite" ON)
 option(PARAQUAD_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer harnesses (fuzz/): only with clang, whose -fsanitize=fuzzer GCC lacks; the
+# `fuzz` preset also instruments the libraries (fuzzer-no-link, address, undefined).
+option(PARAQUAD_BUILD_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -56,4 +59,11 @@ if(PARAQUAD_BUILD_TESTS)
 endif()
 if(PARAQUAD_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PARAQUAD_BUILD_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_subdirectory(fuzz)
+  else()
+    message(WARNING "PARAQUAD_BUILD_FUZZ needs clang (libFuzzer); the harnesses are not built")
+  endif()
 endif()

@@ -3,7 +3,7 @@ PRESET ?= release
 BUILD  := build/$(PRESET)
 JOBS   ?= $(shell nproc)
 
-.PHONY: all deps configure build test demo bench clean format
+.PHONY: all deps configure build test demo bench fuzz clean format
 
 all: build
 
@@ -31,6 +31,16 @@ demo: build
 
 bench: build
 	bash bench/run.sh
+
+# libFuzzer harnesses (fuzz/): the `fuzz` preset (clang, address + undefined sanitizers,
+# its own build/fuzz) builds only the harnesses, then every one runs FUZZ_SECONDS on a
+# copy of its seed corpus (fuzz/run.sh; non-zero on a finding, saved under out/fuzz).
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := fuzz_poly fuzz_msh fuzz_geojson fuzz_validate fuzz_geometry
+fuzz: deps
+	cmake --preset fuzz >/dev/null
+	cmake --build --preset fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
+	bash fuzz/run.sh $(FUZZ_SECONDS)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -17,6 +17,10 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   gmsh python3 python3-numpy python3-meshio python3-matplotlib
+  # fuzzing (make fuzz): Debian's default clang (14 in bookworm) and its libFuzzer and
+  # sanitizer runtimes, which clang does not pull in without recommends; llvm for
+  # llvm-symbolizer (sanitizer reports with file and line)
+  clang libclang-rt-14-dev llvm
 )
 
 missing=()
