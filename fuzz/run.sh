@@ -50,7 +50,7 @@ for name in "${names[@]}"; do
   findings=$(find "$dir/artifacts" -type f | wc -l)
   echo "   corpus now $(ls "$dir/corpus" | wc -l) inputs, findings: $findings, libFuzzer exit $rc"
   if [ "$findings" -gt 0 ]; then
-    find "$dir/artifacts" -type f | sed 's/^/   finding: /'
+    find "$dir/artifacts" -type f | head -5 | sed 's/^/   finding: /'
     grep -m3 -E '==paraquad-fuzz==|ERROR: (Address|Leak)Sanitizer|runtime error:|out-of-memory|timeout' \
       "$dir/log" | sed 's/^/   /'
     status=1

@@ -323,7 +323,10 @@ bool close_triangles(MixedMesh& mesh, std::vector<std::array<std::int64_t, 4>>& 
       if (removed[t] || size_of(cells[t]) != 3 || splits_of(t) != 1) continue;
       int k = 0;
       while (!split[t][k]) ++k;
-      const auto [d, dk] = link[t][k];
+      // Not a structured binding: clang before 16 (the fuzz preset's Debian clang 14)
+      // cannot capture one in a lambda.
+      const std::int64_t d = link[t][k].cell;
+      const std::int64_t dk = link[t][k].edge;
       if (d < 0 || size_of(cells[d]) != 3 || splits_of(d) != 1) continue;
       conflict = true;
       // The last round merges what is left (when asked): a quad that is not convex, for

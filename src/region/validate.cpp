@@ -83,15 +83,31 @@ std::int64_t remove_repeated_points(Region& region) {
   return removed;
 }
 
+/// Coordinates beyond this magnitude are refused: the shoelace products of two of them
+/// would overflow a double (fuzz_validate found 1.4e277 accepted with a NaN area).
+constexpr double kMaxCoordinate = 1e150;
+
 void check_finite(const Region& region, const std::vector<std::int64_t>& ring) {
-  for (std::int64_t i = 0; i < region.n_points(); ++i)
-    if (!std::isfinite(region.points[i].x) || !std::isfinite(region.points[i].y))
+  for (std::int64_t i = 0; i < region.n_points(); ++i) {
+    const Point p = region.points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
       fail(region, ring[i], i, "the coordinates are not finite numbers");
+    if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate)
+      fail(region, ring[i], i,
+           fmt::format("the coordinates are too large (beyond ±{:g}, where their products "
+                       "overflow)",
+                       kMaxCoordinate));
+  }
 }
 
 void check_ring_sizes(const Region& region) {
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    if (region.ring_size(r) < 3)
+    if (region.ring_size(r) == 0)
+      // No vertex to name: ring_start[r] is the next ring's first point, or one past the
+      // last (fuzz_validate: an empty last ring read out of bounds here).
+      throw InputError(
+          fmt::format("{}: {}: the ring has no points", region.source, ring_label(region, r)));
+    else if (region.ring_size(r) < 3)
       fail(region, r, region.ring_start[r],
            fmt::format("the ring has {} distinct points; a ring needs at least 3",
                        region.ring_size(r)));
@@ -299,8 +315,10 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
   // A simple ring that is not collinear has a non-zero area; the rounded shoelace sum can
   // still cancel for a sliver of a few ulps.
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    if (ring_signed_area(region, r) == 0.0)
+    if (const double a = ring_signed_area(region, r); a == 0.0)
       fail(region, r, region.ring_start[r], "the ring has zero area");
+    else if (!std::isfinite(a))
+      fail(region, r, region.ring_start[r], "the ring's area overflows");
 
   RingLocator locator(region, ring);
   const auto parent = nesting_parents(region, locator);

@@ -1,1 +1,2 @@
 paraquad_add_gtest(test_builtin SOURCES test_builtin.cpp LIBS paraquad_region)
+paraquad_add_gtest(test_validate_fuzz SOURCES test_validate_fuzz.cpp LIBS paraquad_region)

@@ -1,0 +1,87 @@
+// Regression tests of the findings of fuzz/fuzz_validate (fuzz/RESULTS.md), each named
+// after its finding: validation must refuse these regions with an InputError, and not read
+// out of bounds or accept a region whose area is not a number.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/error.hpp"
+#include "region/validate.hpp"
+
+namespace paraquad {
+namespace {
+
+std::string refusal(Region region) {
+  try {
+    validate_region(region, Context{});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+Region square() {
+  Region r;
+  r.source = "fuzz";
+  r.begin_ring(false);
+  for (Point p : {Point{0, 0}, Point{1, 0}, Point{1, 1}, Point{0, 1}}) r.add_point(p);
+  r.end_ring();
+  return r;
+}
+
+// fuzz_validate crash-059a4d56 (UBSan: reference binding to null pointer in vertex_label):
+// a region whose only ring has no point.
+TEST(ValidateFuzzFindings, EmptyOnlyRingIsRefusedWithoutNamingAVertex) {
+  Region r;
+  r.source = "fuzz";
+  r.begin_ring(false);
+  r.end_ring();
+  EXPECT_EQ(refusal(r), "fuzz: ring 0: the ring has no points");
+}
+
+// fuzz_validate heap-buffer-overflow in vertex_label: an empty ring after a valid one
+// (ring_start of the empty ring is one past the last point).
+TEST(ValidateFuzzFindings, EmptyLastRingIsRefusedWithoutReadingPastThePoints) {
+  Region r = square();
+  r.begin_ring(true);
+  r.end_ring();
+  EXPECT_EQ(refusal(r), "fuzz: ring 1: the ring has no points");
+}
+
+// An empty ring before a valid one is named as the empty ring, not by the next ring's
+// first vertex.
+TEST(ValidateFuzzFindings, EmptyFirstRingIsNamedItself) {
+  Region r;
+  r.source = "fuzz";
+  r.begin_ring(false);
+  r.end_ring();
+  r.begin_ring(false);
+  for (Point p : {Point{0, 0}, Point{1, 0}, Point{1, 1}}) r.add_point(p);
+  r.end_ring();
+  EXPECT_EQ(refusal(r), "fuzz: ring 0: the ring has no points");
+}
+
+// fuzz_validate crash-079bf5a4 ("ring 0 wrongly oriented"): finite coordinates of 1.4e277
+// whose shoelace products overflow were accepted with a NaN area, neither orientation.
+TEST(ValidateFuzzFindings, HugeCoordinatesWhoseAreaOverflowsAreRefused) {
+  Region r;
+  r.source = "fuzz";
+  r.begin_ring(false);
+  for (Point p : {Point{0, 0}, Point{1.4e277, 0}, Point{1.4e277, 1.4e277}}) r.add_point(p);
+  r.end_ring();
+  const auto why = refusal(r);
+  EXPECT_NE(why.find("vertex 1 ("), std::string::npos) << why;
+  EXPECT_NE(why.find("the coordinates are too large"), std::string::npos) << why;
+}
+
+TEST(ValidateFuzzFindings, LargeButSafeCoordinatesAreStillAccepted) {
+  Region r;
+  r.source = "fuzz";
+  r.begin_ring(false);
+  for (Point p : {Point{0, 0}, Point{1e100, 0}, Point{1e100, 1e100}}) r.add_point(p);
+  r.end_ring();
+  EXPECT_EQ(refusal(r), "accepted");
+}
+
+}  // namespace
+}  // namespace paraquad
