@@ -3,11 +3,13 @@
 // none` runs them) → assess_quality against the prepared region. Property: InputError, or
 // a mesh the validity check accepts. An InternalError on a validated region, an invalid
 // mesh, a crash, a sanitizer report or a run past libFuzzer's -timeout is a finding.
-// Work bound: h is never below sqrt(area / kMaxQuads), so a mesh has about kMaxQuads quads
-// at most (area / h²) where the boundary does not ask for finer ones.
+// Work bound: h is never below sqrt(area / max_quads()), so that a mesh has at most about
+// max_quads() quads (area / h²) where the boundary does not ask for finer ones.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "fuzz_support.hpp"
@@ -17,8 +19,25 @@
 #include "region/validate.hpp"
 
 namespace {
-constexpr double kMaxQuads = 20000;
+
+/// The work bound: $PARAQUAD_FUZZ_MAX_QUADS, default 2 000. Under the sanitizers a mesh
+/// of 20 000 quads takes seconds (the first run at that bound made ~1 execution a second
+/// and timed out at 10 s); 2 000 keeps every step of the mesher in play, faster.
+double max_quads() {
+  static const double bound = [] {
+    const char* env = std::getenv("PARAQUAD_FUZZ_MAX_QUADS");
+    return env && *env ? std::atof(env) : 2000.0;
+  }();
+  return bound;
 }
+
+/// $PARAQUAD_FUZZ_VERBOSE set: one line per input on stderr (when reproducing a finding).
+bool verbose() {
+  static const bool v = std::getenv("PARAQUAD_FUZZ_VERBOSE") != nullptr;
+  return v;
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace paraquad;
@@ -34,10 +53,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!valid) return 0;
   const double area = region_area(region);
   if (!(area > 0) || !std::isfinite(area)) return 0;
-  // h from the bound up to 64 times it, i.e. 20 000 quads down to ~5: most inputs mesh
-  // in milliseconds, some test the bound.
-  const double h = std::sqrt(area / kMaxQuads) * std::exp2(6 * c.h_factor);
+  // h from the bound up to 16 times it (2 000 quads down to ~8): most inputs mesh in
+  // milliseconds, some test the bound.
+  const double h = std::sqrt(area / max_quads()) * std::exp2(4 * c.h_factor);
   if (!(h > 0) || !std::isfinite(h)) return 0;
+  if (verbose())
+    std::fprintf(stderr, "fuzz_geometry: %lld rings, %lld points, area %g, h %g (~%g quads)\n",
+                 static_cast<long long>(region.n_rings()),
+                 static_cast<long long>(region.n_points()), area, h, area / (h * h));
   fuzz::expect_clean("fuzz_geometry (meshing)", [&] {
     MeshOptions options;
     options.size = h;

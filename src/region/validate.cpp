@@ -9,6 +9,7 @@
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -368,11 +369,32 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
   }
   region.ring_parent = parent;
   for (std::int64_t r = 0; r < n; ++r) {
-    const bool ccw = ring_signed_area(region, r) > 0;
+    // The exact orientation, at the lowest-leftmost vertex (a strictly convex corner of a
+    // simple ring): the rounded shoelace sum can have the wrong sign when the coordinates
+    // span many magnitudes (fuzz_validate: a ring from 1e-319 to 4.6e80 was left
+    // clockwise as an outer ring, its two summation orders disagreeing).
+    const auto b = region.ring_start[r], e = region.ring_start[r + 1];
+    auto lowest = b;
+    for (auto i = b + 1; i < e; ++i)
+      if (std::pair{region.points[i].x, region.points[i].y} <
+          std::pair{region.points[lowest].x, region.points[lowest].y})
+        lowest = i;
+    const auto prev = lowest == b ? e - 1 : lowest - 1;
+    const auto next = region.next_in_ring(r, lowest);
+    const bool ccw = CGAL::orientation(kp(region.points[prev]), kp(region.points[lowest]),
+                                       kp(region.points[next])) == CGAL::LEFT_TURN;
     if (ccw == static_cast<bool>(region.ring_is_hole[r])) {
       reverse_ring(region, r);
       ++summary.rings_reversed;
     }
+    // Every later stage takes the orientation from the rounded area: refuse a ring whose
+    // rounded area does not have the sign of its exact orientation.
+    const double area = ring_signed_area(region, r);
+    if (region.ring_is_hole[r] ? !(area < 0) : !(area > 0))
+      fail(region, r, b,
+           fmt::format("the ring's area is lost to rounding (computed as {:g}, of the wrong "
+                       "sign): its coordinates span too many magnitudes",
+                       area));
   }
   return summary;
 }

@@ -83,5 +83,28 @@ TEST(ValidateFuzzFindings, LargeButSafeCoordinatesAreStillAccepted) {
   EXPECT_EQ(refusal(r), "accepted");
 }
 
+// fuzz_validate crash-c6070840 ("ring 0 wrongly oriented"): a ring whose coordinates span
+// 1e-319 to 4.6e80, whose rounded shoelace sums (in the two orders, before and after a
+// reversal) disagree in sign. Either it is refused, or it leaves validation with the
+// orientation that its rounded area (what every later stage reads) agrees with.
+TEST(ValidateFuzzFindings, RingSpanningManyMagnitudesIsOrientedOrRefused) {
+  Region r;
+  r.source = "fuzz";
+  r.begin_ring(false);
+  for (Point p : {Point{0x0.000004050500cp-1022, 0x1.f5p+267},
+                  Point{0x0.000000050bfafp-1022, 0x1.f01ff5046p-388},
+                  Point{0x1.0c0af3664af5p+262, 0x1.f30af505050afp+267},
+                  Point{0x1.0505050bfaf3p+194, 0x1.05050505050afp-218},
+                  Point{0x0.000000000505p-1022, 0}, Point{0, 0}})
+    r.add_point(p);
+  r.end_ring();
+  try {
+    validate_region(r, Context{});
+    EXPECT_GT(ring_signed_area(r, 0), 0);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lost to rounding"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace paraquad
