@@ -51,16 +51,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     valid = true;
   });
   if (!valid) return 0;
-  const double area = region_area(region);
-  if (!(area > 0) || !std::isfinite(area)) return 0;
-  // h from the bound up to 16 times it (2 000 quads down to ~8): most inputs mesh in
-  // milliseconds, some test the bound.
-  const double h = std::sqrt(area / max_quads()) * std::exp2(4 * c.h_factor);
-  if (!(h > 0) || !std::isfinite(h)) return 0;
+  const double h = fuzz::geometry_size(c, max_quads());
+  if (h == 0) return 0;
   if (verbose())
     std::fprintf(stderr, "fuzz_geometry: %lld rings, %lld points, area %g, h %g (~%g quads)\n",
                  static_cast<long long>(region.n_rings()),
-                 static_cast<long long>(region.n_points()), area, h, area / (h * h));
+                 static_cast<long long>(region.n_points()), region_area(region), h,
+                 region_area(region) / (h * h));
   fuzz::expect_clean("fuzz_geometry (meshing)", [&] {
     MeshOptions options;
     options.size = h;

@@ -109,4 +109,14 @@ inline GeometryCase geometry_from_bytes(Bytes& in) {
   return out;
 }
 
+/// The size fuzz_geometry meshes a validated case at: from sqrt(area / max_quads) (about
+/// max_quads quads) up to 16 times it (~max_quads / 256), by h_factor. 0 when the area is
+/// not a positive finite number.
+inline double geometry_size(const GeometryCase& c, double max_quads) {
+  const double area = region_area(c.region);
+  if (!(area > 0) || !std::isfinite(area)) return 0;
+  const double h = std::sqrt(area / max_quads) * std::exp2(4 * c.h_factor);
+  return h > 0 && std::isfinite(h) ? h : 0;
+}
+
 }  // namespace paraquad::fuzz

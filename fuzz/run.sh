@@ -51,8 +51,10 @@ for name in "${names[@]}"; do
   echo "   corpus now $(ls "$dir/corpus" | wc -l) inputs, findings: $findings, libFuzzer exit $rc"
   if [ "$findings" -gt 0 ]; then
     find "$dir/artifacts" -type f | head -5 | sed 's/^/   finding: /'
-    grep -m3 -E '==paraquad-fuzz==|ERROR: (Address|Leak)Sanitizer|runtime error:|out-of-memory|timeout' \
-      "$dir/log" | sed 's/^/   /'
+    # The reasons (NEW_FUNC lines are libFuzzer's coverage notes, not findings).
+    grep -v NEW_FUNC "$dir/log" |
+      grep -m3 -E '==paraquad-fuzz==|ERROR: (Address|Leak)Sanitizer|runtime error:|ALARM|out-of-memory' |
+      sed 's/^/   /'
     status=1
   elif [ "$rc" -ne 0 ]; then
     echo "   (no artifact, but libFuzzer failed: see $dir/log)"

@@ -10,3 +10,6 @@ paraquad_add_gtest(test_mend_quads SOURCES test_mend_quads.cpp LIBS paraquad_qua
 paraquad_add_gtest(test_size_field SOURCES test_size_field.cpp LIBS paraquad_quadmesh)
 paraquad_add_gtest(test_band_parity SOURCES test_band_parity.cpp LIBS paraquad_quadmesh paraquad_io)
 paraquad_add_gtest(test_rotate_edges SOURCES test_rotate_edges.cpp LIBS paraquad_quadmesh)
+# The findings of fuzz/fuzz_geometry, decoded by the harness's own header (fuzz/).
+paraquad_add_gtest(test_fuzz_findings SOURCES test_fuzz_findings.cpp LIBS paraquad_quadmesh)
+target_include_directories(test_fuzz_findings PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
