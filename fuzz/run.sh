@@ -36,10 +36,10 @@ for name in "${names[@]}"; do
   seeds=$(ls "$dir/corpus" | wc -l)
   echo "== fuzz_$name: $seeds seeds, $seconds s"
   # halt_on_error: ubsan's reports abort like asan's (the preset also builds with
-  # -fno-sanitize-recover=undefined); the LSan suppressions are the test suite's.
+  # -fno-sanitize-recover=undefined); the LSan suppressions are explained in fuzz/lsan.supp.
   ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}" \
-  LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp}" \
+  LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp}" \
     "$bin" "$dir/corpus" -max_total_time="$seconds" -rss_limit_mb="${FUZZ_RSS_MB:-2048}" \
     -timeout="${FUZZ_TIMEOUT:-10}" -fork=1 -ignore_crashes=1 -ignore_ooms=1 \
     -ignore_timeouts=1 -artifact_prefix="$dir/artifacts/" -print_final_stats=1 \
