@@ -9,6 +9,7 @@
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -83,15 +84,31 @@ std::int64_t remove_repeated_points(Region& region) {
   return removed;
 }
 
+/// Coordinates beyond this magnitude are refused: the shoelace products of two of them
+/// would overflow a double (fuzz_validate found 1.4e277 accepted with a NaN area).
+constexpr double kMaxCoordinate = 1e150;
+
 void check_finite(const Region& region, const std::vector<std::int64_t>& ring) {
-  for (std::int64_t i = 0; i < region.n_points(); ++i)
-    if (!std::isfinite(region.points[i].x) || !std::isfinite(region.points[i].y))
+  for (std::int64_t i = 0; i < region.n_points(); ++i) {
+    const Point p = region.points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
       fail(region, ring[i], i, "the coordinates are not finite numbers");
+    if (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate)
+      fail(region, ring[i], i,
+           fmt::format("the coordinates are too large (beyond ±{:g}, where their products "
+                       "overflow)",
+                       kMaxCoordinate));
+  }
 }
 
 void check_ring_sizes(const Region& region) {
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    if (region.ring_size(r) < 3)
+    if (region.ring_size(r) == 0)
+      // No vertex to name: ring_start[r] is the next ring's first point, or one past the
+      // last (fuzz_validate: an empty last ring read out of bounds here).
+      throw InputError(
+          fmt::format("{}: {}: the ring has no points", region.source, ring_label(region, r)));
+    else if (region.ring_size(r) < 3)
       fail(region, r, region.ring_start[r],
            fmt::format("the ring has {} distinct points; a ring needs at least 3",
                        region.ring_size(r)));
@@ -299,8 +316,10 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
   // A simple ring that is not collinear has a non-zero area; the rounded shoelace sum can
   // still cancel for a sliver of a few ulps.
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    if (ring_signed_area(region, r) == 0.0)
+    if (const double a = ring_signed_area(region, r); a == 0.0)
       fail(region, r, region.ring_start[r], "the ring has zero area");
+    else if (!std::isfinite(a))
+      fail(region, r, region.ring_start[r], "the ring's area overflows");
 
   RingLocator locator(region, ring);
   const auto parent = nesting_parents(region, locator);
@@ -350,11 +369,32 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
   }
   region.ring_parent = parent;
   for (std::int64_t r = 0; r < n; ++r) {
-    const bool ccw = ring_signed_area(region, r) > 0;
+    // The exact orientation, at the lowest-leftmost vertex (a strictly convex corner of a
+    // simple ring): the rounded shoelace sum can have the wrong sign when the coordinates
+    // span many magnitudes (fuzz_validate: a ring from 1e-319 to 4.6e80 was left
+    // clockwise as an outer ring, its two summation orders disagreeing).
+    const auto b = region.ring_start[r], e = region.ring_start[r + 1];
+    auto lowest = b;
+    for (auto i = b + 1; i < e; ++i)
+      if (std::pair{region.points[i].x, region.points[i].y} <
+          std::pair{region.points[lowest].x, region.points[lowest].y})
+        lowest = i;
+    const auto prev = lowest == b ? e - 1 : lowest - 1;
+    const auto next = region.next_in_ring(r, lowest);
+    const bool ccw = CGAL::orientation(kp(region.points[prev]), kp(region.points[lowest]),
+                                       kp(region.points[next])) == CGAL::LEFT_TURN;
     if (ccw == static_cast<bool>(region.ring_is_hole[r])) {
       reverse_ring(region, r);
       ++summary.rings_reversed;
     }
+    // Every later stage takes the orientation from the rounded area: refuse a ring whose
+    // rounded area does not have the sign of its exact orientation.
+    const double area = ring_signed_area(region, r);
+    if (region.ring_is_hole[r] ? !(area < 0) : !(area > 0))
+      fail(region, r, b,
+           fmt::format("the ring's area is lost to rounding (computed as {:g}, of the wrong "
+                       "sign): its coordinates span too many magnitudes",
+                       area));
   }
   return summary;
 }
