@@ -47,6 +47,12 @@ class ReaderLimits : public ::testing::Test {
 };
 
 /// The message of the InputError that reading the .poly throws, or a failure.
+/// The bytes of a file.
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 std::string poly_error(const fs::path& path) {
   try {
     read_poly(path, Context{});
@@ -75,6 +81,21 @@ std::string square_poly(const std::string& vertex_header, const std::string& seg
 }
 
 // --- .poly --------------------------------------------------------------------------------
+
+// fuzz_poly_findings: every input fuzz_poly saved (fuzz/findings/poly: length_error,
+// bad_alloc and out-of-memory from the header counts, before the count checks) is now a
+// clean InputError naming the line, and nothing is allocated for the count first.
+TEST_F(ReaderLimits, FuzzPolyFindingsAreRefusedNamingTheLine) {
+  const fs::path dir = fs::path(PARAQUAD_TESTS_ROOT) / ".." / "fuzz" / "findings" / "poly";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".md") continue;
+    ++files;
+    const auto p = file("finding.poly", slurp(entry.path()));
+    EXPECT_THAT(poly_error(p), HasSubstr(p.string() + ": line ")) << entry.path();
+  }
+  EXPECT_GE(files, 5);
+}
 
 TEST_F(ReaderLimits, PolyVertexCountOfTwoBillionIsRefusedNamingTheLine) {
   // Was: std::vector<Point>(2e9), 32 GB, "out of memory" and exit 3.
