@@ -45,7 +45,7 @@ int run_mesh(const Options& options, Session& session) {
   Region prepared;
   QuadMesh mesh;
   MeshQuality quality;
-  bool distributed = false;        // meshed, measured and written part by part
+  const bool partitioned = options.method != "none";  // meshed, measured, written by parts
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   if (options.method == "none") {
@@ -53,6 +53,17 @@ int run_mesh(const Options& options, Session& session) {
     mesh = mesh_prepared_region(p, mesh_options, session.ctx, stats);
     prepared = std::move(p.region);
     timing["mesh"] = clock.seconds();
+    clock = Stopwatch();
+    session.progress.update("measuring");
+    quality = assess_quality(mesh, &prepared);
+    timing["quality"] = clock.seconds();
+    session.progress.finish();
+    if (!quality.valid) throw_invalid(options.input, quality);
+    clock = Stopwatch();
+    if (!options.output.empty()) {
+      write_mesh(mesh, options.output, msh_format(options));
+      if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
+    }
   } else {
     PipelineOptions po;
     po.mesh = mesh_options;
@@ -82,7 +93,6 @@ int run_mesh(const Options& options, Session& session) {
     if (!options.picture.empty()) mesh = gather_mesh(ex, r, dm);
     const std::vector<RankTiming> ranks = gather_timings(ex, dm.own);
     if (ex.rank() != 0) return 0;
-    distributed = true;
     for (const auto& t : ranks) halo_vertices += t.halo_vertices;
     prepared = std::move(r.prepared);
     stats.size = r.sizing.h;
@@ -138,19 +148,6 @@ int run_mesh(const Options& options, Session& session) {
       pipeline_block["cvt"] = cvt_json(*r.partition.cvt, r.partition.tessellation.n_cells());
   }
 
-  if (!distributed) {
-    clock = Stopwatch();
-    session.progress.update("measuring");
-    quality = assess_quality(mesh, &prepared);
-    timing["quality"] = clock.seconds();
-    session.progress.finish();
-    if (!quality.valid) throw_invalid(options.input, quality);
-    clock = Stopwatch();
-    if (!options.output.empty()) {
-      write_mesh(mesh, options.output, msh_format(options));
-      if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
-    }
-  }
   session.progress.finish();
   const Stopwatch picture_clock;
   if (!options.picture.empty()) {
@@ -160,12 +157,12 @@ int run_mesh(const Options& options, Session& session) {
                     region.source, quality.n_quads, stats.size, quality.sj_mean, quality.sj_min,
                     quality.singularities)};
     // A partitioned run keeps no per-quad figures: measure the gathered mesh for the picture.
-    draw_mesh(mesh, distributed ? assess_quality(mesh, &prepared) : quality, options.picture,
+    draw_mesh(mesh, partitioned ? assess_quality(mesh, &prepared) : quality, options.picture,
               picture);
   }
-  // The picture counts as output (in a one-process run `clock` runs since the write began).
+  // The picture counts as output (with --method none `clock` runs since the write began).
   timing["write"] =
-      distributed ? timing["write"].get<double>() + picture_clock.seconds() : clock.seconds();
+      partitioned ? timing["write"].get<double>() + picture_clock.seconds() : clock.seconds();
   timing["total"] = total.seconds();
 
   nlohmann::json params = params_json("mesh", options);
