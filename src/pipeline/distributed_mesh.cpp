@@ -81,7 +81,6 @@ DistributedMesh mesh_parts_distributed(Exchange& ex, PipelineResult& plan,
   dm.n_vertices = nv;
   dm.n_quads = nq;
   dm.node_coords = plan.subregions.node;
-  dm.boundary.coords = plan.subregions.node;
   add_merged_boundary(plan.subregions, dm.boundary);
   dm.boundary.crs = plan.prepared.crs;
   plan.seconds_merge = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

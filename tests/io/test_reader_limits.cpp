@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "io/mesh_io.hpp"
 #include "io/region_io.hpp"
+#include "support/run.hpp"
 
 namespace paraquad {
 namespace {
@@ -23,35 +24,20 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-/// A fresh directory per test, removed afterwards.
+/// A fresh directory per test (tests/support/run.hpp's TempDir), removed afterwards.
 class ReaderLimits : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() /
-        fmt::format("paraquad_limits_{}_{}_{}", info->test_suite_name(), info->name(), ::getpid());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
   /// Writes `text` to dir_/name and returns the path.
   fs::path file(const std::string& name, const std::string& text) const {
     const auto p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-  fs::path dir_;
+  test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 /// The message of the InputError that reading the .poly throws, or a failure.
-/// The bytes of a file.
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::string poly_error(const fs::path& path) {
   try {
@@ -91,7 +77,7 @@ TEST_F(ReaderLimits, FuzzPolyFindingsAreRefusedNamingTheLine) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() == ".md") continue;
     ++files;
-    const auto p = file("finding.poly", slurp(entry.path()));
+    const auto p = file("finding.poly", test::slurp(entry.path()));
     EXPECT_THAT(poly_error(p), HasSubstr(p.string() + ": line ")) << entry.path();
   }
   EXPECT_GE(files, 5);
