@@ -1,15 +1,45 @@
 // paraquad — the sizing of a mesh (SPEC §1.6): the target quad edge length every stage
 // after boundary preparation reads. It is settled once, by prepare_boundary (or, for a
 // partition on its own, by settle_sizing) and handed down; no stage works it out again.
-// Today one h everywhere.
+// Uniform (one h) unless a size field is given (src/sizing/size_field.hpp builds one).
 #pragma once
 
+#include <memory>
+
+#include "core/geometry.hpp"
 #include "region/region.hpp"
 
 namespace paraquad {
 
+/// A size function h(p) > 0 over the plane: the target quad edge length at p. The region
+/// stage knows only this interface; src/sizing builds the graded fields. Implementations
+/// are immutable once built and safe to call from many threads at once.
+class SizeFunction {
+ public:
+  virtual ~SizeFunction() = default;
+  /// h at p, in [h_min(), h_max()].
+  virtual double at(Point p) const = 0;
+  /// h at p before the clip at h_max(): still at least h_min() and Lipschitz with constant
+  /// grade() (so the set where it is below c > h_max lies within (c - h_max) / grade of the
+  /// set where at(p) < h_max); the mesher sizes its margins around graded zones by it.
+  virtual double unclipped(Point p) const = 0;
+  virtual double h_min() const = 0;
+  virtual double h_max() const = 0;
+  /// The bound on |∇h| the field was limited to.
+  virtual double grade() const = 0;
+};
+
 struct Sizing {
-  double h = 0.0;  ///< target edge length, > 0
+  /// Uniform: the target edge length. Graded: the largest size, h_max (the mesher's lattice
+  /// and front rows are placed at it where the field reaches it).
+  double h = 0.0;
+  /// The graded field, or null for a uniform h (then every stage behaves exactly as before
+  /// size fields existed: the same bytes).
+  std::shared_ptr<const SizeFunction> field;
+
+  bool uniform() const { return field == nullptr; }
+  /// h at p: field->at(p), or h.
+  double at(Point p) const { return field ? field->at(p) : h; }
 };
 
 /// The default rule, the one place it is written: `requested` when it is > 0, else the
