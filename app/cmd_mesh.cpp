@@ -11,6 +11,7 @@
 #include "pipeline/distributed.hpp"
 #include "quadmesh/mesher.hpp"
 #include "render/render.hpp"
+#include "sizing/size_field.hpp"
 
 namespace paraquad::cli {
 namespace {
@@ -33,15 +34,25 @@ int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
+  if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
   const Region region = load_region(options.input, options, session, timing);
 
   Stopwatch clock;
+  const CliSizing graded = build_cli_sizing(options, region, session);
+  if (graded.field) timing["size_field"] = clock.seconds();
+  clock = Stopwatch();
   MeshOptions mesh_options;
   mesh_options.size = options.size;
+  mesh_options.size_field = graded.field;
+  // What fits in memory, at 200 bytes per quad (the pipeline's peak is 116 on the Gulf at
+  // 400 m, k = 64; the sequential mesher's 169 to 240 on builtin:pipe).
+  mesh_options.max_quads =
+      options.max_quads > 0 ? options.max_quads : physical_memory_bytes() / kBytesPerQuadBudget;
   mesh_options.resample = options.resample;
   mesh_options.feature_angle_deg = options.feature_angle;
   MeshStats stats;
+  Sizing settled;
   Region prepared;
   QuadMesh mesh;
   MeshQuality quality;
@@ -50,6 +61,7 @@ int run_mesh(const Options& options, Session& session) {
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   if (options.method == "none") {
     PreparedRegion p = prepare_boundary(region, mesh_options, stats);
+    settled = p.sizing;
     mesh = mesh_prepared_region(p, mesh_options, session.ctx, stats);
     prepared = std::move(p.region);
     timing["mesh"] = clock.seconds();
@@ -78,6 +90,8 @@ int run_mesh(const Options& options, Session& session) {
     // parts (one process: all of them); rank 0 reports.
     Exchange& ex = *session.exchange;
     PipelineResult r = plan_partitioned(region, po, session.ctx);
+    settled = r.sizing;
+    stats.estimate = r.estimate;
     DistributedMesh dm = mesh_parts_distributed(ex, r, po, session.ctx);
     relax_distributed(ex, r, po, session.ctx, dm);
     clock = Stopwatch();
@@ -90,7 +104,8 @@ int run_mesh(const Options& options, Session& session) {
     if (!options.output.empty())
       write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split);
     timing["write"] = clock.seconds();
-    if (!options.picture.empty()) mesh = gather_mesh(ex, r, dm);
+    // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
+    if (!options.picture.empty() || !settled.uniform()) mesh = gather_mesh(ex, r, dm);
     const std::vector<RankTiming> ranks = gather_timings(ex, dm.own);
     if (ex.rank() != 0) return 0;
     for (const auto& t : ranks) halo_vertices += t.halo_vertices;
@@ -111,6 +126,7 @@ int run_mesh(const Options& options, Session& session) {
                           {"n_quads", p.n_quads},
                           {"mesh_s", p.seconds},
                           {"fallback_fronts", p.stats.fallback_fronts}});
+      if (!settled.uniform()) per_part.back()["estimated_quads"] = p.work;
     }
     timing["prepare"] = r.seconds_prepare;
     timing["cvt"] = r.partition.seconds_cvt;
@@ -124,6 +140,13 @@ int run_mesh(const Options& options, Session& session) {
       timing["relax"] = std::max(timing["relax"].get<double>(), t.relax_s);
     }
     partition_block = partition_json(r.partition.figures);
+    // Balance by what was made: R_W by the quads each part actually holds.
+    double q_lo = INFINITY, q_hi = 0;
+    for (const auto& p : r.per_part)
+      q_lo = std::min(q_lo, static_cast<double>(p.n_quads)),
+      q_hi = std::max(q_hi, static_cast<double>(p.n_quads));
+    partition_block["R_W_quads"] = q_lo > 0 && std::isfinite(q_lo) ? nlohmann::json(q_hi / q_lo)
+                                                                   : nlohmann::json(nullptr);
     pipeline_block = {{"separator_curves", r.subregions.n_curves},
                       {"subregion_vertices", r.subregions.node.size()},
                       {"parity_splits", r.subregions.parity_splits},
@@ -149,7 +172,12 @@ int run_mesh(const Options& options, Session& session) {
   }
 
   session.progress.finish();
+  // Graded meshes only (a uniform run would pay a sort of every edge for what SJ shows).
+  const EdgeSizeRatios ratios =
+      settled.uniform() ? EdgeSizeRatios{} : edge_size_ratios(mesh, settled);
   const Stopwatch picture_clock;
+  if (!options.picture_size_field.empty() && graded.field)
+    draw_size_field(region, *graded.field, options.picture_size_field, options.picture_size);
   if (!options.picture.empty()) {
     PictureOptions picture{
         options.picture_size,
@@ -176,6 +204,7 @@ int run_mesh(const Options& options, Session& session) {
                            {"input", input_json(region)},
                            {"params", params},
                            {"mesh", mesh_block},
+                           {"sizing", sizing_json(graded, settled, stats.estimate, ratios)},
                            {"per_part", per_part},
                            {"mesher",
                             {{"n_boundary_segments", stats.n_boundary_segments},
@@ -209,6 +238,10 @@ int run_mesh(const Options& options, Session& session) {
   fmt::print("{}\n", region.source);
   fmt::print("  h                    {:.6g} ({} boundary segments)\n", stats.size,
              stats.n_boundary_segments);
+  if (!settled.uniform())
+    fmt::print("  edge / h(x)          {:.3f} / {:.3f} / {:.3f} (5th / 50th / 95th), {:.1f} % in "
+               "[0.7, 1.4]\n",
+               ratios.p5, ratios.p50, ratios.p95, 100 * ratios.share_within);
   fmt::print("  vertices / quads     {} / {}\n", quality.n_vertices, quality.n_quads);
   fmt::print("  SJ mean / std / min  {:.4f} / {:.4f} / {:.4f}\n", quality.sj_mean, quality.sj_std,
              quality.sj_min);

@@ -22,10 +22,15 @@ nlohmann::json finite_or_null(double v) {
 }  // namespace
 
 nlohmann::json partition_json(const PartitionFigures& f) {
-  return {
+  nlohmann::json j = {
       {"k", f.areas.size()}, {"R_W", finite_or_null(f.R_W)}, {"R_C", f.R_C},
       {"L_S", f.L_S},        {"delta_theta", f.delta_theta}, {"delta_theta_std", f.delta_theta_std},
       {"N_C", f.N_C},        {"connected", f.connected},     {"areas", f.areas}};
+  if (!f.estimated_quads.empty()) {
+    j["R_W_estimated_quads"] = finite_or_null(f.R_W_estimated);
+    j["estimated_quads"] = f.estimated_quads;
+  }
+  return j;
 }
 
 nlohmann::json cvt_json(const CvtResult& c, std::int64_t pieces) {

@@ -12,9 +12,11 @@
 #include "partition/partition.hpp"
 #include "pipeline/exchange.hpp"
 #include "progress.hpp"
+#include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
 #include "region/validate.hpp"
+#include "sizing/size_field.hpp"
 
 namespace paraquad::cli {
 
@@ -47,6 +49,20 @@ nlohmann::json mesh_json(const MeshQuality& quality);
 nlohmann::json partition_json(const PartitionFigures& figures);
 /// The report's "cvt" block; `pieces` = cells of the tessellation.
 nlohmann::json cvt_json(const CvtResult& cvt, std::int64_t pieces);
+/// --max-quads 0: physical memory / this (bytes per quad at peak, with a margin).
+inline constexpr double kBytesPerQuadBudget = 200.0;
+/// The graded size field the options ask for (--size-min/--size-max and the rules), or
+/// none (uniform). Throws InputError for options that do not go together.
+struct CliSizing {
+  std::shared_ptr<const GridSizeField> field;
+  SizeFieldStats stats;
+};
+CliSizing build_cli_sizing(const Options& options, const Region& region, Session& session);
+/// The report's "sizing" block: the settled sizing, the quad estimate, the edge/size
+/// ratios of the mesh, the field's figures.
+nlohmann::json sizing_json(const CliSizing& sizing, const Sizing& settled,
+                           const QuadEstimate& estimate, const EdgeSizeRatios& ratios);
+
 /// Writes the report atomically (or to stdout for "-").
 void write_report(const std::string& path, const nlohmann::json& report);
 

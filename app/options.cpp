@@ -100,6 +100,47 @@ const std::vector<OptionSpec>& option_table() {
                     "Target quad edge length h (default: the mean input boundary segment length); "
                     "partition --method metis: the triangles' size.",
                     "mean segment", {"mesh", "partition"}, "size"));
+    t.push_back(row(&Options::size_min, "--size-min", "HMIN",
+                    "Graded mesh: the smallest size, at the boundary (with --size-max; instead "
+                    "of --size).",
+                    "", {"mesh", "partition"}, "size_min"));
+    t.push_back(row(&Options::size_max, "--size-max", "HMAX",
+                    "Graded mesh: the largest size, offshore.", "", {"mesh", "partition"},
+                    "size_max"));
+    t.push_back(row(&Options::grade, "--grade", "G",
+                    "Graded mesh: the bound on the size's growth |∇h| (the field is limited to "
+                    "it by a sweep on a background grid).",
+                    "0.2", {"mesh", "partition"}, "grade"));
+    t.push_back(row(&Options::cells_across, "--cells-across", "N",
+                    "Graded mesh: at least N quads across every channel, inlet and gap between "
+                    "islands (h <= local width / N, the width from the medial axis); 0: off.",
+                    "3 when graded", {"mesh", "partition"}, "cells_across"));
+    t.push_back(row(&Options::no_boundary_grading, "--no-boundary-grading", "",
+                    "Graded mesh: no distance rule (h = HMIN at the boundary growing at the "
+                    "gradation rate); the size then comes from the other rules and HMAX.",
+                    "off", {"mesh", "partition"}, "no_boundary_grading"));
+    t.push_back(row(&Options::size_field, "--size-field", "RASTER",
+                    "Graded mesh: sizes in metres from any raster GDAL reads (nodata: no bound "
+                    "there), in the region's CRS or transformed to it.",
+                    "", {"mesh", "partition"}, "size_field"));
+    t.push_back(row(&Options::depth, "--depth", "DEM",
+                    "Graded mesh, with --wavelength: a depth raster (GDAL) for the tidal rule.",
+                    "", {"mesh", "partition"}, "depth"));
+    t.push_back(row(&Options::wavelength, "--wavelength", "N",
+                    "Graded mesh, with --depth: h <= T·sqrt(g·depth)/N, T = 12.42 h (the M2 "
+                    "tide).",
+                    "", {"mesh", "partition"}, "wavelength"));
+    t.push_back(row(&Options::depth_sign, "--depth-sign", "S",
+                    "With --depth: 1 when the DEM stores depths positive down, -1 when it stores "
+                    "elevations.",
+                    "1", {"mesh", "partition"}, "depth_sign"));
+    t.push_back(row(&Options::picture_size_field, "--picture-size-field", "P.png",
+                    "Draw the size field: .png, .svg or .pdf.", "", {"mesh"}));
+    t.push_back(row(&Options::max_quads, "--max-quads", "N",
+                    "Refuse at once (exit 2, naming the narrowest place) a region whose "
+                    "estimated quad count is above N (0: what fits in this machine's memory at "
+                    "200 bytes per quad).",
+                    "0", {"mesh"}, "max_quads"));
     t.push_back(row(&Options::resample, "--resample", "",
                     "Resample every boundary ring at spacing h, even where its segments lie "
                     "within [h/2, 2h].",
@@ -162,6 +203,12 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
     if (spec.flags == "--msh-version") opt->check(CLI::IsMember({"4.1", "2.2"}));
     if (spec.flags == "--size") opt->check(CLI::NonNegativeNumber);
     if (spec.flags == "--feature-angle") opt->check(CLI::Range(0.0, 180.0));
+    if (spec.flags == "--size-min" || spec.flags == "--size-max" || spec.flags == "--max-quads" ||
+        spec.flags == "--wavelength")
+      opt->check(CLI::NonNegativeNumber);
+    if (spec.flags == "--grade") opt->check(CLI::Range(1e-3, 10.0));
+    if (spec.flags == "--cells-across") opt->check(CLI::Range(0, 1000));
+    if (spec.flags == "--depth-sign") opt->check(CLI::IsMember({"1", "-1"}));
     if (spec.flags == "--area-rtol") opt->check(CLI::Range(0.0, 1.0));
     // At parse time, not when drawing: a refusal then would leave the mesh file written.
     if (spec.flags == "--picture-size") opt->check(CLI::Range(kMinPictureSide, kMaxPictureSide));

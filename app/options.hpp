@@ -30,6 +30,17 @@ struct Options {
   std::uint64_t seed = 0;
   int threads = 0;  ///< 0: every core
   double size = 0.0;
+  double size_min = 0.0;  ///< graded: --size-min and --size-max
+  double size_max = 0.0;
+  double grade = 0.2;
+  int cells_across = -1;  ///< -1: 3 when graded
+  bool no_boundary_grading = false;
+  std::string size_field;  ///< a raster of sizes (metres)
+  std::string depth;       ///< a DEM for --wavelength
+  double wavelength = 0.0;
+  double depth_sign = 1.0;
+  std::string picture_size_field;
+  double max_quads = 0.0;  ///< 0: what fits in memory (kBytesPerQuadBudget)
   bool resample = false;
   double feature_angle = 20.0;
   std::string msh_version = "4.1";

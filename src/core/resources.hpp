@@ -20,4 +20,7 @@ class Stopwatch {
 /// Peak resident set size of this process so far, in MiB (getrusage).
 double peak_rss_mb();
 
+/// The machine's physical memory in bytes (sysconf), 0 when unknown.
+double physical_memory_bytes();
+
 }  // namespace paraquad

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/context.hpp"
+#include "region/sizing.hpp"
 #include "tessellation/dual_graph.hpp"
 #include "tessellation/tessellation.hpp"
 
@@ -25,6 +27,16 @@ struct PartitionFigures {
   std::int64_t N_C = 0;          ///< number of separator edge pairs at shared vertices
   bool connected = false;        ///< every part one edge-connected piece
   std::vector<double> areas;     ///< A_i per part
+  /// Graded sizing only: per part its estimated quads (Σ of its cells' ∫ h⁻² dA, what the
+  /// partitioner balanced) and their max / min; empty and 0 when uniform (R_W says it).
+  std::vector<double> estimated_quads;
+  double R_W_estimated = 0.0;
 };
+
+/// Per cell of `t`, its estimated quad count ∫ h⁻² dA at `sizing` (at least its area at
+/// h_max), the dual graph's node weights of a graded run. Parallel (ctx.threads),
+/// deterministic.
+std::vector<double> cell_estimated_quads(const Tessellation& t, const Sizing& sizing,
+                                         const Context& ctx);
 
 }  // namespace paraquad

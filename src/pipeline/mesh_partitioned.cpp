@@ -146,6 +146,7 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   PreparedRegion prepared = prepare_boundary(region, options.mesh, prep);
   out.prepared = std::move(prepared.region);
   out.sizing = prepared.sizing;
+  out.estimate = prep.estimate;
   out.seconds_prepare = seconds_since(t0);
 
   out.partition = partition_region(out.prepared, out.sizing, options.partition, ctx);
@@ -159,6 +160,11 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   for (std::int32_t p = 0; p < k; ++p) {
     out.per_part[p].part = p;
     out.per_part[p].area = out.partition.figures.areas[p];
+    // Estimated work: the part's estimated quads when graded (area is the same order
+    // when uniform: area / h² for one h).
+    out.per_part[p].work = out.partition.figures.estimated_quads.empty()
+                               ? out.per_part[p].area
+                               : out.partition.figures.estimated_quads[p];
     out.per_part[p].n_boundary_vertices = out.subregions.part_region[p].n_points();
   }
   return out;
@@ -166,11 +172,11 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
 
 void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
                 const PipelineOptions& options, const Context& ctx, std::vector<QuadMesh>& meshes) {
-  // Largest estimated work (area / h²) first; each task keyed by part id.
+  // Largest estimated work (∫ h⁻² dA) first; each task keyed by part id.
   auto t0 = std::chrono::steady_clock::now();
   std::vector<std::int32_t> order = parts;
   std::stable_sort(order.begin(), order.end(),
-                   [&](auto a, auto b) { return out.per_part[a].area > out.per_part[b].area; });
+                   [&](auto a, auto b) { return out.per_part[a].work > out.per_part[b].work; });
   MeshOptions mesh_options = options.mesh;
   // Parts are meshed two or more at a time: trimming the heap between their steps costs
   // page faults on every core and saves little of the whole process's peak.
@@ -218,12 +224,12 @@ std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, 
   std::vector<std::int32_t> order(k);
   for (std::int32_t p = 0; p < k; ++p) order[p] = p;
   std::stable_sort(order.begin(), order.end(),
-                   [&](auto a, auto b) { return plan.per_part[a].area > plan.per_part[b].area; });
+                   [&](auto a, auto b) { return plan.per_part[a].work > plan.per_part[b].work; });
   std::vector<std::vector<std::int32_t>> out(std::max(1, ranks));
   std::vector<double> load(out.size(), 0.0);
   for (const auto p : order) {
     const auto r = std::min_element(load.begin(), load.end()) - load.begin();
-    load[r] += plan.per_part[p].area;
+    load[r] += plan.per_part[p].work;
     out[r].push_back(p);
   }
   for (auto& v : out) std::sort(v.begin(), v.end());

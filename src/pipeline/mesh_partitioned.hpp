@@ -35,6 +35,7 @@ struct PipelineOptions {
 struct PartMeshReport {
   std::int32_t part = 0;
   double area = 0.0;
+  double work = 0.0;  ///< estimated work: its estimated quads when graded, else its area
   std::int64_t n_boundary_vertices = 0;
   std::int64_t n_quads = 0;
   double seconds = 0.0;
@@ -46,6 +47,7 @@ struct PipelineResult {
   QuadMesh mesh;
   Region prepared;  ///< the region's boundary as meshed (resampled where needed)
   Sizing sizing;    ///< settled by boundary preparation; what every later stage reads
+  QuadEstimate estimate;  ///< boundary preparation's estimate of the quads needed
   RegionPartition partition;
   Subregions subregions;
   std::vector<PartMeshReport> per_part;
@@ -70,7 +72,7 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
 void mesh_parts(PipelineResult& plan, const std::vector<std::int32_t>& parts,
                 const PipelineOptions& options, const Context& ctx, std::vector<QuadMesh>& meshes);
 
-/// Parts assigned to `ranks` processes by estimated work (area), longest first, each to the
+/// Parts assigned to `ranks` processes by estimated work (PartMeshReport::work), longest first, each to the
 /// least loaded process (ties: the lowest rank). Result: per rank, its parts ascending.
 std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, int ranks);
 

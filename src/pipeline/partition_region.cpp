@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "partition/exact_partition.hpp"
@@ -30,6 +31,25 @@ void repair_pinches(RegionPartition& out, double imbalance, const Context& ctx) 
   ctx.log(note);
 }
 
+/// A graded sizing: the dual graph's node weights become the cells' estimated quads, so
+/// that every partitioner balances work, not area (uniform: untouched, the same bytes).
+void weigh_by_work(RegionPartition& out, const Sizing& sizing, const Context& ctx) {
+  if (sizing.uniform()) return;
+  out.graph.node_weight = cell_estimated_quads(out.tessellation, sizing, ctx);
+}
+
+/// The figures, with the estimated quads per part when graded.
+void measure_figures(RegionPartition& out, const Sizing& sizing) {
+  out.figures = partition_figures(out.tessellation, out.partition);
+  if (sizing.uniform()) return;
+  auto& q = out.figures.estimated_quads;
+  q.assign(static_cast<std::size_t>(out.partition.k), 0.0);
+  for (std::int64_t c = 0; c < out.graph.n_nodes(); ++c)
+    q[out.partition.part[c]] += out.graph.node_weight[c];
+  const auto [lo, hi] = std::minmax_element(q.begin(), q.end());
+  out.figures.R_W_estimated = q.empty() || !(*lo > 0) ? INFINITY : *hi / *lo;
+}
+
 }  // namespace
 
 const std::vector<std::string>& partition_methods() {
@@ -51,8 +71,9 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
     out.partition = std::move(madd.partition);
     out.report = std::move(madd.report);
     out.graph = build_dual_graph(out.tessellation);
+    weigh_by_work(out, sizing, ctx);
     repair_pinches(out, options.imbalance, ctx);
-    out.figures = partition_figures(out.tessellation, out.partition);
+    measure_figures(out, sizing);
     out.seconds_partition = seconds_since(start);
     return out;
   }
@@ -63,11 +84,12 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
       throw InputError("-k " + std::to_string(options.k) + " exceeds the number of triangles (" +
                        std::to_string(out.tessellation.n_cells()) + ")");
     out.graph = build_dual_graph(out.tessellation);
+    weigh_by_work(out, sizing, ctx);
     out.partition =
         partition_metis_kway(out.graph, options.k, options.imbalance, &out.report, ctx.seed);
     for (const auto& note : out.report.notes) ctx.log("metis: " + note);
     repair_pinches(out, options.imbalance, ctx);
-    out.figures = partition_figures(out.tessellation, out.partition);
+    measure_figures(out, sizing);
     out.seconds_partition = seconds_since(start);
     return out;
   }
@@ -87,6 +109,7 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
 
   start = std::chrono::steady_clock::now();
   out.graph = build_dual_graph(out.tessellation);
+  weigh_by_work(out, sizing, ctx);
   if (options.method == "cvt") {
     out.partition.k = static_cast<std::int32_t>(out.tessellation.n_cells());
     out.partition.part.resize(out.tessellation.n_cells());
@@ -115,7 +138,7 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
                                                         ctx, &out.report);
   }
   repair_pinches(out, options.imbalance, ctx);
-  out.figures = partition_figures(out.tessellation, out.partition);
+  measure_figures(out, sizing);
   out.seconds_partition = seconds_since(start);
   return out;
 }

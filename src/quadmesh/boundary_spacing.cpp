@@ -15,7 +15,8 @@ using BBox = SegmentBoxes::BBox;
 using Value = SegmentBoxes::Value;
 }  // namespace
 
-std::vector<double> boundary_spacing(const Region& region, double h) {
+std::vector<double> boundary_spacing(const Region& region, const Sizing& sizing) {
+  const double h = sizing.h;  // the largest size (graded: h_max)
   const auto n = region.n_points();
   const auto [values, next] = segment_boxes(region);
   std::vector<std::int64_t> ring_of(n);
@@ -36,6 +37,8 @@ std::vector<double> boundary_spacing(const Region& region, double h) {
   std::vector<Value> hits;
   for (std::int64_t i = 0; i < n; ++i) {
     const Point p = region.points[i];
+    // The size field's h at the vertex (h itself when uniform), then the local width.
+    const double h_here = sizing.at(p);
     const auto r = ring_of[i];
     const auto b = region.ring_start[r], e = region.ring_start[r + 1];
     const Point d1 = p - region.points[i == b ? e - 1 : i - 1], d2 = region.points[next[i]] - p;
@@ -46,9 +49,10 @@ std::vector<double> boundary_spacing(const Region& region, double h) {
       return cross(d1, d2) >= 0 ? left1 && left2 : left1 || left2;
     };
     hits.clear();
-    tree.query(bgi::intersects(BBox(BPoint(p.x - h, p.y - h), BPoint(p.x + h, p.y + h))),
+    tree.query(bgi::intersects(BBox(BPoint(p.x - h_here, p.y - h_here),
+                                    BPoint(p.x + h_here, p.y + h_here))),
                std::back_inserter(hits));
-    double best = h;
+    double best = h_here;
     for (const auto& [box, j] : hits) {
       if (j == i || next[j] == i) continue;
       const Point a = region.points[j], c = region.points[next[j]];
@@ -73,7 +77,7 @@ std::vector<double> boundary_spacing(const Region& region, double h) {
       if (d >= best || along_ring <= 3.0 * d) continue;
       best = d;
     }
-    s[i] = std::max(best, 1e-6 * h);
+    s[i] = std::max(best, 1e-6 * h_here);
   }
   // Graded along each ring: s grows by at most half the distance travelled.
   constexpr double kGrowth = 0.5;
@@ -93,16 +97,16 @@ std::vector<double> boundary_spacing(const Region& region, double h) {
   return s;
 }
 
-Region with_pinch_points(const Region& region, double h) {
+Region with_pinch_points(const Region& region, const Sizing& sizing) {
   const auto n = region.n_points();
   const auto [values, next] = segment_boxes(region);
   const bgi::rtree<Value, bgi::rstar<16>> tree(values.begin(), values.end());
   // (segment, parameter) of every foot point to insert.
   std::vector<std::pair<std::int64_t, double>> feet;
   std::vector<Value> hits;
-  const double reach = 0.25 * h;
   for (std::int64_t i = 0; i < n; ++i) {
     const Point p = region.points[i];
+    const double reach = 0.25 * sizing.at(p);
     hits.clear();
     tree.query(
         bgi::intersects(BBox(BPoint(p.x - reach, p.y - reach), BPoint(p.x + reach, p.y + reach))),

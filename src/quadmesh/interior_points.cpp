@@ -117,11 +117,21 @@ SizeField::SizeField(const Region& boundary, double h) : h_(h) {
                  [&](double f) { return down(f - growth_ * cell_); });
 }
 
+SizeField::SizeField(const Region& boundary, const Sizing& sizing) : SizeField(boundary, sizing.h) {
+  user_ = sizing.field;
+}
+
 double SizeField::operator()(Point p) const { return capped(p, h_); }
 
-double SizeField::capped(Point p, double cap) const { return scan(p, cap, false); }
+double SizeField::capped(Point p, double cap) const {
+  const double b = scan(p, cap, false);
+  return user_ ? std::min(b, user_->unclipped(p)) : b;
+}
 
-bool SizeField::below(Point p, double cap) const { return scan(p, cap, true) < cap; }
+bool SizeField::below(Point p, double cap) const {
+  if (user_ && user_->unclipped(p) < cap) return true;
+  return scan(p, cap, true) < cap;
+}
 
 double SizeField::scan(Point p, double cap, bool first_below) const {
   if (fine_.empty()) return cap;

@@ -243,10 +243,10 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const Sizing& sizing
   std::optional<detail::BoundaryIndex> index(std::in_place, prepared);
   Stopwatch clock;
   ctx.progress("meshing: points", 0.0);
-  std::optional<detail::SizeField> size(std::in_place, prepared, h);
+  std::optional<detail::SizeField> size(std::in_place, prepared, sizing);
   auto ensure_index_and_size = [&] {
     if (!index) index.emplace(prepared);
-    if (!size) size.emplace(prepared, h);
+    if (!size) size.emplace(prepared, sizing);
   };
   // The smallest SJ accepted: 1e-3, or less where the boundary itself has a sharper corner
   // (a quad at a 0.05° tip cannot do better than sin 0.05°).

@@ -30,7 +30,9 @@
 // the best valid round is the result.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include "core/context.hpp"
 #include "quadmesh/quad_mesh.hpp"
@@ -47,6 +49,9 @@ struct MeshOptions {
   /// The requested target edge length h (<= 0: the default, settle_sizing); read by
   /// prepare_boundary alone, which settles the Sizing every later stage is given.
   double size = 0.0;
+  /// A graded size field (src/sizing); when set, options.size is not read and the sizing is
+  /// {field->h_max(), field}. Null: uniform.
+  std::shared_ptr<const SizeFunction> size_field;
   bool resample = false;          ///< resample every ring even when its segments fit [h/2, 2h]
   double feature_angle_deg = 20;  ///< boundary vertices turning more than this are kept
   int boundary_rows = 2;          ///< rows of the front before the lattice takes over
@@ -62,7 +67,30 @@ struct MeshOptions {
   /// trimmed page is faulted in again by the next step: the pipeline, meshing many parts
   /// at once, sets 2^20 for them (trimming its parts took key:20000 -k 64 from 21 to 29 s).
   std::int64_t trim_heap_points = kMeshTrimHeapPoints;
+  /// prepare_boundary refuses (InputError, naming the narrowest place) a region whose
+  /// estimate_quads is above this; <= 0: no limit.
+  double max_quads = 0;
 };
+
+/// The quads a region needs at its sizing, known before meshing (issue 20: no hangs).
+struct QuadEstimate {
+  double quads = 0;          ///< area_quads + channel_quads
+  double area_quads = 0;     ///< ∫ h⁻² dA over the region
+  /// Quads the narrow places need beyond the area term: along every stretch of boundary
+  /// that faces another (across the water) closer than h/2, ∫ ds / width, halved (two
+  /// sides). A channel w wide and L long adds about L / w.
+  double channel_quads = 0;
+  double narrowest_width = INFINITY;  ///< the smallest width found across the water
+  Point narrowest_at{};               ///< where (on the boundary)
+  /// The boundary segment whose channel needs the most quads: where, its width, its
+  /// length and those quads.
+  Point worst_at{};
+  double worst_width = INFINITY, worst_length = 0, worst_segment_quads = 0;
+};
+
+/// Estimates the quads `region` (validated) needs at `sizing`. Linear in the boundary's
+/// segments (an R-tree query each). Deterministic.
+QuadEstimate estimate_quads(const Region& region, const Sizing& sizing);
 
 /// MeshOptions::trim_heap_points for the pipeline's parts.
 inline constexpr std::int64_t kPartTrimHeapPoints = std::int64_t{1} << 20;
@@ -79,6 +107,7 @@ struct MeshStats {
   std::int64_t fallback_fronts = 0;     ///< leftover pairs closed by split paths
   std::int64_t refinements = 0;         ///< rounds of local refinement the closure needed
   std::int64_t mended_patches = 0;      ///< patches meshed again whose quads were kept (step 7)
+  QuadEstimate estimate;                ///< set by prepare_boundary
   std::int64_t smoothing_moves = 0;
   std::int64_t edge_rotations = 0;  ///< topological clean-up
   /// Seconds per step: points, triangulation, pairing, closure, smoothing, final check.

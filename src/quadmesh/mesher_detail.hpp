@@ -134,12 +134,12 @@ using paraquad::point_segment_distance;
 /// is thinner than h there — the distance to the nearest segment of another ring, or of
 /// its own ring much farther along it than across (a fold, a pinch, a narrow inlet) — graded
 /// along the ring (growth 0.5 per unit length) so that it changes gently.
-std::vector<double> boundary_spacing(const Region& region, double h);
+std::vector<double> boundary_spacing(const Region& region, const Sizing& sizing);
 
 /// The region with, on every segment, the foot of each vertex that comes much nearer to it
 /// than the segment is long (a pinch: a vertex 0.25 m from a 200 m segment) inserted as a
 /// new point. The geometry is the same; boundary_spacing then sees the pinch from both sides.
-Region with_pinch_points(const Region& region, double h);
+Region with_pinch_points(const Region& region, const Sizing& sizing);
 
 /// Points in a dense uniform grid over a box: "is any point within r of q?" by scanning the
 /// few cells around q. The cell grows when the box is large for the points expected, so
@@ -164,9 +164,15 @@ class PointGrid {
 /// g |p - v|)) over the boundary vertices v whose local spacing l_v (the mean of their two
 /// segments) is below h/2, with growth g = 0.5 (rows of spacing s, s 1.5, s 1.5^2 ... toward
 /// h). Uniform (h everywhere) when the boundary has no such vertex.
+///
+/// With a user's size field (Sizing::field, h = its h_max) the local size is also at most
+/// that field's value: s(p) = min(the formula above, field(p)), and capped/below read the
+/// field before its clip at h_max (SizeFunction::unclipped), so that the margins around
+/// graded zones follow it as they follow the boundary's grading.
 class SizeField {
  public:
   SizeField(const Region& boundary, double h);
+  SizeField(const Region& boundary, const Sizing& sizing);
   double operator()(Point p) const;
   /// min(cap, min_v (l_v + g |p - v|)): the size field's formula capped at `cap` instead of
   /// h (with cap > h, below cap exactly within (cap - h) / g of where the field is below h).
@@ -174,7 +180,7 @@ class SizeField {
   /// Whether capped(p, c) < cap for any c > cap: some fine vertex has l_v + g |p - v| < cap.
   /// Stops at the first such vertex (a query near the boundary need not find the nearest).
   bool below(Point p, double cap) const;
-  bool uniform() const { return fine_.empty(); }
+  bool uniform() const { return fine_.empty() && !user_; }
   double h() const { return h_; }
 
  private:
@@ -182,6 +188,7 @@ class SizeField {
   double scan(Point p, double cap, bool first_below) const;
 
   double h_;
+  std::shared_ptr<const SizeFunction> user_;  // the user's graded field, or null
   double growth_ = 0.5;
   double l_min_ = 0;
   Box box_;

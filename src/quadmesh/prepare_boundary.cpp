@@ -9,6 +9,8 @@
 #include <numbers>
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "quadmesh/mesher_detail.hpp"
 #include "region/validate.hpp"
@@ -26,9 +28,12 @@ double turning_angle(const Region& region, std::int64_t r, std::int64_t i) {
   return std::atan2(cross(d1, d2), dot(d1, d2));
 }
 
-bool ring_fits(const Region& region, std::int64_t r, double h) {
+/// Whether every segment of ring r lies within [h/2, 2h] of the size at its midpoint.
+bool ring_fits(const Region& region, std::int64_t r, const Sizing& sizing) {
   for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
-    const double l = distance(region.points[i], region.points[region.next_in_ring(r, i)]);
+    const Point a = region.points[i], b = region.points[region.next_in_ring(r, i)];
+    const double l = distance(a, b);
+    const double h = sizing.uniform() ? sizing.h : sizing.at(0.5 * (a + b));
     if (l < 0.5 * h || l > 2.0 * h) return false;
   }
   return true;
@@ -216,14 +221,15 @@ void resample_ring(const Region& in, std::int64_t r, double feature,
 }
 
 /// Appends ring r of `in` to `out` with every input vertex kept and every segment longer
-/// than 1.5 h divided into equal parts of about h. It cannot make rings cross: the
-/// geometry is unchanged.
-void subdivide_ring(const Region& in, std::int64_t r, double h, Region& out) {
+/// than 1.5 h (the size at its midpoint) divided into equal parts of about h. It cannot
+/// make rings cross: the geometry is unchanged.
+void subdivide_ring(const Region& in, std::int64_t r, const Sizing& sizing, Region& out) {
   out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
   for (auto i = in.ring_start[r]; i < in.ring_start[r + 1]; ++i) {
     const Point a = in.points[i], b = in.points[in.next_in_ring(r, i)];
     out.add_point(a, in.segment_tag[i], in.vertex_source[i]);
     const double l = distance(a, b);
+    const double h = sizing.uniform() ? sizing.h : sizing.at(0.5 * (a + b));
     const auto parts = l > 1.5 * h ? std::llround(l / h) : 1;
     for (std::int64_t j = 1; j < parts; ++j)
       out.add_point(a + (double(j) / double(parts)) * (b - a), in.segment_tag[i], -1);
@@ -287,8 +293,9 @@ std::vector<std::int64_t> rings_in_trouble(const Region& p) {
   return bad;
 }
 
-Region prepare(const Region& region, double h, const MeshOptions& options, MeshStats& stats,
-               const std::vector<std::uint8_t>& subdivide_only, const std::vector<double>& spacing);
+Region prepare(const Region& region, const Sizing& sizing, const MeshOptions& options,
+               MeshStats& stats, const std::vector<std::uint8_t>& subdivide_only,
+               const std::vector<double>& spacing);
 
 }  // namespace
 
@@ -297,13 +304,26 @@ PreparedRegion prepare_boundary(const Region& input, const MeshOptions& options,
   // or a nearby ring: such rings (and those they cross) are kept with every input vertex
   // instead, ring by ring, until no ring crosses another. The spacing follows the local
   // width of the region (boundary_spacing), with the feet of pinches inserted first.
-  const Sizing sizing = settle_sizing(input, options.size);
-  const double h = sizing.h;
-  const Region region = detail::with_pinch_points(input, h);
+  const Sizing sizing = options.size_field
+                            ? Sizing{options.size_field->h_max(), options.size_field}
+                            : settle_sizing(input, options.size);
+  stats.estimate = estimate_quads(input, sizing);
+  if (options.max_quads > 0 && stats.estimate.quads > options.max_quads) {
+    const auto& e = stats.estimate;
+    throw InputError(fmt::format(
+        "{}: about {:.3g} quads needed at this size, more than --max-quads {:.3g} ({:.3g} for "
+        "the area, {:.3g} for narrow places); the narrowest place is at ({:.9g}, {:.9g}), "
+        "{:.3g} wide, and the channel at ({:.9g}, {:.9g}), {:.3g} wide along {:.3g}, needs "
+        "about {:.3g} quads alone: widen or close it in the input, or mesh it coarser",
+        input.source, e.quads, options.max_quads, e.area_quads, e.channel_quads,
+        e.narrowest_at.x, e.narrowest_at.y, e.narrowest_width, e.worst_at.x, e.worst_at.y,
+        e.worst_width, e.worst_length, e.worst_segment_quads));
+  }
+  const Region region = detail::with_pinch_points(input, sizing);
   std::vector<std::uint8_t> subdivide(region.n_rings(), 0);
   const MeshStats before = stats;
-  const auto spacing = detail::boundary_spacing(region, h);
-  Region out = prepare(region, h, options, stats, subdivide, spacing);
+  const auto spacing = detail::boundary_spacing(region, sizing);
+  Region out = prepare(region, sizing, options, stats, subdivide, spacing);
   for (int round = 0; round < 16 && stats.rings_resampled > 0; ++round) {
     const auto bad = rings_in_trouble(out);
     bool changed = false;
@@ -312,35 +332,35 @@ PreparedRegion prepare_boundary(const Region& input, const MeshOptions& options,
         subdivide[r] = 1, changed = true;
     if (bad.empty() || !changed) break;
     stats = before;
-    out = prepare(region, h, options, stats, subdivide, spacing);
+    out = prepare(region, sizing, options, stats, subdivide, spacing);
   }
   if (stats.rings_resampled > 0 && !still_valid(out)) {
     stats = before;
-    out =
-        prepare(region, h, options, stats, std::vector<std::uint8_t>(region.n_rings(), 1), spacing);
+    out = prepare(region, sizing, options, stats, std::vector<std::uint8_t>(region.n_rings(), 1),
+                  spacing);
   }
   return {std::move(out), sizing};
 }
 
 namespace {
 
-Region prepare(const Region& region, double h, const MeshOptions& options, MeshStats& stats,
-               const std::vector<std::uint8_t>& subdivide_only,
+Region prepare(const Region& region, const Sizing& sizing, const MeshOptions& options,
+               MeshStats& stats, const std::vector<std::uint8_t>& subdivide_only,
                const std::vector<double>& spacing) {
-  stats.size = h;
+  stats.size = sizing.h;
   const double feature = options.feature_angle_deg * std::numbers::pi / 180.0;
   Region out;
   out.source = region.source;
   out.crs = region.crs;
   for (std::int64_t r = 0; r < region.n_rings(); ++r) {
-    if (!options.resample && ring_fits(region, r, h)) {
+    if (!options.resample && ring_fits(region, r, sizing)) {
       out.begin_ring(region.ring_is_hole[r], region.ring_source[r]);
       for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
         out.add_point(region.points[i], region.segment_tag[i], region.vertex_source[i]);
       out.end_ring();
     } else {
       if (subdivide_only[r])
-        subdivide_ring(region, r, h, out);
+        subdivide_ring(region, r, sizing, out);
       else
         resample_ring(region, r, feature, spacing, out);
       ++stats.rings_resampled;

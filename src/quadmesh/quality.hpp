@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "quadmesh/quad_mesh.hpp"
+#include "region/sizing.hpp"
 #include "region/region.hpp"
 
 namespace paraquad {
@@ -63,5 +64,13 @@ int ideal_boundary_valence(Point p0, Point p1, Point p2);
 /// region's boundary (to 1e-7 of the region's diagonal), has one loop per region ring, and
 /// that the areas agree to `area_rtol` relative.
 MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double area_rtol = 1e-9);
+
+/// Edge length over the size at the edge's midpoint, over every edge of the mesh once.
+struct EdgeSizeRatios {
+  std::int64_t n_edges = 0;
+  double p5 = 0, p50 = 0, p95 = 0;  ///< percentiles of the ratio
+  double share_within = 0;          ///< share of edges with ratio in [0.7, 1.4]
+};
+EdgeSizeRatios edge_size_ratios(const QuadMesh& mesh, const Sizing& sizing);
 
 }  // namespace paraquad

@@ -4,6 +4,7 @@
 // Uniform (one h) unless a size field is given (src/sizing/size_field.hpp builds one).
 #pragma once
 
+#include <cstddef>
 #include <memory>
 
 #include "core/geometry.hpp"
@@ -41,6 +42,12 @@ struct Sizing {
   /// h at p: field->at(p), or h.
   double at(Point p) const { return field ? field->at(p) : h; }
 };
+
+/// ∫ h⁻² dA over the polygon `ring` (closed implicitly), signed like its area (positive
+/// when counter-clockwise): the quads it needs at `sizing`. Uniform: area / h². Graded: a
+/// triangle fan from its first point, each triangle halved until it is no larger than the
+/// size at its corners (12 levels at most), with the corner rule on the smallest ones.
+double estimated_quads_in_ring(const Point* ring, std::size_t n, const Sizing& sizing);
 
 /// The default rule, the one place it is written: `requested` when it is > 0, else the
 /// mean boundary segment length of `region`. Throws InputError when neither is a positive
