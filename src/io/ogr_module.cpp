@@ -3,6 +3,8 @@
 // projected to a local equal-area CRS. Linked against GDAL; loaded by read_ogr on demand.
 #include "io/ogr_module.hpp"
 
+#include "io/ogr_module_detail.hpp"
+
 #include <cpl_error.h>
 #include <fmt/format.h>
 #include <gdal_priv.h>
@@ -30,10 +32,6 @@ struct Reader {
   Result& out;
 };
 
-struct DatasetCloser {
-  void operator()(GDALDataset* ds) const { GDALClose(ds); }
-};
-
 /// Appends one OGR ring. The closing point (equal to the first) is dropped; an unclosed
 /// ring is closed with a note.
 void add_ring(Reader& r, const OGRLinearRing& ring, bool is_hole, std::int64_t feature, int polygon,
@@ -59,18 +57,6 @@ void add_polygon(Reader& r, const OGRPolygon& poly, std::int64_t fid, int polygo
   add_ring(r, *poly.getExteriorRing(), false, fid, polygon_index, 0);
   for (int h = 0; h < poly.getNumInteriorRings(); ++h)
     add_ring(r, *poly.getInteriorRing(h), true, fid, polygon_index, h + 1);
-}
-
-std::string crs_name(const OGRSpatialReference& srs) {
-  const char* auth = srs.GetAuthorityName(nullptr);
-  const char* code = srs.GetAuthorityCode(nullptr);
-  if (auth && code) return fmt::format("{}:{}", auth, code);
-  char* proj4 = nullptr;
-  std::string name;
-  if (srs.exportToProj4(&proj4) == OGRERR_NONE && proj4) name = proj4;
-  CPLFree(proj4);
-  while (!name.empty() && name.back() == ' ') name.pop_back();
-  return name;
 }
 
 void transform_points(Reader& r, const OGRSpatialReference& from, const OGRSpatialReference& to) {

@@ -6,8 +6,11 @@
 // module (libparaquad_ogr.so, built beside the binary) that read_ogr opens with dlopen only
 // when an input is neither built-in nor Triangle .poly. The module knows nothing of
 // paraquad's libraries: it hands back plain rings, and read_ogr builds the Region.
+// Size rasters (io/size_raster.hpp) go through it too: a band read whole into memory, and
+// points transformed between two CRSs (raster_module.cpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,5 +39,39 @@ struct Result {
 using ReadFunction = void (*)(const char* path, const char* layer, const char* target_crs,
                               Result* out);
 inline constexpr const char* kReadSymbol = "paraquad_ogr_read_v1";
+
+/// Band 1 of a raster, read whole.
+struct Raster {
+  std::int64_t nx = 0, ny = 0;  ///< columns, rows
+  /// GDAL's affine geotransform: x = g0 + col·g1 + row·g2, y = g3 + col·g4 + row·g5, with
+  /// (col, row) the pixel coordinates ((0, 0) the top-left corner of the first cell).
+  std::array<double, 6> geotransform{};
+  /// Row after row from the top: nx · ny values, NaN where the band has its nodata value
+  /// or a non-finite one. Single precision: 1 GiB at the largest raster accepted.
+  std::vector<float> values;
+  std::string crs_wkt;   ///< the raster's CRS (WKT), or "" when it declares none
+  std::string crs_name;  ///< the same for messages ("EPSG:4326"), or ""
+  /// True when the region's points must be transformed to the raster's CRS (both CRSs set
+  /// and not the same): with transform_points(region_crs, crs_wkt, …).
+  bool transform = false;
+  std::string error;  ///< non-empty: the raster cannot be used (an InputError)
+};
+
+/// Reads band 1 of the raster `path` into `out`, refusing one of more than `max_cells`
+/// cells; `region_crs` (user input: "EPSG:6372", WKT, PROJ; "" for model units) decides
+/// Raster::transform, and a transformation from it to the raster's CRS is made once to
+/// check that there is one. Never throws.
+using RasterReadFunction = void (*)(const char* path, const char* region_crs,
+                                    std::int64_t max_cells, Raster* out);
+inline constexpr const char* kRasterReadSymbol = "paraquad_raster_read_v1";
+
+/// Transforms n points in place from CRS `from` to CRS `to` (user input or WKT; both in
+/// GIS axis order, x = longitude/easting) with a transformation made for this call alone,
+/// so that threads may call it at once. A point that cannot be transformed becomes NaN.
+/// `error` gets a message (and the points are left as they are) when no transformation
+/// between the two can be made. Never throws.
+using TransformFunction = void (*)(const char* from, const char* to, std::int64_t n, double* x,
+                                   double* y, std::string* error);
+inline constexpr const char* kTransformSymbol = "paraquad_transform_points_v1";
 
 }  // namespace paraquad::ogr_module
