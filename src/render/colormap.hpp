@@ -92,4 +92,20 @@ inline Rgb key_colour(int key) { return key == kInvertedKey ? kInvertedColour : 
 /// Colour of a scaled Jacobian, exactly as draw_mesh paints it.
 inline Rgb sj_colour(double sj) { return key_colour(sj_key(sj)); }
 
+/// Where h sits on draw_size_field's logarithmic scale: 0 at h_min, 1 at h_max, clamped
+/// (0.5 for a uniform field, h_max <= h_min).
+inline double size_level(double h, double h_min, double h_max) {
+  if (!(h_max > h_min) || !(h_min > 0.0)) return 0.5;
+  const double t = std::log(h / h_min) / std::log(h_max / h_min);
+  return std::fmin(1.0, std::fmax(0.0, t));
+}
+
+/// Colour of a size h, exactly as draw_size_field paints it: viridis over log h between
+/// h_min (dark purple) and h_max (yellow); a value that is not a positive finite size is
+/// kInvertedColour (magenta).
+inline Rgb size_colour(double h, double h_min, double h_max) {
+  if (!(h > 0.0) || !std::isfinite(h)) return kInvertedColour;
+  return kViridis[static_cast<int>(std::lround(255.0 * size_level(h, h_min, h_max)))];
+}
+
 }  // namespace paraquad::render_detail

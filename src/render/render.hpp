@@ -9,6 +9,7 @@
 #include "quadmesh/quad_mesh.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
+#include "region/sizing.hpp"
 #include "tessellation/tessellation.hpp"
 
 namespace paraquad {
@@ -56,5 +57,14 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::file
 void draw_partition(const Tessellation& tessellation, const Partition& partition,
                     const PartPolygons& polygons, const std::filesystem::path& path,
                     const PictureOptions& options = {});
+
+/// Draws a size field: every pixel whose centre lies inside the region (even-odd over all
+/// rings, as draw_region fills) coloured by field.at() there (render/colormap.hpp's
+/// size_colour: viridis over log h from field.h_min() to field.h_max()), outside white;
+/// the region's rings in black ~1 px over it; a colour bar labelled in metres; the
+/// caption. The field is sampled on several threads (it must be thread-safe, as
+/// SizeFunction promises); the picture does not depend on how many. Throws as draw_region.
+void draw_size_field(const Region& region, const SizeFunction& field,
+                     const std::filesystem::path& path, const PictureOptions& options = {});
 
 }  // namespace paraquad
