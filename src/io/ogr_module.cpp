@@ -3,8 +3,6 @@
 // projected to a local equal-area CRS. Linked against GDAL; loaded by read_ogr on demand.
 #include "io/ogr_module.hpp"
 
-#include "io/ogr_module_detail.hpp"
-
 #include <cpl_error.h>
 #include <fmt/format.h>
 #include <gdal_priv.h>
@@ -17,6 +15,8 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+
+#include "io/ogr_module_detail.hpp"
 
 namespace paraquad::ogr_module {
 

@@ -60,8 +60,9 @@ void read_raster(const std::string& path, const std::string& region_crs, std::in
   QuietErrors quiet;
   std::unique_ptr<GDALDataset, DatasetCloser> ds(GDALDataset::FromHandle(
       GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
-  if (!ds) throw RasterError(fmt::format("{}: GDAL cannot read it as a raster{}", path,
-                                         last_gdal_error()));
+  if (!ds)
+    throw RasterError(
+        fmt::format("{}: GDAL cannot read it as a raster{}", path, last_gdal_error()));
   if (ds->GetRasterCount() < 1) throw RasterError(fmt::format("{}: the raster has no band", path));
   GDALRasterBand* band = ds->GetRasterBand(1);
   const std::int64_t nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
@@ -72,8 +73,8 @@ void read_raster(const std::string& path, const std::string& region_crs, std::in
         "resample it (gdalwarp -tr) or cut it to the region (gdal_translate -projwin)",
         path, nx, ny, nx * ny, max_cells));
   if (ds->GetGeoTransform(out.geotransform.data()) != CE_None)
-    throw RasterError(fmt::format("{}: the raster has no geotransform (it is not georeferenced)",
-                                  path));
+    throw RasterError(
+        fmt::format("{}: the raster has no geotransform (it is not georeferenced)", path));
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
 
@@ -110,8 +111,8 @@ void read_raster(const std::string& path, const std::string& region_crs, std::in
   const char* options[] = {"FORMAT=WKT2_2019", nullptr};
   if (raster_srs.exportToWkt(&wkt, options) != OGRERR_NONE || !wkt) {
     CPLFree(wkt);
-    throw RasterError(fmt::format("{}: cannot write its CRS {} as WKT{}", path, out.crs_name,
-                                  last_gdal_error()));
+    throw RasterError(
+        fmt::format("{}: cannot write its CRS {} as WKT{}", path, out.crs_name, last_gdal_error()));
   }
   out.crs_wkt = wkt;
   CPLFree(wkt);

@@ -105,9 +105,10 @@ std::shared_ptr<RasterGrid> load_raster(const std::string& path, const std::stri
   const auto& g = raster.geotransform;
   const double det = g[1] * g[5] - g[2] * g[4];
   if (!std::isfinite(det) || det == 0.0 || !std::isfinite(g[0]) || !std::isfinite(g[3]))
-    throw InputError(fmt::format("{}: the raster's geotransform ({}, {}, {}, {}, {}, {}) cannot "
-                                 "be inverted",
-                                 path, g[0], g[1], g[2], g[3], g[4], g[5]));
+    throw InputError(
+        fmt::format("{}: the raster's geotransform ({}, {}, {}, {}, {}, {}) cannot "
+                    "be inverted",
+                    path, g[0], g[1], g[2], g[3], g[4], g[5]));
   grid->gx = g[0];
   grid->gy = g[3];
   grid->i11 = g[5] / det;
@@ -149,13 +150,15 @@ SampledRule raster_size_rule(const std::string& path, const std::string& region_
 SampledRule wavelength_size_rule(const std::string& dem_path, const std::string& region_crs,
                                  double wavelength, double depth_sign) {
   if (!(wavelength > 0.0) || !std::isfinite(wavelength))
-    throw InputError(fmt::format("--wavelength {}: must be a positive number (cells per M2 "
-                                 "tidal wavelength)",
-                                 wavelength));
+    throw InputError(
+        fmt::format("--wavelength {}: must be a positive number (cells per M2 "
+                    "tidal wavelength)",
+                    wavelength));
   if (depth_sign != 1.0 && depth_sign != -1.0)
-    throw InputError(fmt::format("{}: the depth sign must be +1 (depth positive down) or -1 "
-                                 "(elevations), not {}",
-                                 dem_path, depth_sign));
+    throw InputError(
+        fmt::format("{}: the depth sign must be +1 (depth positive down) or -1 "
+                    "(elevations), not {}",
+                    dem_path, depth_sign));
   std::shared_ptr<const RasterGrid> grid = load_raster(dem_path, region_crs);
   return {fmt::format("depth {} / {} per M2 wavelength", dem_path, wavelength),
           [grid, wavelength, depth_sign](std::span<const Point> points, std::span<double> out) {

@@ -6,7 +6,9 @@
 // that paraquad itself does not link it. Band 1 is read whole into memory (single
 // precision) when the rule is made; rasters of more than kMaxRasterCells cells are
 // refused. The sampler then only reads that copy, and makes its own coordinate
-// transformation for every batch, so several threads may call it at once.
+// transformation for every batch, so several threads may call it at once. Making one
+// costs about 0.2 ms (both CRSs parsed, the PROJ operation looked up): give the sampler
+// batches of many points (a row of the background grid), not one point at a time.
 //
 // Sampling at p: p (transformed to the raster's CRS) is taken to pixel coordinates by the
 // inverse of the raster's affine geotransform (rotated rasters included). Outside the

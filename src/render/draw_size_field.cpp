@@ -74,8 +74,8 @@ std::vector<std::uint32_t> sample_field(const Region& region, const SizeFunction
       row[ix] = 0xFF000000u | (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b;
     }
   };
-  const unsigned n_threads =
-      std::clamp(std::thread::hardware_concurrency(), 1u, std::min(kMaxThreads, static_cast<unsigned>(h)));
+  const unsigned n_threads = std::clamp(std::thread::hardware_concurrency(), 1u,
+                                        std::min(kMaxThreads, static_cast<unsigned>(h)));
   std::vector<std::exception_ptr> errors(n_threads);
   auto work = [&](unsigned t) {
     try {
@@ -208,8 +208,9 @@ void draw_size_field(const Region& region, const SizeFunction& field,
     unsigned char* data = cairo_image_surface_get_data(img);
     const int stride = cairo_image_surface_get_stride(img);
     for (int iy = 0; iy < lay.draw_h; ++iy)
-      std::copy_n(pixels.data() + static_cast<std::size_t>(iy) * lay.draw_w, lay.draw_w,
-                  reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(iy) * stride));
+      std::copy_n(
+          pixels.data() + static_cast<std::size_t>(iy) * lay.draw_w, lay.draw_w,
+          reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(iy) * stride));
     cairo_surface_mark_dirty(img);
     cairo_save(cr);
     cairo_set_source_surface(cr, img, lay.margin, lay.margin);
