@@ -151,8 +151,12 @@ extern "C" __attribute__((visibility("default"))) void paraquad_transform_points
   try {
     QuietErrors quiet;
     OGRSpatialReference from_srs, to_srs;
-    if (!parse_crs(from, from_srs) || !parse_crs(to, to_srs)) {
-      *error = fmt::format("not a CRS GDAL knows: {}", parse_crs(from, from_srs) ? to : from);
+    if (!parse_crs(from, from_srs)) {
+      *error = fmt::format("not a CRS GDAL knows: {}", from);
+      return;
+    }
+    if (!parse_crs(to, to_srs)) {
+      *error = fmt::format("not a CRS GDAL knows: {}", to);
       return;
     }
     const auto ct = make_transformation(from_srs, to_srs);
