@@ -111,6 +111,13 @@ void read_raster(const std::string& path, const std::string& region_crs, std::in
   const char* options[] = {"FORMAT=WKT2_2019", nullptr};
   if (raster_srs.exportToWkt(&wkt, options) != OGRERR_NONE || !wkt) {
     CPLFree(wkt);
+    wkt = nullptr;
+    if (raster_srs.exportToWkt(&wkt) != OGRERR_NONE) {  // WKT1, for a CRS WKT2 cannot say
+      CPLFree(wkt);
+      wkt = nullptr;
+    }
+  }
+  if (!wkt) {
     throw RasterError(
         fmt::format("{}: cannot write its CRS {} as WKT{}", path, out.crs_name, last_gdal_error()));
   }
@@ -121,8 +128,13 @@ void read_raster(const std::string& path, const std::string& region_crs, std::in
   if (!parse_crs(region_crs.c_str(), region_srs))
     throw RasterError(
         fmt::format("{}: the region's CRS {} is not a CRS GDAL knows", path, region_crs));
-  if (region_srs.IsSame(&raster_srs)) return;
-  if (!make_transformation(region_srs, raster_srs))
+  // Checked on the CRS as the sampler will see it: read back from the WKT.
+  OGRSpatialReference sampled_srs;
+  if (!parse_crs(out.crs_wkt.c_str(), sampled_srs))
+    throw RasterError(fmt::format("{}: its CRS {} cannot be read back from WKT{}", path,
+                                  out.crs_name, last_gdal_error()));
+  if (region_srs.IsSame(&sampled_srs)) return;
+  if (!make_transformation(region_srs, sampled_srs))
     throw RasterError(fmt::format("{}: no CRS transformation from {} to {}{}", path, region_crs,
                                   out.crs_name, last_gdal_error()));
   out.transform = true;
