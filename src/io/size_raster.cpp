@@ -73,6 +73,7 @@ struct RasterGrid {
   /// value() at every point, after transforming the batch to the raster's CRS.
   void sample(std::span<const Point> points, std::span<double> out) const {
     const std::size_t n = std::min(points.size(), out.size());
+    if (n == 0) return;
     if (!transform) {
       for (std::size_t k = 0; k < n; ++k) out[k] = value(points[k].x, points[k].y);
       return;
