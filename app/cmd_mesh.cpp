@@ -177,7 +177,12 @@ int run_mesh(const Options& options, Session& session) {
       settled.uniform() ? EdgeSizeRatios{} : edge_size_ratios(mesh, settled);
   const Stopwatch picture_clock;
   if (!options.picture_size_field.empty() && graded.field)
-    draw_size_field(region, *graded.field, options.picture_size_field, options.picture_size);
+    draw_size_field(region, *graded.field, options.picture_size_field,
+                    PictureOptions{options.picture_size,
+                                   fmt::format("{} — size field {:.4g} to {:.4g}, about {:.3g} "
+                                               "quads",
+                                               region.source, graded.stats.h_min,
+                                               graded.stats.h_max, stats.estimate.quads)});
   if (!options.picture.empty()) {
     PictureOptions picture{
         options.picture_size,

@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
-#include "sizing/size_raster.hpp"
+#include "io/size_raster.hpp"
 
 namespace paraquad::cli {
 

@@ -37,7 +37,7 @@ struct SizeRules {
   /// Feature size: at least this many quads across every channel, inlet and gap between
   /// islands (h <= local width / N, the width from the medial axis); 0: off.
   int cells_across = 3;
-  std::vector<SampledRule> sampled;  ///< rasters, depth rules (size_raster.hpp)
+  std::vector<SampledRule> sampled;  ///< rasters, depth rules (io/size_raster.hpp)
 };
 
 /// Figures of the built field, for the report's `sizing` block.
