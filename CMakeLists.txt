@@ -44,6 +44,7 @@ target_link_libraries(paraquad::metis INTERFACE ${METIS_LIBRARY})
 # Every library of the project: one per pipeline stage (src/<stage>).
 add_subdirectory(src/core)
 add_subdirectory(src/region)
+add_subdirectory(src/sizing)
 add_subdirectory(src/tessellation)
 add_subdirectory(src/quadmesh)
 add_subdirectory(src/cvt)

@@ -4,6 +4,7 @@
 // SizeFunction (region/sizing.hpp) every stage reads through Sizing.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <span>
@@ -42,9 +43,9 @@ struct SizeRules {
 
 /// Figures of the built field, for the report's `sizing` block.
 struct SizeFieldStats {
-  double h_min = 0.0, h_max = 0.0;  ///< the field's own smallest and largest values
-  double estimated_quads = 0.0;     ///< ∫ h⁻² dA over the region
-  double seconds = 0.0;             ///< time to build it
+  double h_min = 0.0, h_max = 0.0;        ///< the field's own smallest and largest values
+  double estimated_quads = 0.0;           ///< ∫ h⁻² dA over the region
+  double seconds = 0.0;                   ///< time to build it
   std::int64_t grid_nx = 0, grid_ny = 0;  ///< background grid
   double grid_cell = 0.0;
   /// Per rule (distance, feature size, each sampled rule): its name and where it is the
@@ -57,7 +58,12 @@ struct SizeFieldStats {
 /// (h(x) <= h(y) + grade·|x - y| for neighbouring nodes, by a Dijkstra-type sweep), and
 /// interpolated bilinearly between nodes. The distance rule is evaluated exactly at every
 /// query (an R-tree of the boundary's segments), so the field is h_min on the boundary
-/// itself, not only at grid nodes.
+/// itself, not only at grid nodes. (The distance rule, already graded, is kept out of the
+/// grid: limiting commutes with taking the minimum with it, so at() is the same function
+/// without its interpolation error.)
+///
+/// unclipped() is capped at cap() = h_max + grade · (the grid's diagonal), which keeps it
+/// finite where no rule sets a bound and changes nothing within reach of one.
 class GridSizeField final : public SizeFunction {
  public:
   double at(Point p) const override;
@@ -65,14 +71,18 @@ class GridSizeField final : public SizeFunction {
   double h_min() const override { return h_min_; }
   double h_max() const override { return h_max_; }
   double grade() const override { return grade_; }
+  double cap() const { return cap_; }
 
   /// The background grid (for pictures and tests): node (i, j) at origin + (i, j) · cell.
   Point origin() const { return origin_; }
   double cell() const { return cell_; }
   std::int64_t nx() const { return nx_; }
   std::int64_t ny() const { return ny_; }
-  /// The limited grid value at node (i, j) (before the distance rule's exact evaluation).
-  double node(std::int64_t i, std::int64_t j) const { return grid_[j * nx_ + i]; }
+  /// The field at node (i, j), unclipped at h_max: the limited grid value (the rules other
+  /// than distance) and the distance rule at the node, the smaller.
+  double node(std::int64_t i, std::int64_t j) const;
+  /// The limited grid value alone at node (i, j) (without the distance rule).
+  double grid_value(std::int64_t i, std::int64_t j) const { return grid_[j * nx_ + i]; }
 
   struct Impl;  ///< the distance rule's index (size_field.cpp)
 
@@ -81,12 +91,15 @@ class GridSizeField final : public SizeFunction {
 
  private:
   friend std::shared_ptr<const GridSizeField> build_size_field(const Region&, const SizeRules&,
-                                                              const Context&, SizeFieldStats*);
-  double h_min_ = 0, h_max_ = 0, grade_ = 0.2;
+                                                               const Context&, SizeFieldStats*);
+  /// max(h_min, min(grid, distance rule)) at p, the exact distance skipped when a lower
+  /// bound of it from the nodes is at least min(grid, `above`).
+  double value(Point p, double above) const;
+  double h_min_ = 0, h_max_ = 0, grade_ = 0.2, cap_ = 0;
   Point origin_{};
   double cell_ = 1;
   std::int64_t nx_ = 0, ny_ = 0;
-  std::vector<float> grid_;  ///< gradation-limited, unclipped at h_max
+  std::vector<float> grid_;  ///< gradation-limited, unclipped at h_max, without distance
   std::unique_ptr<Impl> impl_;
 };
 
@@ -95,10 +108,13 @@ class GridSizeField final : public SizeFunction {
 /// h_min, grade <= 0, cells_across < 0), naming the option. `stats` (optional) gets the
 /// report's figures. Deterministic; uses ctx.threads.
 std::shared_ptr<const GridSizeField> build_size_field(const Region& region, const SizeRules& rules,
-                                                     const Context& ctx,
-                                                     SizeFieldStats* stats = nullptr);
+                                                      const Context& ctx,
+                                                      SizeFieldStats* stats = nullptr);
 
-/// ∫ h⁻² dA over `region` for `sizing` (uniform: area / h²): the estimated quad count.
-double estimated_quads(const Region& region, const Sizing& sizing);
+/// ∫ h⁻² dA over `region` for `sizing` (uniform: area / h², exactly): the estimated quad
+/// count. Graded: a midpoint rule on rows of cells of side max(h_min / 2, sqrt(box area /
+/// 2^22)), each row cut exactly at the region's boundary crossings; on `threads` threads,
+/// the same sum for any number of them.
+double estimated_quads(const Region& region, const Sizing& sizing, int threads = 1);
 
 }  // namespace paraquad
