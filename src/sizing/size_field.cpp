@@ -66,8 +66,10 @@ double GridSizeField::value(Point p, double above) const {
   double v = (1 - t) * ((1 - s) * grid_[k] + s * grid_[k + 1]) +
              t * ((1 - s) * grid_[k + nx_] + s * grid_[k + nx_ + 1]);
   if (impl_->segments) {
-    // d is 1-Lipschitz: each corner's distance less its distance from p bounds d(p) below
-    // (the float rounding of the stored distances allowed for).
+    // d is 1-Lipschitz: each corner's distance less its distance from p bounds d(p) below,
+    // allowing for the float rounding of the stored distances and for the propagation's
+    // excess over the exact distance (nearest_site_distance: at most 0.18 cell measured on
+    // the Gulf of Mexico; half a cell allowed).
     double lower = 0;
     for (int c = 0; c < 4; ++c) {
       const auto kc = k + (c & 1) + (c >> 1) * nx_;
@@ -75,6 +77,7 @@ double GridSizeField::value(Point p, double above) const {
                     origin_.y + static_cast<double>(j + (c >> 1)) * cell_};
       lower = std::max(lower, static_cast<double>(impl_->dist[kc]) * (1 - 1e-6) - distance(p, q));
     }
+    lower -= 0.5 * cell_;
     if (h_min_ + grade_ * lower < std::min(v, above))
       v = std::min(v, h_min_ + grade_ * impl_->segments->distance(p));
   }
@@ -136,15 +139,17 @@ std::shared_ptr<const GridSizeField> build_size_field(const Region& region, cons
   // The distance to the boundary at every node: the distance rule's lower bounds in at(),
   // and the feature-size rule's d.
   const bool feature = rules.cells_across > 0;
+  const GridGeometry geometry{f.origin_, cell, nx, ny};
   std::vector<double> dist;
   if (rules.distance || feature) {
-    SegmentIndex segments(region);
-    dist.resize(n);
-    parallel_rows(ctx.threads, ny, [&](std::int64_t j) {
-      for (std::int64_t i = 0; i < nx; ++i) dist[j * nx + i] = segments.distance(node_point(i, j));
-    });
+    std::vector<std::pair<Point, Point>> segments;
+    segments.reserve(region.points.size());
+    for (std::int64_t r = 0; r < region.n_rings(); ++r)
+      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
+        segments.emplace_back(region.points[i], region.points[region.next_in_ring(r, i)]);
+    dist = nearest_site_distance(segments, geometry);
     if (rules.distance) {
-      f.impl_->segments.emplace(std::move(segments));
+      f.impl_->segments.emplace(region);
       f.impl_->dist.assign(dist.begin(), dist.end());
     }
   }
@@ -155,13 +160,13 @@ std::shared_ptr<const GridSizeField> build_size_field(const Region& region, cons
   if (feature) {
     const auto axis = medial_axis_samples(region, locator, cell, kMedialAngleDeg);
     if (!axis.empty()) {
-      const PointIndex index(axis);
+      std::vector<std::pair<Point, Point>> sites;
+      sites.reserve(axis.size());
+      for (const Point q : axis) sites.emplace_back(q, q);
+      const auto to_axis = nearest_site_distance(sites, geometry);
       const double factor = 2.0 / rules.cells_across;
       std::vector<double> h(n);
-      parallel_rows(ctx.threads, ny, [&](std::int64_t j) {
-        for (std::int64_t i = 0; i < nx; ++i)
-          h[j * nx + i] = factor * (dist[j * nx + i] + index.distance(node_point(i, j)));
-      });
+      for (std::int64_t k = 0; k < n; ++k) h[k] = factor * (dist[k] + to_axis[k]);
       values.push_back(std::move(h));
       names.push_back("feature size");
     }

@@ -56,6 +56,22 @@ class RegionLocator {
   std::vector<std::int64_t> band_start_, band_segments_;
 };
 
+/// A background grid: nx × ny nodes, node (i, j) at origin + (i, j) · cell.
+struct GridGeometry {
+  Point origin;
+  double cell = 1;
+  std::int64_t nx = 0, ny = 0;
+};
+
+/// The distance from every node of `grid` (row-major) to the nearest of `sites` (segments
+/// [a, b]; points when a == b), +inf when there are none: each node next to a site seeded
+/// with it, then every node offered its neighbours' nearest sites in raster sweeps until
+/// nothing changes (vector propagation, as 8SSEDT: a distance to a real site, so never
+/// below the true one, and above it only in rare configurations, by a fraction of a cell).
+/// Serial and deterministic.
+std::vector<double> nearest_site_distance(const std::vector<std::pair<Point, Point>>& sites,
+                                          const GridGeometry& grid);
+
 /// Calls body(j) for every j in [0, n), in parallel on up to `threads` threads (oneTBB, in
 /// its own arena). Each j must write only its own outputs (so results do not depend on the
 /// thread count).
