@@ -22,11 +22,7 @@ function(paraquad_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-<<<<<<< HEAD
-foreach(dir core region quadmesh cvt partition pipeline io render sizing cli)
-=======
 foreach(dir core region sizing quadmesh cvt partition pipeline io render cli)
->>>>>>> wip-sizefield
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
