@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -130,6 +131,16 @@ void parallel_rows(int threads, std::int64_t n, const std::function<void(std::in
       for (auto j = range.begin(); j < range.end(); ++j) body(j);
     });
   });
+}
+
+void both(int threads, const std::function<void()>& a, const std::function<void()>& b) {
+  if (std::clamp(threads, 1, tbb::info::default_concurrency()) == 1) {
+    a();
+    b();
+    return;
+  }
+  tbb::task_arena arena(2);
+  arena.execute([&] { tbb::parallel_invoke(a, b); });
 }
 
 }  // namespace paraquad::sizing_detail

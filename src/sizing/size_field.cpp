@@ -116,7 +116,9 @@ std::shared_ptr<const GridSizeField> build_size_field(const Region& region, cons
   f.ny_ = count(box.height());
   f.origin_ = {box.xmin - cell, box.ymin - cell};
   const std::int64_t nx = f.nx_, ny = f.ny_, n = nx * ny;
-  f.cap_ = rules.h_max + rules.grade * cell * std::hypot(nx - 1, ny - 1);
+  // unclipped()'s cap: 4 h_max (the mesher reads it up to 2 h_max), or less when the grid
+  // is too small for the field to grow that far.
+  f.cap_ = std::min(4 * rules.h_max, rules.h_max + rules.grade * cell * std::hypot(nx - 1, ny - 1));
   auto node_point = [&](std::int64_t i, std::int64_t j) {
     return Point{f.origin_.x + static_cast<double>(i) * cell,
                  f.origin_.y + static_cast<double>(j) * cell};
@@ -136,40 +138,44 @@ std::shared_ptr<const GridSizeField> build_size_field(const Region& region, cons
     }
   });
 
-  // The distance to the boundary at every node: the distance rule's lower bounds in at(),
-  // and the feature-size rule's d.
+  // The distance to the boundary at every node (the distance rule's lower bounds in at(),
+  // the feature-size rule's d) and the medial axis, side by side.
   const bool feature = rules.cells_across > 0;
   const GridGeometry geometry{f.origin_, cell, nx, ny};
   std::vector<double> dist;
-  if (rules.distance || feature) {
-    std::vector<std::pair<Point, Point>> segments;
-    segments.reserve(region.points.size());
-    for (std::int64_t r = 0; r < region.n_rings(); ++r)
-      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
-        segments.emplace_back(region.points[i], region.points[region.next_in_ring(r, i)]);
-    dist = nearest_site_distance(segments, geometry);
-    if (rules.distance) {
-      f.impl_->segments.emplace(region);
-      f.impl_->dist.assign(dist.begin(), dist.end());
-    }
-  }
+  std::vector<Point> axis;
+  both(
+      ctx.threads,
+      [&] {
+        if (!rules.distance && !feature) return;
+        std::vector<std::pair<Point, Point>> segments;
+        segments.reserve(region.points.size());
+        for (std::int64_t r = 0; r < region.n_rings(); ++r)
+          for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
+            segments.emplace_back(region.points[i], region.points[region.next_in_ring(r, i)]);
+        dist = nearest_site_distance(segments, geometry);
+        if (rules.distance) {
+          f.impl_->segments.emplace(region);
+          f.impl_->dist.assign(dist.begin(), dist.end());
+        }
+      },
+      [&] {
+        if (feature) axis = medial_axis_samples(region, locator, cell, kMedialAngleDeg);
+      });
 
   // The rules other than distance, each at every node (+inf: no bound).
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;
-  if (feature) {
-    const auto axis = medial_axis_samples(region, locator, cell, kMedialAngleDeg);
-    if (!axis.empty()) {
-      std::vector<std::pair<Point, Point>> sites;
-      sites.reserve(axis.size());
-      for (const Point q : axis) sites.emplace_back(q, q);
-      const auto to_axis = nearest_site_distance(sites, geometry);
-      const double factor = 2.0 / rules.cells_across;
-      std::vector<double> h(n);
-      for (std::int64_t k = 0; k < n; ++k) h[k] = factor * (dist[k] + to_axis[k]);
-      values.push_back(std::move(h));
-      names.push_back("feature size");
-    }
+  if (!axis.empty()) {
+    std::vector<std::pair<Point, Point>> sites;
+    sites.reserve(axis.size());
+    for (const Point q : axis) sites.emplace_back(q, q);
+    const auto to_axis = nearest_site_distance(sites, geometry);
+    const double factor = 2.0 / rules.cells_across;
+    std::vector<double> h(n);
+    for (std::int64_t k = 0; k < n; ++k) h[k] = factor * (dist[k] + to_axis[k]);
+    values.push_back(std::move(h));
+    names.push_back("feature size");
   }
   for (const auto& rule : rules.sampled) {
     std::vector<double> h(n);

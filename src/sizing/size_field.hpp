@@ -62,8 +62,9 @@ struct SizeFieldStats {
 /// grid: limiting commutes with taking the minimum with it, so at() is the same function
 /// without its interpolation error.)
 ///
-/// unclipped() is capped at cap() = h_max + grade · (the grid's diagonal), which keeps it
-/// finite where no rule sets a bound and changes nothing within reach of one.
+/// unclipped() is capped at cap() = min(4 h_max, h_max + grade · the grid's diagonal): finite
+/// where no rule sets a bound, still Lipschitz, and exact below the cap (the mesher reads it
+/// up to 2 h_max).
 class GridSizeField final : public SizeFunction {
  public:
   double at(Point p) const override;

@@ -77,6 +77,9 @@ std::vector<double> nearest_site_distance(const std::vector<std::pair<Point, Poi
 /// thread count).
 void parallel_rows(int threads, std::int64_t n, const std::function<void(std::int64_t)>& body);
 
+/// Runs a() and b(), side by side when `threads` > 1 (they must not share outputs).
+void both(int threads, const std::function<void()>& a, const std::function<void()>& b);
+
 /// The gradation limit on an nx × ny grid of spacing `cell` (row-major, h[j * nx + i]):
 /// h(x) = min over y of h(y) + grade · d_G(x, y), d_G the shortest path in the graph of
 /// every node's 16 neighbours (the 8 around it and the 8 a knight's move away, edges of
