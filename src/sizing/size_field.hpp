@@ -62,6 +62,11 @@ struct SizeFieldStats {
 /// grid: limiting commutes with taking the minimum with it, so at() is the same function
 /// without its interpolation error.)
 ///
+/// The limit is exact on the grid's 16-neighbour graph (whose paths are within 2.7 % of
+/// straight lines), and the distance rule is exactly grade-Lipschitz; the bilinear
+/// interpolation adds the rest: |Δh| / (grade |Δx|) measured up to 1.05 at pairs a cell or
+/// more apart and up to sqrt(2) within a cell (tests/sizing).
+///
 /// unclipped() is capped at cap() = min(4 h_max, h_max + grade · the grid's diagonal): finite
 /// where no rule sets a bound, still Lipschitz, and exact below the cap (the mesher reads it
 /// up to 2 h_max).

@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "region/validate.hpp"
 #include "sizing/size_field.hpp"
+#include "sizing/size_field_detail.hpp"
 
 namespace paraquad {
 namespace {
@@ -135,6 +136,16 @@ TEST(GridSizeField, GradationBoundHolds) {
   std::printf("gradation: worst |dh| / (grade |dx|) at pairs >= 1 cell apart: %.4f\n", worst);
   EXPECT_LT(worst, 1.1);
   EXPECT_GT(worst, 0.5);  // the noise is limited, not flattened
+  // Within a cell the bilinear interpolation's gradient reaches up to sqrt(2) grade.
+  double within = 0;
+  for (int k = 0; k < 50000; ++k) {
+    const Point p{x(rng), y(rng)};
+    const double l = 0.01 * f->cell() + 0.99 * f->cell() * len(rng) / 6, t = angle(rng);
+    const Point q = p + l * Point{std::cos(t), std::sin(t)};
+    within = std::max(within, std::abs(f->unclipped(p) - f->unclipped(q)) / (0.25 * l));
+  }
+  std::printf("gradation: worst |dh| / (grade |dx|) at pairs within a cell: %.4f\n", within);
+  EXPECT_LT(within, std::sqrt(2.0) + 0.01);
 }
 
 TEST(GridSizeField, PointSourceGrowsAtGradeAndClipsAtHMax) {
@@ -210,6 +221,67 @@ TEST(GridSizeField, FeatureSizeResolvesAChannelButNotASquaresCorners) {
     ASSERT_EQ(g->at({corner(rng), corner(rng)}), 5.0);
     ASSERT_EQ(g->at({100 - corner(rng), 100 - corner(rng)}), 5.0);
   }
+}
+
+TEST(GridSizeField, FeatureSizeResolvesTheGapBetweenAnIslandAndTheShore) {
+  // A 20 x 20 square with an island [5, 15] x [1.5, 15]: a gap 1.5 wide below it, 5 wide
+  // on each side, 5 above.
+  Region r;
+  r.source = "island";
+  r.begin_ring(false);
+  for (const Point p : {Point{0, 0}, Point{20, 0}, Point{20, 20}, Point{0, 20}}) r.add_point(p);
+  r.end_ring();
+  r.begin_ring(true);
+  for (const Point p : {Point{5, 1.5}, Point{5, 15}, Point{15, 15}, Point{15, 1.5}}) r.add_point(p);
+  r.end_ring();
+  validate_region(r, Context{});
+  SizeFieldStats stats;
+  const auto f = build_size_field(r, rules(0.05, 3, 0.2, false, 3), Context{}, &stats);
+  double lo = INFINITY, hi = 0;
+  for (double x = 7; x <= 13; x += 0.1)
+    for (const double y : {0.0, 0.375, 0.75, 1.125, 1.5}) {
+      lo = std::min(lo, f->at({x, y}));
+      hi = std::max(hi, f->at({x, y}));
+    }
+  std::printf("gap w = 1.5, N = 3: h in [%.4f, %.4f] (w / N = 0.5)\n", lo, hi);
+  EXPECT_LE(hi, 0.5 + 0.02);
+  EXPECT_GE(lo, 0.5 - 0.02);
+  // The side channels, 5 wide: h <= 5/3 at their middle, well away from the narrow gap.
+  EXPECT_NEAR(f->at({2.5, 10}), 5.0 / 3, 0.02);
+  EXPECT_NEAR(f->at({17.5, 10}), 5.0 / 3, 0.02);
+  ASSERT_EQ(stats.rule_share.size(), 1u);
+  EXPECT_EQ(stats.rule_share[0].first, "feature size");
+  EXPECT_GT(stats.rule_share[0].second, 0.3);
+}
+
+TEST(GridSizeField, PropagatedNodeDistancesAreWithinHalfACellAboveExact) {
+  // A star-shaped ring of 600 random radii: the distances the field keeps at its nodes
+  // (sizing_detail::nearest_site_distance) against brute force, at every node.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> radius(5, 10);
+  std::vector<std::pair<Point, Point>> segments;
+  std::vector<Point> ring;
+  for (int k = 0; k < 600; ++k) {
+    const double t = 2 * kPi * k / 600, rr = radius(rng);
+    ring.push_back({rr * std::cos(t), rr * std::sin(t)});
+  }
+  for (std::size_t k = 0; k < ring.size(); ++k)
+    segments.emplace_back(ring[k], ring[(k + 1) % ring.size()]);
+  const sizing_detail::GridGeometry grid{{-12, -12}, 0.1, 241, 241};
+  const auto d = sizing_detail::nearest_site_distance(segments, grid);
+  double worst = 0;
+  for (std::int64_t j = 0; j < grid.ny; ++j)
+    for (std::int64_t i = 0; i < grid.nx; ++i) {
+      const Point p{-12 + 0.1 * i, -12 + 0.1 * j};
+      double exact = INFINITY;
+      for (const auto& [a, b] : segments)
+        exact = std::min(exact, sizing_detail::point_segment_distance(p, a, b));
+      const double e = d[j * grid.nx + i] - exact;
+      ASSERT_GE(e, -1e-12);
+      worst = std::max(worst, e);
+    }
+  std::printf("propagated distances: at most %.4f cell above exact\n", worst / 0.1);
+  EXPECT_LT(worst, 0.25 * 0.1);
 }
 
 TEST(GridSizeField, EstimatedQuadsOnADisc) {
