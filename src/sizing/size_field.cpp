@@ -102,8 +102,9 @@ std::shared_ptr<const GridSizeField> build_size_field(const Region& region, cons
   f.h_min_ = rules.h_min;
   f.h_max_ = rules.h_max;
   f.grade_ = rules.grade;
-  // The grid: half the smallest size (finer resolves nothing the exact distance rule does
-  // not), coarsened until it has at most kMaxNodes nodes; a margin of one cell around the box.
+  // The grid: half the smallest size (the other rules' detail below it could not show in
+  // quads of h_min; the distance rule, exact at queries, needs no grid), coarsened until it
+  // has at most kMaxNodes nodes; a margin of one cell around the box.
   double cell = std::max(0.5 * rules.h_min, std::sqrt(box.width() * box.height() / kMaxNodes));
   auto count = [&](double extent) {
     return static_cast<std::int64_t>(std::ceil(extent / cell)) + 3;
