@@ -1,5 +1,6 @@
 // A development tool (not built by default): size_field_probe FILE.poly H_MIN H_MAX GRADE
-// CELLS_ACROSS [THREADS]: builds the size field of a .poly region and prints its figures.
+// CELLS_ACROSS [THREADS]: builds the size field of a .poly region and prints its figures;
+// with PROBE_CHECK set, also the propagated node distances against the R-tree's exact ones.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>

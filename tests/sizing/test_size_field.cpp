@@ -307,6 +307,34 @@ TEST(GridSizeField, EstimatedQuadsOnADisc) {
   EXPECT_EQ(estimated_quads(region, Sizing{1.5, f}, 2), estimate);
 }
 
+TEST(GridSizeField, EstimatedQuadsOnAnAnnulus) {
+  // A hole: the rows' crossing parity must skip it. Radii 10 and 4, graded from both rings.
+  Region r;
+  r.source = "annulus";
+  for (const double radius : {10.0, 4.0}) {
+    r.begin_ring(radius < 5);
+    for (int k = 0; k < 4000; ++k) {
+      const double t = 2 * kPi * k / 4000 * (radius < 5 ? -1 : 1);
+      r.add_point({radius * std::cos(t), radius * std::sin(t)});
+    }
+    r.end_ring();
+  }
+  validate_region(r, Context{});
+  EXPECT_NEAR(estimated_quads(r, Sizing{0.5, nullptr}) / (kPi * (100 - 16) / 0.25), 1.0, 1e-5);
+  const auto f = build_size_field(r, rules(0.1, 1.5, 0.3, true, 0), Context{});
+  double exact = 0;
+  constexpr int n = 1000000;
+  for (int k = 0; k < n; ++k) {
+    const double rho = 4 + (k + 0.5) * 6.0 / n;
+    const double h = std::min(1.5, 0.1 + 0.3 * std::min(10 - rho, rho - 4));
+    exact += 2 * kPi * rho / (h * h) * (6.0 / n);
+  }
+  const double estimate = estimated_quads(r, Sizing{1.5, f});
+  std::printf("graded annulus: estimated %.1f quads, integral %.1f (%.3f %%)\n", estimate, exact,
+              100 * (estimate / exact - 1));
+  EXPECT_NEAR(estimate / exact, 1.0, 0.02);
+}
+
 TEST(GridSizeField, SameBytesOnOneAndTwoThreads) {
   const Region region = rectangle(60, 8, 0.7);
   SizeRules r = rules(0.2, 4, 0.3, true, 3);
