@@ -1,6 +1,6 @@
 // The size field's indexes of the region (sizing/size_field_detail.hpp): exact distances
-// to the boundary, point-in-region by banded crossing parity, nearest medial-axis point,
-// and the row-parallel loop every pass uses.
+// to the boundary, point-in-region by banded crossing parity, and the parallel loops every
+// pass uses.
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -43,19 +43,6 @@ double SegmentIndex::distance(Point p) const {
                                                  {bg::get<1, 0>(s), bg::get<1, 1>(s)}));
   }
   return best;
-}
-
-PointIndex::PointIndex(const std::vector<Point>& points) {
-  std::vector<BPoint> values;
-  values.reserve(points.size());
-  for (const Point p : points) values.emplace_back(p.x, p.y);
-  tree_ = decltype(tree_)(values.begin(), values.end());
-}
-
-double PointIndex::distance(Point p) const {
-  for (auto it = tree_.qbegin(bgi::nearest(BPoint(p.x, p.y), 1)); it != tree_.qend(); ++it)
-    return paraquad::distance(p, {bg::get<0>(*it), bg::get<1>(*it)});
-  return INFINITY;
 }
 
 RegionLocator::RegionLocator(const Region& region) {

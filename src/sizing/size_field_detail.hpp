@@ -1,6 +1,6 @@
 // paraquad — the size field's inner parts (size_field.cpp, gradation.cpp, feature_size.cpp,
-// region_index.cpp, estimated_quads.cpp): the region's segments in an R-tree for exact
-// distances, a banded point-in-region locator, the gradation pass and the medial axis.
+// region_index.cpp, nearest_sites.cpp, estimated_quads.cpp): the region's segments in an R-tree for
+// exact distances, a banded point-in-region locator, the gradation pass and the medial axis.
 #pragma once
 
 #include <boost/geometry.hpp>
@@ -96,16 +96,5 @@ void limit_gradation(std::vector<double>& h, std::int64_t nx, std::int64_t ny, d
 /// (so that the bisectors of convex corners are not medial axis here). Deterministic.
 std::vector<Point> medial_axis_samples(const Region& region, const RegionLocator& locator,
                                        double spacing, double min_angle_deg);
-
-/// The nearest of `points` (a point R-tree): distance from p (+inf when empty).
-class PointIndex {
- public:
-  explicit PointIndex(const std::vector<Point>& points);
-  double distance(Point p) const;
-  bool empty() const { return tree_.empty(); }
-
- private:
-  bgi::rtree<BPoint, bgi::rstar<16>> tree_;
-};
 
 }  // namespace paraquad::sizing_detail
