@@ -11,11 +11,10 @@ namespace paraquad::sizing_detail {
 
 namespace {
 
-/// A Voronoi site in the region's coordinates: a boundary segment [a, b] (region points ia,
-/// ib) or one of its endpoints (point a, index ia; ib = -1).
+/// A Voronoi site in the region's coordinates: a boundary segment [a, b] or one of its
+/// endpoints (the point a).
 struct Site {
   Point a, b;
-  std::int64_t ia = -1, ib = -1;
   bool point = false;
   Point nearest(Point q) const {
     if (point) return a;
@@ -23,9 +22,6 @@ struct Site {
     const double l2 = dot(d, d);
     const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
     return a + t * d;
-  }
-  bool adjacent(const Site& o) const {
-    return ia == o.ia || ia == o.ib || (ib >= 0 && (ib == o.ia || ib == o.ib));
   }
 };
 
@@ -62,14 +58,10 @@ std::vector<Point> medial_axis_samples(const Region& region, const RegionLocator
   auto site_of = [&](const bp::voronoi_diagram<double>::cell_type& cell) {
     const auto k = cell.source_index();
     const auto [i, j] = ends[k];
-    Site s{region.points[i], region.points[j], i, j, false};
+    Site s{region.points[i], region.points[j], false};
     if (cell.contains_point()) {
       s.point = true;
-      if (cell.source_category() == bp::SOURCE_CATEGORY_SEGMENT_END_POINT) {
-        s.a = s.b;
-        s.ia = s.ib;
-      }
-      s.ib = -1;
+      if (cell.source_category() == bp::SOURCE_CATEGORY_SEGMENT_END_POINT) s.a = s.b;
     }
     return s;
   };
@@ -77,49 +69,47 @@ std::vector<Point> medial_axis_samples(const Region& region, const RegionLocator
     return Point{v->x() / scale + centre.x, v->y() / scale + centre.y};
   };
   const double cos_min = std::cos(min_angle_deg * M_PI / 180.0);
-  std::vector<Point> samples;
+  const double diagonal = std::hypot(box.width(), box.height());
   for (const auto& e : vd.edges()) {
     if (!e.is_primary() || !e.is_finite() || &e > e.twin()) continue;
     const Site s1 = site_of(*e.cell()), s2 = site_of(*e.twin()->cell());
-    if (s1.adjacent(s2)) continue;
     const Point v0 = back(e.vertex0()), v1 = back(e.vertex1());
     const double chord = distance(v0, v1);
-    samples.clear();
-    if (e.is_linear() || s1.point == s2.point) {
-      // At least 2 pieces, so that the middle sample (the inside test's) is no vertex.
-      const auto n =
-          std::max<std::int64_t>(2, static_cast<std::int64_t>(std::ceil(chord / spacing)));
-      for (std::int64_t k = 0; k <= n; ++k)
-        samples.push_back(v0 + (static_cast<double>(k) / static_cast<double>(n)) * (v1 - v0));
-    } else {
-      // A parabola: points equidistant from the point site P and the segment's line, by the
-      // abscissa s along the line: height y = ((s - px)² + py²) / (2 py).
-      const Site& ps = s1.point ? s1 : s2;
-      const Site& ss = s1.point ? s2 : s1;
-      const Point d = ss.b - ss.a;
-      const double len = norm(d);
-      const Point u = (1.0 / len) * d;
-      Point nrm{-u.y, u.x};
-      double py = dot(ps.a - ss.a, nrm);
+    if (!(chord <= diagonal)) continue;  // longer than the region: outside it
+    // The edge's point at t in [0, 1]: a line, or a parabola (points equidistant from the
+    // point site P and the segment's line, by their abscissa s along the line: height
+    // y = ((s - px)² + py²) / (2 py)).
+    const bool curved = !e.is_linear() && s1.point != s2.point;
+    const Site& ps = s1.point ? s1 : s2;
+    const Site& ss = s1.point ? s2 : s1;
+    Point u{}, nrm{};
+    double px = 0, py = 0, a0 = 0, a1 = 0;
+    if (curved) {
+      u = (1.0 / norm(ss.b - ss.a)) * (ss.b - ss.a);
+      nrm = {-u.y, u.x};
+      py = dot(ps.a - ss.a, nrm);
       if (py < 0) {
         nrm = -1.0 * nrm;
         py = -py;
       }
-      const double px = dot(ps.a - ss.a, u);
-      const double a0 = dot(v0 - ss.a, u), a1 = dot(v1 - ss.a, u);
-      const auto n =
-          std::max<std::int64_t>(2, static_cast<std::int64_t>(std::ceil(1.5 * chord / spacing)));
-      samples.push_back(v0);
-      for (std::int64_t k = 1; k < n; ++k) {
-        const double s = a0 + (a1 - a0) * static_cast<double>(k) / static_cast<double>(n);
-        const double y = py > 0 ? ((s - px) * (s - px) + py * py) / (2 * py) : 0.0;
-        samples.push_back(ss.a + s * u + y * nrm);
-      }
-      samples.push_back(v1);
+      px = dot(ps.a - ss.a, u);
+      a0 = dot(v0 - ss.a, u);
+      a1 = dot(v1 - ss.a, u);
     }
-    // An edge never crosses the boundary (its sites are the boundary): one test for all.
-    if (!locator.inside(samples[samples.size() / 2])) continue;
-    for (const Point q : samples) {
+    auto point_at = [&](double t) {
+      if (t == 0) return v0;
+      if (t == 1) return v1;
+      if (!curved || !(py > 0)) return v0 + t * (v1 - v0);
+      const double s = a0 + (a1 - a0) * t;
+      return ss.a + s * u + (((s - px) * (s - px) + py * py) / (2 * py)) * nrm;
+    };
+    // An edge never crosses the boundary (its sites are the boundary): one test for all, at
+    // its middle (never a vertex, which may be on the boundary).
+    if (!locator.inside(point_at(0.5))) continue;
+    const auto n = std::max<std::int64_t>(
+        2, static_cast<std::int64_t>(std::ceil((curved ? 1.5 : 1.0) * chord / spacing)));
+    for (std::int64_t k = 0; k <= n; ++k) {
+      const Point q = point_at(static_cast<double>(k) / static_cast<double>(n));
       const Point a = s1.nearest(q) - q, b = s2.nearest(q) - q;
       const double la = norm(a), lb = norm(b);
       if (!(la > 0) || !(lb > 0)) continue;

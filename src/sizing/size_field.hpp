@@ -113,8 +113,9 @@ class GridSizeField final : public SizeFunction {
 /// prepared one). The grid's cell: max(h_min / 2, sqrt(box area / 2^22)), enlarged until
 /// the grid (the box and a margin of one cell) has at most 2^22 nodes (4.2 million). The
 /// feature-size rule's medial axis: the segment Voronoi diagram's edges inside the region
-/// between sites that share no boundary point, where the two nearest boundary points are
-/// seen at more than 100° (so that convex corners' bisectors are not taken for channels).
+/// where the two nearest boundary points are seen at more than 100° (so that the bisectors
+/// of convex corners are not taken for channels, but those of corners sharper than 80°,
+/// which narrow to nothing, are).
 /// Throws InputError for rules that make no sense (h_min <= 0, h_max <= h_min, grade <= 0,
 /// cells_across < 0), naming the option. `stats` (optional) gets the report's figures
 /// (rule_share: where each rule is the smallest and below h_max). Deterministic (the same

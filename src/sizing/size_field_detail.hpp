@@ -90,10 +90,12 @@ void limit_gradation(std::vector<double>& h, std::int64_t nx, std::int64_t ny, d
                      double grade);
 
 /// Points along the region's medial axis, for the feature-size rule: the primary finite
-/// edges of the segment Voronoi diagram (Boost.Polygon) that are inside the region,
-/// between two sites that share no boundary point, sampled every `spacing`, keeping the
-/// samples at which the two nearest boundary points are seen at more than `min_angle_deg`
-/// (so that the bisectors of convex corners are not medial axis here). Deterministic.
+/// edges of the segment Voronoi diagram (Boost.Polygon) that are inside the region, sampled
+/// every `spacing`, keeping the samples at which the two nearest boundary points are seen
+/// at more than `min_angle_deg` (so that the bisectors of convex corners are not medial
+/// axis, but those of corners sharper than 180° - min_angle_deg are, whether the corner's
+/// sides are one segment each or many: no separate test of adjacent sites, which would
+/// drop a sharp corner's bisector only when its sides are single segments). Deterministic.
 std::vector<Point> medial_axis_samples(const Region& region, const RegionLocator& locator,
                                        double spacing, double min_angle_deg);
 

@@ -254,6 +254,30 @@ TEST(GridSizeField, FeatureSizeResolvesTheGapBetweenAnIslandAndTheShore) {
   EXPECT_GT(stats.rule_share[0].second, 0.3);
 }
 
+TEST(GridSizeField, FeatureSizeNarrowsIntoASharpCornerHoweverItsSidesAreCut) {
+  // A 30° wedge of water: the width at x along its bisector is 2 x tan 15°, the rule's h
+  // there 2 d / N with d = x sin 15°. The same whether its sides are one segment each (the
+  // bisector is then between adjacent segments) or cut every 0.5.
+  const double t = std::tan(15 * kPi / 180);
+  for (const double step : {100.0, 0.5}) {
+    Region r;
+    r.source = "wedge";
+    r.begin_ring(false);
+    const Point c[3] = {{0, 0}, {20, -20 * t}, {20, 20 * t}};
+    for (int s = 0; s < 3; ++s) {
+      const int n = std::max(1, static_cast<int>(std::ceil(distance(c[s], c[(s + 1) % 3]) / step)));
+      for (int k = 0; k < n; ++k)
+        r.add_point(c[s] + (static_cast<double>(k) / n) * (c[(s + 1) % 3] - c[s]));
+    }
+    r.end_ring();
+    validate_region(r, Context{});
+    const auto f = build_size_field(r, rules(0.05, 5, 0.2, false, 3), Context{});
+    for (const double x : {1.0, 2.0, 4.0, 8.0})
+      EXPECT_NEAR(f->at({x, 0}), 2 * x * std::sin(15 * kPi / 180) / 3, 0.02)
+          << "x " << x << ", sides cut every " << step;
+  }
+}
+
 TEST(GridSizeField, PropagatedNodeDistancesAreWithinHalfACellAboveExact) {
   // A star-shaped ring of 600 random radii: the distances the field keeps at its nodes
   // (sizing_detail::nearest_site_distance) against brute force, at every node.
