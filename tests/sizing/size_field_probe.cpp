@@ -1,7 +1,10 @@
 // A development tool (not built by default): size_field_probe FILE.poly H_MIN H_MAX GRADE
 // CELLS_ACROSS [THREADS]: builds the size field of a .poly region and prints its figures;
-// with PROBE_CHECK set, also the propagated node distances against the R-tree's exact ones.
+// with PROBE_CHECK set, also the propagated node distances against the R-tree's exact ones;
+// PROBE_PGM=FILE: a picture of the field; PROBE_NO_DISTANCE: the distance rule off.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -27,6 +30,7 @@ int main(int argc, char** argv) {
   rules.h_max = std::atof(argv[3]);
   rules.grade = std::atof(argv[4]);
   rules.cells_across = std::atoi(argv[5]);
+  rules.distance = std::getenv("PROBE_NO_DISTANCE") == nullptr;
   SizeFieldStats s;
   const auto field = build_size_field(region, rules, ctx, &s);
   std::printf("%lld points, grid %lld x %lld, cell %.4g\n",
@@ -39,6 +43,20 @@ int main(int argc, char** argv) {
   const double q = estimated_quads(region, Sizing{rules.h_max, field}, ctx.threads);
   std::printf("estimated_quads again: %.6g in %.3f s\n", q,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (const char* out = std::getenv("PROBE_PGM")) {
+    // The field at() on a 1000-pixel-wide picture (log scale, h_min black, h_max white).
+    const Box b = region_bounds(region);
+    const int w = 1000, h = static_cast<int>(std::ceil(w * b.height() / b.width()));
+    std::FILE* f = std::fopen(out, "wb");
+    std::fprintf(f, "P5\n%d %d\n255\n", w, h);
+    for (int y = h - 1; y >= 0; --y)
+      for (int x = 0; x < w; ++x) {
+        const Point p{b.xmin + (x + 0.5) * b.width() / w, b.ymin + (y + 0.5) * b.height() / h};
+        const double v = std::log(field->at(p) / rules.h_min) / std::log(rules.h_max / rules.h_min);
+        std::fputc(static_cast<int>(std::lround(255 * std::clamp(v, 0.0, 1.0))), f);
+      }
+    std::fclose(f);
+  }
   if (std::getenv("PROBE_CHECK")) {
     // The propagated distances against the R-tree's exact ones at every node.
     using namespace sizing_detail;
