@@ -62,8 +62,14 @@ struct SizeFieldStats {
 /// grid: limiting commutes with taking the minimum with it, so at() is the same function
 /// without its interpolation error.)
 ///
-/// unclipped() is capped at cap() = h_max + grade · (the grid's diagonal), which keeps it
-/// finite where no rule sets a bound and changes nothing within reach of one.
+/// The limit is exact on the grid's 16-neighbour graph (whose paths are within 2.7 % of
+/// straight lines), and the distance rule is exactly grade-Lipschitz; the bilinear
+/// interpolation adds the rest: |Δh| / (grade |Δx|) measured up to 1.05 at pairs a cell or
+/// more apart and up to sqrt(2) within a cell (tests/sizing).
+///
+/// unclipped() is capped at cap() = min(4 h_max, h_max + grade · the grid's diagonal): finite
+/// where no rule sets a bound, still Lipschitz, and exact below the cap (the mesher reads it
+/// up to 2 h_max).
 class GridSizeField final : public SizeFunction {
  public:
   double at(Point p) const override;
@@ -104,9 +110,16 @@ class GridSizeField final : public SizeFunction {
 };
 
 /// Builds the field of `rules` over the validated `region` (the user's input region, not a
-/// prepared one). Throws InputError for rules that make no sense (h_min <= 0, h_max <=
-/// h_min, grade <= 0, cells_across < 0), naming the option. `stats` (optional) gets the
-/// report's figures. Deterministic; uses ctx.threads.
+/// prepared one). The grid's cell: max(h_min / 2, sqrt(box area / 2^22)), enlarged until
+/// the grid (the box and a margin of one cell) has at most 2^22 nodes (4.2 million). The
+/// feature-size rule's medial axis: the segment Voronoi diagram's edges inside the region
+/// where the two nearest boundary points are seen at more than 100° (so that the bisectors
+/// of convex corners are not taken for channels, but those of corners sharper than 80°,
+/// which narrow to nothing, are).
+/// Throws InputError for rules that make no sense (h_min <= 0, h_max <= h_min, grade <= 0,
+/// cells_across < 0), naming the option. `stats` (optional) gets the report's figures
+/// (rule_share: where each rule is the smallest and below h_max). Deterministic (the same
+/// bytes for any ctx.threads); uses ctx.threads.
 std::shared_ptr<const GridSizeField> build_size_field(const Region& region, const SizeRules& rules,
                                                       const Context& ctx,
                                                       SizeFieldStats* stats = nullptr);

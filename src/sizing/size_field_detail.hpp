@@ -1,6 +1,6 @@
 // paraquad — the size field's inner parts (size_field.cpp, gradation.cpp, feature_size.cpp,
-// region_index.cpp, estimated_quads.cpp): the region's segments in an R-tree for exact
-// distances, a banded point-in-region locator, the gradation pass and the medial axis.
+// region_index.cpp, nearest_sites.cpp, estimated_quads.cpp): the region's segments in an R-tree for
+// exact distances, a banded point-in-region locator, the gradation pass and the medial axis.
 #pragma once
 
 #include <boost/geometry.hpp>
@@ -77,6 +77,9 @@ std::vector<double> nearest_site_distance(const std::vector<std::pair<Point, Poi
 /// thread count).
 void parallel_rows(int threads, std::int64_t n, const std::function<void(std::int64_t)>& body);
 
+/// Runs a() and b(), side by side when `threads` > 1 (they must not share outputs).
+void both(int threads, const std::function<void()>& a, const std::function<void()>& b);
+
 /// The gradation limit on an nx × ny grid of spacing `cell` (row-major, h[j * nx + i]):
 /// h(x) = min over y of h(y) + grade · d_G(x, y), d_G the shortest path in the graph of
 /// every node's 16 neighbours (the 8 around it and the 8 a knight's move away, edges of
@@ -87,22 +90,13 @@ void limit_gradation(std::vector<double>& h, std::int64_t nx, std::int64_t ny, d
                      double grade);
 
 /// Points along the region's medial axis, for the feature-size rule: the primary finite
-/// edges of the segment Voronoi diagram (Boost.Polygon) that are inside the region,
-/// between two sites that share no boundary point, sampled every `spacing`, keeping the
-/// samples at which the two nearest boundary points are seen at more than `min_angle_deg`
-/// (so that the bisectors of convex corners are not medial axis here). Deterministic.
+/// edges of the segment Voronoi diagram (Boost.Polygon) that are inside the region, sampled
+/// every `spacing`, keeping the samples at which the two nearest boundary points are seen
+/// at more than `min_angle_deg` (so that the bisectors of convex corners are not medial
+/// axis, but those of corners sharper than 180° - min_angle_deg are, whether the corner's
+/// sides are one segment each or many: no separate test of adjacent sites, which would
+/// drop a sharp corner's bisector only when its sides are single segments). Deterministic.
 std::vector<Point> medial_axis_samples(const Region& region, const RegionLocator& locator,
                                        double spacing, double min_angle_deg);
-
-/// The nearest of `points` (a point R-tree): distance from p (+inf when empty).
-class PointIndex {
- public:
-  explicit PointIndex(const std::vector<Point>& points);
-  double distance(Point p) const;
-  bool empty() const { return tree_.empty(); }
-
- private:
-  bgi::rtree<BPoint, bgi::rstar<16>> tree_;
-};
 
 }  // namespace paraquad::sizing_detail
