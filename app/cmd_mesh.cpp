@@ -45,6 +45,7 @@ int run_mesh(const Options& options, Session& session) {
   MeshOptions mesh_options;
   mesh_options.size = options.size;
   mesh_options.size_field = graded.field;
+  mesh_options.estimate_threads = session.ctx.threads;
   // What fits in memory, at 200 bytes per quad (the pipeline's peak is 116 on the Gulf at
   // 400 m, k = 64; the sequential mesher's 169 to 240 on builtin:pipe).
   mesh_options.max_quads =

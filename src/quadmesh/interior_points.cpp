@@ -125,11 +125,11 @@ double SizeField::operator()(Point p) const { return capped(p, h_); }
 
 double SizeField::capped(Point p, double cap) const {
   const double b = scan(p, cap, false);
-  return user_ ? std::min(b, user_->unclipped(p)) : b;
+  return user_ ? std::min(b, kGradedRefinementScale * user_->unclipped(p)) : b;
 }
 
 bool SizeField::below(Point p, double cap) const {
-  if (user_ && user_->unclipped(p) < cap) return true;
+  if (user_ && kGradedRefinementScale * user_->unclipped(p) < cap) return true;
   return scan(p, cap, true) < cap;
 }
 

@@ -70,6 +70,9 @@ struct MeshOptions {
   /// prepare_boundary refuses (InputError, naming the narrowest place) a region whose
   /// estimate_quads is above this; <= 0: no limit.
   double max_quads = 0;
+  /// Workers for prepare_boundary's quad estimate over a graded field (the only part of
+  /// preparation that runs in parallel; the result does not depend on it).
+  int estimate_threads = 1;
 };
 
 /// The quads a region needs at its sizing, known before meshing (issue 20: no hangs).
@@ -88,9 +91,10 @@ struct QuadEstimate {
   double worst_width = INFINITY, worst_length = 0, worst_segment_quads = 0;
 };
 
-/// Estimates the quads `region` (validated) needs at `sizing`. Linear in the boundary's
-/// segments (an R-tree query each). Deterministic.
-QuadEstimate estimate_quads(const Region& region, const Sizing& sizing);
+/// Estimates the quads `region` (validated) needs at `sizing`: the area term by
+/// sizing/size_field.hpp's estimated_quads (`threads` workers), the narrow places linear
+/// in the boundary's segments (an R-tree query each). Deterministic.
+QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int threads = 1);
 
 /// MeshOptions::trim_heap_points for the pipeline's parts.
 inline constexpr std::int64_t kPartTrimHeapPoints = std::int64_t{1} << 20;

@@ -169,6 +169,12 @@ class PointGrid {
 /// that field's value: s(p) = min(the formula above, field(p)), and capped/below read the
 /// field before its clip at h_max (SizeFunction::unclipped), so that the margins around
 /// graded zones follow it as they follow the boundary's grading.
+///
+/// The user's field is read scaled by kGradedRefinementScale: the refinement's triangles
+/// (circumradius up to 0.75 s, points at least 0.45 s apart) pair into quads whose edges
+/// are about 0.75 s (builtin:key graded 2 to 20: median edge / h 0.75 unscaled), so the
+/// refinement is asked for a size that long to give quads of the field's size.
+inline constexpr double kGradedRefinementScale = 1.33;
 class SizeField {
  public:
   SizeField(const Region& boundary, double h);

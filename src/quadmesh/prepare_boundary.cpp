@@ -307,7 +307,7 @@ PreparedRegion prepare_boundary(const Region& input, const MeshOptions& options,
   const Sizing sizing = options.size_field
                             ? Sizing{options.size_field->h_max(), options.size_field}
                             : settle_sizing(input, options.size);
-  stats.estimate = estimate_quads(input, sizing);
+  stats.estimate = estimate_quads(input, sizing, options.estimate_threads);
   if (options.max_quads > 0 && stats.estimate.quads > options.max_quads) {
     const auto& e = stats.estimate;
     throw InputError(fmt::format(

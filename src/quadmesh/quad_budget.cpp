@@ -12,6 +12,7 @@
 
 #include "quadmesh/mesher.hpp"
 #include "quadmesh/mesher_detail.hpp"
+#include "sizing/size_field.hpp"
 
 namespace paraquad {
 namespace {
@@ -21,21 +22,11 @@ using BPoint = SegmentBoxes::BPoint;
 using BBox = SegmentBoxes::BBox;
 using Value = SegmentBoxes::Value;
 
-/// ∫ h⁻² dA over the region (holes, clockwise, subtract).
-double area_quads(const Region& region, const Sizing& sizing) {
-  if (sizing.uniform()) return region_area(region) / (sizing.h * sizing.h);
-  double total = 0;
-  for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    total += estimated_quads_in_ring(region.points.data() + region.ring_start[r],
-                                     static_cast<std::size_t>(region.ring_size(r)), sizing);
-  return total;
-}
-
 }  // namespace
 
-QuadEstimate estimate_quads(const Region& region, const Sizing& sizing) {
+QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int threads) {
   QuadEstimate out;
-  out.area_quads = area_quads(region, sizing);
+  out.area_quads = estimated_quads(region, sizing, threads);
   const auto n = region.n_points();
   if (n == 0) return out;
   const auto [values, next] = segment_boxes(region);

@@ -31,8 +31,11 @@ double estimated_quads_in_ring(const Point* ring, std::size_t n, const Sizing& s
     while (!stack.empty()) {
       const Tri t = stack.back();
       stack.pop_back();
-      const double diam = std::max({distance(t.a, t.b), distance(t.b, t.c), distance(t.c, t.a)});
-      if (t.depth < 12 && diam > std::min({t.ha, t.hb, t.hc})) {
+      // Halved while the size varies across it by more than 20 % and it holds more than
+      // one quad at its smallest size: slivers and uniform stretches stop at once.
+      const double lo = std::min({t.ha, t.hb, t.hc}), hi = std::max({t.ha, t.hb, t.hc});
+      const double area_abs = 0.5 * std::abs(cross(t.b - t.a, t.c - t.a));
+      if (t.depth < 12 && hi > 1.2 * lo && area_abs > lo * lo) {
         const Point ab = 0.5 * (t.a + t.b), bc = 0.5 * (t.b + t.c), ca = 0.5 * (t.c + t.a);
         const double hab = sizing.at(ab), hbc = sizing.at(bc), hca = sizing.at(ca);
         const int d = t.depth + 1;

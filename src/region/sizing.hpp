@@ -45,8 +45,10 @@ struct Sizing {
 
 /// ∫ h⁻² dA over the polygon `ring` (closed implicitly), signed like its area (positive
 /// when counter-clockwise): the quads it needs at `sizing`. Uniform: area / h². Graded: a
-/// triangle fan from its first point, each triangle halved until it is no larger than the
-/// size at its corners (12 levels at most), with the corner rule on the smallest ones.
+/// triangle fan from its first point, each triangle cut in four while the size at its
+/// corners varies by more than 20 % and it holds more than one quad (12 levels at most),
+/// the corner rule on the pieces. For small polygons (partition cells); a whole region's
+/// estimate is sizing/size_field.hpp's estimated_quads (scanlines on a grid).
 double estimated_quads_in_ring(const Point* ring, std::size_t n, const Sizing& sizing);
 
 /// The default rule, the one place it is written: `requested` when it is > 0, else the
