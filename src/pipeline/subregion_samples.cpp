@@ -225,26 +225,68 @@ Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& 
   return line;
 }
 
+std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunction& field) {
+  const auto& pts = line.pts;
+  const auto& along = line.along;
+  // (arc length, spacings so far) at every cut.
+  std::vector<std::pair<double, double>> cum{{0.0, 0.0}};
+  double h_prev = field.at(pts.front());
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double l = along[i] - along[i - 1];
+    if (!(l > 0)) continue;
+    double done = 0;
+    while (done < l) {
+      const double step = std::min(l - done, 0.2 * h_prev);
+      done += step;
+      const Point p = pts[i - 1] + (done / l) * (pts[i] - pts[i - 1]);
+      const double h_here = field.at(p);
+      cum.emplace_back(along[i - 1] + done, cum.back().second + step * 0.5 * (1 / h_prev + 1 / h_here));
+      h_prev = h_here;
+    }
+  }
+  const double total = cum.back().second;
+  const auto n = 2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(total / 2)));
+  std::vector<double> at;
+  at.reserve(static_cast<std::size_t>(n - 1));
+  std::size_t k = 1;
+  for (std::int64_t j = 1; j < n; ++j) {
+    const double target = total * static_cast<double>(j) / static_cast<double>(n);
+    while (k + 1 < cum.size() && cum[k].second < target) ++k;
+    const auto& [s0, f0] = cum[k - 1];
+    const auto& [s1, f1] = cum[k];
+    at.push_back(f1 > f0 ? s0 + (target - f0) / (f1 - f0) * (s1 - s0) : s0);
+  }
+  return at;
+}
+
 std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
                                                      const SeparatorCurves& curves,
                                                      const std::vector<std::int64_t>& snap_to,
                                                      const std::vector<std::int64_t>& vertex_node,
-                                                     double h, Subregions& out) {
+                                                     double h, Subregions& out,
+                                                     const SizeFunction* field) {
   std::vector<std::vector<std::int64_t>> curve_nodes(curves.curve_vertices.size());
+  std::vector<double> at;  // arc-length positions of the inner samples
   for (std::size_t c = 0; c < curves.curve_vertices.size(); ++c) {
     const auto& vs = curves.curve_vertices[c];
     const Polyline line = curve_polyline(t, vs, snap_to);
     const auto& pts = line.pts;
     const auto& along = line.along;
     const double length = along.back();
-    const auto n =
-        2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
+    if (field) {
+      at = graded_curve_samples(line, *field);
+    } else {
+      const auto n =
+          2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
+      at.resize(static_cast<std::size_t>(n - 1));
+      for (std::int64_t j = 1; j < n; ++j)
+        at[j - 1] = length * static_cast<double>(j) / static_cast<double>(n);
+    }
     auto& nodes = curve_nodes[c];
     nodes.push_back(vertex_node[vs.front()]);
     // Incremental, and interpolating even at a polyline vertex (unlike point_along).
     std::size_t seg = 1;
-    for (std::int64_t j = 1; j < n; ++j) {
-      const double s = length * static_cast<double>(j) / static_cast<double>(n);
+    for (const double s : at) {
       while (seg + 1 < pts.size() && along[seg] < s) ++seg;
       const double l = along[seg] - along[seg - 1];
       const double f = l > 0 ? (s - along[seg - 1]) / l : 0.0;

@@ -163,14 +163,23 @@ struct Polyline {
 Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& vertices,
                         const std::vector<std::int64_t>& snap_to);
 
-/// Input: curves, snaps, vertex nodes, h. Output: per curve its node ids, first end to last:
-/// 2·⌈l/(2h)⌉ (at least 2) equal segments along its polyline, the inner samples appended to
-/// `out` as separator nodes, curve by curve.
+/// Input: curves, snaps, vertex nodes, h, and a graded size field or null. Output: per
+/// curve its node ids, first end to last: uniform, 2·⌈l/(2h)⌉ (at least 2) equal segments
+/// along its polyline; graded, 2·⌈n/2⌉ segments of equal spacing count, n = ∫ ds / h(s)
+/// (graded_curve_samples). The inner samples are appended to `out` as separator nodes,
+/// curve by curve.
 std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
                                                      const SeparatorCurves& curves,
                                                      const std::vector<std::int64_t>& snap_to,
                                                      const std::vector<std::int64_t>& vertex_node,
-                                                     double h, Subregions& out);
+                                                     double h, Subregions& out,
+                                                     const SizeFunction* field = nullptr);
+
+/// The arc-length positions of the inner samples of a polyline (`along` its cumulative
+/// lengths) sampled at a graded size: the polyline is cut into pieces no longer than a
+/// fifth of the size at their start, ∫ ds / h summed by the trapezoid rule, and the
+/// 2·⌈n/2⌉ − 1 inner samples placed at equal fractions of it.
+std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunction& field);
 
 /// Separators should leave the region's boundary at right angles (a quad mesher meets an
 /// acute separator with a sliver). At each curve end on the boundary (with both boundary
