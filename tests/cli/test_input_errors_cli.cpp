@@ -14,11 +14,6 @@ namespace {
 
 const std::string kBinary = PARAQUAD_BINARY;
 
-std::string quoted(const std::filesystem::path& p) {
-  std::string q = "'";  // appended, not "'" + ...: GCC 12 warns falsely (-Wrestrict) on that
-  q += p.string();
-  return q += "'";
-}
 
 /// A unit square as .poly, its vertex and segment header lines given.
 std::string square_poly(const std::string& vertex_header, const std::string& segment_header) {

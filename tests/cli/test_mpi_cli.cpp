@@ -29,7 +29,6 @@ constexpr int kPipeParts = 6;
 // builtin:key at k = 8: parts touching the outer boundary and the hole in several places.
 const std::string kKey = " mesh builtin:key:1500 -k 8 --cells 800 --cvt-iterations 40";
 
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 // The files a --split run of kPipe writes for `out` (STEM_1.EXT ..., STEM.pvtu).
 std::vector<std::string> split_files(const std::filesystem::path& out) {

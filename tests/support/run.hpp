@@ -55,6 +55,13 @@ inline CommandResult run(const std::string& command) {
   return r;
 }
 
+/// The path in single quotes, for a shell command line.
+inline std::string quoted(const std::filesystem::path& p) {
+  std::string q = "'";  // appended, not "'" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  q += p.string();
+  return q += "'";
+}
+
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
