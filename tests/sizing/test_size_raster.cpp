@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.hpp"
 #include "io/size_raster.hpp"
 #include "render/colormap.hpp"
@@ -360,6 +362,47 @@ TEST(SizePicture, SvgAndPdfWork) {
   EXPECT_EQ(test::slurp(dir / "field.pdf").rfind("%PDF", 0), 0u);
   EXPECT_THROW(draw_size_field(disc(), field, dir / "field.jpg"), InputError);
   EXPECT_FALSE(fs::exists(dir / "field.jpg"));
+}
+
+// End to end: paraquad mesh reads the rasters through --size-field and --depth.
+TEST(SizeRasterCli, SizeFieldAndWavelengthRulesDriveTheMesh) {
+  TempDir dir;
+  test::write_text(dir / "square.poly",
+                   "4 2 0 0\n1 0 0\n2 100 0\n3 100 100\n4 0 100\n4 0\n1 1 2\n2 2 3\n3 3 4\n"
+                   "4 4 1\n0\n");
+  RasterSpec sizes;  // 2 on the left half, 8 on the right, over the whole square
+  sizes.geo = {0.0, 10.0, 0.0, 100.0, 0.0, -10.0};
+  sizes.value = [](int i, int) { return i < 5 ? 2.0 : 8.0; };
+  write_raster(dir / "sizes.tif", sizes);
+  const std::string binary = PARAQUAD_BINARY;
+  const auto r = test::run(binary + " mesh " + test::quoted(dir / "square.poly") +
+                           " --method none --size-min 1 --size-max 10 --no-boundary-grading "
+                           "--cells-across 0 --size-field " +
+                           test::quoted(dir / "sizes.tif") + " --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto report = nlohmann::json::parse(r.out);
+  // The bilinear field between cell centres goes from 2 to 8 across x in [45, 55], then
+  // the gradation (0.2) widens that ramp; the smallest value is the raster's.
+  EXPECT_NEAR(report["sizing"]["h_min"].get<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(report["sizing"]["h_max"].get<double>(), 8.0, 1e-6);
+  const double estimated = report["sizing"]["estimated_quads"].get<double>();
+  EXPECT_GT(estimated, 5000.0 / 4 + 5000.0 / 64);  // the two halves at their own sizes
+  EXPECT_LT(estimated, 1.3 * (5000.0 / 4 + 5000.0 / 64));
+  EXPECT_TRUE(report["mesh"]["valid"].get<bool>());
+
+  RasterSpec dem;  // 100 m deep everywhere: h = T sqrt(g 100) / N
+  dem.geo = sizes.geo;
+  dem.value = [](int, int) { return 100.0; };
+  write_raster(dir / "dem.tif", dem);
+  const double n = 280000, expected = 12.42 * 3600 * std::sqrt(9.81 * 100) / n;
+  const auto w = test::run(binary + " mesh " + test::quoted(dir / "square.poly") +
+                           " --method none --size-min 1 --size-max 10 --no-boundary-grading "
+                           "--cells-across 0 --depth " + test::quoted(dir / "dem.tif") +
+                           " --wavelength 280000 --report -");
+  ASSERT_EQ(w.status, 0) << w.err;
+  report = nlohmann::json::parse(w.out);
+  EXPECT_NEAR(report["sizing"]["h_min"].get<double>(), expected, 1e-6 * expected);
+  EXPECT_NEAR(report["sizing"]["h_max"].get<double>(), expected, 1e-6 * expected);
 }
 
 }  // namespace
