@@ -13,4 +13,4 @@ paraquad_add_gtest(test_rotate_edges SOURCES test_rotate_edges.cpp LIBS paraquad
 # The findings of fuzz/fuzz_geometry, decoded by the harness's own header (fuzz/).
 paraquad_add_gtest(test_fuzz_findings SOURCES test_fuzz_findings.cpp LIBS paraquad_quadmesh)
 target_include_directories(test_fuzz_findings PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
-paraquad_add_gtest(test_graded SOURCES test_graded.cpp LIBS paraquad_quadmesh)
+paraquad_add_gtest(test_graded SOURCES test_graded.cpp LIBS paraquad_quadmesh paraquad_sizing)

@@ -12,6 +12,7 @@
 #include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/sizing.hpp"
+#include "sizing/size_field.hpp"
 
 namespace paraquad {
 namespace {
@@ -115,6 +116,47 @@ TEST(QuadBudget, NearTouchingIslandsAreRefusedAtOnceNamingThePlace) {
   ::testing::Test::RecordProperty(
       "refusal_seconds",
       std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+}
+
+TEST(GradedMesh, StraightChannelGetsCellsAcrossQuadsAcross) {
+  // A channel 2 wide and 100 long between two basins 40 x 40: --cells-across 3 puts at
+  // least 3 quads across it, on any line across, whatever h_max.
+  const Region r = validated(Shape{"channel",
+                                   {Ring{{{0, 0},
+                                          {40, 0},
+                                          {40, 19},
+                                          {140, 19},
+                                          {140, 0},
+                                          {180, 0},
+                                          {180, 40},
+                                          {140, 40},
+                                          {140, 21},
+                                          {40, 21},
+                                          {40, 40},
+                                          {0, 40}}}}});
+  for (const int n : {3, 5}) {
+    SizeRules rules;
+    rules.h_min = 0.05;
+    rules.h_max = 8;
+    rules.distance = false;
+    rules.cells_across = n;
+    MeshOptions options;
+    options.size_field = build_size_field(r, rules, Context{});
+    MeshStats stats;
+    const PreparedRegion prepared = prepare_boundary(r, options, stats);
+    const QuadMesh mesh = mesh_prepared_region(prepared, options, Context{}, stats);
+    ASSERT_TRUE(assess_quality(mesh, &prepared.region).valid);
+    for (const double x : {50.0, 73.3, 90.0, 121.7}) {
+      std::int64_t across = 0;
+      for (const auto& quad : mesh.quads) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const auto v : quad) lo = std::min(lo, mesh.coords[v].x), hi = std::max(hi, mesh.coords[v].x);
+        across += lo < x && x < hi;
+      }
+      EXPECT_GE(across, n) << "N = " << n << " at x = " << x;
+      EXPECT_LE(across, 3 * n) << "N = " << n << " at x = " << x;
+    }
+  }
 }
 
 }  // namespace
