@@ -153,7 +153,8 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
 
   t0 = std::chrono::steady_clock::now();
   out.subregions = build_subregions(out.prepared, out.partition.tessellation,
-                                    out.partition.partition, out.sizing.h, &region);
+                                    out.partition.partition, out.sizing.h, &region,
+                                    out.sizing.field.get());
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);

@@ -300,7 +300,8 @@ std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
 std::vector<std::uint8_t> orthogonalise_curve_ends(
     const Tessellation& t, const SeparatorCurves& curves, const BoundaryLinks& links,
     const std::vector<std::int64_t>& snap_to,
-    const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out) {
+    const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out,
+    const SizeFunction* field) {
   std::vector<std::uint8_t> turned(curve_nodes.size(), 0);
   std::vector<std::int64_t> node_curve(out.node.size(), -1);
   for (std::size_t c = 0; c < curve_nodes.size(); ++c)
@@ -314,6 +315,9 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
       if (snap_to[tv] >= 0) tv = snap_to[tv];
       if (!t.vertex_on_boundary[tv] || links.prev[tv] < 0 || links.next[tv] < 0) continue;
       const Point e = t.vertices[tv];
+      // The window and the clearance in units of the size at the end (graded: the field's;
+      // the grid's cells are h_max, at least every local size, so its 3 x 3 search holds).
+      const double h_end = field ? field->at(e) : h;
       const Point tangent = t.vertices[links.next[tv]] - t.vertices[links.prev[tv]];
       const double tl = norm(tangent);
       if (!(tl > 0)) continue;
@@ -330,13 +334,13 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
       bool clear = true;
       for (std::size_t j = 1; j + 1 < m && clear; ++j) {
         s += distance(out.node[at(j - 1)], out.node[at(j)]);
-        if (s >= 3 * h) break;
-        const double w = std::clamp((3 * h - s) / (2 * h), 0.0, 1.0);
+        if (s >= 3 * h_end) break;
+        const double w = std::clamp((3 * h_end - s) / (2 * h_end), 0.0, 1.0);
         const Point target = e + s * normal;
         const Point p = (1 - w) * out.node[at(j)] + w * target;
         clear = grid.all_near(p, [&](std::int64_t id) {
           if (node_curve[id] == c64 && out.node_tag[id] == 0) return true;
-          return id == at(0) || !(distance(out.node[id], p) < 0.5 * h);
+          return id == at(0) || !(distance(out.node[id], p) < 0.5 * h_end);
         });
         moved.emplace_back(at(j), p);
       }

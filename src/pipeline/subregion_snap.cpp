@@ -8,14 +8,17 @@ namespace paraquad::subregions_detail {
 
 SnapRules::SnapRules(const Tessellation& t, const Region& region, const SeparatorCurves& curves,
                      const BoundaryLinks& links, const std::vector<std::int64_t>& snap_to, double h,
-                     const SnapPolicy& policy)
+                     const SnapPolicy& policy, const SizeFunction* field)
     : t_(t),
       curves_(curves),
       links_(links),
       snap_to_(snap_to),
       h_(h),
+      field_(field),
       policy_(policy),
       region_index_(region) {}
+
+double SnapRules::h_at(std::int64_t v) const { return field_ ? field_->at(t_.vertices[v]) : h_; }
 
 // The far end of separator edge e from its boundary end v (itself snapped, if it was).
 std::int64_t SnapRules::first_edge_end(std::int64_t v, std::int64_t e) const {
@@ -56,8 +59,8 @@ bool SnapRules::collapses(std::int64_t v, std::int64_t w) const {
   return false;
 }
 
-double SnapRules::clearance(Point a, Point b, std::int64_t skip) const {
-  double lo = 0.0, hi = policy_.clearance_cap.of(h_);
+double SnapRules::clearance(Point a, Point b, std::int64_t skip, double h) const {
+  double lo = 0.0, hi = policy_.clearance_cap.of(h);
   if (region_index_.segment_clear_of(a, b, hi, skip)) return hi;
   for (int k = 0; k < policy_.clearance_bisections; ++k) {
     const double mid = 0.5 * (lo + hi);
@@ -67,18 +70,19 @@ double SnapRules::clearance(Point a, Point b, std::int64_t skip) const {
 }
 
 bool SnapRules::keeps_clear(std::int64_t v, std::int64_t w) const {
+  const double h = h_at(v);
   for (const auto e : curves_.sep_at[v]) {
     const auto x = first_edge_end(v, e);
     Point to = t_.vertices[x];
     if (t_.vertex_on_boundary[x]) {
       const double l = distance(t_.vertices[v], to);
       const double shortening =
-          std::min(policy_.boundary_end_shortening * l, policy_.boundary_end_shortening_cap.of(h_));
+          std::min(policy_.boundary_end_shortening * l, policy_.boundary_end_shortening_cap.of(h));
       to = to + (shortening / std::max(l, 1e-300)) * (t_.vertices[v] - to);
     }
     const auto skip = links_.vertex_region_point[w];
-    if (clearance(t_.vertices[w], to, skip) <
-        policy_.clearance_kept * clearance(t_.vertices[v], to, skip))
+    if (clearance(t_.vertices[w], to, skip, h) <
+        policy_.clearance_kept * clearance(t_.vertices[v], to, skip, h))
       return false;
   }
   return true;
@@ -88,7 +92,7 @@ bool SnapRules::grazes(std::int64_t v, std::int64_t w) const {
   for (const auto e : curves_.sep_at[v]) {
     const auto x = first_edge_end(v, e);
     if (point_segment_distance(t_.vertices[w], t_.vertices[v], t_.vertices[x]) <
-        policy_.graze_radius.of(h_))
+        policy_.graze_radius.of(h_at(v)))
       return true;
   }
   return false;
@@ -97,15 +101,15 @@ bool SnapRules::grazes(std::int64_t v, std::int64_t w) const {
 std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
                                           const SeparatorCurves& curves, const BoundaryLinks& links,
                                           double h, const SnapPolicy& policy,
-                                          std::int64_t& snapped) {
+                                          std::int64_t& snapped, const SizeFunction* field) {
   const std::int64_t nv = t.n_vertices();
   std::vector<std::int64_t> snap_to(nv, -1);
   std::vector<std::uint8_t> taken(nv, 0);
-  const SnapRules rules(t, region, curves, links, snap_to, h, policy);
-  const double radius = policy.snap_radius.of(h);
+  const SnapRules rules(t, region, curves, links, snap_to, h, policy, field);
   for (std::int64_t v = 0; v < nv; ++v) {
     if (!t.vertex_on_boundary[v] || links.vertex_region_point[v] >= 0 || curves.sep_at[v].empty())
       continue;
+    const double radius = policy.snap_radius.of(rules.h_at(v));
     std::int64_t best = -1;
     double best_d = radius;
     bool best_grazed = false;

@@ -10,17 +10,18 @@
 namespace paraquad {
 
 Subregions build_subregions(const Region& region, const Tessellation& t, const Partition& partition,
-                            double h, const Region* input) {
+                            double h, const Region* input, const SizeFunction* field) {
   using namespace subregions_detail;
   Subregions out;
   const SeparatorCurves curves = separator_curves(t, partition);
   out.n_curves = static_cast<std::int64_t>(curves.curve_vertices.size());
   const BoundaryLinks links = boundary_links(region, t);
   const std::vector<std::int64_t> snap_to =
-      snap_curve_ends(t, region, curves, links, h, SnapPolicy{}, out.snapped_endpoints);
+      snap_curve_ends(t, region, curves, links, h, SnapPolicy{}, out.snapped_endpoints, field);
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
-  auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out);
-  const auto turned = orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out);
+  auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field);
+  const auto turned =
+      orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out, field);
   out.repaired_curves =
       repair_crossing_chords(t, curves, snap_to, links, vertex_node, turned, out, curve_nodes);
   // Parity splits prefer segments whose midpoint lies on the input boundary, within a

@@ -48,6 +48,8 @@ struct Subregions {
 ///  - nodes: a crossing of the boundary by an edge inside one part is no node (the part's
 ///    ring keeps the region's segment whole);
 ///  - sampling: a curve of length l gets 2·⌈l/(2h)⌉ equal segments along its polyline;
+///    with a graded `field`, 2·⌈n/2⌉ segments of equal spacing count n = ∫ ds / h(s), and
+///    the snapping and end rules take their fractions of the field's h at each end;
 ///  - ends at the boundary: turned to leave it at right angles where there is room;
 ///  - chord repair: a curve whose chords cross the boundary or another curve is sampled
 ///    finer there (a departure from SPEC §1.5's count that validity needs; counts stay
@@ -58,6 +60,7 @@ struct Subregions {
 ///    resampled).
 /// Throws InternalError when the part geometry is inconsistent.
 Subregions build_subregions(const Region& region, const Tessellation& tessellation,
-                            const Partition& partition, double h, const Region* input = nullptr);
+                            const Partition& partition, double h, const Region* input = nullptr,
+                            const SizeFunction* field = nullptr);
 
 }  // namespace paraquad

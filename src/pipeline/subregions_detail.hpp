@@ -101,7 +101,10 @@ class SnapRules {
  public:
   SnapRules(const Tessellation& t, const Region& region, const SeparatorCurves& curves,
             const BoundaryLinks& links, const std::vector<std::int64_t>& snap_to, double h,
-            const SnapPolicy& policy);
+            const SnapPolicy& policy, const SizeFunction* field = nullptr);
+  /// The size the policy's fractions are of at tessellation vertex v: h, or the graded
+  /// field's value there.
+  double h_at(std::int64_t v) const;
   /// Refused when w already has a separator or a snapped end (two crossings either side of
   /// an islet's corner snapping to it would squeeze the part between them to a point:
   /// gulf_1e7_part_ring_touches_itself).
@@ -115,8 +118,8 @@ class SnapRules {
   /// nothing (gulf_cvt_cell_collapses_onto_a_segment).
   bool collapses(std::int64_t v, std::int64_t w) const;
   /// The clearance of segment (a, b) from the boundary segments without region point `skip`,
-  /// capped at policy.clearance_cap (bisected below it).
-  double clearance(Point a, Point b, std::int64_t skip) const;
+  /// capped at policy.clearance_cap of h (bisected below it).
+  double clearance(Point a, Point b, std::int64_t skip, double h) const;
   /// Refused when a first edge from w keeps less than policy.clearance_kept of the
   /// clearance the edge from v had.
   bool keeps_clear(std::int64_t v, std::int64_t w) const;
@@ -130,6 +133,7 @@ class SnapRules {
   const BoundaryLinks& links_;
   const std::vector<std::int64_t>& snap_to_;
   double h_;
+  const SizeFunction* field_;
   SnapPolicy policy_;
   BoundaryIndex region_index_;
 };
@@ -141,7 +145,7 @@ class SnapRules {
 std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
                                           const SeparatorCurves& curves, const BoundaryLinks& links,
                                           double h, const SnapPolicy& policy,
-                                          std::int64_t& snapped);
+                                          std::int64_t& snapped, const SizeFunction* field = nullptr);
 
 /// Appends a node to `out` (coordinates, tag, on a separator or not); returns its id.
 std::int64_t add_node(Subregions& out, Point p, std::int32_t tag, bool on_separator);
@@ -191,7 +195,8 @@ std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunctio
 std::vector<std::uint8_t> orthogonalise_curve_ends(
     const Tessellation& t, const SeparatorCurves& curves, const BoundaryLinks& links,
     const std::vector<std::int64_t>& snap_to,
-    const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out);
+    const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out,
+    const SizeFunction* field = nullptr);
 
 /// Chords between consecutive samples are tested against the boundary between nodes and
 /// against each other, exactly; a curve with a crossing chord first loses its right-angle
