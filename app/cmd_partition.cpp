@@ -61,9 +61,14 @@ int run_partition(const Options& options, Session& session) {
   po.angle_weight = options.angle_weight;
   po.cvt.cells = options.cells;
   po.cvt.iterations = options.cvt_iterations;
+  // A graded field weighs the cells by their estimated quads (balance by work).
+  Stopwatch field_clock;
+  const CliSizing graded = build_cli_sizing(options, region, session);
+  if (graded.field) timing["size_field"] = field_clock.seconds();
+  const Sizing sizing = graded.field ? Sizing{graded.field->h_max(), graded.field}
+                                     : settle_sizing(region, options.size);
   session.progress.update("partitioning");
-  const RegionPartition rp =
-      partition_region(region, settle_sizing(region, options.size), po, session.ctx);
+  const RegionPartition rp = partition_region(region, sizing, po, session.ctx);
   session.progress.finish();
   timing["cvt"] = rp.seconds_cvt;
   timing["partition"] = rp.seconds_partition;

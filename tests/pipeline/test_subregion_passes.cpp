@@ -590,8 +590,8 @@ TEST(SubregionSnap, NoSnapThatSwingsTheFirstEdgeOntoAnIslet) {
 TEST(SubregionSnap, ClearanceIsCappedAtAnEighthOfH) {
   const SnapCase c = straight_cut(1);  // islet from x = 0.8
   const SnapRules rules = c.rules();
-  EXPECT_EQ(rules.clearance({5, 1}, {5, 3}, -1), 3.0 / 8);
-  const double near = rules.clearance({0.5, 1}, {0.5, 3}, -1);  // 0.3 from the islet
+  EXPECT_EQ(rules.clearance({5, 1}, {5, 3}, -1, SnapCase::h), 3.0 / 8);
+  const double near = rules.clearance({0.5, 1}, {0.5, 3}, -1, SnapCase::h);  // 0.3 from the islet
   EXPECT_LE(near, 0.3);
   EXPECT_GT(near, 0.3 - 0.375 / 4096);
 }
