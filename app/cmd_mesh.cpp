@@ -129,6 +129,8 @@ int run_mesh(const Options& options, Session& session) {
                       {"parity_splits", r.subregions.parity_splits},
                       {"snapped_separator_ends", r.subregions.snapped_endpoints},
                       {"refined_separator_curves", r.subregions.repaired_curves},
+                      {"boundary_points_added", r.subregions.boundary_points_added},
+                      {"separator_ends_off_input", r.subregions.ends_off_input},
                       {"relax_band_vertices", r.relax_band_vertices},
                       {"relaxed_vertices", r.relaxed_vertices},
                       {"relax_iterations", r.relax_iterations_done},

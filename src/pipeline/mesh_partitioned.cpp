@@ -153,6 +153,8 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   t0 = std::chrono::steady_clock::now();
   out.subregions = build_subregions(out.prepared, out.partition.tessellation,
                                     out.partition.partition, out.sizing.h, &region);
+  // Separator ends moved onto the input ring are points of the prepared boundary too.
+  out.prepared = boundary_as_meshed(out.prepared, out.subregions);
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);

@@ -96,7 +96,7 @@ RingNodes ring_nodes(const Region& region, const SeparatorCurves& curves,
 }
 
 bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
-                      const BoundaryIndex* input, double tolerance) {
+                      const BoundaryIndex* input, double tolerance, const InputRings* rings) {
   Region& sub = out.part_region[p];
   auto& node_ids = out.part_node[p];
   auto& on_boundary = out.part_segment_on_boundary[p];
@@ -124,7 +124,10 @@ bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
   std::int64_t r = 0;
   while (sub.ring_start[r + 1] <= best) ++r;
   const auto nb = sub.next_in_ring(r, best);
-  const Point mid = 0.5 * (sub.points[best] + sub.points[nb]);
+  Point mid = 0.5 * (sub.points[best] + sub.points[nb]);
+  if (rings && input && input->clear_of(mid, tolerance) && seg_ring[best] >= 0)
+    if (const auto on = rings->between(seg_ring[best], sub.points[best], sub.points[nb], tolerance))
+      mid = *on, ++out.boundary_points_added;
   const auto tag = out.node_tag[node_ids[best]];
   const auto id = add_node(out, mid, tag > 0 ? tag : 1, false);
   ++out.parity_splits;
@@ -145,7 +148,8 @@ void build_part_rings(const Region& region, const Tessellation& t, const Partiti
                       const SeparatorCurves& curves, const BoundaryLinks& links,
                       const std::vector<std::int64_t>& vertex_node,
                       const std::vector<std::vector<std::int64_t>>& curve_nodes,
-                      const BoundaryIndex* input, double tolerance, Subregions& out) {
+                      const BoundaryIndex* input, double tolerance, Subregions& out,
+                      const InputRings* rings) {
   std::unordered_map<std::uint64_t, std::int64_t> edge_of;
   edge_of.reserve(t.n_edges() * 2);
   for (std::int64_t e = 0; e < t.n_edges(); ++e)
@@ -178,7 +182,7 @@ void build_part_rings(const Region& region, const Tessellation& t, const Partiti
         }
         sub.end_ring();
       }
-      split_for_parity(out, p, polygon_first_point, input, tolerance);
+      split_for_parity(out, p, polygon_first_point, input, tolerance, rings);
     }
   }
 }

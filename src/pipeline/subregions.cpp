@@ -21,19 +21,27 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
   auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out);
   const auto turned = orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out);
-  out.repaired_curves =
-      repair_crossing_chords(t, curves, snap_to, links, vertex_node, turned, out, curve_nodes);
-  // Parity splits prefer segments whose midpoint lies on the input boundary, within a
-  // billionth of its diagonal.
+  // Ends on the input ring, and parity splits preferring segments whose midpoint lies on
+  // it: within a billionth of its diagonal.
   std::optional<BoundaryIndex> input_index;
+  std::optional<InputRings> input_rings;
   double on_input_tolerance = 0.0;
   if (input) {
     input_index.emplace(*input);
+    if (input->n_rings() == region.n_rings()) input_rings.emplace(*input);
     const Box b = region_bounds(*input);
     on_input_tolerance = 1e-9 * std::hypot(b.width(), b.height());
+    // An end nearer than a hundredth of that stays where it is (rings kept as given: the
+    // same bytes as before ends were moved).
+    if (input_rings)
+      move_ends_onto_input(t, region, *input, *input_rings, links, vertex_node, snap_to,
+                           curve_nodes, on_input_tolerance, 0.01 * on_input_tolerance, out);
   }
+  out.repaired_curves =
+      repair_crossing_chords(t, curves, snap_to, links, vertex_node, turned, out, curve_nodes);
   build_part_rings(region, t, partition, curves, links, vertex_node, curve_nodes,
-                   input_index ? &*input_index : nullptr, on_input_tolerance, out);
+                   input_index ? &*input_index : nullptr, on_input_tolerance, out,
+                   input_rings ? &*input_rings : nullptr);
   return out;
 }
 

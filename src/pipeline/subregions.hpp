@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 #include "region/region.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad {
 
@@ -35,7 +35,22 @@ struct Subregions {
   std::int64_t repaired_curves = 0;
   std::int64_t orthogonalised_ends =
       0;  ///< separator ends turned to leave the boundary at right angles
+  /// Boundary nodes put on the input ring off the prepared boundary: separator ends that
+  /// met a prepared chord (a resampled ring's segment) off the input ring, and parity
+  /// splits of a chord, moved onto the input ring between the chord's ends. The prepared
+  /// region must then take these points too (boundary_as_meshed).
+  std::int64_t boundary_points_added = 0;
+  /// separator ends left on a chord, off the input ring (moving them would have come too
+  /// near another node)
+  std::int64_t ends_off_input = 0;
 };
+
+/// The region's boundary as the subregions hold it: `prepared` itself when no boundary
+/// point was added (sub.boundary_points_added == 0), else each prepared ring walked along
+/// the parts' region-boundary segments from its first point (every prepared point is a
+/// node), so that it also has the nodes put on the input ring, the crossings and parity
+/// splits between them. The mesh of the parts has exactly this boundary.
+Region boundary_as_meshed(const Region& prepared, const Subregions& sub);
 
 /// Builds the subregions of `partition` of `tessellation`, a tessellation of `region` (the
 /// prepared boundary: its vertices are tessellation vertices) at target size h. In order
@@ -49,6 +64,9 @@ struct Subregions {
 ///    ring keeps the region's segment whole);
 ///  - sampling: a curve of length l gets 2·⌈l/(2h)⌉ equal segments along its polyline;
 ///  - ends at the boundary: turned to leave it at right angles where there is room;
+///  - ends on the input: a separator end on a resampled chord, off the `input` ring (when
+///    given), moves onto the input ring between the chord's ends (then the prepared
+///    region is boundary_as_meshed);
 ///  - chord repair: a curve whose chords cross the boundary or another curve is sampled
 ///    finer there (a departure from SPEC §1.5's count that validity needs; counts stay
 ///    even, both neighbours share the samples);

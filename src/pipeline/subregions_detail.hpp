@@ -7,14 +7,15 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
-#include "tessellation/tessellation.hpp"
 #include "partition/partition.hpp"
 #include "pipeline/subregions.hpp"
 #include "quadmesh/boundary_index.hpp"
 #include "region/region.hpp"
+#include "tessellation/tessellation.hpp"
 
 namespace paraquad::subregions_detail {
 
@@ -184,6 +185,50 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
     const std::vector<std::int64_t>& snap_to,
     const std::vector<std::vector<std::int64_t>>& curve_nodes, double h, Subregions& out);
 
+/// The input region's rings as closed polylines, each with a parameter s ∈ [0, n): s = j + f
+/// is the point at fraction f of the ring's j-th segment. Segments in an R-tree; queries are
+/// not thread-safe.
+class InputRings {
+ public:
+  explicit InputRings(const Region& input);
+  const Region& region() const { return input_; }
+  /// The parameter of p on ring r (its nearest segment of that ring within `tolerance`), or
+  /// -1 when p is not on ring r.
+  double locate(std::int64_t r, Point p, double tolerance) const;
+  /// The nearest point to q on ring r between parameters s0 and s1 (forward, wrapping), and
+  /// its parameter (unwrapped: in [s0, s1 + n)) in `s`.
+  Point nearest(std::int64_t r, double s0, double s1, Point q, double& s) const;
+  /// The point at fraction g of the arc length of ring r between s0 and s1, and its
+  /// parameter in `s`.
+  Point at_fraction(std::int64_t r, double s0, double s1, double g, double& s) const;
+  /// A point of ring r between a and b (both on it within `tolerance`, forward from a) to
+  /// split the segment (a, b) with: the nearest to its midpoint, else the arc-length
+  /// midpoint, provided it is at least a quarter of |ab| from both ends and within |ab|/2
+  /// of the midpoint; none otherwise.
+  std::optional<Point> between(std::int64_t r, Point a, Point b, double tolerance) const;
+
+ private:
+  const Region& input_;
+  boost::geometry::index::rtree<SegmentBoxes::Value, boost::geometry::index::rstar<16>> tree_;
+  mutable std::vector<SegmentBoxes::Value> hits_;
+};
+
+/// Separator ends on the input boundary. Every curve end that is a crossing of a prepared
+/// segment (a tessellation boundary vertex that is no region point, not snapped) and lies
+/// farther than `keep` from the `input` ring that segment follows is moved onto that input
+/// ring, between the input positions of the segment's two end points (both on the input
+/// ring, within `tolerance`): to its nearest point there (several ends on one segment keep
+/// their order, else they go by arc-length fraction). An end whose move would exceed half
+/// the distance to any node next to it (along the boundary or its curves) stays and is
+/// counted in out.ends_off_input. Moved ends are listed in out.inserted. Requires the
+/// prepared region's rings to follow the input's ring by ring (prepare_boundary).
+void move_ends_onto_input(const Tessellation& t, const Region& region, const Region& input,
+                          const InputRings& rings, const BoundaryLinks& links,
+                          const std::vector<std::int64_t>& vertex_node,
+                          const std::vector<std::int64_t>& snap_to,
+                          const std::vector<std::vector<std::int64_t>>& curve_nodes,
+                          double tolerance, double keep, Subregions& out);
+
 /// Chords between consecutive samples are tested against the boundary between nodes and
 /// against each other, exactly; a curve with a crossing chord first loses its right-angle
 /// ends (back on its polyline), then the pair of segments holding the chord is cut in four
@@ -226,11 +271,14 @@ std::uint64_t edge_key(std::int64_t a, std::int64_t b);
 /// resampled) and its tolerance; part p's rings in `out` from point `first_point` on (one
 /// polygon). When the polygon's segment count is odd its longest region-boundary segment —
 /// the longest whose midpoint lies on `input` (within `tolerance`) when given, else the
-/// longest — is split at its midpoint (a new node, counted in out.parity_splits). Returns
+/// longest — is split at its midpoint (a new node, counted in out.parity_splits); when that
+/// midpoint is off the input and `rings` is given, at InputRings::between instead (on the
+/// input ring between the segment's ends). Returns
 /// true when a segment was split; throws InternalError when the polygon is odd and has no
 /// region-boundary segment.
 bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
-                      const BoundaryIndex* input, double tolerance);
+                      const BoundaryIndex* input, double tolerance,
+                      const InputRings* rings = nullptr);
 
 /// Input: everything above, and the input region's index and tolerance (or null). Output:
 /// every part's Region, node ids, boundary flags and region rings in `out`: its polygons'
@@ -240,6 +288,7 @@ void build_part_rings(const Region& region, const Tessellation& t, const Partiti
                       const SeparatorCurves& curves, const BoundaryLinks& links,
                       const std::vector<std::int64_t>& vertex_node,
                       const std::vector<std::vector<std::int64_t>>& curve_nodes,
-                      const BoundaryIndex* input, double tolerance, Subregions& out);
+                      const BoundaryIndex* input, double tolerance, Subregions& out,
+                      const InputRings* rings = nullptr);
 
 }  // namespace paraquad::subregions_detail

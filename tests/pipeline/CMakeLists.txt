@@ -16,3 +16,4 @@ foreach(np 2 3)
   set_tests_properties(EngineMpi.SameBytesOn${np}Processes PROPERTIES TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()
+paraquad_add_gtest(test_fidelity SOURCES test_fidelity.cpp LIBS paraquad_pipeline paraquad_io)

@@ -1,0 +1,252 @@
+// Subregion pass: separator ends moved from the prepared boundary's chords onto the input
+// ring (pipeline/subregions_detail.hpp), and the prepared region given the same points
+// (pipeline/subregions.hpp).
+#include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "core/error.hpp"
+#include "pipeline/subregions_detail.hpp"
+
+namespace paraquad {
+namespace subregions_detail {
+namespace {
+
+namespace bgi = boost::geometry::index;
+
+}  // namespace
+
+InputRings::InputRings(const Region& input) : input_(input) {
+  SegmentBoxes boxes = segment_boxes(input);
+  tree_ = decltype(tree_)(boxes.values.begin(), boxes.values.end());
+}
+
+namespace {
+double projection(Point q, Point a, Point b) {
+  const Point d = b - a;
+  const double l2 = dot(d, d);
+  return l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+}
+}  // namespace
+
+double InputRings::locate(std::int64_t r, Point p, double tolerance) const {
+  using BPoint = SegmentBoxes::BPoint;
+  using BBox = SegmentBoxes::BBox;
+  hits_.clear();
+  tree_.query(bgi::intersects(BBox(BPoint(p.x - tolerance, p.y - tolerance),
+                                   BPoint(p.x + tolerance, p.y + tolerance))),
+              std::back_inserter(hits_));
+  std::sort(hits_.begin(), hits_.end(),
+            [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto start = input_.ring_start[r], end = input_.ring_start[r + 1];
+  double best = INFINITY, s = -1.0;
+  for (const auto& [box, i] : hits_) {
+    if (i < start || i >= end) continue;
+    const Point a = input_.points[i], b = input_.points[input_.next_in_ring(r, i)];
+    const double f = projection(p, a, b);
+    const double d = distance(p, a + f * (b - a));
+    if (d <= tolerance && d < best) best = d, s = static_cast<double>(i - start) + f;
+  }
+  const auto n = static_cast<double>(end - start);
+  return s >= n ? s - n : s;
+}
+
+Point InputRings::nearest(std::int64_t r, double s0, double s1, Point q, double& s) const {
+  const auto start = input_.ring_start[r];
+  const auto n = input_.ring_size(r);
+  if (s1 <= s0) s1 += static_cast<double>(n);
+  double best = INFINITY;
+  Point at = q;
+  s = s0;
+  for (auto j = static_cast<std::int64_t>(std::floor(s0)); static_cast<double>(j) < s1; ++j) {
+    const auto i = start + j % n;
+    const Point a = input_.points[i], b = input_.points[input_.next_in_ring(r, i)];
+    const double lo = std::max(0.0, s0 - static_cast<double>(j));
+    const double hi = std::min(1.0, s1 - static_cast<double>(j));
+    const double f = std::clamp(projection(q, a, b), lo, hi);
+    const Point x = f == 0.0 ? a : f == 1.0 ? b : a + f * (b - a);
+    const double d = distance(q, x);
+    if (d < best) best = d, at = x, s = static_cast<double>(j) + f;
+  }
+  return at;
+}
+
+Point InputRings::at_fraction(std::int64_t r, double s0, double s1, double g, double& s) const {
+  const auto start = input_.ring_start[r];
+  const auto n = input_.ring_size(r);
+  if (s1 <= s0) s1 += static_cast<double>(n);
+  auto piece = [&](std::int64_t j, double& lo, double& hi) {
+    lo = std::max(0.0, s0 - static_cast<double>(j));
+    hi = std::min(1.0, s1 - static_cast<double>(j));
+    const auto i = start + j % n;
+    return distance(input_.points[i], input_.points[input_.next_in_ring(r, i)]) * (hi - lo);
+  };
+  const auto j0 = static_cast<std::int64_t>(std::floor(s0));
+  double total = 0.0, lo = 0.0, hi = 0.0;
+  for (auto j = j0; static_cast<double>(j) < s1; ++j) total += piece(j, lo, hi);
+  double left = g * total;
+  for (auto j = j0; static_cast<double>(j) < s1; ++j) {
+    const double l = piece(j, lo, hi);
+    if (left <= l || static_cast<double>(j + 1) >= s1) {
+      const double f = l > 0 ? lo + (hi - lo) * std::min(1.0, left / l) : lo;
+      const auto i = start + j % n;
+      const Point a = input_.points[i], b = input_.points[input_.next_in_ring(r, i)];
+      s = static_cast<double>(j) + f;
+      return a + f * (b - a);
+    }
+    left -= l;
+  }
+  s = s0;
+  return input_.points[start + j0 % n];
+}
+
+std::optional<Point> InputRings::between(std::int64_t r, Point a, Point b, double tolerance) const {
+  const double sa = locate(r, a, tolerance), sb = locate(r, b, tolerance);
+  if (sa < 0 || sb < 0) return std::nullopt;
+  const double l = distance(a, b);
+  auto fits = [&](Point x) {
+    return distance(x, a) >= 0.25 * l && distance(x, b) >= 0.25 * l &&
+           distance(x, 0.5 * (a + b)) < 0.5 * l;
+  };
+  double s = 0.0;
+  const Point near = nearest(r, sa, sb, 0.5 * (a + b), s);
+  if (fits(near)) return near;
+  const Point half = at_fraction(r, sa, sb, 0.5, s);
+  if (fits(half)) return half;
+  return std::nullopt;
+}
+
+void move_ends_onto_input(const Tessellation& t, const Region& region, const Region& input,
+                          const InputRings& rings, const BoundaryLinks& links,
+                          const std::vector<std::int64_t>& vertex_node,
+                          const std::vector<std::int64_t>& snap_to,
+                          const std::vector<std::vector<std::int64_t>>& curve_nodes,
+                          double tolerance, double keep, Subregions& out) {
+  if (input.n_rings() != region.n_rings()) return;
+  const std::int64_t nv = t.n_vertices();
+  // Per node: its neighbours along its curves (the samples next to each end).
+  std::map<std::int64_t, std::vector<std::int64_t>> curve_neighbours;
+  for (const auto& nodes : curve_nodes)
+    if (nodes.size() >= 2) {
+      curve_neighbours[nodes.front()].push_back(nodes[1]);
+      curve_neighbours[nodes.back()].push_back(nodes[nodes.size() - 2]);
+    }
+  auto ring_of = [&](std::int64_t i) {
+    return static_cast<std::int64_t>(
+               std::upper_bound(region.ring_start.begin(), region.ring_start.end(), i) -
+               region.ring_start.begin()) -
+           1;
+  };
+  // The crossings with a node, chord by chord (the chord's first region point), in order
+  // along it: each chord is walked once from its first region point.
+  for (std::int64_t a = 0; a < nv; ++a) {
+    const auto ia = t.vertex_on_boundary[a] ? links.vertex_region_point[a] : -1;
+    if (ia < 0 || links.next[a] < 0) continue;
+    std::vector<std::int64_t> crossings;
+    std::int64_t b = links.next[a];
+    for (std::int64_t guard = 0; b >= 0 && links.vertex_region_point[b] < 0 && guard < nv;
+         ++guard) {
+      if (vertex_node[b] >= 0 && snap_to[b] < 0) crossings.push_back(b);
+      b = links.next[b];
+    }
+    if (crossings.empty() || b < 0) continue;
+    const auto r = ring_of(ia);
+    const Point pa = t.vertices[a], pb = t.vertices[b];
+    // Only the ends off the input ring move.
+    bool off = false;
+    for (const auto v : crossings) {
+      double s = 0.0;
+      const double sa = rings.locate(r, pa, tolerance), sb = rings.locate(r, pb, tolerance);
+      if (sa < 0 || sb < 0) break;
+      off = off || distance(t.vertices[v], rings.nearest(r, sa, sb, t.vertices[v], s)) > keep;
+    }
+    if (!off) continue;
+    const double sa = rings.locate(r, pa, tolerance), sb = rings.locate(r, pb, tolerance);
+    if (sa < 0 || sb < 0) {
+      out.ends_off_input += static_cast<std::int64_t>(crossings.size());
+      continue;
+    }
+    std::vector<Point> to(crossings.size());
+    std::vector<double> param(crossings.size());
+    bool ordered = true;
+    for (std::size_t k = 0; k < crossings.size(); ++k) {
+      to[k] = rings.nearest(r, sa, sb, t.vertices[crossings[k]], param[k]);
+      ordered = ordered && (k == 0 || param[k] > param[k - 1]);
+    }
+    if (!ordered) {
+      const double chord = distance(pa, pb);
+      for (std::size_t k = 0; k < crossings.size(); ++k)
+        to[k] =
+            rings.at_fraction(r, sa, sb, distance(pa, t.vertices[crossings[k]]) / chord, param[k]);
+    }
+    for (std::size_t k = 0; k < crossings.size(); ++k) {
+      const auto id = vertex_node[crossings[k]];
+      const double moved = distance(out.node[id], to[k]);
+      if (!(moved > keep)) continue;
+      // Nodes next to it: the chord's ends or the crossings between, and its curves' samples.
+      std::vector<std::int64_t> near{
+          k == 0 ? vertex_node[a] : vertex_node[crossings[k - 1]],
+          k + 1 == crossings.size() ? vertex_node[b] : vertex_node[crossings[k + 1]]};
+      if (auto it = curve_neighbours.find(id); it != curve_neighbours.end())
+        near.insert(near.end(), it->second.begin(), it->second.end());
+      bool room = true;
+      for (const auto o : near)
+        if (o >= 0 && o != id && !(moved < 0.5 * distance(out.node[o], out.node[id]))) room = false;
+      if (!room) {
+        ++out.ends_off_input;
+        continue;
+      }
+      out.node[id] = to[k];
+      ++out.boundary_points_added;
+    }
+  }
+}
+
+}  // namespace subregions_detail
+
+Region boundary_as_meshed(const Region& prepared, const Subregions& sub) {
+  if (sub.boundary_points_added == 0) return prepared;
+  // Successor of every node along the region boundary, with the segment's tag.
+  const auto n = sub.node.size();
+  std::vector<std::int64_t> next(n, -1);
+  std::vector<std::int32_t> tag(n, 1);
+  for (std::size_t p = 0; p < sub.part_region.size(); ++p) {
+    const Region& r = sub.part_region[p];
+    for (std::int64_t ring = 0; ring < r.n_rings(); ++ring)
+      for (auto i = r.ring_start[ring]; i < r.ring_start[ring + 1]; ++i)
+        if (sub.part_segment_on_boundary[p][i]) {
+          next[sub.part_node[p][i]] = sub.part_node[p][r.next_in_ring(ring, i)];
+          tag[sub.part_node[p][i]] = r.segment_tag[i];
+        }
+  }
+  std::map<std::pair<double, double>, std::int64_t> node_at;
+  for (std::size_t id = 0; id < n; ++id)
+    if (next[id] >= 0) node_at.emplace(std::pair{sub.node[id].x, sub.node[id].y}, id);
+  Region out;
+  out.source = prepared.source;
+  out.crs = prepared.crs;
+  out.ring_roles_from_nesting = prepared.ring_roles_from_nesting;
+  out.hole_points = prepared.hole_points;
+  out.ring_parent = prepared.ring_parent;
+  for (std::int64_t r = 0; r < prepared.n_rings(); ++r) {
+    const Point first = prepared.points[prepared.ring_start[r]];
+    const auto it = node_at.find({first.x, first.y});
+    if (it == node_at.end())
+      throw InternalError("subregions: a prepared ring's first point is no boundary node");
+    out.begin_ring(prepared.ring_is_hole[r], prepared.ring_source[r]);
+    std::int64_t id = it->second;
+    for (std::size_t guard = 0; guard <= n; ++guard) {
+      out.add_point(sub.node[id], tag[id]);
+      id = next[id];
+      if (id < 0) throw InternalError("subregions: the parts' boundary is not closed");
+      if (id == it->second) break;
+    }
+    out.end_ring();
+  }
+  return out;
+}
+
+}  // namespace paraquad
