@@ -9,6 +9,7 @@
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
 #include "pipeline/distributed.hpp"
+#include "quadmesh/fidelity.hpp"
 #include "quadmesh/mesher.hpp"
 #include "render/render.hpp"
 
@@ -25,6 +26,48 @@ MshFormat msh_format(const Options& options) {
   std::string why;
   for (const auto& p : quality.problems) why += "\n  " + p;
   throw InternalError(fmt::format("{}: the mesher produced an invalid mesh:{}", input, why));
+}
+
+/// --keep-features: refuses (InputError, exit 2) a region whose prepared boundary closes a
+/// feature or drops a ring, naming the largest such feature (or the first ring).
+void refuse_closed_features(const Region& region, const Region& prepared, const Sizing& sizing) {
+  FidelityOptions fo;
+  fo.max_listed = 1;
+  const Fidelity f = measure_fidelity(region, prepared, sizing, fo);
+  if (!f.features_closed.empty()) {
+    const auto& c = f.features_closed.front();
+    throw InputError(fmt::format(
+        "{}: a feature at ({:.10g}, {:.10g}), {:.3g} wide, narrower than the boundary spacing "
+        "h = {:.4g}, would be closed (--keep-features)",
+        region.source, c.location.x, c.location.y, c.width, sizing.at(c.location)));
+  }
+  if (!f.rings_dropped.empty()) {
+    const auto& d = f.rings_dropped.front();
+    throw InputError(fmt::format(
+        "{}: ring {} at ({:.10g}, {:.10g}), of area {:.3g}, would be dropped (--keep-features)",
+        region.source, d.ring, d.location.x, d.location.y, d.area));
+  }
+}
+
+/// The note that says where the mesh changed the region (never silently).
+void note_changes(const Fidelity& f, const Context& ctx) {
+  if (f.features_closed_count == 0 && f.rings_dropped_count == 0) return;
+  std::string what;
+  if (f.features_closed_count > 0) {
+    const auto& c = f.features_closed.front();
+    what = fmt::format(
+        "{} features narrower than the boundary spacing closed ({:.4g} of area; the largest at "
+        "({:.10g}, {:.10g}), {:.3g} wide)",
+        f.features_closed_count, f.features_closed_area, c.location.x, c.location.y, c.width);
+  }
+  if (f.rings_dropped_count > 0) {
+    const auto& d = f.rings_dropped.front();
+    what += fmt::format("{}{} rings dropped (the first: ring {} at ({:.10g}, {:.10g}))",
+                        what.empty() ? "" : ", ", f.rings_dropped_count, d.ring, d.location.x,
+                        d.location.y);
+  }
+  ctx.log("the mesh changes the region: " + what +
+          "; see the report's fidelity block, or refuse with --keep-features");
 }
 
 }  // namespace
@@ -48,8 +91,11 @@ int run_mesh(const Options& options, Session& session) {
   const bool partitioned = options.method != "none";  // meshed, measured, written by parts
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
+  Fidelity fidelity;
   if (options.method == "none") {
     PreparedRegion p = prepare_boundary(region, mesh_options, stats);
+    if (options.keep_features) refuse_closed_features(region, p.region, p.sizing);
+    const Sizing sizing = p.sizing;
     mesh = mesh_prepared_region(p, mesh_options, session.ctx, stats);
     prepared = std::move(p.region);
     timing["mesh"] = clock.seconds();
@@ -59,6 +105,10 @@ int run_mesh(const Options& options, Session& session) {
     timing["quality"] = clock.seconds();
     session.progress.finish();
     if (!quality.valid) throw_invalid(options.input, quality);
+    // The mesh's boundary is exactly the prepared boundary.
+    clock = Stopwatch();
+    fidelity = measure_fidelity(region, prepared, sizing);
+    timing["fidelity"] = clock.seconds();
     clock = Stopwatch();
     if (!options.output.empty()) {
       write_mesh(mesh, options.output, msh_format(options));
@@ -73,6 +123,11 @@ int run_mesh(const Options& options, Session& session) {
     po.partition.angle_weight = options.angle_weight;
     po.partition.cvt.cells = options.cells;
     po.partition.cvt.iterations = options.cvt_iterations;
+    if (options.keep_features) {
+      MeshStats scratch;
+      const PreparedRegion p = prepare_boundary(region, mesh_options, scratch);
+      refuse_closed_features(region, p.region, p.sizing);
+    }
     session.progress.update("meshing subregions");
     // Every process plans the same partition and meshes, relaxes, measures and writes its
     // parts (one process: all of them); rank 0 reports.
@@ -94,6 +149,11 @@ int run_mesh(const Options& options, Session& session) {
     const std::vector<RankTiming> ranks = gather_timings(ex, dm.own);
     if (ex.rank() != 0) return 0;
     for (const auto& t : ranks) halo_vertices += t.halo_vertices;
+    // The mesh's boundary: the parts' region-boundary segments (relaxation moves none).
+    clock = Stopwatch();
+    fidelity =
+        measure_fidelity(region, boundary_as_meshed(r.prepared, r.subregions, true), r.sizing);
+    timing["fidelity"] = clock.seconds();
     prepared = std::move(r.prepared);
     stats.size = r.sizing.h;
     stats.n_boundary_segments = prepared.n_points();
@@ -151,6 +211,7 @@ int run_mesh(const Options& options, Session& session) {
   }
 
   session.progress.finish();
+  note_changes(fidelity, session.ctx);
   const Stopwatch picture_clock;
   if (!options.picture.empty()) {
     PictureOptions picture{
@@ -179,6 +240,7 @@ int run_mesh(const Options& options, Session& session) {
                            {"params", params},
                            {"mesh", mesh_block},
                            {"per_part", per_part},
+                           {"fidelity", fidelity_json(fidelity)},
                            {"mesher",
                             {{"n_boundary_segments", stats.n_boundary_segments},
                              {"rings_resampled", stats.rings_resampled},
@@ -217,6 +279,12 @@ int run_mesh(const Options& options, Session& session) {
   fmt::print("  singularities        {} interior, {} boundary\n", quality.singularities,
              quality.singularities_boundary);
   fmt::print("  fallback fronts      {}\n", stats.fallback_fronts);
+  fmt::print(
+      "  fidelity             Hausdorff {:.4g} ({:.3g} h), area {:+.3g} relative, {} boundary "
+      "vertices off the input, {} features closed, {} rings dropped\n",
+      fidelity.hausdorff, fidelity.hausdorff_h, fidelity.area_relative_difference,
+      fidelity.boundary_vertices_off_input, fidelity.features_closed_count,
+      fidelity.rings_dropped_count);
   fmt::print("  time                 {:.3f} s meshing, {:.3f} s total ({:.0f} quads/s)\n",
              timing["mesh"].get<double>(), timing["total"].get<double>(),
              quality.n_quads / std::max(1e-9, timing["mesh"].get<double>()));

@@ -12,6 +12,7 @@
 #include "partition/partition.hpp"
 #include "pipeline/exchange.hpp"
 #include "progress.hpp"
+#include "quadmesh/fidelity.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
 #include "region/validate.hpp"
@@ -47,6 +48,8 @@ nlohmann::json mesh_json(const MeshQuality& quality);
 nlohmann::json partition_json(const PartitionFigures& figures);
 /// The report's "cvt" block; `pieces` = cells of the tessellation.
 nlohmann::json cvt_json(const CvtResult& cvt, std::int64_t pieces);
+/// The report's "fidelity" block (SPEC §4): the mesh boundary against the input region.
+nlohmann::json fidelity_json(const Fidelity& fidelity);
 /// Writes the report atomically (or to stdout for "-").
 void write_report(const std::string& path, const nlohmann::json& report);
 

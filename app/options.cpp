@@ -107,6 +107,12 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::feature_angle, "--feature-angle", "DEG",
                     "When resampling, keep every boundary vertex that turns by more than this.",
                     "20", {"mesh"}, "feature_angle"));
+    t.push_back(row(&Options::keep_features, "--keep-features", "",
+                    "Refuse (exit 2, naming the place) a region that the mesh would change: a "
+                    "feature (slot, channel, notch) narrower than the boundary spacing closed "
+                    "off by a chord, or a ring dropped. Without it such changes are made and "
+                    "reported (the report's fidelity block, and a note).",
+                    "off", {"mesh"}, "keep_features"));
     t.push_back(row(&Options::msh_version, "--msh-version", "V",
                     "Gmsh MSH version of the output: 4.1 or 2.2 (for older readers).", "4.1",
                     {"mesh"}));

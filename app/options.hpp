@@ -32,6 +32,7 @@ struct Options {
   double size = 0.0;
   bool resample = false;
   double feature_angle = 20.0;
+  bool keep_features = false;  ///< mesh: refuse a region whose features the mesh would close
   std::string msh_version = "4.1";
   bool binary = false;
   bool split = false;

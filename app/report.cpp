@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -74,6 +75,50 @@ nlohmann::json mesh_json(const MeshQuality& q) {
     m["boundary_vertices_off_region"] = q.boundary_vertices_off_region;
   }
   return m;
+}
+
+nlohmann::json fidelity_json(const Fidelity& f) {
+  // The worst rings first (at most 10), by distance.
+  std::vector<RingFidelity> rings = f.rings;
+  std::stable_sort(rings.begin(), rings.end(),
+                   [](const auto& a, const auto& b) { return a.hausdorff > b.hausdorff; });
+  if (rings.size() > 10) rings.resize(10);
+  auto worst = nlohmann::json::array();
+  for (const auto& r : rings)
+    worst.push_back(
+        {{"ring", r.ring}, {"loops", r.loops}, {"max", r.hausdorff}, {"max_h", r.hausdorff_h}});
+  auto dropped = nlohmann::json::array();
+  for (const auto& d : f.rings_dropped)
+    dropped.push_back(
+        {{"ring", d.ring}, {"location", {d.location.x, d.location.y}}, {"area", d.area}});
+  auto closed = nlohmann::json::array();
+  for (const auto& c : f.features_closed)
+    closed.push_back({{"location", {c.location.x, c.location.y}},
+                      {"width", c.width},
+                      {"area", c.area},
+                      {"depth", c.depth},
+                      {"lost", c.lost}});
+  return {{"tolerance", f.tolerance},
+          {"boundary_vertices", f.boundary_vertices},
+          {"boundary_vertices_off_input", f.boundary_vertices_off_input},
+          {"max_vertex_distance", f.max_vertex_distance},
+          {"hausdorff",
+           {{"max", f.hausdorff},
+            {"max_h", f.hausdorff_h},
+            {"mesh_to_input", f.mesh_to_input},
+            {"input_to_mesh", f.input_to_mesh},
+            {"sample_spacing", f.sample_spacing},
+            {"rings_followed", f.rings.size()},
+            {"worst_rings", worst}}},
+          {"area_input", f.area_input},
+          {"area_mesh", f.area_mesh},
+          {"area_difference", f.area_difference},
+          {"area_relative_difference", f.area_relative_difference},
+          {"rings_dropped", dropped},
+          {"rings_dropped_count", f.rings_dropped_count},
+          {"features_closed", closed},
+          {"features_closed_count", f.features_closed_count},
+          {"features_closed_area", f.features_closed_area}};
 }
 
 void write_report(const std::string& path, const nlohmann::json& report) {

@@ -154,7 +154,10 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   out.subregions = build_subregions(out.prepared, out.partition.tessellation,
                                     out.partition.partition, out.sizing.h, &region);
   // Separator ends moved onto the input ring are points of the prepared boundary too.
-  out.prepared = boundary_as_meshed(out.prepared, out.subregions);
+  if (out.subregions.boundary_points_added > 0) {
+    out.tessellated = out.prepared;
+    out.prepared = boundary_as_meshed(out.tessellated, out.subregions);
+  }
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);

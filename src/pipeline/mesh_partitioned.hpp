@@ -45,7 +45,11 @@ struct PartMeshReport {
 struct PipelineResult {
   QuadMesh mesh;
   Region prepared;  ///< the region's boundary as meshed (resampled where needed)
-  Sizing sizing;    ///< settled by boundary preparation; what every later stage reads
+  /// The prepared boundary the partition and the subregions were built on, when the
+  /// subregions added boundary points to it (then `prepared` has them too); else empty and
+  /// the same as `prepared`.
+  Region tessellated;
+  Sizing sizing;  ///< settled by boundary preparation; what every later stage reads
   RegionPartition partition;
   Subregions subregions;
   std::vector<PartMeshReport> per_part;

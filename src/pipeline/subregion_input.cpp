@@ -1,7 +1,10 @@
 // Subregion pass: separator ends moved from the prepared boundary's chords onto the input
 // ring (pipeline/subregions_detail.hpp), and the prepared region given the same points
 // (pipeline/subregions.hpp).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
+#include <array>
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
@@ -16,10 +19,12 @@ namespace subregions_detail {
 namespace {
 
 namespace bgi = boost::geometry::index;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 }  // namespace
 
-InputRings::InputRings(const Region& input) : input_(input) {
+InputRings::InputRings(const Region& input, const Region& prepared)
+    : input_(input), prepared_index_(prepared) {
   SegmentBoxes boxes = segment_boxes(input);
   tree_ = decltype(tree_)(boxes.values.begin(), boxes.values.end());
 }
@@ -103,13 +108,19 @@ Point InputRings::at_fraction(std::int64_t r, double s0, double s1, double g, do
   return input_.points[start + j0 % n];
 }
 
+bool InputRings::clear_split(Point a, Point p, Point b) const {
+  constexpr double kShort = 1e-7;
+  return !prepared_index_.crosses(a + kShort * (p - a), p, -1) &&
+         !prepared_index_.crosses(p, b + kShort * (p - b), -1);
+}
+
 std::optional<Point> InputRings::between(std::int64_t r, Point a, Point b, double tolerance) const {
   const double sa = locate(r, a, tolerance), sb = locate(r, b, tolerance);
   if (sa < 0 || sb < 0) return std::nullopt;
   const double l = distance(a, b);
   auto fits = [&](Point x) {
     return distance(x, a) >= 0.25 * l && distance(x, b) >= 0.25 * l &&
-           distance(x, 0.5 * (a + b)) < 0.5 * l;
+           distance(x, 0.5 * (a + b)) < 0.5 * l && clear_split(a, x, b);
   };
   double s = 0.0;
   const Point near = nearest(r, sa, sb, 0.5 * (a + b), s);
@@ -139,6 +150,40 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
                std::upper_bound(region.ring_start.begin(), region.ring_start.end(), i) -
                region.ring_start.begin()) -
            1;
+  };
+  // The curve chords (consecutive samples), for the crossing test of a move.
+  using BPoint = SegmentBoxes::BPoint;
+  using BBox = SegmentBoxes::BBox;
+  std::vector<std::array<std::int64_t, 2>> chords;
+  std::vector<std::pair<BBox, std::size_t>> boxes;
+  for (const auto& nodes : curve_nodes)
+    for (std::size_t j = 0; j + 1 < nodes.size(); ++j) {
+      const Point p = out.node[nodes[j]], q = out.node[nodes[j + 1]];
+      boxes.emplace_back(BBox(BPoint(std::min(p.x, q.x), std::min(p.y, q.y)),
+                              BPoint(std::max(p.x, q.x), std::max(p.y, q.y))),
+                         chords.size());
+      chords.push_back({nodes[j], nodes[j + 1]});
+    }
+  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> chord_tree(boxes);
+  double max_move = 0.0;  // chords' boxes are where their ends were before any move
+  // True when segment (from node `id` at p) → node `o` crosses no curve chord without id
+  // or o, tested short of o by 1e-7 of its length.
+  auto clear_of_chords = [&](std::int64_t id, Point p, std::int64_t o) {
+    const Point q = out.node[o] + 1e-7 * (p - out.node[o]);
+    const double m = max_move;
+    std::vector<std::pair<BBox, std::size_t>> hits;
+    chord_tree.query(bgi::intersects(BBox(BPoint(std::min(p.x, q.x) - m, std::min(p.y, q.y) - m),
+                                          BPoint(std::max(p.x, q.x) + m, std::max(p.y, q.y) + m))),
+                     std::back_inserter(hits));
+    const K::Segment_2 s(K::Point_2(p.x, p.y), K::Point_2(q.x, q.y));
+    for (const auto& [box, c] : hits) {
+      const auto [u, v] = chords[c];
+      if (u == id || v == id || u == o || v == o) continue;
+      const Point pu = out.node[u], pv = out.node[v];
+      if (CGAL::do_intersect(s, K::Segment_2(K::Point_2(pu.x, pu.y), K::Point_2(pv.x, pv.y))))
+        return false;
+    }
+    return true;
   };
   // The crossings with a node, chord by chord (the chord's first region point), in order
   // along it: each chord is walked once from its first region point.
@@ -195,10 +240,21 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
       bool room = true;
       for (const auto o : near)
         if (o >= 0 && o != id && !(moved < 0.5 * distance(out.node[o], out.node[id]))) room = false;
+      if (room && !rings.clear_split(out.node[near[0]], to[k], out.node[near[1]])) room = false;
+      for (std::size_t j = 0; j < near.size() && room; ++j) {
+        if (near[j] < 0) continue;
+        room = clear_of_chords(id, to[k], near[j]);
+        // A first curve chord crosses the prepared chord it left (when the input lies outside
+        // it), but no other prepared segment.
+        const Point o = out.node[near[j]];
+        if (room && j >= 2 && rings.crosses_prepared(to[k], o + 1e-7 * (to[k] - o), ia))
+          room = false;
+      }
       if (!room) {
         ++out.ends_off_input;
         continue;
       }
+      max_move = std::max(max_move, moved);
       out.node[id] = to[k];
       ++out.boundary_points_added;
     }
@@ -207,8 +263,8 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
 
 }  // namespace subregions_detail
 
-Region boundary_as_meshed(const Region& prepared, const Subregions& sub) {
-  if (sub.boundary_points_added == 0) return prepared;
+Region boundary_as_meshed(const Region& prepared, const Subregions& sub, bool always) {
+  if (sub.boundary_points_added == 0 && !always) return prepared;
   // Successor of every node along the region boundary, with the segment's tag.
   const auto n = sub.node.size();
   std::vector<std::int64_t> next(n, -1);

@@ -121,13 +121,40 @@ bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
   if (best < 0)
     throw InternalError("subregions: part " + std::to_string(p) +
                         " has an odd boundary without a region segment");
-  std::int64_t r = 0;
-  while (sub.ring_start[r + 1] <= best) ++r;
-  const auto nb = sub.next_in_ring(r, best);
-  Point mid = 0.5 * (sub.points[best] + sub.points[nb]);
-  if (rings && input && input->clear_of(mid, tolerance) && seg_ring[best] >= 0)
-    if (const auto on = rings->between(seg_ring[best], sub.points[best], sub.points[nb], tolerance))
-      mid = *on, ++out.boundary_points_added;
+  auto ring_of = [&](std::int64_t i) {
+    std::int64_t r = 0;
+    while (sub.ring_start[r + 1] <= i) ++r;
+    return r;
+  };
+  std::int64_t r = ring_of(best);
+  Point mid = 0.5 * (sub.points[best] + sub.points[sub.next_in_ring(r, best)]);
+  if (rings && input && input->clear_of(mid, tolerance)) {
+    // No midpoint is on the input: the longest segment that has a point of the input ring
+    // between its ends (InputRings::between) clear of the part's own rings too (a separator
+    // next to the segment) is split there instead; the longest's midpoint when none has.
+    std::vector<std::pair<double, std::int64_t>> by_length;
+    for (std::int64_t rr = 0; rr < sub.n_rings(); ++rr) {
+      if (static_cast<std::size_t>(sub.ring_start[rr]) < first_point) continue;
+      for (auto i = sub.ring_start[rr]; i < sub.ring_start[rr + 1]; ++i)
+        if (on_boundary[i] && seg_ring[i] >= 0)
+          by_length.emplace_back(-distance(sub.points[i], sub.points[sub.next_in_ring(rr, i)]), i);
+    }
+    std::stable_sort(by_length.begin(), by_length.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    const BoundaryIndex own(sub);
+    constexpr double kShort = 1e-7;
+    for (const auto& [len, i] : by_length) {
+      const auto ri = ring_of(i);
+      const Point a = sub.points[i], b = sub.points[sub.next_in_ring(ri, i)];
+      const auto on = rings->between(seg_ring[i], a, b, tolerance);
+      if (!on || own.crosses(a + kShort * (*on - a), *on, -1) ||
+          own.crosses(*on, b + kShort * (*on - b), -1))
+        continue;
+      best = i, r = ri, mid = *on;
+      ++out.boundary_points_added;
+      break;
+    }
+  }
   const auto tag = out.node_tag[node_ids[best]];
   const auto id = add_node(out, mid, tag > 0 ? tag : 1, false);
   ++out.parity_splits;

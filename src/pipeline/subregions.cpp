@@ -28,7 +28,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   double on_input_tolerance = 0.0;
   if (input) {
     input_index.emplace(*input);
-    if (input->n_rings() == region.n_rings()) input_rings.emplace(*input);
+    if (input->n_rings() == region.n_rings()) input_rings.emplace(*input, region);
     const Box b = region_bounds(*input);
     on_input_tolerance = 1e-9 * std::hypot(b.width(), b.height());
     // An end nearer than a hundredth of that stays where it is (rings kept as given: the

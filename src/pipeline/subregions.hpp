@@ -46,11 +46,11 @@ struct Subregions {
 };
 
 /// The region's boundary as the subregions hold it: `prepared` itself when no boundary
-/// point was added (sub.boundary_points_added == 0), else each prepared ring walked along
-/// the parts' region-boundary segments from its first point (every prepared point is a
+/// point was added (sub.boundary_points_added == 0) and not `always`, else each prepared ring
+/// walked along the parts' region-boundary segments from its first point (every prepared point is a
 /// node), so that it also has the nodes put on the input ring, the crossings and parity
 /// splits between them. The mesh of the parts has exactly this boundary.
-Region boundary_as_meshed(const Region& prepared, const Subregions& sub);
+Region boundary_as_meshed(const Region& prepared, const Subregions& sub, bool always = false);
 
 /// Builds the subregions of `partition` of `tessellation`, a tessellation of `region` (the
 /// prepared boundary: its vertices are tessellation vertices) at target size h. In order

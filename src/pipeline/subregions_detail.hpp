@@ -190,8 +190,18 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
 /// not thread-safe.
 class InputRings {
  public:
-  explicit InputRings(const Region& input);
+  /// `prepared`: the prepared region (the boundary the tessellation was built on), for
+  /// clear_split.
+  InputRings(const Region& input, const Region& prepared);
   const Region& region() const { return input_; }
+  /// True when the two segments a → p and p → b (a and b existing boundary nodes, p a new
+  /// one off the prepared boundary) cross or touch no segment of the prepared region,
+  /// tested short of a and b by 1e-7 of their lengths (exact predicates).
+  bool clear_split(Point a, Point p, Point b) const;
+  /// BoundaryIndex::crosses on the prepared region.
+  bool crosses_prepared(Point a, Point b, std::int64_t skip) const {
+    return prepared_index_.crosses(a, b, skip);
+  }
   /// The parameter of p on ring r (its nearest segment of that ring within `tolerance`), or
   /// -1 when p is not on ring r.
   double locate(std::int64_t r, Point p, double tolerance) const;
@@ -203,12 +213,13 @@ class InputRings {
   Point at_fraction(std::int64_t r, double s0, double s1, double g, double& s) const;
   /// A point of ring r between a and b (both on it within `tolerance`, forward from a) to
   /// split the segment (a, b) with: the nearest to its midpoint, else the arc-length
-  /// midpoint, provided it is at least a quarter of |ab| from both ends and within |ab|/2
-  /// of the midpoint; none otherwise.
+  /// midpoint, provided it is at least a quarter of |ab| from both ends, within |ab|/2 of
+  /// the midpoint and clear_split; none otherwise.
   std::optional<Point> between(std::int64_t r, Point a, Point b, double tolerance) const;
 
  private:
   const Region& input_;
+  BoundaryIndex prepared_index_;
   boost::geometry::index::rtree<SegmentBoxes::Value, boost::geometry::index::rstar<16>> tree_;
   mutable std::vector<SegmentBoxes::Value> hits_;
 };
@@ -219,9 +230,12 @@ class InputRings {
 /// ring, between the input positions of the segment's two end points (both on the input
 /// ring, within `tolerance`): to its nearest point there (several ends on one segment keep
 /// their order, else they go by arc-length fraction). An end whose move would exceed half
-/// the distance to any node next to it (along the boundary or its curves) stays and is
-/// counted in out.ends_off_input. Moved ends are listed in out.inserted. Requires the
-/// prepared region's rings to follow the input's ring by ring (prepare_boundary).
+/// the distance to any node next to it (along the boundary or its curves), or whose new
+/// boundary segments would not be clear_split, or whose new segments (boundary and first
+/// curve chords) would cross a curve chord, or its first curve chords the prepared boundary
+/// away from its chord, stays and is counted in out.ends_off_input. Moved ends are listed in
+/// out.inserted. Requires the prepared region's rings to follow the input's ring by ring
+/// (prepare_boundary).
 void move_ends_onto_input(const Tessellation& t, const Region& region, const Region& input,
                           const InputRings& rings, const BoundaryLinks& links,
                           const std::vector<std::int64_t>& vertex_node,

@@ -1,10 +1,6 @@
 // Geometric fidelity of a mesh boundary to the input region (quadmesh/fidelity.hpp).
 #include "quadmesh/fidelity.hpp"
 
-// Boost.Geometry's overlay (sym_difference) trips GCC's -Wmaybe-uninitialized in its own
-// rescale policy.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-
 #include <algorithm>
 #include <boost/geometry.hpp>
 #include <boost/geometry/algorithms/point_on_surface.hpp>
@@ -23,9 +19,7 @@ namespace bg = boost::geometry;
 namespace bgi = boost::geometry::index;
 using BPoint = bg::model::d2::point_xy<double>;
 using BBox = bg::model::box<BPoint>;
-using BRing = bg::model::ring<BPoint, false, false>;
 using BPolygon = bg::model::polygon<BPoint, false, false>;
-using BMulti = bg::model::multi_polygon<BPolygon>;
 
 /// The segments of a set of rings in an R-tree, for exact nearest-segment distances.
 class SegmentTree {
@@ -46,18 +40,48 @@ class SegmentTree {
       }
     tree_ = decltype(tree_)(values.begin(), values.end());
   }
+  /// The parameter of p on ring r (s = j + t: at fraction t of the ring's j-th segment) of
+  /// its nearest segment of ring r within `tolerance`, or -1 when it is not on ring r.
+  double locate(Point p, std::int64_t r, double tolerance) const {
+    hits_.clear();
+    tree_.query(bgi::intersects(BBox(BPoint(p.x - tolerance, p.y - tolerance),
+                                     BPoint(p.x + tolerance, p.y + tolerance))),
+                std::back_inserter(hits_));
+    const auto start = region_.ring_start[r], end = region_.ring_start[r + 1];
+    double best = INFINITY, s = -1.0;
+    std::int64_t best_i = -1;
+    for (const auto& [box, i] : hits_) {
+      if (i < start || i >= end) continue;
+      const Point a = region_.points[i], d = region_.points[next_[i]] - a;
+      const double l2 = dot(d, d);
+      const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+      const double dist = distance(p, a + t * d);
+      if (dist <= tolerance && (dist < best || (dist == best && i < best_i)))
+        best = dist, best_i = i, s = static_cast<double>(i - start) + t;
+    }
+    const auto n = static_cast<double>(end - start);
+    return s >= n ? s - n : s;
+  }
   /// The exact distance from p to the nearest segment, and that segment's ring (the
   /// smallest segment index among equally near ones).
   double nearest(Point p, std::int64_t* ring = nullptr) const {
+    // A first bound from the segments of the few nearest boxes, then every segment whose box
+    // is within that bound (a box is never farther than its segment): exact.
     double best = INFINITY;
     std::int64_t best_i = -1;
-    const BPoint q(p.x, p.y);
-    for (auto it = tree_.qbegin(bgi::nearest(q, static_cast<unsigned>(tree_.size())));
-         it != tree_.qend(); ++it) {
-      if (bg::distance(q, it->first) > best) break;
-      const double d =
-          point_segment_distance(p, region_.points[it->second], region_.points[next_[it->second]]);
-      if (d < best || (d == best && it->second < best_i)) best = d, best_i = it->second;
+    auto consider = [&](std::int64_t i) {
+      const double d = point_segment_distance(p, region_.points[i], region_.points[next_[i]]);
+      if (d < best || (d == best && i < best_i)) best = d, best_i = i;
+    };
+    hits_.clear();
+    tree_.query(bgi::nearest(BPoint(p.x, p.y), 4), std::back_inserter(hits_));
+    for (const auto& [box, i] : hits_) consider(i);
+    if (std::isfinite(best)) {
+      hits_.clear();
+      tree_.query(
+          bgi::intersects(BBox(BPoint(p.x - best, p.y - best), BPoint(p.x + best, p.y + best))),
+          std::back_inserter(hits_));
+      for (const auto& [box, i] : hits_) consider(i);
     }
     if (ring) *ring = best_i >= 0 ? ring_[best_i] : -1;
     return best;
@@ -67,6 +91,7 @@ class SegmentTree {
   const Region& region_;
   std::vector<std::int64_t> next_, ring_;
   bgi::rtree<std::pair<BBox, std::int64_t>, bgi::rstar<16>> tree_;
+  mutable std::vector<std::pair<BBox, std::int64_t>> hits_;
 };
 
 /// Calls f(point) for the samples of ring r's segments (FidelityOptions::sample_fraction):
@@ -81,68 +106,6 @@ void for_each_sample(const Region& r, std::int64_t ring, double delta, F&& f) {
     for (std::int64_t j = 1; j < m; ++j)
       f(a + (static_cast<double>(j) / static_cast<double>(m)) * (b - a));
   }
-}
-
-bool ring_contains(const Region& r, std::int64_t ring, Point p) {
-  bool in = false;
-  for (auto i = r.ring_start[ring]; i < r.ring_start[ring + 1]; ++i) {
-    const Point a = r.points[i], b = r.points[r.next_in_ring(ring, i)];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x)) in = !in;
-  }
-  return in;
-}
-
-/// Per ring, the innermost ring containing it (its first point), or -1: the region's own
-/// ring_parent when set, else by containment (bounding boxes first).
-std::vector<std::int64_t> parents(const Region& r) {
-  if (static_cast<std::int64_t>(r.ring_parent.size()) == r.n_rings()) return r.ring_parent;
-  const auto n = r.n_rings();
-  std::vector<Box> box(n);
-  std::vector<double> area(n);
-  for (std::int64_t i = 0; i < n; ++i) {
-    Box b{INFINITY, INFINITY, -INFINITY, -INFINITY};
-    for (auto j = r.ring_start[i]; j < r.ring_start[i + 1]; ++j) {
-      b.xmin = std::min(b.xmin, r.points[j].x), b.xmax = std::max(b.xmax, r.points[j].x);
-      b.ymin = std::min(b.ymin, r.points[j].y), b.ymax = std::max(b.ymax, r.points[j].y);
-    }
-    box[i] = b;
-    area[i] = std::abs(ring_signed_area(r, i));
-  }
-  std::vector<std::int64_t> out(n, -1);
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Point p = r.points[r.ring_start[i]];
-    for (std::int64_t j = 0; j < n; ++j) {
-      if (j == i || !(area[j] > area[i]) || p.x < box[j].xmin || p.x > box[j].xmax ||
-          p.y < box[j].ymin || p.y > box[j].ymax)
-        continue;
-      if (ring_contains(r, j, p) && (out[i] < 0 || area[j] < area[out[i]])) out[i] = j;
-    }
-  }
-  return out;
-}
-
-/// The region as polygons: every counter-clockwise ring an outer ring, every clockwise
-/// ring a hole of its parent. Coordinates shifted by -origin.
-BMulti polygons(const Region& r, Point origin) {
-  const auto parent = parents(r);
-  BMulti out;
-  std::vector<std::int64_t> polygon_of(r.n_rings(), -1);
-  auto ring_of = [&](std::int64_t i) {
-    BRing ring;
-    for (auto j = r.ring_start[i]; j < r.ring_start[i + 1]; ++j)
-      ring.push_back(BPoint(r.points[j].x - origin.x, r.points[j].y - origin.y));
-    return ring;
-  };
-  for (std::int64_t i = 0; i < r.n_rings(); ++i)
-    if (ring_signed_area(r, i) > 0) {
-      polygon_of[i] = static_cast<std::int64_t>(out.size());
-      out.emplace_back();
-      out.back().outer() = ring_of(i);
-    }
-  for (std::int64_t i = 0; i < r.n_rings(); ++i)
-    if (ring_signed_area(r, i) < 0 && parent[i] >= 0 && polygon_of[parent[i]] >= 0)
-      out[polygon_of[parent[i]]].inners().push_back(ring_of(i));
-  return out;
 }
 
 }  // namespace
@@ -244,39 +207,58 @@ Fidelity measure_fidelity(const Region& input, const Region& boundary, const Siz
   f.area_difference = f.area_mesh - f.area_input;
   f.area_relative_difference = f.area_difference / f.area_input;
 
-  // Features: pieces of the symmetric difference, deep for their width.
-  const Point origin{0.5 * (bounds.xmin + bounds.xmax), 0.5 * (bounds.ymin + bounds.ymax)};
-  try {
-    const BMulti in = polygons(input, origin), mesh = polygons(boundary, origin);
-    BMulti diff;
-    bg::sym_difference(in, mesh, diff);
-    const double min_area = options.feature_area_rel * std::abs(f.area_input);
-    for (const BPolygon& piece : diff) {
-      const double area = std::abs(bg::area(piece));
-      if (!(area > min_area)) continue;
+  // Features: the pieces between the mesh boundary and the input ring it follows. Every
+  // mesh segment whose ends lie on that ring (parameters sa, sb) and between which the ring
+  // has vertices bounds one piece with that stretch of the ring: a local symmetric
+  // difference, computed without a global overlay (which on a coastline with thousands of
+  // islands and most vertices shared takes minutes).
+  const double min_area = options.feature_area_rel * std::abs(f.area_input);
+  for (std::int64_t l = 0; l < boundary.n_rings(); ++l) {
+    const auto r = loop_ring[l];
+    if (r < 0) continue;
+    const auto start = input.ring_start[r];
+    const auto n = input.ring_size(r);
+    for (auto i = boundary.ring_start[l]; i < boundary.ring_start[l + 1]; ++i) {
+      const Point a = boundary.points[i], b = boundary.points[boundary.next_in_ring(l, i)];
+      const double sa = input_tree.locate(a, r, f.tolerance);
+      double sb = input_tree.locate(b, r, f.tolerance);
+      if (sa < 0 || sb < 0) continue;
+      if (sb <= sa) sb += static_cast<double>(n);
+      // The ring's vertices strictly between a and b.
+      const auto j0 = static_cast<std::int64_t>(std::floor(sa)) + 1;
+      const auto j1 = static_cast<std::int64_t>(std::ceil(sb)) - 1;
+      if (j1 < j0 || j1 - j0 >= n) continue;
+      BPolygon piece;
+      const Point o = a;  // local origin
+      piece.outer().push_back(BPoint(0, 0));
       double depth = 0.0;
-      auto deepest = [&](const BRing& ring) {
-        for (const BPoint& q : ring)
-          depth = std::max(depth, mesh_tree.nearest({q.x() + origin.x, q.y() + origin.y}));
-      };
-      deepest(piece.outer());
-      for (const auto& inner : piece.inners()) deepest(inner);
+      for (auto j = j0; j <= j1; ++j) {
+        const Point q = input.points[start + j % n];
+        depth = std::max(depth, point_segment_distance(q, a, b));
+        piece.outer().push_back(BPoint(q.x - o.x, q.y - o.y));
+      }
+      piece.outer().push_back(BPoint(b.x - o.x, b.y - o.y));
+      const double signed_area = bg::area(piece);
+      const double area = std::abs(signed_area);
+      if (!(area > min_area) || !(depth > f.tolerance)) continue;
       const double perimeter = bg::perimeter(piece);
       if (!(depth >= options.feature_depth_of_perimeter * perimeter)) continue;
-      const double width = 2.0 * area / perimeter;
-      BPoint inside;
-      bg::point_on_surface(piece, inside);
       ClosedFeature c;
-      c.location = {inside.x() + origin.x, inside.y() + origin.y};
-      c.area = area, c.width = width, c.depth = depth;
-      c.lost = bg::within(inside, in);
+      c.area = area, c.width = 2.0 * area / perimeter, c.depth = depth;
+      // The ring runs to the right of the segment (outside the mesh): counter-clockwise.
+      c.lost = signed_area > 0;
+      bg::correct(piece);
+      BPoint inside(0, 0);
+      try {
+        bg::point_on_surface(piece, inside);
+      } catch (const std::exception&) {
+        bg::centroid(piece, inside);
+      }
+      c.location = {inside.x() + o.x, inside.y() + o.y};
       ++f.features_closed_count;
       f.features_closed_area += area;
       f.features_closed.push_back(c);
     }
-  } catch (const std::exception&) {
-    f.features_computed = false;
-    f.features_closed.clear();
   }
   std::stable_sort(f.features_closed.begin(), f.features_closed.end(),
                    [](const auto& a, const auto& b) { return a.area > b.area; });

@@ -55,8 +55,10 @@ struct DroppedRing {
   double area = 0.0;  ///< |its area|
 };
 
-/// A connected piece of the symmetric difference of input and mesh (a feature closed off,
-/// or a piece added).
+/// A piece of the symmetric difference of input and mesh (a feature closed off, or a piece
+/// added): the region between one mesh boundary segment, whose ends lie on the input ring
+/// its loop follows, and the stretch of that ring between them. (Where that stretch
+/// crosses the segment the piece is a figure eight: its area is then the net one.)
 struct ClosedFeature {
   Point location;      ///< a point inside it
   double area = 0.0;   ///< its area
@@ -83,7 +85,6 @@ struct Fidelity {
   std::vector<ClosedFeature> features_closed;  ///< largest area first, at most max_listed
   std::int64_t features_closed_count = 0;
   double features_closed_area = 0.0;
-  bool features_computed = true;  ///< false when the polygon overlay failed (features empty)
 };
 
 /// The boundary loops of `mesh` (its boundary_edges, or the edges of one quad only when

@@ -143,7 +143,8 @@ TEST(SubregionsRegression, GulfCvtGpPartRingHasA2CmSegment) {
   std::int64_t other = 0;
   for (std::size_t n = 0; n < sub.node.size(); ++n)
     if (!sub.node_on_separator[n] && !region_points.count({sub.node[n].x, sub.node[n].y})) ++other;
-  EXPECT_EQ(other, sub.parity_splits);
+  // Nodes put on the input ring (separator ends, parity splits) are prepared points too.
+  EXPECT_EQ(other, sub.boundary_points_added > 0 ? 0 : sub.parity_splits);
   EXPECT_EQ(invalid_parts(sub), 0);
 }
 
@@ -168,7 +169,8 @@ TEST(SubregionsRegression, GulfCvtCellCollapsesOntoASegment) {
 TEST(SubregionsRegression, GulfCvtCollapseMovesAnEdgeAcrossAnIsland) {
   const PipelineResult plan = plan_gulf("cvt", 256);
   const Tessellation& t = plan.partition.tessellation;
-  const BoundaryIndex index(plan.prepared);
+  // The boundary the tessellation was built on (before separator ends moved onto the input).
+  const BoundaryIndex index(plan.tessellated.n_rings() > 0 ? plan.tessellated : plan.prepared);
   std::int64_t crossing = 0;
   for (std::int64_t e = 0; e < t.n_edges(); ++e) {
     if (t.edge_cells[e][0] < 0 || t.edge_cells[e][1] < 0) continue;
