@@ -37,8 +37,8 @@ void refuse_closed_features(const Region& region, const Region& prepared, const 
   if (!f.features_closed.empty()) {
     const auto& c = f.features_closed.front();
     throw InputError(fmt::format(
-        "{}: a feature at ({:.10g}, {:.10g}), {:.3g} wide, narrower than the boundary spacing "
-        "h = {:.4g}, would be closed (--keep-features)",
+        "{}: a feature at ({:.10g}, {:.10g}), {:.2g} wide, narrower than the boundary spacing "
+        "h = {:.3g}, would be closed (--keep-features)",
         region.source, c.location.x, c.location.y, c.width, sizing.at(c.location)));
   }
   if (!f.rings_dropped.empty()) {

@@ -2,10 +2,14 @@
 // independent checker read with the figures of the report.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "support/run.hpp"
 
@@ -177,6 +181,94 @@ TEST(MeshCliSplit, OnePartFilePerPartAndAPvtuIndex) {
   in >> parts >> whole;
   EXPECT_EQ(parts, whole);
   EXPECT_GT(whole, 1000);
+}
+
+}  // namespace
+}  // namespace paraquad::test
+
+namespace paraquad::test {
+namespace {
+
+// The report's fidelity block against the independent checker's own figures (SPEC §2
+// "Fidelity"): a partitioned, resampled pipe, every boundary vertex on the input.
+TEST(MeshCli, FidelityBlockAgreesWithTheChecker) {
+  TempDir dir;
+  const auto msh = (dir / "pipe.msh").string();
+  const auto region = (dir / "pipe.geojson").string();
+  ASSERT_EQ(run(kBinary + " info builtin:pipe:1000 -o '" + region + "'").status, 0);
+  const auto r =
+      run(kBinary + " mesh '" + region + "' --size 40 --resample -k 8 -o '" + msh + "' --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto f = nlohmann::json::parse(r.out)["fidelity"];
+  EXPECT_EQ(f["boundary_vertices_off_input"], 0);
+  EXPECT_EQ(f["features_closed_count"], 0);
+  EXPECT_EQ(f["rings_dropped_count"], 0);
+  const auto c = run(std::string(PARAQUAD_PYTHON) + " '" + kTests + "/tools/check.py' mesh '" +
+                     msh + "' --region '" + region + "' --area-rtol 1e-3 --size 40");
+  ASSERT_EQ(c.status, 0) << c.out << c.err;
+  const auto chk = nlohmann::json::parse(c.out)["fidelity"];
+  EXPECT_EQ(chk["boundary_vertices_off_input"], 0);
+  EXPECT_EQ(chk["boundary_vertices"], f["boundary_vertices"]);
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::abs(b); };
+  EXPECT_GT(f["hausdorff"]["max"].get<double>(), 0.0);
+  for (const char* key : {"max", "mesh_to_input", "input_to_mesh"}) {
+    const char* theirs = std::string(key) == "max" ? "hausdorff" : key;
+    EXPECT_TRUE(same(chk[theirs].get<double>(), f["hausdorff"][key].get<double>()))
+        << key << ": checker " << chk[theirs] << ", report " << f["hausdorff"][key];
+  }
+  for (const char* key : {"area_input", "area_mesh", "area_relative_difference"})
+    EXPECT_TRUE(same(chk[key].get<double>(), f[key].get<double>()))
+        << key << ": checker " << chk[key] << ", report " << f[key];
+}
+
+// The comb (200 slots 0.1 wide, 20 deep) at the default h: meshed, with a note
+// naming the closed slots; --keep-features refuses it, naming one.
+TEST(MeshCli, ClosedFeaturesAreNotedOrRefused) {
+  TempDir dir;
+  const auto region = (dir / "comb.poly").string();
+  {
+    // A Triangle .poly (model units): the band's corners and every slot's four corners.
+    std::vector<std::pair<double, double>> pts{{0, 0}, {200, 0}, {200, 10}};
+    for (int i = 199; i >= 0; --i) {
+      const double x = i + 0.5;
+      for (const auto& p : {std::pair{x + 0.05, 10.0}, std::pair{x + 0.05, 30.0},
+                            std::pair{x - 0.05, 30.0}, std::pair{x - 0.05, 10.0}})
+        pts.push_back(p);
+    }
+    pts.push_back({0, 10});
+    std::ofstream out(region);
+    out.precision(17);
+    out << pts.size() << " 2 0 0\n";
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      out << i + 1 << " " << pts[i].first << " " << pts[i].second << "\n";
+    out << pts.size() << " 0\n";
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      out << i + 1 << " " << i + 1 << " " << (i + 1) % pts.size() + 1 << "\n";
+    out << "0\n";
+  }
+  const auto r = run(kBinary + " mesh '" + region + "' --method none --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("features narrower than the boundary spacing closed"), std::string::npos)
+      << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  const auto& f = report["fidelity"];
+  EXPECT_GE(f["features_closed_count"].get<int>(), 190);
+  EXPECT_LE(f["features_closed"].size(), 100u);
+  EXPECT_NEAR(f["area_input"].get<double>(), 2400.0, 1e-6);
+  EXPECT_NEAR(f["area_difference"].get<double>(), -88.6, 1.0);
+  EXPECT_NEAR(f["features_closed"][0]["width"].get<double>(), 0.1, 0.01);
+  EXPECT_FALSE(report["notes"].empty());
+
+  const auto k = run(kBinary + " mesh '" + region + "' --method none --keep-features -o '" +
+                     (dir / "comb.msh").string() + "'");
+  EXPECT_EQ(k.status, 2) << k.err;
+  EXPECT_NE(k.err.find(" wide, narrower than the boundary spacing h = 10.5"), std::string::npos)
+      << k.err;
+  EXPECT_NE(k.err.find("would be closed (--keep-features)"), std::string::npos) << k.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "comb.msh"));
+  // Partitioned, the same refusal before any meshing.
+  const auto kp = run(kBinary + " mesh '" + region + "' -k 4 --keep-features");
+  EXPECT_EQ(kp.status, 2) << kp.err;
 }
 
 }  // namespace
