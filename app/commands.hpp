@@ -13,6 +13,7 @@
 #include "pipeline/exchange.hpp"
 #include "progress.hpp"
 #include "quadmesh/mesher.hpp"
+#include "quadmesh/fidelity.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
 #include "region/validate.hpp"
@@ -63,6 +64,8 @@ CliSizing build_cli_sizing(const Options& options, const Region& region, Session
 nlohmann::json sizing_json(const CliSizing& sizing, const Sizing& settled,
                            const QuadEstimate& estimate, const EdgeSizeRatios& ratios);
 
+/// The report's "fidelity" block (SPEC §4): the mesh boundary against the input region.
+nlohmann::json fidelity_json(const Fidelity& fidelity);
 /// Writes the report atomically (or to stdout for "-").
 void write_report(const std::string& path, const nlohmann::json& report);
 

@@ -43,6 +43,7 @@ struct Options {
   double max_quads = 0.0;  ///< 0: what fits in memory (kBytesPerQuadBudget)
   bool resample = false;
   double feature_angle = 20.0;
+  bool keep_features = false;  ///< mesh: refuse a region whose features the mesh would close
   std::string msh_version = "4.1";
   bool binary = false;
   bool split = false;

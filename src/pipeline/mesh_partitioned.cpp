@@ -155,6 +155,11 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   out.subregions = build_subregions(out.prepared, out.partition.tessellation,
                                     out.partition.partition, out.sizing.h, &region,
                                     out.sizing.field.get());
+  // Separator ends moved onto the input ring are points of the prepared boundary too.
+  if (out.subregions.boundary_points_added > 0) {
+    out.tessellated = out.prepared;
+    out.prepared = boundary_as_meshed(out.tessellated, out.subregions);
+  }
   out.seconds_subregions = seconds_since(t0);
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);
