@@ -202,16 +202,21 @@ double dominant_direction(const Region& boundary) {
   return 0.25 * std::atan2(s, c);
 }
 
-/// A candidate of one row: where it is and the boundary vertex it was offset from.
+/// A candidate of one row: where it is, the boundary vertex it was offset from and the
+/// row spacing there (h, or the user's graded field at that vertex).
 struct Candidate {
   Point q;
   std::int64_t origin;
+  double t;
+  double clear;  // the clearance from the boundary it needs (graded rows)
 };
 
-/// Row k of the front from ring r: every vertex offset inward by k h — along the miter at
+/// Row k of the front from ring r: every vertex offset inward by k t — along the miter at
 /// ends and sides, along an arc of nodes at corners and reversals — then the row is
-/// resampled so that no gap is wider than 1.5 h.
-void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vector<Candidate>& out) {
+/// resampled so that no gap is wider than 1.5 t. t is h, or with a user's graded field
+/// (`graded`) that field at the vertex, so that graded coasts get rows of their own size.
+void row_candidates(const Region& b, std::int64_t r, int k, double h, const SizeField* graded,
+                    std::vector<Candidate>& out) {
   const auto s = b.ring_start[r], e = b.ring_start[r + 1];
   std::vector<Candidate> row;
   for (auto i = s; i < e; ++i) {
@@ -221,23 +226,34 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
     const Point n1 = (1.0 / length(d1)) * Point{-d1.y, d1.x};  // inward: domain on the left
     const Point n2 = (1.0 / length(d2)) * Point{-d2.y, d2.x};
     const double turn = std::atan2(cross(d1, d2), dot(d1, d2));  // > 0: convex vertex
-    const double dist = k * h;
+    double t = h, dist = k * h;
+    if (graded) {
+      // Row j + 1 one step of the field beyond row j, the step read at its middle along
+      // the vertex's normal (the field grows away from a fine coast); t: the last step.
+      const Point nm = length(n1 + n2) > 1e-9 ? (1.0 / length(n1 + n2)) * (n1 + n2) : n1;
+      dist = 0;
+      for (int j = 0; j < k; ++j) {
+        const double t0 = graded->target(p + dist * nm);
+        t = graded->target(p + (dist + 0.5 * t0) * nm);
+        dist += t;
+      }
+    }
     if (turn > -std::numbers::pi / 4) {
       // End or side: the miter point, its length capped at sharp ends.
       const double c = std::max(std::cos(0.5 * turn), 0.5);
       Point m = n1 + n2;
       const double lm = length(m);
       m = lm > 0 ? (1.0 / (lm * c)) * m : n1;
-      row.push_back({p + dist * m, i});
+      row.push_back({p + dist * m, i, t, dist - 0.4 * t});
     } else {
-      // Corner or reversal: nodes on the arc of radius k h from n1 to n2 (paving's 3 nodes
+      // Corner or reversal: nodes on the arc of radius k t from n1 to n2 (paving's 3 nodes
       // at a corner and 5 at a reversal on the first row).
       const double sweep = -turn;  // the arc turns right, from n1 to n2
-      const int parts = std::max(2, static_cast<int>(std::ceil(sweep * dist / h - 0.25)));
+      const int parts = std::max(2, static_cast<int>(std::ceil(sweep * dist / t - 0.25)));
       const double a1 = std::atan2(n1.y, n1.x);
       for (int j = 0; j <= parts; ++j) {
         const double a = a1 - sweep * j / parts;
-        row.push_back({p + dist * Point{std::cos(a), std::sin(a)}, i});
+        row.push_back({p + dist * Point{std::cos(a), std::sin(a)}, i, t, dist - 0.4 * t});
       }
     }
   }
@@ -247,9 +263,10 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, std::vecto
     const auto& c = row[(j + 1) % n];
     out.push_back(a);
     const double gap = length(a.q, c.q);
-    const int extra = static_cast<int>(std::ceil(gap / h - 1.5));
-    for (int t = 1; t <= extra; ++t)
-      out.push_back({a.q + (double(t) / (extra + 1)) * (c.q - a.q), a.origin});
+    const double t = std::min(a.t, c.t);
+    const int extra = static_cast<int>(std::ceil(gap / t - 1.5));
+    for (int u = 1; u <= extra; ++u)
+      out.push_back({a.q + (double(u) / (extra + 1)) * (c.q - a.q), a.origin, a.t, a.clear});
   }
 }
 
@@ -284,16 +301,30 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
     return cross(d1, d2) >= 0 ? left1 && left2 : left1 || left2;
   };
 
-  for (int k = 1; k <= rows; ++k) {
+  // With a user's graded field the rows follow it (spacing, collisions and clearance at
+  // the field's size at their boundary vertex) into the graded zone too; without one, rows
+  // stay where the size field is h (the graded zone of a fine boundary is refined).
+  const SizeField* graded = size.user_graded() ? &size : nullptr;
+  // Graded rows are steps of the local size, finer than h: twice as many of them
+  // (builtin:key 2 to 20: 2 rows SJ mean 0.943, 4 rows 0.946, 6 rows 0.948 but median
+  // edge / h 0.90).
+  const int n_rows_front = graded ? 2 * rows : rows;
+  for (int k = 1; k <= n_rows_front; ++k) {
     std::int64_t accepted = 0;
     for (std::int64_t r = 0; r < boundary.n_rings(); ++r) {
       candidates.clear();
-      row_candidates(boundary, r, k, h, candidates);
+      row_candidates(boundary, r, k, h, graded, candidates);
       for (const auto& c : candidates) {
-        if (placed.any_within(c.q, spacing)) continue;      // collision with another front
-        if (!coarse(c.q)) continue;                         // the graded zone
-        if (!index.clear_of(c.q, (k - 0.4) * h)) continue;  // too near the boundary
-        if (!into_domain(r, c.origin, c.q)) continue;       // leaves its origin outward
+        if (graded) {
+          const double t = std::min(c.t, graded->target(c.q));
+          if (placed.any_within(c.q, 0.7 * t)) continue;
+          if (!index.clear_of(c.q, c.clear)) continue;
+        } else {
+          if (placed.any_within(c.q, spacing)) continue;      // collision with another front
+          if (!coarse(c.q)) continue;                         // the graded zone
+          if (!index.clear_of(c.q, (k - 0.4) * h)) continue;  // too near the boundary
+        }
+        if (!into_domain(r, c.origin, c.q)) continue;  // leaves its origin outward
         if (index.crosses(boundary.points[c.origin], c.q, c.origin)) continue;  // left the domain
         placed.insert(c.q);
         interior.push_back(c.q);

@@ -187,6 +187,10 @@ class SizeField {
   /// Stops at the first such vertex (a query near the boundary need not find the nearest).
   bool below(Point p, double cap) const;
   bool uniform() const { return fine_.empty() && !user_; }
+  /// Whether a user's graded field is set (then rows of the front follow it).
+  bool user_graded() const { return user_ != nullptr; }
+  /// The user's field at p clipped at h (unscaled: the quad edge length wanted there), or h.
+  double target(Point p) const { return user_ ? std::min(h_, user_->at(p)) : h_; }
   double h() const { return h_; }
 
  private:
