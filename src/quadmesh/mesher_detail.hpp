@@ -166,7 +166,9 @@ class PointGrid {
 /// h). Uniform (h everywhere) when the boundary has no such vertex.
 ///
 /// With a user's size field (Sizing::field, h = its h_max) the local size is also at most
-/// that field's value: s(p) = min(the formula above, field(p)), and capped/below read the
+/// that field's value: s(p) = min(the formula above, field(p)), both scaled by
+/// kGradedRefinementScale (below: the boundary's l_v, unscaled, kept the refinement near a
+/// coast resampled at the field to 0.75 of it), and capped/below read the
 /// field before its clip at h_max (SizeFunction::unclipped), so that the margins around
 /// graded zones follow it as they follow the boundary's grading.
 ///
@@ -187,6 +189,10 @@ class SizeField {
   /// Stops at the first such vertex (a query near the boundary need not find the nearest).
   bool below(Point p, double cap) const;
   bool uniform() const { return fine_.empty() && !user_; }
+  /// Whether a user's graded field is set (then rows of the front follow it).
+  bool user_graded() const { return user_ != nullptr; }
+  /// The user's field at p clipped at h (unscaled: the quad edge length wanted there), or h.
+  double target(Point p) const { return user_ ? std::min(h_, user_->at(p)) : h_; }
   double h() const { return h_; }
 
  private:
