@@ -201,7 +201,7 @@ TEST(Madd, SeveralComponents) {
   validate_region(r, Context{});
   run_case("squares", r, 0.05, 3, 4.0 + 1e-9);  // one part per component
   for (const int k : {6, 11}) run_case("squares", r, 0.05, k, 1.35);
-  const MaddResult res = partition_madd(r, 2, Sizing{0.05}, 0.10, Context{});
+  const MaddResult res = partition_madd(r, 2, Sizing{0.05, nullptr}, 0.10, Context{});
   const PartitionFigures f = partition_figures(res.tessellation, res.partition);
   EXPECT_FALSE(f.connected);
   ASSERT_EQ(f.areas.size(), 2u);
@@ -228,7 +228,7 @@ TEST(Madd, SeparatorsMeetTheBoundaryAtLargeAngles) {
   // Where a separator edge ends on the region boundary, its angle with the boundary edges
   // there is at least Φ = 0.9·π/3 (the merging rule), up to samples of separators.
   const Region r = rectangle(3.0, 1.0);
-  const MaddResult res = partition_madd(r, 8, Sizing{0.02}, 0.10, Context{});
+  const MaddResult res = partition_madd(r, 8, Sizing{0.02, nullptr}, 0.10, Context{});
   const Tessellation& t = res.tessellation;
   std::vector<std::vector<std::int64_t>> boundary_nbr(t.n_vertices());
   for (std::int64_t e = 0; e < t.n_edges(); ++e)
@@ -270,14 +270,14 @@ TEST(Madd, KeyFigures) {
 
 TEST(Madd, RejectsBadArguments) {
   const Region r = rectangle(1.0, 1.0);
-  EXPECT_THROW(partition_madd(r, 0, Sizing{0.1}, 0.1, Context{}), InputError);
-  EXPECT_THROW(partition_madd(r, -3, Sizing{0.1}, 0.1, Context{}), InputError);
+  EXPECT_THROW(partition_madd(r, 0, Sizing{0.1, nullptr}, 0.1, Context{}), InputError);
+  EXPECT_THROW(partition_madd(r, -3, Sizing{0.1, nullptr}, 0.1, Context{}), InputError);
 }
 
 TEST(Madd, CoarseBoundaryManyParts) {
   // 8 boundary vertices, 64 parts: the interior refinement gives the nodes.
   const Region r = rectangle(1.0, 1.0);
-  const MaddResult res = partition_madd(r, 64, Sizing{0.5}, 0.1, Context{});
+  const MaddResult res = partition_madd(r, 64, Sizing{0.5, nullptr}, 0.1, Context{});
   const PartitionFigures f = check_result(r, res, 64);
   print("coarse", 64, res, f, 0.0);
   EXPECT_LE(f.R_W, 1.6);

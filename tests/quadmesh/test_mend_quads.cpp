@@ -75,7 +75,7 @@ TEST(MendQuads, InvertedSpotIsMeshedAgainAndTheRestKept) {
   m.coords[vertex_at(m, 7, 7)] = {8.6, 8.6};
   const auto seeds = quads_below(m, 0.0);
   ASSERT_FALSE(seeds.empty());
-  const auto f = detail::mend_quads(m, seeds, 2, "grid", Sizing{1.0}, unit_size());
+  const auto f = detail::mend_quads(m, seeds, 2, "grid", Sizing{1.0, nullptr}, unit_size());
   EXPECT_EQ(f.patches, 1);
   EXPECT_EQ(f.replaced, 1);
   const auto q = assess_quality(m, &region);
@@ -100,7 +100,7 @@ TEST(MendQuads, PatchThatCannotBeBetteredIsLeftAsItWas) {
   QuadMesh m = grid(14);
   const QuadMesh before = m;
   // Every quad is a unit square (SJ 1): no re-meshing beats it.
-  const auto f = detail::mend_quads(m, {7 * 14 + 7}, 2, "grid", Sizing{1.0}, unit_size());
+  const auto f = detail::mend_quads(m, {7 * 14 + 7}, 2, "grid", Sizing{1.0, nullptr}, unit_size());
   EXPECT_EQ(f.patches, 1);
   EXPECT_EQ(f.replaced, 0);
   EXPECT_EQ(m.quads, before.quads);
@@ -111,7 +111,7 @@ TEST(MendQuads, PatchOfHalfTheMeshIsLeftToAWholeRound) {
   QuadMesh m = grid(4);
   m.coords[vertex_at(m, 2, 2)] = {3.5, 3.5};
   const QuadMesh before = m;
-  const auto f = detail::mend_quads(m, quads_below(m, 0.0), 2, "grid", Sizing{1.0}, unit_size());
+  const auto f = detail::mend_quads(m, quads_below(m, 0.0), 2, "grid", Sizing{1.0, nullptr}, unit_size());
   EXPECT_EQ(f.patches, 0);
   EXPECT_EQ(f.replaced, 0);
   EXPECT_EQ(m.quads, before.quads);
@@ -125,13 +125,13 @@ TEST(MendQuads, TwoSpotsTwoPatchesDeterministic) {
   m.coords[vertex_at(m, 22, 20)] = {20.5, 21.4};
   QuadMesh again = m;
   const auto seeds = quads_below(m, 0.0);
-  const auto f = detail::mend_quads(m, seeds, 2, "grid", Sizing{1.0}, unit_size());
+  const auto f = detail::mend_quads(m, seeds, 2, "grid", Sizing{1.0, nullptr}, unit_size());
   EXPECT_EQ(f.patches, 2);
   EXPECT_EQ(f.replaced, 2);
   const auto q = assess_quality(m, &region);
   EXPECT_TRUE(q.valid) << (q.problems.empty() ? "" : q.problems[0]);
   EXPECT_GT(q.sj_min, 0.4);
-  detail::mend_quads(again, seeds, 2, "grid", Sizing{1.0}, unit_size());
+  detail::mend_quads(again, seeds, 2, "grid", Sizing{1.0, nullptr}, unit_size());
   EXPECT_EQ(again.quads, m.quads);
   EXPECT_EQ(again.coords, m.coords);
 }
