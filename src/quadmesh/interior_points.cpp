@@ -280,7 +280,7 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, const Size
 
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index, const SizeField& size,
-                                         LatticeOut* lattice) {
+                                         LatticeOut* lattice, bool graded_rows) {
   // Rows and lattice only where the size field is h; the graded zone is refined later.
   auto coarse = [&](Point q) { return !size.below(q, h); };
   const double spacing = 0.7 * h;  // no two points closer than this
@@ -310,7 +310,7 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   // With a user's graded field the rows follow it (spacing, collisions and clearance at
   // the field's size at their boundary vertex) into the graded zone too; without one, rows
   // stay where the size field is h (the graded zone of a fine boundary is refined).
-  const SizeField* graded = size.user_graded() ? &size : nullptr;
+  const SizeField* graded = size.user_graded() && graded_rows ? &size : nullptr;
   // Graded rows are steps of the local size, finer than h: twice as many of them
   // (builtin:key 2 to 20: 2 rows SJ mean 0.943, 4 rows 0.946, 6 rows 0.948 but median
   // edge / h 0.90).

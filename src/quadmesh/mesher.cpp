@@ -284,7 +284,7 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const Sizing& sizing
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
     if (switches.force_fallback) return std::vector<Point>{};
     auto pts = detail::place_interior_points(prepared, h, options.boundary_rows, *index, *size,
-                                             lattice_out);
+                                             lattice_out, options.graded_rows);
     const auto graded = detail::refine_points(prepared, pts, *size, *index);
     pts.insert(pts.end(), graded.begin(), graded.end());
     return pts;
@@ -613,7 +613,22 @@ QuadMesh detail::mesh_prepared_region_with(const Region& prepared, const Sizing&
                                            const MeshOptions& options,
                                            const MesherTestSwitches& switches, const Context& ctx,
                                            MeshStats& stats) {
-  auto mesh = mesh_prepared_region_steps(prepared, sizing, options, switches, ctx, stats);
+  QuadMesh mesh;
+  const MeshStats before = stats;
+  try {
+    mesh = mesh_prepared_region_steps(prepared, sizing, options, switches, ctx, stats);
+  } catch (const InternalError& e) {
+    // Rows at a graded field's local size are the better start, but where they leave a
+    // front the closure cannot close (the Gulf of Mexico graded 200 m - 10 km, -k 64, one
+    // part), the region is meshed again with rows only where the size is h, as before
+    // rows followed the field.
+    if (sizing.uniform() || !options.graded_rows) throw;
+    ctx.log(fmt::format("{}; meshed again without rows in the graded zone", e.what()));
+    stats = before;
+    MeshOptions plain = options;
+    plain.graded_rows = false;
+    mesh = mesh_prepared_region_steps(prepared, sizing, plain, switches, ctx, stats);
+  }
   // The steps' freed pages (their points, R-tree and size field included, freed on their
   // return), before the caller's checks.
   detail::trim_heap(mesh.n_vertices(), options.trim_heap_points);

@@ -70,6 +70,9 @@ struct MeshOptions {
   /// prepare_boundary refuses (InputError, naming the narrowest place) a region whose
   /// estimate_quads is above this; <= 0: no limit.
   double max_quads = 0;
+  /// With a graded field, rows of the front follow it into the graded zone; a region whose
+  /// rounds fail with them is meshed again without (off: only that second way).
+  bool graded_rows = true;
   /// Workers for prepare_boundary's quad estimate over a graded field (the only part of
   /// preparation that runs in parallel; the result does not depend on it).
   int estimate_threads = 1;

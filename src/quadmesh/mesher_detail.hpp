@@ -230,9 +230,11 @@ struct LatticeOut {
   LatticeFrame frame;
   std::vector<LatticeIndex> index;
 };
+/// `graded_rows`: with a user's field, rows follow it into the graded zone (else they stay
+/// where the size is h, as without one).
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index, const SizeField& size,
-                                         LatticeOut* lattice = nullptr);
+                                         LatticeOut* lattice = nullptr, bool graded_rows = true);
 
 /// A box of lattice nodes [i0, i0 + ni) × [j0, j0 + nj), for arrays with an entry per node.
 struct LatticeBox {
