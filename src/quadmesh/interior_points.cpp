@@ -123,20 +123,14 @@ SizeField::SizeField(const Region& boundary, const Sizing& sizing) : SizeField(b
 
 double SizeField::operator()(Point p) const { return capped(p, h_); }
 
-// With a user's field the boundary's grading is read scaled like the field (k (l_v + g d)):
-// a coast resampled at the field has fine vertices whose l_v, unscaled, held the refinement
-// near it to 0.75 of the field (the Gulf of Mexico 200 to 10 000: edges in [0.7, 1.4]
-// 70.4 % -> 71.6 %, edge / h(x) p5 0.379 -> 0.399).
 double SizeField::capped(Point p, double cap) const {
-  if (!user_) return scan(p, cap, false);
-  const double k = kGradedRefinementScale;
-  return std::min(k * scan(p, cap / k, false), k * user_->unclipped(p));
+  const double b = scan(p, cap, false);
+  return user_ ? std::min(b, kGradedRefinementScale * user_->unclipped(p)) : b;
 }
 
 bool SizeField::below(Point p, double cap) const {
-  if (!user_) return scan(p, cap, true) < cap;
-  const double k = kGradedRefinementScale;
-  return k * user_->unclipped(p) < cap || scan(p, cap / k, true) < cap / k;
+  if (user_ && kGradedRefinementScale * user_->unclipped(p) < cap) return true;
+  return scan(p, cap, true) < cap;
 }
 
 double SizeField::scan(Point p, double cap, bool first_below) const {

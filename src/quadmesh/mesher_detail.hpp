@@ -166,9 +166,7 @@ class PointGrid {
 /// h). Uniform (h everywhere) when the boundary has no such vertex.
 ///
 /// With a user's size field (Sizing::field, h = its h_max) the local size is also at most
-/// that field's value: s(p) = min(the formula above, field(p)), both scaled by
-/// kGradedRefinementScale (below: the boundary's l_v, unscaled, kept the refinement near a
-/// coast resampled at the field to 0.75 of it), and capped/below read the
+/// that field's value: s(p) = min(the formula above, field(p)), and capped/below read the
 /// field before its clip at h_max (SizeFunction::unclipped), so that the margins around
 /// graded zones follow it as they follow the boundary's grading.
 ///
