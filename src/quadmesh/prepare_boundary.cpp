@@ -19,13 +19,6 @@ namespace paraquad {
 
 namespace {
 
-/// The least distance between two features along a ring, in spacings (sharp ones apart):
-/// half a spacing for a uniform h; a whole one with a graded field, whose coasts are
-/// sampled near their input's resolution, so that a wiggle between two features half a
-/// spacing apart would be a segment of half the field (the Gulf of Mexico 200 to 10 000:
-/// 41 % of the boundary's segments below 0.7 h(x); 26 % with a whole spacing).
-constexpr double kFeatureGap = 0.5, kGradedFeatureGap = 1.0;
-
 /// Turning angle at point i of ring r (radians, signed: positive turns left).
 double turning_angle(const Region& region, std::int64_t r, std::int64_t i) {
   const auto b = region.ring_start[r], e = region.ring_start[r + 1];
@@ -136,7 +129,7 @@ void blunt_sharp_tips(const Region& in, std::int64_t r, const std::vector<double
 /// (turning more than `feature` radians) and each piece is divided into parts of equal
 /// spacing count; tips sharper than 25° are blunted (blunt_sharp_tips). Tags follow the
 /// input segment each new point falls on.
-void resample_ring(const Region& in, std::int64_t r, double feature, double feature_gap,
+void resample_ring(const Region& in, std::int64_t r, double feature,
                    const std::vector<double>& spacing, Region& out) {
   const auto b = in.ring_start[r], e = in.ring_start[r + 1], n = e - b;
   // Spacings counted from the ring's first point.
@@ -178,21 +171,21 @@ void resample_ring(const Region& in, std::int64_t r, double feature, double feat
     out.end_ring();
     return;
   }
-  // Features: vertices turning more than `feature`, but none closer than `feature_gap`
-  // spacings (along the ring) to the feature kept before it, unless it turns very sharply
-  // (more than 120°): a wiggly coastline must not keep every wiggle.
+  // Features: vertices turning more than `feature`, but none closer than half a spacing
+  // (along the ring) to the feature kept before it, unless it turns very sharply (more
+  // than 120°): a wiggly coastline must not keep every wiggle.
   constexpr double kSharp = 2.0 * std::numbers::pi / 3.0;
   std::vector<std::int64_t> features;
   for (auto i = b; i < e; ++i) {
     const double turn = std::abs(turning_angle(in, r, i));
     if (turn <= feature) continue;
-    if (turn <= kSharp && !features.empty() && phi[i - b] - phi[features.back() - b] < feature_gap)
+    if (turn <= kSharp && !features.empty() && phi[i - b] - phi[features.back() - b] < 0.5)
       continue;
     features.push_back(i);
   }
   // The last feature against the first (round the ring).
   while (features.size() > 1 && std::abs(turning_angle(in, r, features.back())) <= kSharp &&
-         total - phi[features.back() - b] + phi[features.front() - b] < feature_gap)
+         total - phi[features.back() - b] + phi[features.front() - b] < 0.5)
     features.pop_back();
   // A smooth closed ring (a circle) has no feature: cut it at its first point.
   if (features.empty()) features.push_back(b);
@@ -369,8 +362,7 @@ Region prepare(const Region& region, const Sizing& sizing, const MeshOptions& op
       if (subdivide_only[r])
         subdivide_ring(region, r, sizing, out);
       else
-        resample_ring(region, r, feature, sizing.uniform() ? kFeatureGap : kGradedFeatureGap,
-                      spacing, out);
+        resample_ring(region, r, feature, spacing, out);
       ++stats.rings_resampled;
     }
     // A resampled ring keeps at least a triangle.
