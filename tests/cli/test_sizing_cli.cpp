@@ -66,6 +66,16 @@ TEST(SizingCli, GradedPartitionBalancesEstimatedQuads) {
             << ", by quads " << p["R_W_quads"] << "\n";
 }
 
+TEST(SizingCli, PartitionCommandTakesTheGradedField) {
+  const auto r = run(kBinary + " partition builtin:key -k 8 --size-min 2 --size-max 20 --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(report["partition"].contains("R_W_estimated_quads"));
+  EXPECT_LE(report["partition"]["R_W_estimated_quads"].get<double>(), 1.10);
+  EXPECT_GT(report["partition"]["R_W"].get<double>(), 1.5);  // by area: far from balanced
+  EXPECT_GT(report["timing_s"]["size_field"].get<double>(), 0.0);
+}
+
 TEST(NearTouchingCli, RefusedAtOnceNamingThePlaceNoFile) {
   TempDir dir;
   write_text(dir / "near.geojson",
