@@ -27,7 +27,8 @@ demo: build
 	$(BUILD)/paraquad info builtin:key -o out/key.geojson --picture out/key-region.png
 	$(BUILD)/paraquad mesh builtin:key -k 16 -o out/key.msh --picture out/key.png --report out/key.json
 	$(BUILD)/paraquad quality out/key.msh --region builtin:key
-	@echo "wrote out/key.geojson, out/key-region.png, out/key.msh, out/key.png, out/key.json"
+	$(BUILD)/paraquad mesh builtin:key -k 16 --size-min 2 --size-max 20 -o out/key-graded.msh --picture out/key-graded.png --picture-size-field out/key-size-field.png --report out/key-graded.json
+	@echo "wrote out/key.geojson, out/key-region.png, out/key.msh, out/key.png, out/key.json, out/key-graded.msh (graded 2 to 20), out/key-graded.png, out/key-size-field.png, out/key-graded.json"
 
 bench: build
 	bash bench/run.sh
