@@ -15,24 +15,24 @@ using BBox = SegmentBoxes::BBox;
 using Value = SegmentBoxes::Value;
 }  // namespace
 
-std::vector<double> boundary_spacing(const Region& region, const Sizing& sizing) {
-  const double h = sizing.h;  // the largest size (graded: h_max)
-  const auto n = region.n_points();
-  const auto [values, next] = segment_boxes(region);
-  std::vector<std::int64_t> ring_of(n);
-  std::vector<double> arc(n), perimeter(region.n_rings(), 0.0);
+RingArcs::RingArcs(const Region& region, const std::vector<std::int64_t>& next)
+    : ring_of(region.points.size()), arc(region.points.size()), perimeter(region.n_rings(), 0.0) {
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
     for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
       ring_of[i] = r;
       arc[i] = perimeter[r];
       perimeter[r] += distance(region.points[i], region.points[next[i]]);
     }
+}
+
+std::vector<double> boundary_spacing(const Region& region, const Sizing& sizing) {
+  const double h = sizing.h;  // the largest size (graded: h_max)
+  const auto n = region.n_points();
+  const auto [values, next] = segment_boxes(region);
+  const RingArcs arcs(region, next);
+  const auto& ring_of = arcs.ring_of;
+  const auto& arc = arcs.arc;
   const bgi::rtree<Value, bgi::rstar<16>> tree(values.begin(), values.end());
-  // Distance along ring r between arc positions a and b (the shorter way round).
-  auto along = [&](std::int64_t r, double a, double b) {
-    const double d = std::abs(a - b);
-    return std::min(d, perimeter[r] - d);
-  };
   std::vector<double> s(n, h);
   std::vector<Value> hits;
   for (std::int64_t i = 0; i < n; ++i) {
@@ -49,8 +49,8 @@ std::vector<double> boundary_spacing(const Region& region, const Sizing& sizing)
       return cross(d1, d2) >= 0 ? left1 && left2 : left1 || left2;
     };
     hits.clear();
-    tree.query(bgi::intersects(BBox(BPoint(p.x - h_here, p.y - h_here),
-                                    BPoint(p.x + h_here, p.y + h_here))),
+    tree.query(bgi::intersects(
+                   BBox(BPoint(p.x - h_here, p.y - h_here), BPoint(p.x + h_here, p.y + h_here))),
                std::back_inserter(hits));
     double best = h_here;
     for (const auto& [box, j] : hits) {
@@ -69,9 +69,9 @@ std::vector<double> boundary_spacing(const Region& region, const Sizing& sizing)
       if (d2 > best * best * (1 + 1e-9)) continue;
       // Along its own ring, a segment counts only when it is much farther along the ring
       // than across (a fold, a pinch, a narrow inlet), not where the ring merely goes on.
-      const double along_ring =
-          ring_of[j] == r ? std::min(along(r, arc[i], arc[j]), along(r, arc[i], arc[next[j]]))
-                          : INFINITY;
+      const double along_ring = ring_of[j] == r ? std::min(arcs.along(r, arc[i], arc[j]),
+                                                           arcs.along(r, arc[i], arc[next[j]]))
+                                                : INFINITY;
       if (along_ring * along_ring < 9.0 * d2 * (1 - 1e-9) || !into_domain(q - p)) continue;
       const double d = point_segment_distance(p, a, c);
       if (d >= best || along_ring <= 3.0 * d) continue;

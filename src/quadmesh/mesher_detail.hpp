@@ -130,6 +130,20 @@ inline double vertex_min_sj(const QuadMesh& mesh, const VertexQuads& around, std
 using paraquad::BoundaryIndex;
 using paraquad::point_segment_distance;
 
+/// Where each region point lies along its ring: its ring, its arc length from the ring's
+/// first point, and each ring's perimeter (`next`: segment_boxes' successor of each
+/// point), for "how far along the ring" tests.
+struct RingArcs {
+  RingArcs(const Region& region, const std::vector<std::int64_t>& next);
+  /// Distance along ring r between arc positions a and b (the shorter way round).
+  double along(std::int64_t r, double a, double b) const {
+    const double d = std::abs(a - b);
+    return std::min(d, perimeter[r] - d);
+  }
+  std::vector<std::int64_t> ring_of;
+  std::vector<double> arc, perimeter;
+};
+
 /// The spacing to resample the boundary at, per region point: h, or less where the region
 /// is thinner than h there — the distance to the nearest segment of another ring, or of
 /// its own ring much farther along it than across (a fold, a pinch, a narrow inlet) — graded

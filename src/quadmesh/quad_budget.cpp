@@ -30,19 +30,10 @@ QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int thre
   const auto n = region.n_points();
   if (n == 0) return out;
   const auto [values, next] = segment_boxes(region);
-  std::vector<std::int64_t> ring_of(n);
-  std::vector<double> arc(n), perimeter(region.n_rings(), 0.0);
-  for (std::int64_t r = 0; r < region.n_rings(); ++r)
-    for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
-      ring_of[i] = r;
-      arc[i] = perimeter[r];
-      perimeter[r] += distance(region.points[i], region.points[next[i]]);
-    }
+  const detail::RingArcs arcs(region, next);
+  const auto& ring_of = arcs.ring_of;
+  const auto& arc = arcs.arc;
   const bgi::rtree<Value, bgi::rstar<16>> tree(values.begin(), values.end());
-  auto along = [&](std::int64_t r, double a, double b) {
-    const double d = std::abs(a - b);
-    return std::min(d, perimeter[r] - d);
-  };
   constexpr int kSamples = 32;  // composite Simpson intervals along a segment
   std::vector<Value> hits;
   std::vector<std::int64_t> facing;
@@ -53,9 +44,10 @@ QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int thre
     // Only what is narrower than half the size there costs more than the area term.
     const double reach = 0.5 * sizing.at(0.5 * (a + b));
     hits.clear();
-    tree.query(bgi::intersects(BBox(BPoint(std::min(a.x, b.x) - reach, std::min(a.y, b.y) - reach),
-                                    BPoint(std::max(a.x, b.x) + reach, std::max(a.y, b.y) + reach))),
-               std::back_inserter(hits));
+    tree.query(
+        bgi::intersects(BBox(BPoint(std::min(a.x, b.x) - reach, std::min(a.y, b.y) - reach),
+                             BPoint(std::max(a.x, b.x) + reach, std::max(a.y, b.y) + reach))),
+        std::back_inserter(hits));
     facing.clear();
     const Point ab = b - a;
     for (const auto& [box, j] : hits) {
@@ -68,8 +60,8 @@ QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int thre
       if (ring_of[j] == ring_of[i]) {
         const double gap = std::min(detail::point_segment_distance(a, c, d),
                                     detail::point_segment_distance(b, c, d));
-        const double far = std::min(along(ring_of[i], arc[i], arc[j]),
-                                    along(ring_of[i], arc[i], arc[next[j]]));
+        const double far = std::min(arcs.along(ring_of[i], arc[i], arc[j]),
+                                    arcs.along(ring_of[i], arc[i], arc[next[j]]));
         if (far <= 3.0 * gap) continue;
       }
       facing.push_back(j);
@@ -83,7 +75,8 @@ QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int thre
       const Point p = a + (static_cast<double>(k) / kSamples) * ab;
       double w = reach;
       for (const auto j : facing)
-        w = std::min(w, detail::point_segment_distance(p, region.points[j], region.points[next[j]]));
+        w = std::min(w,
+                     detail::point_segment_distance(p, region.points[j], region.points[next[j]]));
       w = std::max(w, 1e-12 * reach);
       if (w < narrowest) narrowest = w, at = p;
       const double weight = (k == 0 || k == kSamples) ? 1 : (k % 2 ? 4 : 2);
