@@ -89,8 +89,9 @@ bool exhaustive_bisection(const LocalGraph& g, const Band& band, std::vector<std
 }
 
 /// Fallback initial bisection: grow side 0 breadth-first from a pseudo-peripheral node
-/// until it reaches its target weight.
-void grow_bisection(const LocalGraph& g, double target0, std::vector<std::int32_t>& side) {
+/// until it reaches its target weight (or, by_count, its target number of nodes).
+void grow_bisection(const LocalGraph& g, double target0, std::vector<std::int32_t>& side,
+                    bool by_count = false) {
   const std::int32_t n = g.n();
   side.assign(n, 1);
   if (n == 0) return;
@@ -113,7 +114,7 @@ void grow_bisection(const LocalGraph& g, double target0, std::vector<std::int32_
   for (const std::int32_t v : order) {
     if (w >= target0) break;
     side[v] = 0;
-    w += g.node_w[v];
+    w += by_count ? 1.0 : g.node_w[v];
   }
 }
 
@@ -373,6 +374,7 @@ struct Run {
   std::int64_t next_subset = 1;
   std::int64_t out_of_band = 0;    ///< bisections that could not meet their window
   std::int64_t too_few_nodes = 0;  ///< subsets with fewer nodes than parts
+  std::int64_t parts_moved_between_sides = 0;  ///< bisections whose part counts followed the nodes
 
   Run(const LocalGraph& graph, double eps, std::uint64_t s, PartitionReport& r,
       std::vector<std::int32_t>& p)
@@ -464,14 +466,35 @@ struct Run {
       }
       if (best_viol > band.eps) ++out_of_band;
     }
+    // Both sides must hold cells, each as many as its parts: a bisection that left one
+    // empty (cells far heavier than parts) is grown again by cell count.
+    if (const auto ones = std::count(side.begin(), side.end(), 1); ones == 0 || ones == sub.n()) {
+      grow_bisection(sub, static_cast<double>(sub.n()) * k_a / k_s, side, true);
+      ++parts_moved_between_sides;
+    }
     std::vector<std::int32_t> a, bn;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       (side[i] == 0 ? a : bn).push_back(nodes[i]);
       subset[nodes[i]] = next_subset + side[i];
     }
     next_subset += 2;
-    split(a, k_a, offset, m, levels);
-    split(bn, k_b, offset + k_a, m, levels);
+    // A side with fewer nodes than its parts (cells much heavier than a part, as coastal
+    // cells are under a graded size field) would leave parts empty: the parts go by the
+    // sides' weights instead, as near k_a as each side's node count allows.
+    int k_first = k_a;
+    if (static_cast<std::int64_t>(a.size()) < k_a || static_cast<std::int64_t>(bn.size()) < k_b) {
+      double w_a = 0.0;
+      for (const std::int32_t v : a) w_a += g.node_w[v];
+      const auto lo = static_cast<int>(
+          std::max<std::int64_t>(1, k_s - static_cast<std::int64_t>(bn.size())));
+      const auto hi = static_cast<int>(
+          std::min<std::int64_t>(static_cast<std::int64_t>(a.size()), k_s - 1));
+      const double by_weight = total > 0 ? std::round(k_s * w_a / total) : k_a;
+      k_first = std::clamp(static_cast<int>(by_weight), lo, hi);
+      ++parts_moved_between_sides;
+    }
+    split(a, k_first, offset, m, levels);
+    split(bn, k_s - k_first, offset + k_first, m, levels);
   }
 };
 
@@ -634,6 +657,11 @@ Partition recursive_bisection(const DualGraph& graph, const LocalGraph& g, int k
       rep.notes.push_back(fmt::format(
           "{} bisections could not meet their balance window (cells too coarse or too heavy)",
           run.out_of_band));
+    if (run.parts_moved_between_sides > 0)
+      rep.notes.push_back(fmt::format(
+          "{} bisections left a side with fewer cells than parts: their parts were divided by "
+          "weight instead (more cells, --cells, balance better)",
+          run.parts_moved_between_sides));
     if (run.too_few_nodes > 0)
       rep.notes.push_back(fmt::format("{} subsets had fewer nodes than parts: some parts empty",
                                       run.too_few_nodes));

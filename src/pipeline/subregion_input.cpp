@@ -237,9 +237,15 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
           k + 1 == crossings.size() ? vertex_node[b] : vertex_node[crossings[k + 1]]};
       if (auto it = curve_neighbours.find(id); it != curve_neighbours.end())
         near.insert(near.end(), it->second.begin(), it->second.end());
+      // A move shorter than its nearest neighbour's distance that keeps at least half of
+      // that distance to every neighbour (a move along the boundary towards a neighbour is
+      // the one that must stay under half the distance).
       bool room = true;
-      for (const auto o : near)
-        if (o >= 0 && o != id && !(moved < 0.5 * distance(out.node[o], out.node[id]))) room = false;
+      for (const auto o : near) {
+        if (o < 0 || o == id) continue;
+        const double before = distance(out.node[o], out.node[id]);
+        if (!(moved < before) || !(distance(out.node[o], to[k]) > 0.5 * before)) room = false;
+      }
       if (room && !rings.clear_split(out.node[near[0]], to[k], out.node[near[1]])) room = false;
       for (std::size_t j = 0; j < near.size() && room; ++j) {
         if (near[j] < 0) continue;
@@ -251,7 +257,8 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
           room = false;
       }
       if (!room) {
-        ++out.ends_off_input;
+        // Within the tolerance it is on the input all the same (SPEC §2 "Fidelity").
+        out.ends_off_input += moved > tolerance;
         continue;
       }
       max_move = std::max(max_move, moved);

@@ -40,8 +40,9 @@ struct Subregions {
   /// splits of a chord, moved onto the input ring between the chord's ends. The prepared
   /// region must then take these points too (boundary_as_meshed).
   std::int64_t boundary_points_added = 0;
-  /// separator ends left on a chord, off the input ring (moving them would have come too
-  /// near another node)
+  /// separator ends left on a chord farther than the fidelity tolerance (1e-9 of the input's
+  /// diagonal) from the input ring (moving them would have come too near another node or
+  /// made a crossing)
   std::int64_t ends_off_input = 0;
 };
 

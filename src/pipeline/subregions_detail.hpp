@@ -243,11 +243,13 @@ class InputRings {
 /// farther than `keep` from the `input` ring that segment follows is moved onto that input
 /// ring, between the input positions of the segment's two end points (both on the input
 /// ring, within `tolerance`): to its nearest point there (several ends on one segment keep
-/// their order, else they go by arc-length fraction). An end whose move would exceed half
-/// the distance to any node next to it (along the boundary or its curves), or whose new
+/// their order, else they go by arc-length fraction). An end whose move would be no shorter
+/// than the distance to a node next to it (along the boundary or its curves), or would leave
+/// it nearer than half that distance to such a node, or whose new
 /// boundary segments would not be clear_split, or whose new segments (boundary and first
 /// curve chords) would cross a curve chord, or its first curve chords the prepared boundary
-/// away from its chord, stays and is counted in out.ends_off_input. Moved ends are listed in
+/// away from its chord, stays, and is counted in out.ends_off_input when it is farther than
+/// `tolerance` from the input ring. Moved ends are listed in
 /// out.inserted. Requires the prepared region's rings to follow the input's ring by ring
 /// (prepare_boundary).
 void move_ends_onto_input(const Tessellation& t, const Region& region, const Region& input,

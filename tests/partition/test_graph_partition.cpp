@@ -258,6 +258,31 @@ TEST(RecursiveBisection, HeavyCellIsReportedNotLoopedOn) {
   for (const auto& n : rep.notes) std::printf("note: %s\n", n.c_str());
 }
 
+// Regression (graded Gulf of Mexico, 500 m to 20 km, k = 256: "part 94: the region has no
+// ring", exit 3): cells that weigh far more than a part (coastal cells under a graded size
+// field) left a bisection side empty or with fewer cells than parts, and parts empty. The
+// four cases below each left one to three parts empty before the fix.
+TEST(RecursiveBisection, HeavyCoastalCellsLeaveNoPartEmpty) {
+  struct Case {
+    int n, pattern, k;
+  };
+  for (const Case c : {Case{16, 0, 64}, Case{20, 0, 128}, Case{20, 2, 64}, Case{32, 2, 128}}) {
+    const int n = c.n;
+    const DualGraph g = grid_graph(n, n, nullptr, [&](int i, int j) {
+      const double u = unit_hash(static_cast<std::uint64_t>(i * 977 + j * 131 + c.pattern * 7));
+      if (c.pattern == 0)  // a heavy coast all round
+        return (i == 0 || j == 0 || i == n - 1 || j == n - 1) ? 300.0 + 100 * u : 1.0;
+      return i + j < n / 2 ? 2000.0 * u : 1.0 + u;  // a heavy corner
+    });
+    PartitionReport rep;
+    const Partition p = partition_recursive_bisection(g, c.k, 0.10, Context{}, &rep);
+    std::vector<std::int64_t> cells(c.k, 0);
+    for (const auto q : p.part) ++cells.at(q);
+    EXPECT_EQ(std::count(cells.begin(), cells.end(), 0), 0) << "n " << n << ", k " << c.k;
+    EXPECT_TRUE(parts_connected(g, p)) << "n " << n << ", k " << c.k;
+  }
+}
+
 TEST(RecursiveBisection, CoarseCellsAndEdgeCases) {
   const DualGraph g = grid_graph(6, 5);
   // k = n: one cell per part.

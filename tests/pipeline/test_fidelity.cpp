@@ -12,6 +12,8 @@
 #include "quadmesh/quality.hpp"
 #include "region/builtin.hpp"
 #include "region/validate.hpp"
+#include "sizing/size_field.hpp"
+#include "../support/gulf.hpp"
 
 namespace paraquad {
 namespace {
@@ -72,6 +74,30 @@ TEST(Fidelity, SeparatorEndsOnInputBoundary) {
     EXPECT_EQ(f.rings_dropped_count, 0);
     EXPECT_EQ(f.features_closed_count, 0) << "k = " << k;
   }
+}
+
+// Regression (graded Gulf of Mexico, 200 m to 10 km, k = 64: one separator end left 20.6 m
+// off the input, failing the independent checker): an end on a prepared chord whose move onto
+// the input ring went sideways, away from the chord's end 32.8 m along, was refused because
+// the move exceeded half that distance. Graded 1 000 m to 20 km, k = 64, one end was left off
+// the same way; now every end is moved and every boundary vertex lies on the input.
+TEST(Fidelity, GradedGulfSeparatorEndsOnInput) {
+  const Region gulf = test::gulf_region();
+  SizeRules rules;
+  rules.h_min = 1000;
+  rules.h_max = 20000;
+  PipelineOptions o;
+  o.partition.k = 64;
+  o.mesh.size_field = build_size_field(gulf, rules, Context{});
+  Context ctx;
+  ctx.threads = 2;
+  const PipelineResult r = mesh_partitioned(gulf, o, ctx);
+  EXPECT_TRUE(assess_quality(r.mesh, &r.prepared).valid);
+  EXPECT_GT(r.subregions.boundary_points_added, 0);
+  EXPECT_EQ(r.subregions.ends_off_input, 0);
+  const Fidelity f = measure_fidelity(gulf, mesh_boundary_region(r.mesh), r.sizing);
+  EXPECT_EQ(f.boundary_vertices_off_input, 0);
+  EXPECT_LE(f.max_vertex_distance, 1e-9 * diagonal(gulf));
 }
 
 /// A 200 × 10 band with `slots` channels `width` wide and 20 deep on its top side, evenly
