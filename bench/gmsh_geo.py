@@ -17,6 +17,10 @@ ALGORITHM: 8 (frontal-Delaunay for quads) or 6 (Delaunay).
 --whole: Gmsh gets every vertex of the rings and the size H (bench/headline.sh: Gmsh meshes
 the boundary prepared at H, at H; its split gives edges of H/2, and paraquad meshes the same
 rings split at their midpoints, at H/2; bench/poly_midpoints.py).
+--threshold HMIN HMAX GRADE: a graded size (paraquad's --size-min/--size-max/--grade distance
+rule, h = HMIN + GRADE * d up to HMAX, d the distance to the boundary) as Gmsh's Distance field
+on every curve (20 points per curve) and a linear Threshold field, set as the background field
+(sizes from points, from the boundary and from curvature off; doubled like H unless --whole).
 --gmsh-defaults: only the all-quad settings (algorithm, RecombineAll 1,
 RecombinationAlgorithm 3, one thread) are written, every other option left at Gmsh's default;
 without it the .geo also sets Mesh.CrossFieldClosestPoint = 0 (Gmsh 4.8's default is 1) as
@@ -113,8 +117,16 @@ def halved_rings(rings):
 
 
 def main():
-    flags = {a for a in sys.argv[1:] if a.startswith("--")}
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    argv = sys.argv[1:]
+    threshold = None
+    if "--threshold" in argv:
+        i = argv.index("--threshold")
+        threshold = [float(v) for v in argv[i + 1:i + 4]]
+        if len(threshold) != 3 or not 0 < threshold[0] < threshold[1] or threshold[2] <= 0:
+            sys.exit(__doc__)
+        del argv[i:i + 4]
+    flags = {a for a in argv if a.startswith("--")}
+    args = [a for a in argv if not a.startswith("--")]
     if len(args) != 4 or flags - {"--whole", "--gmsh-defaults"}:
         sys.exit(__doc__)
     poly, out, h, algo = args[0], args[1], float(args[2]), int(args[3])
@@ -152,6 +164,17 @@ def main():
                   "Mesh.RecombinationAlgorithm = 3;", "Mesh.CrossFieldClosestPoint = 0;",
                   "Mesh.CharacteristicLengthExtendFromBoundary = 1;",
                   "Mesh.CharacteristicLengthFromPoints = 1;", "General.NumThreads = 1;"]
+    if threshold:
+        h_min, h_max, grade = threshold
+        scale = 1.0 if "--whole" in flags else 2.0
+        lines += [f"Field[1] = Distance;", f"Field[1].CurvesList = {{1:{l}}};",
+                  "Field[1].NumPointsPerCurve = 20;", "Field[2] = Threshold;",
+                  "Field[2].InField = 1;", f"Field[2].SizeMin = {scale * h_min!r};",
+                  f"Field[2].SizeMax = {scale * h_max!r};", "Field[2].DistMin = 0;",
+                  f"Field[2].DistMax = {(h_max - h_min) / grade!r};", "Background Field = 2;",
+                  "Mesh.CharacteristicLengthFromPoints = 0;",
+                  "Mesh.CharacteristicLengthExtendFromBoundary = 0;",
+                  "Mesh.CharacteristicLengthFromCurvature = 0;"]
     with open(out, "w") as f:
         f.write("\n".join(lines) + "\n")
 

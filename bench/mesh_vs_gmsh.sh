@@ -12,6 +12,9 @@
 #   GMSH_TIMEOUT=1800 seconds before a Gmsh run is stopped (its row then says so)
 #   GMSH_STRING="..." extra Gmsh commands parsed at its startup (gmsh -string), e.g.
 #                     "Mesh.RecombineOptimizeTopology=0;" (their row's label says so)
+#   GRADED="HMIN HMAX GRADE"  a graded mesh instead (paraquad --size-min HMIN --size-max HMAX
+#                     --grade GRADE; Gmsh the same distance rule as a Distance + Threshold
+#                     background field, gmsh_geo.py --threshold); INPUT@H is then ignored
 #   KEEP=DIR          keep the meshes, reports and logs in DIR (default: a temporary
 #                     directory, removed at the end)
 # Prints one Markdown table row per mesher and input.
@@ -43,6 +46,12 @@ for case in $CASES; do
   input=${case%@*}
   size=()
   [[ $case == *@* ]] && size=(--size "${case##*@}")
+  geo_flags=()
+  if [[ -n ${GRADED:-} ]]; then
+    read -r g_min g_max g_grade <<< "$GRADED"
+    size=(--size-min "$g_min" --size-max "$g_max" --grade "$g_grade")
+    geo_flags=(--threshold "$g_min" "$g_max" "$g_grade")
+  fi
   name=${case#builtin:}
   name=${name##*/}
   base="$work/${name//[:\/@]/_}"
@@ -54,12 +63,13 @@ for case in $CASES; do
   if [[ $GMSH == 1 ]]; then
     for alg in $GMSH_ALGS; do
       label="Gmsh 4.8 alg. $alg + blossom"
+      [[ -n ${GRADED:-} ]] && label="$label, Threshold field"
       gmsh_string=()
       if [[ -n ${GMSH_STRING:-} ]]; then
         gmsh_string=(-string "$GMSH_STRING")
         label="$label, $GMSH_STRING"
       fi
-      /usr/bin/python3 bench/gmsh_geo.py "$base.prepared.poly" "$base.$alg.geo" "$h" "$alg"
+      /usr/bin/python3 bench/gmsh_geo.py "$base.prepared.poly" "$base.$alg.geo" "$h" "$alg" "${geo_flags[@]}"
       status=0
       timed "$base.gm$alg" timeout "$GMSH_TIMEOUT" gmsh "${gmsh_string[@]}" "$base.$alg.geo" -2 -o "$base.gm$alg.msh" || status=$?
       if [[ $status != 0 ]]; then

@@ -1,6 +1,7 @@
 // paraquad — basic geometric types shared by every stage.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -21,6 +22,14 @@ inline double dot(Point a, Point b) { return a.x * b.x + a.y * b.y; }
 inline double cross(Point a, Point b) { return a.x * b.y - a.y * b.x; }
 inline double norm(Point a) { return std::hypot(a.x, a.y); }
 inline double distance(Point a, Point b) { return norm(b - a); }
+
+/// Distance from q to the segment [a, b] (a point when a == b).
+inline double point_segment_distance(Point q, Point a, Point b) {
+  const Point d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+  return distance(q, a + t * d);
+}
 
 /// Axis-aligned bounding box; empty when lo > hi.
 struct Box {

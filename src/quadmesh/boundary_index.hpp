@@ -16,14 +16,6 @@
 
 namespace paraquad {
 
-/// Distance from q to the segment [a, b] (a point when a == b).
-inline double point_segment_distance(Point q, Point a, Point b) {
-  const Point d = b - a;
-  const double l2 = dot(d, d);
-  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
-  return distance(q, a + t * d);
-}
-
 /// What an R-tree of a region's segments is built from: the bounding box of every segment
 /// (point i → its successor in its ring), tagged with i, in point order, and every point's
 /// successor.

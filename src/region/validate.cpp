@@ -101,6 +101,30 @@ void check_finite(const Region& region, const std::vector<std::int64_t>& ring) {
   }
 }
 
+/// Segments shorter than this fraction of their coordinates' magnitude (2^-36: 2^16 ulps)
+/// leave the mesher too few representable points along them (fuzz_geometry: a segment of
+/// 1e-6 at an offset of 2^24, only ~270 doubles long, got a refinement point exactly on it
+/// and was split by the triangulation; boundary points coincided after resampling).
+constexpr double kSegmentPrecision = 0x1p-36;
+
+double magnitude(Point a, Point b) {
+  return std::max({std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)});
+}
+
+void check_precision(const Region& region, const std::vector<std::int64_t>& ring) {
+  for (std::int64_t r = 0; r < region.n_rings(); ++r)
+    for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
+      const Point a = region.points[i], b = region.points[region.next_in_ring(r, i)];
+      const double length = std::hypot(b.x - a.x, b.y - a.y);
+      if (length < kSegmentPrecision * magnitude(a, b))
+        fail(region, ring[i], i,
+             fmt::format("the segment from here is {:.3g} long at coordinates of {:.3g}: "
+                         "below the precision meshing needs (2^-36 of the coordinates); "
+                         "move the region nearer the origin, or remove the vertex",
+                         length, magnitude(a, b)));
+    }
+}
+
 void check_ring_sizes(const Region& region) {
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
     if (region.ring_size(r) == 0)
@@ -139,8 +163,10 @@ void check_crossings(const Region& region, const std::vector<std::int64_t>& ring
   boxes.reserve(region.points.size());
   for (std::int64_t i = 0; i < region.n_points(); ++i) {
     const Point a = region.points[i], b = region.points[region.next_in_ring(ring[i], i)];
-    boxes.emplace_back(CGAL::Bbox_2(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x),
-                                    std::max(a.y, b.y)),
+    // Widened by the precision margin, so that segments nearer than it are tested too.
+    const double m = kSegmentPrecision * magnitude(a, b);
+    boxes.emplace_back(CGAL::Bbox_2(std::min(a.x, b.x) - m, std::min(a.y, b.y) - m,
+                                    std::max(a.x, b.x) + m, std::max(a.y, b.y) + m),
                        i);
   }
   auto on_overlap = [&](const Box& ba, const Box& bb) {
@@ -151,7 +177,23 @@ void check_crossings(const Region& region, const std::vector<std::int64_t>& ring
     if (ri == rj && (ni == j || nj == i)) return;  // neighbours: checked by check_spikes
     const KSegment si(kp(region.points[i]), kp(region.points[ni]));
     const KSegment sj(kp(region.points[j]), kp(region.points[nj]));
-    if (!CGAL::do_intersect(si, sj)) return;
+    if (!CGAL::do_intersect(si, sj)) {
+      // Apart, but nearer than the coordinates' precision allows meshing between them.
+      const Point a = region.points[i], b = region.points[ni];
+      const Point c = region.points[j], d = region.points[nj];
+      const double gap = std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
+                                   point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+      const double scale = std::max(magnitude(a, b), magnitude(c, d));
+      if (gap < kSegmentPrecision * scale)
+        problem.offer(ri, i,
+                      fmt::format("the segment from here comes within {:.3g} of {} (segment from "
+                                  "vertex {}) at coordinates of {:.3g}: below the precision "
+                                  "meshing needs (2^-36 of the coordinates); move the region "
+                                  "nearer the origin",
+                                  gap, ri == rj ? std::string("its own ring") : ring_label(region, rj),
+                                  region.vertex_source[j], scale));
+      return;
+    }
     // Name the vertex that touches the other segment, if one does.
     auto on = [&](const KSegment& seg, std::int64_t v) { return seg.has_on(kp(region.points[v])); };
     std::int64_t at = i, other = j;
@@ -309,6 +351,7 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
   check_ring_sizes(region);
   check_collinear_rings(region);
   const auto ring = ring_of_points(region);
+  check_precision(region, ring);
   Problem problem;
   check_spikes(region, problem);
   check_crossings(region, ring, problem);

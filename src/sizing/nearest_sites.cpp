@@ -18,7 +18,7 @@ std::vector<double> nearest_site_distance(const std::vector<std::pair<Point, Poi
   };
   auto offer = [&](std::int64_t k, std::int64_t i, std::int64_t j, std::int64_t s) {
     if (s < 0) return false;
-    const double d = point_segment_distance(node(i, j), sites[s].first, sites[s].second);
+    const double d = distance_to_segment(node(i, j), sites[s].first, sites[s].second);
     if (d < best[k]) {
       best[k] = d;
       site[k] = s;

@@ -15,7 +15,7 @@
 
 namespace paraquad::sizing_detail {
 
-double point_segment_distance(Point q, Point a, Point b) {
+double distance_to_segment(Point q, Point a, Point b) {
   const Point d = b - a;
   const double l2 = dot(d, d);
   const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
@@ -39,7 +39,7 @@ double SegmentIndex::distance(Point p) const {
   // The nearest by Boost's own (comparable) measure, then its distance by ours.
   for (auto it = tree_.qbegin(bgi::nearest(BPoint(p.x, p.y), 1)); it != tree_.qend(); ++it) {
     const BSegment& s = it->first;
-    best = std::min(best, point_segment_distance(p, {bg::get<0, 0>(s), bg::get<0, 1>(s)},
+    best = std::min(best, distance_to_segment(p, {bg::get<0, 0>(s), bg::get<0, 1>(s)},
                                                  {bg::get<1, 0>(s), bg::get<1, 1>(s)}));
   }
   return best;

@@ -19,8 +19,9 @@ namespace bgi = boost::geometry::index;
 using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
 using BSegment = bg::model::segment<BPoint>;
 
-/// Distance from q to the segment [a, b] (a point when a == b).
-double point_segment_distance(Point q, Point a, Point b);
+/// Distance from q to the segment [a, b] (a point when a == b); by sqrt, not hypot (3x faster,
+/// no overflow at these scales), unlike core/geometry.hpp's point_segment_distance.
+double distance_to_segment(Point q, Point a, Point b);
 
 /// The region's boundary segments in an R-tree: exact distance from a point to the
 /// boundary. Immutable after construction; queries are thread-safe.

@@ -87,8 +87,46 @@ TEST(ValidateFuzzFindings, RingSpanningManyMagnitudesIsOrientedOrRefused) {
     validate_region(r, Context{});
     EXPECT_GT(ring_signed_area(r, 0), 0);
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("lost to rounding"), std::string::npos) << e.what();
+    // Refused for its rounded area, or (since the precision checks) because its segments
+    // come nearer each other than 2^-36 of its coordinates: never left clockwise.
+    const std::string why = e.what();
+    EXPECT_TRUE(why.find("lost to rounding") != std::string::npos ||
+                why.find("below the precision meshing needs") != std::string::npos)
+        << why;
   }
+}
+
+// fuzz_geometry boundary-segment-split-d7713749 and far-offset-coincide-fa0a602c: a segment
+// of ~1e-6 at an offset of 2^24 (only ~270 doubles long) got a refinement point exactly on it
+// and the triangulation split it (exit 3 on a region validation accepted). Segments shorter
+// than 2^-36 of their coordinates are refused, naming the vertex; the same shape near the
+// origin is accepted.
+TEST(ValidateFuzzFindings, SegmentBelowTheCoordinatesPrecisionIsRefused) {
+  const double o = 0x1p24;
+  const std::string far = refusal(one_ring({{o, o}, {o + 1, o}, {o + 1, o + 1e-6}, {o + 1, o + 1},
+                                            {o, o + 1}}));
+  EXPECT_EQ(far.rfind("fuzz: ring 0: vertex 1 (", 0), 0u) << far;
+  EXPECT_NE(far.find("below the precision meshing needs"), std::string::npos) << far;
+  EXPECT_EQ(refusal(one_ring({{0, 0}, {1, 0}, {1, 1e-6}, {1, 1}, {0, 1}})), "accepted");
+  // 2^-36 of 2^24 is 2^-12 = 2.4e-4: just above it is accepted.
+  EXPECT_EQ(refusal(one_ring({{o, o}, {o + 1, o}, {o + 1, o + 3e-4}, {o + 1, o + 1}, {o, o + 1}})),
+            "accepted");
+}
+
+// fuzz_geometry far-offset-coincide-c8a99772 and -fcc77c75: an island a few ulps from the
+// outer ring at an offset of 2^24 (a pinch foot rounded onto the vertex itself, points
+// coincided in the triangulation). Rings nearer each other than 2^-36 of their coordinates
+// are refused, naming both; the same gap near the origin is accepted.
+TEST(ValidateFuzzFindings, RingsNearerThanTheCoordinatesPrecisionAreRefused) {
+  const double o = 0x1p24, gap = 1e-8;
+  Region far = one_ring({{o, o}, {o + 4, o}, {o + 4, o + 4}, {o, o + 4}});
+  add_ring(far, true, {{o + 1, o + gap}, {o + 1, o + 1}, {o + 2, o + 1}, {o + 2, o + gap}});
+  const std::string why = refusal(far);
+  EXPECT_NE(why.find("comes within"), std::string::npos) << why;
+  EXPECT_NE(why.find("below the precision meshing needs"), std::string::npos) << why;
+  Region near = one_ring({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  add_ring(near, true, {{1, gap}, {1, 1}, {2, 1}, {2, gap}});
+  EXPECT_EQ(refusal(near), "accepted");
 }
 
 }  // namespace

@@ -299,7 +299,7 @@ TEST(GridSizeField, PropagatedNodeDistancesAreWithinHalfACellAboveExact) {
       const Point p{-12 + 0.1 * i, -12 + 0.1 * j};
       double exact = INFINITY;
       for (const auto& [a, b] : segments)
-        exact = std::min(exact, sizing_detail::point_segment_distance(p, a, b));
+        exact = std::min(exact, sizing_detail::distance_to_segment(p, a, b));
       const double e = d[j * grid.nx + i] - exact;
       ASSERT_GE(e, -1e-12);
       worst = std::max(worst, e);
