@@ -3,7 +3,7 @@ PRESET ?= release
 BUILD  := build/$(PRESET)
 JOBS   ?= $(shell nproc)
 
-.PHONY: all deps configure build test demo bench fuzz clean format
+.PHONY: all deps configure build test demo bench sweep fuzz clean format
 
 all: build
 
@@ -32,6 +32,16 @@ demo: build
 
 bench: build
 	bash bench/run.sh
+
+# The random coast sweep (issue 21): SWEEP_COUNT regions from bench/coast_gen.py (fractal
+# shorelines, fjords, pinches, tens to hundreds of islands, near-touching pairs; seeds from
+# SWEEP_SEED0), each meshed with --method none, -k 16 and -k 64 and checked by
+# tests/tools/check.py; every run valid or refused with exit 2, else non-zero
+# (bench/sweep.sh; figures in bench/RESULTS.md § 10). SWEEP_KEEP=DIR keeps failing regions.
+SWEEP_COUNT ?= 100
+SWEEP_SEED0 ?= 1
+sweep: build
+	COUNT=$(SWEEP_COUNT) SEED0=$(SWEEP_SEED0) BIN=$(BUILD)/paraquad KEEP=$(SWEEP_KEEP) bash bench/sweep.sh
 
 # libFuzzer harnesses (fuzz/): the `fuzz` preset (clang, address + undefined sanitizers,
 # its own build/fuzz) builds only the harnesses, then every one runs FUZZ_SECONDS on a

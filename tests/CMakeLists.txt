@@ -42,3 +42,15 @@ add_test(NAME GmshGeo.HalvedChordsCrossAtAHook
          COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_gmsh_geo.py
                  ${PROJECT_SOURCE_DIR}/bench ${GMSH_EXECUTABLE})
 set_tests_properties(GmshGeo.HalvedChordsCrossAtAHook PROPERTIES TIMEOUT 300)
+
+# The random coast sweep (bench/sweep.sh, issue 21): its generator's regions are valid and
+# reproducible, and the sweep itself runs on three regions (all three methods, each mesh
+# checked by tests/tools/check.py; fails on any run that is neither valid nor refused).
+add_test(NAME CoastGen.RegionsAreValidAndReproducible
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_coast_gen.py
+                 ${PROJECT_SOURCE_DIR}/bench)
+set_tests_properties(CoastGen.RegionsAreValidAndReproducible PROPERTIES TIMEOUT 300)
+add_test(NAME Sweep.ThreeRandomCoasts
+         COMMAND env COUNT=3 SEED0=1 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Sweep.ThreeRandomCoasts PROPERTIES TIMEOUT 600)
