@@ -2,7 +2,8 @@
 # The random coast sweep (issue 21, item 3): COUNT coast-like regions from bench/coast_gen.py
 # (seeds SEED0, SEED0 + 1, ...), each meshed sequentially (--method none) and partitioned
 # (-k 16, -k 64) at the size the generator gives it, every mesh checked by the independent
-# checker (tests/tools/check.py --region REGION --area-rtol 1e-3). A run is valid (exit 0
+# checker (tests/tools/check.py --region REGION; the area change against the input must be
+# the one the report's fidelity block states). A run is valid (exit 0
 # and the checker says valid), refused (exit 2, the message's first line recorded) or
 # failed (any other exit status, a timeout, or a mesh the checker rejects). Prints a
 # markdown table per method and every failure; exits 1 when any run failed. Run from the
@@ -92,7 +93,10 @@ print(p["size"], p["islands"])' "$region")
       # default (h/16 on every segment) is what takes time here, and it is not a
       # validity criterion; the verdict is the same.
       cstatus=0
-      "$PY" tests/tools/check.py mesh "$out.msh" --region "$region" --area-rtol 1e-3 \
+      # The area against the input is not a validity test here (resampling a fractal
+      # coast at h cuts or adds area; the report's fidelity block states it): it must
+      # equal what the report says, so that no change is silent.
+      "$PY" tests/tools/check.py mesh "$out.msh" --region "$region" --area-rtol 1 \
         --size "$(echo "16 * $size" | bc)" > "$out.check.json" 2> "$out.check.err" || cstatus=$?
       read -r sj quads haus reason < <("$PY" -c 'import json, sys
 try:
@@ -100,8 +104,17 @@ try:
 except Exception as e:
     print("nan 0 nan the checker printed no JSON:", e); sys.exit()
 f = c.get("fidelity", {})
+problems = c.get("problems", [])
+try:
+    said = json.load(open(sys.argv[2]))["fidelity"]["area_relative_difference"]
+    seen = c["area_rel_diff"]
+    if abs(said - seen) > 1e-6 * max(said, seen) + 1e-9:
+        problems.append(f"area change {seen:.3g} (checker) but {said:.3g} in the report")
+except Exception as e:
+    problems.append(f"no fidelity area in the report ({e})")
 print(c.get("sj_min", "nan"), c.get("n_quads", 0), f.get("hausdorff", "nan"),
-      "; ".join(c.get("problems", [])) or c.get("error", ""))' "$out.check.json")
+      "; ".join(problems) or c.get("error", ""))' "$out.check.json" "$out.json")
+      [[ -n $reason && $cstatus == 0 ]] && cstatus=1
       if ((cstatus == 0)); then
         cls=valid
       else
