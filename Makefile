@@ -3,7 +3,7 @@ PRESET ?= release
 BUILD  := build/$(PRESET)
 JOBS   ?= $(shell nproc)
 
-.PHONY: all deps configure build test demo bench sweep fuzz clean format
+.PHONY: all deps configure build test test-asan demo bench sweep fuzz clean format
 
 all: build
 
@@ -18,6 +18,17 @@ build: configure
 
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)
+
+# The address + undefined-behaviour sanitizers over the test suite (gcc, the asan preset,
+# its own build/asan, benchmarks off): every test but the heavy ones named in
+# tests/asan_skip.txt (each over 15 s under the sanitizers on the 2-core development
+# machine; the whole suite takes more than an hour there). Any report fails its test: ASan
+# and LSan exit non-zero, UBSan aborts (-fno-sanitize-recover); Open MPI's own leaks are
+# suppressed by tests/lsan.supp, each entry explained.
+test-asan: deps
+	cmake --preset asan -DPARAQUAD_BUILD_BENCH=OFF >/dev/null
+	cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -j $(JOBS) --timeout 900 -E "$$(grep -v '^#' tests/asan_skip.txt | sed -e 's/^/^/' -e 's/$$/$$/' | paste -sd'|')"
 
 # The main job on the built-in key model: the region described and drawn, then meshed by
 # the full pipeline (L_p-CVT, cvt-gp partition into 16 parts, parallel meshing, merge,
@@ -47,11 +58,12 @@ sweep: build
 # its own build/fuzz) builds only the harnesses, then every one runs FUZZ_SECONDS on a
 # copy of its seed corpus (fuzz/run.sh; non-zero on a finding, saved under out/fuzz).
 FUZZ_SECONDS ?= 60
+FUZZ_RUN ?=  # the harnesses to run (poly msh geojson validate geometry); empty: all
 FUZZ_TARGETS := fuzz_poly fuzz_msh fuzz_geojson fuzz_validate fuzz_geometry
 fuzz: deps
 	cmake --preset fuzz >/dev/null
 	cmake --build --preset fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
-	bash fuzz/run.sh $(FUZZ_SECONDS)
+	bash fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_RUN)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -108,6 +108,7 @@ problems = c.get("problems", [])
 try:
     said = json.load(open(sys.argv[2]))["fidelity"]["area_relative_difference"]
     seen = c["area_rel_diff"]
+    said = abs(said)  # the report signs it (mesh - input), the checker does not
     if abs(said - seen) > 1e-6 * max(said, seen) + 1e-9:
         problems.append(f"area change {seen:.3g} (checker) but {said:.3g} in the report")
 except Exception as e:
