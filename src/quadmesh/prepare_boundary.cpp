@@ -221,16 +221,32 @@ void resample_ring(const Region& in, std::int64_t r, double feature,
 }
 
 /// Appends ring r of `in` to `out` with every input vertex kept and every segment longer
-/// than 1.5 h (the size at its midpoint) divided into equal parts of about h. It cannot
-/// make rings cross: the geometry is unchanged.
-void subdivide_ring(const Region& in, std::int64_t r, const Sizing& sizing, Region& out) {
+/// than `over_h` × h (the size at its midpoint) divided into equal parts of about h, and
+/// every segment more than 2 local spacings long (`spacing`, per input point: below h where
+/// the region is thin) divided into parts of one spacing, graded as the spacing. It cannot
+/// make rings cross: the geometry is unchanged. With over_h infinite it is the ring kept as
+/// given but for the second rule: the side of a channel whose other side is resampled at the
+/// channel's width gets the same spacing (one 470 m segment facing 200 points 2.5 m apart
+/// could not be closed, sweep seed 82).
+void subdivide_ring(const Region& in, std::int64_t r, const Sizing& sizing,
+                    const std::vector<double>& spacing, double over_h, Region& out) {
   out.begin_ring(in.ring_is_hole[r], in.ring_source[r]);
   for (auto i = in.ring_start[r]; i < in.ring_start[r + 1]; ++i) {
-    const Point a = in.points[i], b = in.points[in.next_in_ring(r, i)];
+    const auto k = in.next_in_ring(r, i);
+    const Point a = in.points[i], b = in.points[k];
     out.add_point(a, in.segment_tag[i], in.vertex_source[i]);
     const double l = distance(a, b);
     const double h = sizing.uniform() ? sizing.h : sizing.at(0.5 * (a + b));
-    const auto parts = l > 1.5 * h ? std::llround(l / h) : 1;
+    const double count = spacings_along(l, spacing[i], spacing[k]);
+    if (count > 2.0) {
+      const auto parts = std::llround(count);
+      for (std::int64_t j = 1; j < parts; ++j) {
+        const double t = fraction_at(count * double(j) / double(parts), l, spacing[i], spacing[k]);
+        out.add_point(a + t * (b - a), in.segment_tag[i], -1);
+      }
+      continue;
+    }
+    const auto parts = l > over_h * h ? std::llround(l / h) : 1;
     for (std::int64_t j = 1; j < parts; ++j)
       out.add_point(a + (double(j) / double(parts)) * (b - a), in.segment_tag[i], -1);
   }
@@ -354,13 +370,10 @@ Region prepare(const Region& region, const Sizing& sizing, const MeshOptions& op
   out.crs = region.crs;
   for (std::int64_t r = 0; r < region.n_rings(); ++r) {
     if (!options.resample && ring_fits(region, r, sizing)) {
-      out.begin_ring(region.ring_is_hole[r], region.ring_source[r]);
-      for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i)
-        out.add_point(region.points[i], region.segment_tag[i], region.vertex_source[i]);
-      out.end_ring();
+      subdivide_ring(region, r, sizing, spacing, INFINITY, out);
     } else {
       if (subdivide_only[r])
-        subdivide_ring(region, r, sizing, out);
+        subdivide_ring(region, r, sizing, spacing, 1.5, out);
       else
         resample_ring(region, r, feature, spacing, out);
       ++stats.rings_resampled;

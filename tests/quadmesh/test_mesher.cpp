@@ -1223,6 +1223,47 @@ TEST(MesherRegression, ThinChannelIsSampledAtItsWidth) {
   }
 }
 
+/// A 30 x 20 box with two islands a channel `gap` wide apart: a 2 x 2 square, which fits
+/// h = 1 as given (every side within [h/2, 2h]), and a 4 x 4 square, which does not and
+/// is resampled.
+Shape channel_between_kept_and_resampled(double gap) {
+  Shape s{"kept-and-resampled", {{rect(0, 0, 30, 20), false}}};
+  s.rings.push_back({{{10, 10}, {10, 12}, {12, 12}, {12, 10}}, true});
+  s.rings.push_back({{{12 + gap, 9}, {12 + gap, 13}, {16 + gap, 13}, {16 + gap, 9}}, true});
+  return s;
+}
+
+TEST(MesherRegression, KeptSideOfAThinChannelIsSampledAtItsWidth) {
+  // Sweep seed 82 (exit 3, "could not be closed after 8 refinements", for every method): a
+  // channel 2.5 m wide between two islands at h = 680 m, one side resampled at the channel's
+  // width (200 points), the other a single 470 m segment of an island kept as given. The
+  // fan of slivers between them could not be closed. Now a ring kept as given has its
+  // segments longer than two local spacings divided at that spacing, so both sides of the
+  // channel are sampled alike, and the ring's own vertices are kept.
+  const double gap = 0.01;
+  const Region region = validated(channel_between_kept_and_resampled(gap));
+  MeshStats stats;
+  const Region prepared = prepare_boundary(region, with_size(1.0), stats).region;
+  EXPECT_TRUE(check_prepared(prepared).empty()) << joined(check_prepared(prepared));
+  double kept_side = 0;  // the longest segment on the small island's side of the channel
+  int corners = 0;       // the small island's own vertices, kept
+  for (std::int64_t r = 0; r < prepared.n_rings(); ++r)
+    for (auto i = prepared.ring_start[r]; i < prepared.ring_start[r + 1]; ++i) {
+      const Point a = prepared.points[i], b = prepared.points[prepared.next_in_ring(r, i)];
+      if (a.x == 12 && b.x == 12) kept_side = std::max(kept_side, distance(a, b));
+      for (const Point c : {Point{10, 10}, Point{10, 12}, Point{12, 12}, Point{12, 10}})
+        corners += a == c;
+    }
+  EXPECT_GT(kept_side, 0.0);
+  EXPECT_LT(kept_side, 4 * gap) << "the kept side is coarser than the channel's width";
+  EXPECT_EQ(corners, 4);
+  const auto o = expect_valid(channel_between_kept_and_resampled(gap), with_size(1.0));
+  if (o.failures.empty()) {
+    const auto q = assess_quality(o.mesh, &o.prepared);
+    EXPECT_GT(q.sj_min, 0.2);
+  }
+}
+
 TEST(MesherPrepare, ThinIslandIsNotRefined) {
   // The width that matters is the water's, not the land's: a long island 0.05 h thin in a
   // wide box keeps a spacing of about h along its sides.
