@@ -1369,16 +1369,22 @@ TEST(MesherRegression, SpikeTipIsBluntedWhenResampling) {
   if (o.ok()) {
     EXPECT_GE(assess_quality(o.mesh, &o.prepared).sj_min, 0.2);
   }
-  // A ring kept as given (segments within [h/2, 2h], no resampling) keeps its sharp tip: it
-  // is the user's.
+  // A ring kept as given (segments within [h/2, 2h], no resampling) keeps its sharp tip and
+  // every vertex: they are the user's. (Its segments along the spike, where the spike is
+  // thinner than they are long, are divided at the local spacing: points are added between
+  // the given ones, in order, none moved.)
   const Region given = validated(spike_box(1.0));
   MeshStats given_stats;
   const Region kept = prepare_boundary(given, with_size(1.0), given_stats).region;
   EXPECT_EQ(given_stats.rings_resampled, 0);
-  ASSERT_EQ(kept.n_points(), given.n_points());
-  for (std::int64_t i = 0; i < kept.n_points(); ++i)
-    EXPECT_TRUE(same_bits(kept.points[i], given.points[i]));
+  ASSERT_GE(kept.n_points(), given.n_points());
+  std::int64_t next = 0;  // the given vertices found in order among the kept points
+  for (std::int64_t i = 0; i < kept.n_points() && next < given.n_points(); ++i)
+    if (same_bits(kept.points[i], given.points[next])) ++next;
+  EXPECT_EQ(next, given.n_points());
+  for (const Point p : kept.points) EXPECT_LT(to_boundary(given, p), 1e-9);
   EXPECT_LT(sharpest_corner_deg(kept), 6.0);
+  expect_valid(spike_box(1.0), with_size(1.0));
 }
 
 /// The QuadMesh of `quads` over the points of a one-ring region followed by `interior`,
