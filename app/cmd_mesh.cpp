@@ -77,6 +77,7 @@ int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
+  if (!options.output.empty()) check_mesh_path(options.output);      // before meshing
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
   const Region region = load_region(options.input, options, session, timing);
@@ -104,6 +105,7 @@ int run_mesh(const Options& options, Session& session) {
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   Fidelity fidelity;
+  MeshFileSummary written;  // the output file's figures (none without -o)
   if (options.method == "none") {
     PreparedRegion p = prepare_boundary(region, mesh_options, stats);
     settled = p.sizing;
@@ -124,7 +126,7 @@ int run_mesh(const Options& options, Session& session) {
     timing["fidelity"] = clock.seconds();
     clock = Stopwatch();
     if (!options.output.empty()) {
-      write_mesh(mesh, options.output, msh_format(options));
+      written = write_mesh(mesh, options.output, msh_format(options));
       if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
     }
   } else {
@@ -158,7 +160,8 @@ int run_mesh(const Options& options, Session& session) {
     if (!quality.valid) throw_invalid(options.input, quality);
     clock = Stopwatch();
     if (!options.output.empty())
-      write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split);
+      written =
+          write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split);
     timing["write"] = clock.seconds();
     // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
     if (!options.picture.empty() || !settled.uniform()) mesh = gather_mesh(ex, r, dm);
@@ -297,6 +300,19 @@ int run_mesh(const Options& options, Session& session) {
                            {"notes", session.notes},
                            {"timing_s", timing},
                            {"peak_rss_mb", peak_rss_mb()}};
+  if (!options.output.empty())
+    report["output"] = {{"file", options.output},
+                        {"format", written.format},
+                        {"nodes", written.nodes},
+                        {"elements", written.elements},
+                        {"quads_split_into_triangles", written.quads_split},
+                        {"boundary",
+                         {{"mainland_segments", written.mainland_segments},
+                          {"mainland_edges", written.mainland_edges},
+                          {"island_segments", written.island_segments},
+                          {"island_edges", written.island_edges},
+                          {"open_segments", written.open_segments},
+                          {"open_edges", written.open_edges}}}};
   if (!partition_block.is_null()) {
     report["partition"] = partition_block;
     report["pipeline"] = pipeline_block;
@@ -327,7 +343,15 @@ int run_mesh(const Options& options, Session& session) {
   fmt::print("  time                 {:.3f} s meshing, {:.3f} s total ({:.0f} quads/s)\n",
              timing["mesh"].get<double>(), timing["total"].get<double>(),
              quality.n_quads / std::max(1e-9, timing["mesh"].get<double>()));
-  if (!options.output.empty()) fmt::print("  wrote                {}\n", options.output);
+  if (!options.output.empty()) {
+    fmt::print("  wrote                {}", options.output);
+    if (written.quads_split > 0)
+      fmt::print(" ({} triangles: each quad split along its shorter diagonal)", written.elements);
+    if (written.mainland_segments + written.island_segments > 0)
+      fmt::print(" ({} mainland and {} island boundaries)", written.mainland_segments,
+                 written.island_segments);
+    fmt::print("\n");
+  }
   return 0;
 }
 

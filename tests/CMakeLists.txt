@@ -54,3 +54,11 @@ add_test(NAME Sweep.ThreeRandomCoasts
          COMMAND env COUNT=3 SEED0=1 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.ThreeRandomCoasts PROPERTIES TIMEOUT 600)
+
+# The coastal model grids (.gr3, .14, .2dm) read by an implementation of their own
+# (tests/io/test_model_grids.py, numpy) against the .msh of the same run read by meshio.
+add_test(NAME ModelGrids.IndependentReaderAgreesWithTheMsh
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/test_model_grids.py
+                 $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids
+                 builtin:pipe:800 -k 6 --cells 800)
+set_tests_properties(ModelGrids.IndependentReaderAgreesWithTheMsh PROPERTIES TIMEOUT 300)

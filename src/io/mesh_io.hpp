@@ -1,9 +1,11 @@
-// paraquad — quad mesh files: Gmsh MSH (4.1 ASCII/binary, 2.2) and VTK XML .vtu.
+// paraquad — quad mesh files: Gmsh MSH (4.1 ASCII/binary, 2.2), VTK XML .vtu, and the
+// coastal models' grids (SCHISM .gr3, ADCIRC .14, SMS .2dm).
 #pragma once
 
 #include <filesystem>
 #include <vector>
 
+#include "io/mesh_sections.hpp"
 #include "quadmesh/quad_mesh.hpp"
 
 namespace paraquad {
@@ -31,9 +33,20 @@ void write_msh(const QuadMesh& mesh, const std::filesystem::path& path,
 /// boundary edges at their vertices, else 0). Atomic like write_msh.
 void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path);
 
-/// Writes by extension: .msh (as `format`) or .vtu. Throws InputError for another extension.
-void write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
-                MshFormat format = MshFormat::v41_ascii);
+/// Writes by extension: .msh (as `format`), .vtu, or a coastal model grid: .gr3 (SCHISM
+/// hgrid.gr3: `id 4 n1..n4` quads), .14 (ADCIRC fort.14: each quad as two triangles split
+/// along its shorter diagonal) or .2dm (SMS: ND, E4Q, NS). In the model grids node ids are
+/// 1-based, every depth is 0, and every boundary loop is a land boundary (SCHISM/ADCIRC flag
+/// 0 for an outer loop, 1 for an island; the mainland loops first; fort.14 repeats a loop's
+/// first node at its end, as ADCIRC asks of closed boundaries; .2dm: one closed node string
+/// per loop). Atomic like write_msh. Returns what the file holds (the report's `output`).
+/// Throws InputError for another extension.
+MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
+                           MshFormat format = MshFormat::v41_ascii);
+
+/// Throws InputError (naming the file and the extensions written) unless write_mesh can
+/// write `path`: checked before meshing, so that a run does not end in that error.
+void check_mesh_path(const std::filesystem::path& path);
 
 /// The quads of one part (quad_part == part) as a mesh of their own: vertices renumbered
 /// in increasing global order, region-boundary edges of the part kept.

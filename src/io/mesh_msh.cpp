@@ -1004,6 +1004,7 @@ MeshOutline mesh_outline(const QuadMesh& mesh, std::int64_t n_vertices, std::int
       throw InternalError(fmt::format(
           "mesh writer: boundary edge {} has tag {}; MSH physical tags must be > 0", e, o.tag[e]));
   make_curves(mesh, o);
+  o.crs = mesh.crs;
   return o;
 }
 

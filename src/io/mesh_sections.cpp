@@ -2,6 +2,8 @@
 // one-process writer built from them.
 #include "io/mesh_sections.hpp"
 
+#include <cctype>
+
 #include "core/error.hpp"
 #include "io/mesh_sections_detail.hpp"
 #include "quadmesh/quality.hpp"
@@ -21,6 +23,10 @@ std::vector<FileSection> mesh_file_sections(MeshFileFormat format) {
       return {{K::header, 0}, {K::vertices, 0}, {K::header, 1},   {K::quads, 0},  {K::header, 2},
               {K::quads, 1},  {K::header, 3},   {K::vertices, 1}, {K::header, 4}, {K::quads, 2},
               {K::header, 5}, {K::quads, 3},    {K::header, 6},   {K::quads, 4},  {K::header, 7}};
+    case MeshFileFormat::gr3:
+    case MeshFileFormat::adcirc14:
+    case MeshFileFormat::sms2dm:
+      return {{K::header, 0}, {K::vertices, 0}, {K::quads, 0}, {K::header, 1}};
   }
   return {};
 }
@@ -29,6 +35,8 @@ void format_header_section(MeshFileFormat format, int id, const MeshOutline& out
                            ChunkedOut& out) {
   if (format == MeshFileFormat::vtu)
     detail::vtu_header_section(id, outline, out);
+  else if (is_model_grid(format))
+    detail::model_header_section(format, id, outline, out);
   else
     detail::msh_header_section(format, id, outline, out);
 }
@@ -38,6 +46,8 @@ void format_vertex_section(MeshFileFormat format, int id, const MeshOutline&, st
                            ChunkedOut& out) {
   if (format == MeshFileFormat::vtu)
     detail::vtu_vertex_section(id, first, coords, tags, out);
+  else if (is_model_grid(format))
+    detail::model_vertex_section(format, first, coords, out);
   else
     detail::msh_vertex_section(format, id, first, coords, out);
 }
@@ -45,23 +55,27 @@ void format_vertex_section(MeshFileFormat format, int id, const MeshOutline&, st
 void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outline,
                          std::int64_t first, std::span<const std::array<std::int64_t, 4>> quads,
                          std::span<const std::int32_t> part, std::span<const double> sj,
-                         ChunkedOut& out) {
+                         std::span<const std::uint8_t> split_13, ChunkedOut& out) {
   if (format == MeshFileFormat::vtu)
     detail::vtu_quad_section(id, outline, first, quads, part, sj, out);
+  else if (is_model_grid(format))
+    detail::model_quad_section(format, outline, first, quads, split_13, out);
   else
     detail::msh_quad_section(format, outline, first, quads, out);
 }
 
-void format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out) {
+MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out) {
   const bool vtu = format == MeshFileFormat::vtu;
   if (vtu && !mesh.quad_part.empty() && mesh.quad_part.size() != mesh.quads.size())
     throw InternalError(fmt::format("vtu writer: quad_part has {} entries, expected {}",
                                     mesh.quad_part.size(), mesh.quads.size()));
   Box box;
   for (const auto& p : mesh.coords) box.add(p);
-  const MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
+  MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
+  if (is_model_grid(format)) add_boundary_loops(mesh, outline);
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
+  std::vector<std::uint8_t> split_13;
   if (vtu) {
     tags = vtu_vertex_tags(mesh);
     // Checked before any use of the coordinates by scaled_jacobians.
@@ -73,15 +87,80 @@ void format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& o
                           q, v, mesh.n_vertices()));
     sj = scaled_jacobians(mesh);
   }
+  if (format == MeshFileFormat::adcirc14) {
+    for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+      for (auto v : mesh.quads[q])
+        if (v < 0 || v >= mesh.n_vertices())
+          throw InternalError(
+              fmt::format("fort.14 writer: quad {} references vertex {}, but the mesh has {} "
+                          "vertices",
+                          q, v, mesh.n_vertices()));
+    split_13 = shorter_diagonal_13(mesh.quads, [&](std::int64_t v) { return mesh.coords[v]; });
+  }
   for (const auto& s : mesh_file_sections(format)) {
     if (s.kind == SectionKind::header)
       format_header_section(format, s.id, outline, out);
     else if (s.kind == SectionKind::vertices)
       format_vertex_section(format, s.id, outline, 0, mesh.coords, tags, out);
     else
-      format_quad_section(format, s.id, outline, 0, mesh.quads, mesh.quad_part, sj, out);
+      format_quad_section(format, s.id, outline, 0, mesh.quads, mesh.quad_part, sj, split_13,
+                          out);
   }
   out.flush();
+  return mesh_file_summary(format, outline);
+}
+
+void add_boundary_loops(const QuadMesh& boundary, MeshOutline& outline) {
+  detail::boundary_loops(boundary, outline);
+}
+
+MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outline) {
+  MeshFileSummary s;
+  switch (format) {
+    case MeshFileFormat::msh41_ascii:
+    case MeshFileFormat::msh41_binary:
+    case MeshFileFormat::msh22_ascii:
+      s.format = "msh";
+      break;
+    case MeshFileFormat::vtu:
+      s.format = "vtu";
+      break;
+    case MeshFileFormat::gr3:
+      s.format = "schism-gr3";
+      break;
+    case MeshFileFormat::adcirc14:
+      s.format = "adcirc-fort14";
+      break;
+    case MeshFileFormat::sms2dm:
+      s.format = "sms-2dm";
+      break;
+  }
+  s.nodes = outline.n_vertices;
+  s.elements = format == MeshFileFormat::adcirc14 ? 2 * outline.n_quads : outline.n_quads;
+  if (format == MeshFileFormat::adcirc14) s.quads_split = outline.n_quads;
+  if (is_model_grid(format))
+    for (std::size_t l = 0; l < outline.loops.size(); ++l) {
+      const auto edges = static_cast<std::int64_t>(outline.loops[l].size());
+      if (outline.loop_island[l])
+        ++s.island_segments, s.island_edges += edges;
+      else
+        ++s.mainland_segments, s.mainland_edges += edges;
+    }
+  return s;
+}
+
+MeshFileFormat mesh_file_format(const std::filesystem::path& path, MeshFileFormat msh) {
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".msh") return msh;
+  if (ext == ".vtu") return MeshFileFormat::vtu;
+  if (ext == ".gr3") return MeshFileFormat::gr3;
+  if (ext == ".14") return MeshFileFormat::adcirc14;
+  if (ext == ".2dm") return MeshFileFormat::sms2dm;
+  throw InputError(fmt::format(
+      "{}: unsupported mesh file extension '{}' (use .msh, .vtu, .gr3 for SCHISM, .14 for "
+      "ADCIRC or .2dm for SMS)",
+      path.string(), ext));
 }
 
 }  // namespace paraquad

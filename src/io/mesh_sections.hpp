@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <filesystem>
+#include <string>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -22,7 +24,9 @@
 
 namespace paraquad {
 
-enum class MeshFileFormat { msh41_ascii, msh41_binary, msh22_ascii, vtu };
+/// The mesh file formats: Gmsh MSH, VTK XML, and the coastal models' grids (SCHISM
+/// hgrid.gr3, ADCIRC fort.14, SMS .2dm).
+enum class MeshFileFormat { msh41_ascii, msh41_binary, msh22_ascii, vtu, gr3, adcirc14, sms2dm };
 
 /// Output staged in a memory buffer and handed to `sink` in large chunks: formatting 10^7
 /// elements through iostream operators would dominate the run time.
@@ -88,6 +92,11 @@ struct MeshOutline {
   std::vector<std::int32_t> tag, ring;             ///< per boundary edge
   std::vector<MeshCurve> curves;                   ///< MSH curve entities
   std::vector<std::size_t> order;                  ///< edge ids, curve by curve
+  /// The boundary as closed loops of vertex ids (each vertex once, in the edges' direction,
+  /// from the first edge of the loop in edge order), for the model grids' boundary blocks.
+  std::vector<std::vector<std::int64_t>> loops;
+  std::vector<std::uint8_t> loop_island;  ///< per loop: 1 clockwise (a hole), 0 outer
+  std::string crs;                        ///< the mesh's, for the model grids' title line
 };
 
 /// The outline of a mesh of `n_vertices` vertices and `n_quads` quads whose vertices lie in
@@ -117,16 +126,50 @@ void format_vertex_section(MeshFileFormat format, int id, const MeshOutline& out
                            std::span<const std::int32_t> tags, ChunkedOut& out);
 
 /// Formats quad section `id` for the quads first .. first + quads.size() - 1 (global vertex
-/// ids); `part` (empty: all 0) and `sj` (their scaled Jacobians) are used by .vtu. Throws
-/// InternalError on a vertex id out of range.
+/// ids); `part` (empty: all 0) and `sj` (their scaled Jacobians) are used by .vtu,
+/// `split_13` (shorter_diagonal_13) by fort.14. Throws InternalError on a vertex id out of
+/// range.
 void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outline,
                          std::int64_t first, std::span<const std::array<std::int64_t, 4>> quads,
                          std::span<const std::int32_t> part, std::span<const double> sj,
-                         ChunkedOut& out);
+                         std::span<const std::uint8_t> split_13, ChunkedOut& out);
+
+/// Per quad: 1 when its diagonal 1–3 is shorter than 0–2 (fort.14 splits each quad into two
+/// triangles along the shorter one; a tie splits along 0–2). `at` gives a vertex's point.
+std::vector<std::uint8_t> shorter_diagonal_13(std::span<const std::array<std::int64_t, 4>> quads,
+                                              const std::function<Point(std::int64_t)>& at);
+
+/// Whether `format` is a coastal model grid (its outline needs add_boundary_loops).
+inline bool is_model_grid(MeshFileFormat format) {
+  return format == MeshFileFormat::gr3 || format == MeshFileFormat::adcirc14 ||
+         format == MeshFileFormat::sms2dm;
+}
+
+/// Fills the outline's loops and loop_island from its edges (`boundary`: the boundary
+/// vertices' coordinates by id). Throws InternalError when the edges do not close into loops.
+void add_boundary_loops(const QuadMesh& boundary, MeshOutline& outline);
+
+/// What a mesh file holds, for the report's `output` block.
+struct MeshFileSummary {
+  std::string format;  ///< "msh", "vtu", "schism-gr3", "adcirc-fort14" or "sms-2dm"
+  std::int64_t nodes = 0, elements = 0;  ///< as written (fort.14: triangles)
+  std::int64_t quads_split = 0;          ///< fort.14: quads written as two triangles each
+  /// The model grids' boundary segments (one per boundary loop: no open boundary yet) and
+  /// their edges, by type; 0 for .msh and .vtu.
+  std::int64_t mainland_segments = 0, island_segments = 0, open_segments = 0;
+  std::int64_t mainland_edges = 0, island_edges = 0, open_edges = 0;
+};
+
+/// The summary of a file of `format` written from `outline` (with its loops for a model grid).
+MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outline);
+
+/// The format a mesh file's extension asks for (.msh as `msh`, .vtu, .gr3, .14, .2dm, any
+/// case). Throws InputError naming the file for another extension.
+MeshFileFormat mesh_file_format(const std::filesystem::path& path, MeshFileFormat msh);
 
 /// Writes a whole mesh held by one process through the sections above (`out` gets every
-/// byte; it is flushed at the end).
-void format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out);
+/// byte; it is flushed at the end). Returns what the file holds.
+MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out);
 
 /// Per-vertex boundary tag as .vtu writes it: vertex_tag, else one derived from the boundary
 /// edges (edge tag on both end vertices), else 0 everywhere.

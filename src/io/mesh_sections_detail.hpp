@@ -30,4 +30,21 @@ void vtu_quad_section(int id, const MeshOutline& outline, std::int64_t first,
                       std::span<const std::int32_t> part, std::span<const double> sj,
                       ChunkedOut& out);
 
+/// SCHISM hgrid.gr3, ADCIRC fort.14 and SMS .2dm (mesh_model.cpp): header 0 (title and
+/// counts; .2dm: MESH2D), vertex section 0 (node lines, depth 0), quad section 0 (element
+/// lines; fort.14: two triangles per quad), header 1 (the boundary blocks: every loop a land
+/// boundary, mainland 0 or island 1; .2dm: one node string per loop).
+void model_header_section(MeshFileFormat format, int id, const MeshOutline& outline,
+                          ChunkedOut& out);
+/// See model_header_section.
+void model_vertex_section(MeshFileFormat format, std::int64_t first,
+                          std::span<const Point> coords, ChunkedOut& out);
+/// See model_header_section.
+void model_quad_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,
+                        std::span<const std::array<std::int64_t, 4>> quads,
+                        std::span<const std::uint8_t> split_13, ChunkedOut& out);
+/// The outline's loops and loop_island from its edges (`boundary`: the boundary vertices'
+/// coordinates by id). Throws InternalError when the edges do not close into loops.
+void boundary_loops(const QuadMesh& boundary, MeshOutline& outline);
+
 }  // namespace paraquad::detail

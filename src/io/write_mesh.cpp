@@ -1,27 +1,28 @@
 // paraquad — write_mesh: picks the mesh writer from the file extension.
-#include <fmt/format.h>
-
-#include <algorithm>
-#include <cctype>
-#include <string>
-
-#include "core/error.hpp"
+#include "core/atomic_file.hpp"
 #include "io/mesh_io.hpp"
+#include "io/mesh_sections.hpp"
 
 namespace paraquad {
 
-void write_mesh(const QuadMesh& mesh, const std::filesystem::path& path, MshFormat format) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".msh") {
-    write_msh(mesh, path, format);
-  } else if (ext == ".vtu") {
-    write_vtu(mesh, path);
-  } else {
-    throw InputError(fmt::format("{}: unsupported mesh file extension '{}' (use .msh or .vtu)",
-                                 path.string(), ext));
-  }
+MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
+                           MshFormat format) {
+  const MeshFileFormat msh = format == MshFormat::v41_ascii    ? MeshFileFormat::msh41_ascii
+                             : format == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
+                                                               : MeshFileFormat::msh22_ascii;
+  const MeshFileFormat f = mesh_file_format(path, msh);
+  MeshFileSummary summary;
+  // The same bytes as write_msh and write_vtu, which are this with their format.
+  write_file_atomically(path, [&](std::ostream& out) {
+    ChunkedOut o(
+        [&](const char* p, std::size_t n) { out.write(p, static_cast<std::streamsize>(n)); });
+    summary = format_mesh_file(f, mesh, o);
+  });
+  return summary;
+}
+
+void check_mesh_path(const std::filesystem::path& path) {
+  (void)mesh_file_format(path, MeshFileFormat::msh41_ascii);
 }
 
 }  // namespace paraquad

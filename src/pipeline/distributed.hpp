@@ -73,13 +73,15 @@ void relax_distributed(Exchange& ex, PipelineResult& plan, const PipelineOptions
 MeshQuality assess_quality_distributed(Exchange& ex, const PipelineResult& plan,
                                        const DistributedMesh& dm, const Context& ctx);
 
-/// Writes the distributed mesh into `path` (.msh as `format`, or .vtu): rank 0 the headers
+/// Writes the distributed mesh into `path` (.msh as `format`, .vtu, or a model grid: .gr3,
+/// .14, .2dm, as write_mesh writes them): rank 0 the headers
 /// and the node block, every rank the blocks of its parts, laid out by part id; in one
 /// process streamed in file order. Written to a temporary file beside `path` and renamed:
 /// no partial file on failure. With `split` also one file per part (written by its rank,
 /// as write_mesh_parts names them) and, for .vtu, the .pvtu index (rank 0). Throws
-/// InputError for another extension, InternalError on a failure (on every rank).
-void write_mesh_distributed(Exchange& ex, const PipelineResult& plan, DistributedMesh& dm,
+/// InputError for another extension, InternalError on a failure (on every rank). Returns
+/// what the file holds (the same on every rank).
+MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan, DistributedMesh& dm,
                             const std::filesystem::path& path, MshFormat format, bool split);
 
 /// The whole mesh on rank 0 (for a picture, or for a library caller): the merge of every

@@ -63,7 +63,13 @@ std::vector<FileSegment> file_segments(const PipelineResult& plan, const Distrib
           const std::vector<std::int32_t> part(quads.size(), p);
           const std::vector<double> sj =
               format == MeshFileFormat::vtu ? scaled_jacobians(m) : std::vector<double>();
-          format_quad_section(format, id, outline, dm.quad_offset[p], quads, part, sj, o);
+          // fort.14's diagonals from the part's own coordinates (the same points).
+          const std::vector<std::uint8_t> split_13 =
+              format == MeshFileFormat::adcirc14
+                  ? shorter_diagonal_13(m.quads, [&](std::int64_t v) { return m.coords[v]; })
+                  : std::vector<std::uint8_t>();
+          format_quad_section(format, id, outline, dm.quad_offset[p], quads, part, sj, split_13,
+                              o);
         });
     }
   }
@@ -109,16 +115,14 @@ std::int64_t write_atomically(Exchange& ex, const std::filesystem::path& path,
 
 }  // namespace
 
-void write_mesh_distributed(Exchange& ex, const PipelineResult& plan, DistributedMesh& dm,
-                            const std::filesystem::path& path, MshFormat msh, bool split) {
+MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
+                                       DistributedMesh& dm, const std::filesystem::path& path,
+                                       MshFormat msh, bool split) {
   const auto ext = lower_extension(path);
-  if (ext != ".msh" && ext != ".vtu")
-    throw InputError(fmt::format("{}: unsupported mesh file extension '{}' (use .msh or .vtu)",
-                                 path.string(), ext));
-  const MeshFileFormat format = ext == ".vtu"                  ? MeshFileFormat::vtu
-                                : msh == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
-                                : msh == MshFormat::v22_ascii  ? MeshFileFormat::msh22_ascii
-                                                               : MeshFileFormat::msh41_ascii;
+  const MeshFileFormat format =
+      mesh_file_format(path, msh == MshFormat::v41_binary  ? MeshFileFormat::msh41_binary
+                             : msh == MshFormat::v22_ascii ? MeshFileFormat::msh22_ascii
+                                                           : MeshFileFormat::msh41_ascii);
   const auto& sub = plan.subregions;
   const auto N = dm.n_nodes;
   std::string error;
@@ -136,14 +140,17 @@ void write_mesh_distributed(Exchange& ex, const PipelineResult& plan, Distribute
     box = Box{lo[0], lo[1], hi[0], hi[1]};
     QuadMesh boundary = dm.boundary;
     boundary.coords = dm.node_coords;
+    boundary.crs = plan.prepared.crs;
     outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
+    if (is_model_grid(format)) add_boundary_loops(boundary, outline);
     segments = file_segments(plan, dm, format, outline);
   } catch (const std::exception& e) {
     error = e.what();
   }
   ex.throw_if_any(error);
   dm.own.bytes_written = write_atomically(ex, path, segments);
-  if (!split) return;
+  const MeshFileSummary summary = mesh_file_summary(format, outline);
+  if (!split) return summary;
 
   // --split: each part's file by its process, as write_mesh_parts writes it.
   const auto k = static_cast<std::int32_t>(plan.per_part.size());
@@ -173,6 +180,7 @@ void write_mesh_distributed(Exchange& ex, const PipelineResult& plan, Distribute
     error = e.what();
   }
   ex.throw_if_any(error);
+  return summary;
 }
 
 }  // namespace paraquad

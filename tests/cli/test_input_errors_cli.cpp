@@ -94,6 +94,18 @@ TEST(PictureSizeCli, TheBoundsAreAccepted) {
   EXPECT_TRUE(std::filesystem::exists(picture));
 }
 
+// A mesh file extension no writer takes is refused before any work (was: after meshing).
+TEST(MissingInputCli, BadMeshExtensionIsRefusedBeforeMeshing) {
+  TempDir dir;
+  const auto r = run(kBinary + " mesh builtin:key -o " + quoted(dir / "out.obj"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("out.obj: unsupported mesh file extension '.obj' (use .msh, .vtu, .gr3"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("meshing"), std::string::npos) << "meshed first: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
+}
+
 // Was: "cannot read as vector data" (GDAL's answer) for a missing GeoJSON, open(2)'s words
 // for a missing mesh.
 TEST(MissingInputCli, EveryCommandSaysNoSuchFile) {
@@ -101,8 +113,8 @@ TEST(MissingInputCli, EveryCommandSaysNoSuchFile) {
   const auto geojson = dir / "absent.geojson", poly = dir / "absent.poly", msh = dir / "absent.msh";
   for (const std::string command : {"info", "mesh", "partition"})
     for (const auto& input : {geojson, poly}) {
-      const auto r =
-          run(kBinary + " " + command + " " + quoted(input) + " -o " + quoted(dir / "out.geojson"));
+      const auto out = dir / (command == "mesh" ? "out.msh" : "out.geojson");
+      const auto r = run(kBinary + " " + command + " " + quoted(input) + " -o " + quoted(out));
       EXPECT_EQ(r.status, 2) << command << " " << input;
       EXPECT_NE(r.err.find(input.string() + ": no such file"), std::string::npos)
           << command << ": " << r.err;

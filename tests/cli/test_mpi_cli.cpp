@@ -120,6 +120,20 @@ TEST(MpiCli, SameBytesInBinaryMshAndMsh22WithSplit) {
   }
 }
 
+// The coastal model grids (SCHISM .gr3, ADCIRC .14, SMS .2dm) are written piece by piece
+// like the others: the same bytes from 2 processes as from one.
+TEST(MpiCli, SameModelGridsForOneAndTwoProcesses) {
+  TempDir dir;
+  for (const std::string ext : {".gr3", ".14", ".2dm"}) {
+    const auto single = dir / ("one" + ext), two = dir / ("two" + ext);
+    ASSERT_EQ(run(kBinary + kKey + " --threads 1 -o " + quoted(single)).status, 0);
+    const auto r = run(kMpirun + "2 " + kBinary + kKey + " --threads 1 -o " + quoted(two));
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_GT(slurp(single).size(), 1000u);
+    EXPECT_TRUE(slurp(two) == slurp(single)) << ext;
+  }
+}
+
 // Two processes relax the band with a halo exchange (ghost vertices > 0 on both ranks),
 // write their own bytes of the file, and give the single-process mesh, relaxation figures
 // and mesh figures (sums added in the single-process order: equal, not just close).

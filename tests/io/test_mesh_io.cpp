@@ -958,3 +958,203 @@ TEST_F(GmshOwn, SameMeshInEveryFormat) {
 
 }  // namespace
 }  // namespace paraquad
+
+// --- coastal model grids (SCHISM .gr3, ADCIRC .14, SMS .2dm) ---------------------------
+
+namespace paraquad {
+namespace {
+
+using ModelGrid = TempDirTest;
+
+/// The file's whitespace-separated tokens, line by line.
+std::vector<std::vector<std::string>> token_lines(const fs::path& p) {
+  std::istringstream in(read_text(p));
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::vector<std::string> tokens;
+    for (std::string w; words >> w;) tokens.push_back(w);
+    lines.push_back(tokens);
+  }
+  return lines;
+}
+
+std::int64_t integer(const std::string& s) { return std::stoll(s); }
+
+/// The boundary loops as SCHISM / ADCIRC list them: (flag, node ids), after the elements.
+struct LandSegment {
+  int flag;
+  std::vector<std::int64_t> nodes;  // 1-based, as written
+};
+
+std::vector<LandSegment> land_segments(const std::vector<std::vector<std::string>>& lines,
+                                       std::size_t at, std::int64_t& total) {
+  EXPECT_EQ(integer(lines.at(at)[0]), 0) << "open boundaries";
+  EXPECT_EQ(integer(lines.at(at + 1)[0]), 0) << "open boundary nodes";
+  const auto nbou = integer(lines.at(at + 2)[0]);
+  total = integer(lines.at(at + 3)[0]);
+  std::vector<LandSegment> segments;
+  std::size_t line = at + 4;
+  for (std::int64_t k = 0; k < nbou; ++k) {
+    LandSegment s;
+    const auto n = integer(lines.at(line)[0]);
+    s.flag = static_cast<int>(integer(lines.at(line)[1]));
+    ++line;
+    for (std::int64_t j = 0; j < n; ++j) s.nodes.push_back(integer(lines.at(line++)[0]));
+    segments.push_back(s);
+  }
+  EXPECT_EQ(line, lines.size()) << "lines after the land boundaries";
+  return segments;
+}
+
+/// Every boundary edge of `mesh` once, in its direction, along the segments' consecutive
+/// nodes (with `closed`, the last node back to the first too).
+void expect_segments_cover_the_boundary(const QuadMesh& mesh,
+                                        const std::vector<std::vector<std::int64_t>>& loops,
+                                        bool closed) {
+  std::multiset<std::pair<std::int64_t, std::int64_t>> want, got;
+  for (const auto& e : mesh.boundary_edges) want.insert({e[0] + 1, e[1] + 1});
+  for (const auto& loop : loops) {
+    ASSERT_GE(loop.size(), 3u);
+    for (std::size_t i = 0; i + 1 < loop.size(); ++i) got.insert({loop[i], loop[i + 1]});
+    if (closed) got.insert({loop.back(), loop.front()});
+  }
+  EXPECT_TRUE(got == want);
+}
+
+TEST_F(ModelGrid, Gr3HasTheNodesQuadsAndLandBoundaries) {
+  const QuadMesh mesh = holed_grid();
+  write_mesh(mesh, dir_ / "hgrid.gr3");
+  const auto lines = token_lines(dir_ / "hgrid.gr3");
+  ASSERT_GE(lines.size(), 2u + 25 + 15 + 4);
+  EXPECT_EQ(lines[1], (std::vector<std::string>{"15", "25"}));
+  for (std::size_t v = 0; v < 25; ++v) {
+    const auto& l = lines[2 + v];
+    ASSERT_EQ(l.size(), 4u);
+    EXPECT_EQ(integer(l[0]), static_cast<std::int64_t>(v) + 1);
+    EXPECT_EQ(bits(std::stod(l[1])), bits(mesh.coords[v].x)) << "node " << v + 1;
+    EXPECT_EQ(bits(std::stod(l[2])), bits(mesh.coords[v].y)) << "node " << v + 1;
+    EXPECT_EQ(std::stod(l[3]), 0.0);  // depth
+  }
+  for (std::size_t q = 0; q < 15; ++q) {
+    const auto& l = lines[27 + q];
+    ASSERT_EQ(l.size(), 6u);
+    EXPECT_EQ(integer(l[0]), static_cast<std::int64_t>(q) + 1);
+    EXPECT_EQ(l[1], "4");
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(integer(l[2 + c]), mesh.quads[q][c] + 1);
+  }
+  std::int64_t total = 0;
+  const auto segments = land_segments(lines, 42, total);
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_EQ(total, 16 + 4);
+  EXPECT_EQ(segments[0].flag, 0);  // the outer ring: mainland
+  EXPECT_EQ(segments[0].nodes.size(), 16u);
+  EXPECT_EQ(segments[0].nodes.front(), 1);  // from the first boundary edge, (0, 0)
+  EXPECT_EQ(segments[1].flag, 1);  // the hole: an island
+  EXPECT_EQ(segments[1].nodes, (std::vector<std::int64_t>{7, 12, 13, 8}));
+  expect_segments_cover_the_boundary(mesh, {segments[0].nodes, segments[1].nodes}, true);
+}
+
+TEST_F(ModelGrid, Fort14SplitsEveryQuadAlongItsShorterDiagonalAndClosesItsLoops) {
+  QuadMesh mesh = holed_grid();
+  // The grid's cells are sheared so that 1–3 is their shorter diagonal; the top-right cell
+  // is made a kite whose 0–2 diagonal is the shorter.
+  mesh.coords[24] = mesh.coords[24] - Point{0.3, 0.3};
+  write_mesh(mesh, dir_ / "fort.14");
+  const auto lines = token_lines(dir_ / "fort.14");
+  EXPECT_EQ(lines[1], (std::vector<std::string>{"30", "25"}));
+  const auto at = [&](std::int64_t id) { return mesh.coords[static_cast<std::size_t>(id - 1)]; };
+  int split_13 = 0;
+  for (std::size_t q = 0; q < 15; ++q) {
+    const auto& quad = mesh.quads[q];
+    double area = 0;
+    std::set<std::int64_t> corners;
+    for (int t = 0; t < 2; ++t) {
+      const auto& l = lines[27 + 2 * q + t];
+      ASSERT_EQ(l.size(), 5u);
+      EXPECT_EQ(integer(l[0]), static_cast<std::int64_t>(2 * q + t) + 1);
+      EXPECT_EQ(l[1], "3");
+      const Point a = at(integer(l[2])), b = at(integer(l[3])), c = at(integer(l[4]));
+      const double twice = cross(b - a, c - a);
+      EXPECT_GT(twice, 0) << "triangle " << 2 * q + t + 1 << " is not counter-clockwise";
+      area += 0.5 * twice;
+      for (int k = 2; k < 5; ++k) corners.insert(integer(l[k]) - 1);
+    }
+    EXPECT_EQ(corners, std::set<std::int64_t>(quad.begin(), quad.end()));
+    const Point p0 = mesh.coords[quad[0]], p1 = mesh.coords[quad[1]], p2 = mesh.coords[quad[2]],
+                p3 = mesh.coords[quad[3]];
+    EXPECT_NEAR(area, 0.5 * (cross(p1 - p0, p2 - p0) + cross(p2 - p0, p3 - p0)), 1e-9);
+    // The diagonal the two triangles share is the quad's shorter one.
+    const std::set<std::int64_t> first{integer(lines[27 + 2 * q][2]) - 1,
+                                       integer(lines[27 + 2 * q][3]) - 1,
+                                       integer(lines[27 + 2 * q][4]) - 1};
+    const bool shares_13 = !first.count(quad[2]) || !first.count(quad[0]);
+    const bool shorter_13 = distance(p1, p3) < distance(p0, p2);
+    EXPECT_EQ(shares_13, shorter_13) << "quad " << q;
+    split_13 += shares_13;
+  }
+  EXPECT_EQ(split_13, 14);  // all but the kite
+  std::int64_t total = 0;
+  const auto segments = land_segments(lines, 57, total);
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_EQ(total, 17 + 5);
+  EXPECT_EQ(segments[0].flag, 0);
+  EXPECT_EQ(segments[1].flag, 1);
+  for (const auto& s : segments) EXPECT_EQ(s.nodes.front(), s.nodes.back()) << "not closed";
+  expect_segments_cover_the_boundary(mesh, {segments[0].nodes, segments[1].nodes}, false);
+}
+
+TEST_F(ModelGrid, Sms2dmHasNodesQuadsAndClosedNodeStrings) {
+  const QuadMesh mesh = holed_grid();
+  write_mesh(mesh, dir_ / "mesh.2dm");
+  const auto lines = token_lines(dir_ / "mesh.2dm");
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0], std::vector<std::string>{"MESH2D"});
+  int nd = 0, e4q = 0;
+  std::vector<std::vector<std::int64_t>> strings(1);
+  for (const auto& l : lines) {
+    if (l.empty()) continue;
+    if (l[0] == "ND") {
+      ASSERT_EQ(l.size(), 5u);
+      const auto v = static_cast<std::size_t>(integer(l[1]) - 1);
+      EXPECT_EQ(bits(std::stod(l[2])), bits(mesh.coords.at(v).x));
+      ++nd;
+    } else if (l[0] == "E4Q") {
+      ASSERT_EQ(l.size(), 7u);
+      const auto q = static_cast<std::size_t>(integer(l[1]) - 1);
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(integer(l[2 + c]), mesh.quads.at(q)[c] + 1);
+      ++e4q;
+    } else if (l[0] == "NS") {
+      EXPECT_LE(l.size(), 11u);
+      for (std::size_t k = 1; k < l.size(); ++k) {
+        const auto id = integer(l[k]);
+        strings.back().push_back(std::abs(id));
+        if (id < 0) strings.emplace_back();
+      }
+    }
+  }
+  EXPECT_EQ(nd, 25);
+  EXPECT_EQ(e4q, 15);
+  ASSERT_EQ(strings.size(), 3u);  // two strings, each ended by a negative id
+  EXPECT_TRUE(strings.back().empty());
+  strings.pop_back();
+  EXPECT_EQ(strings[0].size(), 17u);
+  EXPECT_EQ(strings[1].size(), 5u);
+  expect_segments_cover_the_boundary(mesh, strings, false);
+}
+
+TEST_F(ModelGrid, UnknownExtensionIsRefusedNamingTheFormats) {
+  try {
+    check_mesh_path(dir_ / "out.grd");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("out.grd"));
+    EXPECT_THAT(e.what(), HasSubstr(".gr3"));
+  }
+  EXPECT_NO_THROW(check_mesh_path(dir_ / "hgrid.GR3"));
+  EXPECT_NO_THROW(check_mesh_path(dir_ / "fort.14"));
+  EXPECT_NO_THROW(check_mesh_path(dir_ / "mesh.2dm"));
+}
+
+}  // namespace
+}  // namespace paraquad

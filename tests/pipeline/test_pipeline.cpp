@@ -263,7 +263,11 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
   const auto tags = vtu_vertex_tags(mesh);
   Box box;
   for (const auto& p : mesh.coords) box.add(p);
-  const MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
+  const MeshOutline plain = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
+  MeshOutline with_loops = plain;
+  add_boundary_loops(mesh, with_loops);
+  const auto split_13 =
+      shorter_diagonal_13(mesh.quads, [&](std::int64_t v) { return mesh.coords[v]; });
   const auto cuts = [](std::int64_t n) {
     return std::vector<std::int64_t>{0, 1, n / 3, n / 3, n / 2 + 7, n - 1, n};
   };
@@ -271,8 +275,12 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
       {MeshFileFormat::msh41_ascii, MshFormat::v41_ascii},
       {MeshFileFormat::msh41_binary, MshFormat::v41_binary},
       {MeshFileFormat::msh22_ascii, MshFormat::v22_ascii},
-      {MeshFileFormat::vtu, MshFormat::v41_ascii}};
+      {MeshFileFormat::vtu, MshFormat::v41_ascii},
+      {MeshFileFormat::gr3, MshFormat::v41_ascii},
+      {MeshFileFormat::adcirc14, MshFormat::v41_ascii},
+      {MeshFileFormat::sms2dm, MshFormat::v41_ascii}};
   for (const auto& [format, msh] : formats) {
+    const MeshOutline& outline = is_model_grid(format) ? with_loops : plain;
     std::string pieces;
     ChunkedOut out([&](const char* b, std::size_t n) { pieces.append(b, n); });
     int blocks = 0;
@@ -291,14 +299,18 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
         else
           format_quad_section(format, s.id, outline, c[i], std::span(mesh.quads).subspan(a, n),
                               std::span(mesh.quad_part).subspan(a, n), std::span(sj).subspan(a, n),
-                              out);
+                              std::span(split_13).subspan(a, n), out);
         out.flush();
         ++blocks;
       }
     }
     out.flush();
     const auto path = dir / ("pq-sections-" + std::to_string(::getpid()) +
-                             (format == MeshFileFormat::vtu ? ".vtu" : ".msh"));
+                             (format == MeshFileFormat::vtu        ? ".vtu"
+                              : format == MeshFileFormat::gr3      ? ".gr3"
+                              : format == MeshFileFormat::adcirc14 ? ".14"
+                              : format == MeshFileFormat::sms2dm   ? ".2dm"
+                                                                   : ".msh"));
     write_mesh(mesh, path, msh);
     std::ifstream in(path, std::ios::binary);
     std::stringstream whole;

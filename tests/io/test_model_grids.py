@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""The coastal model grids paraquad writes, read by an implementation of their own (numpy),
+against the Gmsh MSH file of the same run read by meshio:
+
+  test_model_grids.py PARAQUAD OUTDIR REGION [mesh options...]
+
+meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and checks:
+  - the same nodes (bitwise) and, in .gr3 and .2dm, the same quads as the .msh;
+  - every element counter-clockwise (positive area), fort.14's two triangles per quad
+    covering it (same area) and sharing its shorter diagonal;
+  - the land boundaries: every boundary edge of the mesh (an edge of one element only)
+    exactly once, along consecutive nodes of one segment, domain on the left; the flag 0
+    (mainland) on the loops that turn counter-clockwise, 1 (island) on the others; the
+    mainland segments first; the header counts equal to what follows;
+  - fort.14's segments closed (first node repeated at the end), SCHISM's not;
+  - .2dm: one node string per loop, closed, its last id negative.
+Exit 0 when all hold, else 1 with the reasons.
+"""
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+import meshio
+import numpy as np
+
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+def read_gr3_like(path, nodes_per_element):
+    lines = Path(path).read_text().splitlines()
+    ne, np_ = (int(t) for t in lines[1].split()[:2])
+    xy = np.array([[float(t) for t in lines[2 + i].split()[1:3]] for i in range(np_)])
+    ids = [int(lines[2 + i].split()[0]) for i in range(np_)]
+    check(ids == list(range(1, np_ + 1)), f"{path}: node ids not 1..NP")
+    elements = []
+    for j in range(ne):
+        t = lines[2 + np_ + j].split()
+        check(int(t[0]) == j + 1 and int(t[1]) == nodes_per_element,
+              f"{path}: element line {j + 1} is '{lines[2 + np_ + j]}'")
+        elements.append([int(x) - 1 for x in t[2:2 + nodes_per_element]])
+    at = 2 + np_ + ne
+    counts = lambda k: int(lines[k].split()[0])  # noqa: E731
+    nope, neta = counts(at), counts(at + 1)
+    check(nope == 0 and neta == 0, f"{path}: open boundaries {nope} {neta}")
+    nbou, nvel = counts(at + 2), counts(at + 3)
+    segments = []
+    k = at + 4
+    for _ in range(nbou):
+        n, flag = (int(t) for t in lines[k].split()[:2])
+        segments.append((flag, [int(lines[k + 1 + i].split()[0]) - 1 for i in range(n)]))
+        k += 1 + n
+    check(k == len(lines), f"{path}: {len(lines) - k} lines after the land boundaries")
+    check(sum(len(s) for _, s in segments) == nvel, f"{path}: NVEL {nvel} is not the total")
+    return xy, np.array(elements, dtype=np.int64), segments
+
+
+def read_2dm(path):
+    nodes, quads, strings, current = {}, {}, [], []
+    for line in Path(path).read_text().splitlines():
+        t = line.split()
+        if not t:
+            continue
+        if t[0] == "ND":
+            nodes[int(t[1])] = (float(t[2]), float(t[3]))
+        elif t[0] == "E4Q":
+            quads[int(t[1])] = [int(x) - 1 for x in t[2:6]]
+        elif t[0] == "NS":
+            for x in t[1:]:
+                current.append(abs(int(x)) - 1)
+                if int(x) < 0:
+                    strings.append(current)
+                    current = []
+    check(not current, f"{path}: a node string without its negative end")
+    xy = np.array([nodes[i] for i in range(1, len(nodes) + 1)])
+    return xy, np.array([quads[i] for i in range(1, len(quads) + 1)], dtype=np.int64), strings
+
+
+def twice_area(xy, ring):
+    p = xy[ring]
+    q = np.roll(p, -1, axis=0)
+    return float(np.sum(p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]))
+
+
+def boundary_edges(elements):
+    """The directed edges of exactly one element (their element's orientation)."""
+    count = Counter()
+    directed = []
+    for e in elements:
+        for i in range(len(e)):
+            a, b = int(e[i]), int(e[(i + 1) % len(e)])
+            count[(min(a, b), max(a, b))] += 1
+            directed.append((a, b))
+    return Counter(d for d in directed if count[(min(d), max(d))] == 1)
+
+
+def check_segments(name, xy, elements, segments, closed_repeat):
+    want = boundary_edges(elements)
+    got = Counter()
+    seen_island = False
+    for flag, nodes in segments:
+        loop = nodes[:-1] if closed_repeat else nodes
+        if closed_repeat:
+            check(nodes[0] == nodes[-1], f"{name}: a segment is not closed by its first node")
+        for i in range(len(loop)):
+            got[(loop[i], loop[(i + 1) % len(loop)])] += 1
+        area = twice_area(xy, loop)
+        check(flag == (1 if area < 0 else 0),
+              f"{name}: flag {flag} on a loop of signed area {area / 2:.6g}")
+        check(not (seen_island and flag == 0), f"{name}: a mainland segment after an island")
+        seen_island |= flag == 1
+    check(got == want, f"{name}: the segments' edges are not the mesh's boundary edges "
+          f"({sum((got - want).values())} extra, {sum((want - got).values())} missing)")
+
+
+def main():
+    paraquad, out, region, *options = sys.argv[1:]
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    for ext in ("msh", "gr3", "14", "2dm"):
+        subprocess.run([paraquad, "mesh", region, *options, "-o", str(out / f"m.{ext}")],
+                       check=True, stdout=subprocess.DEVNULL)
+    ref = meshio.read(out / "m.msh")
+    ref_xy = ref.points[:, :2]
+    ref_quads = ref.get_cells_type("quad")
+    print(f"{region}: {len(ref_xy)} nodes, {len(ref_quads)} quads")
+
+    xy, quads, segments = read_gr3_like(out / "m.gr3", 4)
+    check(np.array_equal(xy, ref_xy), "gr3: nodes differ from the .msh's")
+    check(np.array_equal(quads, ref_quads), "gr3: quads differ from the .msh's")
+    areas = [twice_area(xy, q) for q in quads]
+    check(min(areas) > 0, "gr3: an element is not counter-clockwise")
+    check_segments("gr3", xy, quads, segments, closed_repeat=False)
+    n_loops = len(segments)
+
+    xy14, tris, segments14 = read_gr3_like(out / "m.14", 3)
+    check(np.array_equal(xy14, ref_xy), "fort.14: nodes differ")
+    check(len(tris) == 2 * len(ref_quads), "fort.14: not two triangles per quad")
+    tri_areas = np.array([twice_area(xy14, t) for t in tris])
+    check(tri_areas.min() > 0, "fort.14: a triangle is not counter-clockwise")
+    for q, quad in enumerate(ref_quads):
+        t0, t1 = set(tris[2 * q]), set(tris[2 * q + 1])
+        check(t0 | t1 == set(quad), f"fort.14: triangles {2 * q + 1}, {2 * q + 2} are not quad {q + 1}")
+        shared = t0 & t1
+        p = xy14[quad]
+        d02, d13 = np.linalg.norm(p[2] - p[0]), np.linalg.norm(p[3] - p[1])
+        want = {quad[1], quad[3]} if d13 < d02 else {quad[0], quad[2]}
+        check(shared == want, f"fort.14: quad {q + 1} not split along its shorter diagonal")
+        check(abs(tri_areas[2 * q] + tri_areas[2 * q + 1] - twice_area(xy14, quad))
+              <= 1e-9 * abs(twice_area(xy14, quad)), f"fort.14: quad {q + 1} area")
+        if len(failures) > 20:
+            break
+    check_segments("fort.14", xy14, tris, segments14, closed_repeat=True)
+    check(len(segments14) == n_loops, "fort.14: not the .gr3's loops")
+
+    xy2, quads2, strings = read_2dm(out / "m.2dm")
+    check(np.array_equal(xy2, ref_xy), "2dm: nodes differ")
+    check(np.array_equal(quads2, ref_quads), "2dm: quads differ")
+    check(len(strings) == n_loops, f"2dm: {len(strings)} node strings for {n_loops} loops")
+    check_segments("2dm", xy2, quads2, [(1 if twice_area(xy2, s[:-1]) < 0 else 0, s)
+                                        for s in strings], closed_repeat=True)
+    print(f"  {n_loops} boundary loops ({sum(f == 1 for f, _ in segments)} islands), "
+          f"{len(tris)} fort.14 triangles")
+    if failures:
+        print("FAILED:\n  " + "\n  ".join(failures[:20]))
+        return 1
+    print("all model grids agree")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
