@@ -107,7 +107,9 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
         if (t > t0) t0 = t, e0 = k;
       } else if (fb > 0.0) {
         const double t = fa / (fa - fb);
-        if (t < t1) t1 = t, e1 = k;
+        // fb > 0 by a hair beside a large |fa| rounds t to 1: the segment still leaves the
+        // cell there, at its end point (which is outside the plane: the next segment enters).
+        if (t < t1 || (t == 1.0 && e1 < 0)) t1 = t, e1 = k;
       }
     }
     if (outside || t0 > t1) continue;
@@ -167,8 +169,9 @@ ClippedCell clip_cell(const RegionClipper& clipper, const VoronoiDiagram& d, std
       const Point a = region.points[pc.segment], b = region.points[nb];
       if (pc.exit_plane >= 0) {
         const Point x = at(a, b, pc.t1);
-        const VertexKey key = pc.t1 == 0.0 ? VertexKey{VertexKey::region_vertex, pc.segment, 0, 0}
-                                           : crossing_key(pc.segment, pc.exit_plane);
+        const VertexKey key = pc.t1 == 0.0   ? VertexKey{VertexKey::region_vertex, pc.segment, 0, 0}
+                              : pc.t1 == 1.0 ? VertexKey{VertexKey::region_vertex, nb, 0, 0}
+                                             : crossing_key(pc.segment, pc.exit_plane);
         push_unique(chain.vertices, {x, key});
         chain.exit = position(pc.exit_plane, x);
         break;

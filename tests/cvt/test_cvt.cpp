@@ -90,6 +90,28 @@ TEST(ClippedVoronoi, CellsTileTheRegionWithHolesAndIslands) {
   }
 }
 
+// Bug cvt_clip_exit_rounded_to_the_segment_end: the 100 x 100 square sampled every 10
+// (paraquad mesh square.poly --size 10 -k 4 exited 3, "CVT clipping: cell of site 2000: a
+// boundary path breaks off inside the cell"). A segment leaving a cell by a hair (its end
+// f > 0 tiny, its start f < 0 large) had its exit parameter rounded to 1 and was taken as
+// ending inside the cell; the next segment then entered it. Now such an exit is kept, at
+// the segment's end, keyed as that region vertex (as the neighbour cell keys its entry).
+TEST(ClippedVoronoi, ExitRoundedOntoASegmentEndIsKept) {
+  const Region region = square(100.0, 10);
+  CvtOptions options;
+  for (const std::int64_t n : {100, 400, 4000}) {
+    options.cells = n;
+    options.iterations = 0;  // the initial sites: the clipping failed on them already
+    const CvtResult cvt = compute_cvt(region, options, Context{});
+    const Tessellation t = clipped_voronoi_tessellation(region, cvt.sites, 0.0, Context{});
+    EXPECT_NEAR(tessellation_area(t), 1e4, 1e-9) << n << " cells";
+    options.iterations = 20;
+    const CvtResult optimized = compute_cvt(region, options, Context{});
+    const Tessellation u = clipped_voronoi_tessellation(region, optimized.sites, 0.0, Context{});
+    EXPECT_NEAR(tessellation_area(u), 1e4, 1e-9) << n << " cells, optimized";
+  }
+}
+
 TEST(ClippedVoronoi, PointLocation) {
   const Region region = holed_region();
   const RegionClipper c(region);
