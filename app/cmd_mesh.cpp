@@ -8,6 +8,7 @@
 #include "core/resources.hpp"
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
+#include "io/size_raster.hpp"
 #include "pipeline/distributed.hpp"
 #include "quadmesh/fidelity.hpp"
 #include "quadmesh/mesher.hpp"
@@ -81,6 +82,18 @@ int run_mesh(const Options& options, Session& session) {
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
   const Region region = load_region(options.input, options, session, timing);
+  // --depth: the model grids' node depths, the DEM read before meshing (a bad one stops the
+  // run at once). .msh and .vtu do not carry them yet: said, not ignored silently.
+  NodeDepthFunction node_depth;
+  if (!options.depth.empty() && !options.output.empty()) {
+    if (is_model_grid(mesh_file_format(options.output, MeshFileFormat::msh41_ascii)))
+      node_depth =
+          node_depth_sampler(options.depth, region.crs, options.depth_sign, options.depth_search);
+    else if (options.wavelength <= 0)
+      session.ctx.log(fmt::format("--depth {}: {} gets no node depths (only the model grids, "
+                                  ".gr3, .14 and .2dm, carry them)",
+                                  options.depth, options.output));
+  }
 
   Stopwatch clock;
   const CliSizing graded = build_cli_sizing(options, region, session);
@@ -126,7 +139,7 @@ int run_mesh(const Options& options, Session& session) {
     timing["fidelity"] = clock.seconds();
     clock = Stopwatch();
     if (!options.output.empty()) {
-      written = write_mesh(mesh, options.output, msh_format(options));
+      written = write_mesh(mesh, options.output, msh_format(options), node_depth);
       if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
     }
   } else {
@@ -161,7 +174,8 @@ int run_mesh(const Options& options, Session& session) {
     clock = Stopwatch();
     if (!options.output.empty())
       written =
-          write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split);
+          write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split,
+                                 node_depth);
     timing["write"] = clock.seconds();
     // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
     if (!options.picture.empty() || !settled.uniform()) mesh = gather_mesh(ex, r, dm);
@@ -313,6 +327,12 @@ int run_mesh(const Options& options, Session& session) {
                           {"island_edges", written.island_edges},
                           {"open_segments", written.open_segments},
                           {"open_edges", written.open_edges}}}};
+  if (written.depth)
+    report["output"]["depth"] = {{"raster", options.depth},
+                                 {"min", written.depth_min},
+                                 {"max", written.depth_max},
+                                 {"nodes_searched", written.depth_searched},
+                                 {"search_radius", options.depth_search}};
   if (!partition_block.is_null()) {
     report["partition"] = partition_block;
     report["pipeline"] = pipeline_block;
@@ -347,6 +367,9 @@ int run_mesh(const Options& options, Session& session) {
     fmt::print("  wrote                {}", options.output);
     if (written.quads_split > 0)
       fmt::print(" ({} triangles: each quad split along its shorter diagonal)", written.elements);
+    if (written.depth)
+      fmt::print(" (depths {:.4g} to {:.4g}, {} nodes searched)", written.depth_min,
+                 written.depth_max, written.depth_searched);
     if (written.mainland_segments + written.island_segments > 0)
       fmt::print(" ({} mainland and {} island boundaries)", written.mainland_segments,
                  written.island_segments);

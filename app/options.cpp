@@ -125,7 +125,9 @@ const std::vector<OptionSpec>& option_table() {
                     "there), in the region's CRS or transformed to it.",
                     "", {"mesh", "partition"}, "size_field"));
     t.push_back(row(&Options::depth, "--depth", "DEM",
-                    "Graded mesh, with --wavelength: a depth raster (GDAL) for the tidal rule.",
+                    "A depth raster (any GDAL reads): the depth of every node of a model grid "
+                    "(.gr3, .14, .2dm; bilinear, times --depth-sign), and with --wavelength the "
+                    "tidal size rule.",
                     "", {"mesh", "partition"}, "depth"));
     t.push_back(row(&Options::wavelength, "--wavelength", "N",
                     "Graded mesh, with --depth: h <= T·sqrt(g·depth)/N, T = 12.42 h (the M2 "
@@ -135,6 +137,11 @@ const std::vector<OptionSpec>& option_table() {
                     "With --depth: 1 when the DEM stores depths positive down, -1 when it stores "
                     "elevations.",
                     "1", {"mesh", "partition"}, "depth_sign"));
+    t.push_back(row(&Options::depth_search, "--depth-search", "R",
+                    "With --depth: a node outside the raster or on nodata takes the value found "
+                    "nearest to it within R (probes on circles R/8 apart); with none there the "
+                    "run stops (exit 2, naming the node).",
+                    "0", {"mesh"}, "depth_search"));
     t.push_back(row(&Options::picture_size_field, "--picture-size-field", "P.png",
                     "Draw the size field: .png, .svg or .pdf.", "", {"mesh"}));
     t.push_back(row(&Options::max_quads, "--max-quads", "N",
@@ -211,7 +218,7 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
     if (spec.flags == "--size") opt->check(CLI::NonNegativeNumber);
     if (spec.flags == "--feature-angle") opt->check(CLI::Range(0.0, 180.0));
     if (spec.flags == "--size-min" || spec.flags == "--size-max" || spec.flags == "--max-quads" ||
-        spec.flags == "--wavelength")
+        spec.flags == "--wavelength" || spec.flags == "--depth-search")
       opt->check(CLI::NonNegativeNumber);
     if (spec.flags == "--grade") opt->check(CLI::Range(1e-3, 10.0));
     if (spec.flags == "--cells-across") opt->check(CLI::Range(0, 1000));

@@ -13,8 +13,7 @@ CliSizing build_cli_sizing(const Options& o, const Region& region, Session& sess
   const bool graded = o.size_min > 0 || o.size_max > 0;
   if (!graded) {
     for (const auto& [given, flag] :
-         {std::pair{!o.size_field.empty(), "--size-field"}, {!o.depth.empty(), "--depth"},
-          {o.wavelength > 0, "--wavelength"}, {o.cells_across >= 0, "--cells-across"},
+         {std::pair{!o.size_field.empty(), "--size-field"}, {o.wavelength > 0, "--wavelength"}, {o.cells_across >= 0, "--cells-across"},
           {o.no_boundary_grading, "--no-boundary-grading"},
           {!o.picture_size_field.empty(), "--picture-size-field"}})
       if (given)
@@ -26,8 +25,9 @@ CliSizing build_cli_sizing(const Options& o, const Region& region, Session& sess
     throw InputError(fmt::format(
         "a graded mesh needs 0 < --size-min < --size-max (got --size-min {} --size-max {})",
         o.size_min, o.size_max));
-  if (o.depth.empty() != (o.wavelength <= 0))
-    throw InputError("--depth and --wavelength go together (the tidal rule)");
+  // --depth alone gives the model grids' node depths; with --wavelength also the tidal rule.
+  if (o.wavelength > 0 && o.depth.empty())
+    throw InputError("--wavelength needs --depth (the tidal rule reads the depth there)");
   SizeRules rules;
   rules.h_min = o.size_min;
   rules.h_max = o.size_max;
@@ -35,7 +35,7 @@ CliSizing build_cli_sizing(const Options& o, const Region& region, Session& sess
   rules.distance = !o.no_boundary_grading;
   rules.cells_across = o.cells_across < 0 ? 3 : o.cells_across;
   if (!o.size_field.empty()) rules.sampled.push_back(raster_size_rule(o.size_field, region.crs));
-  if (!o.depth.empty())
+  if (!o.depth.empty() && o.wavelength > 0)
     rules.sampled.push_back(wavelength_size_rule(o.depth, region.crs, o.wavelength, o.depth_sign));
   session.progress.update("size field");
   out.field = build_size_field(region, rules, session.ctx, &out.stats);

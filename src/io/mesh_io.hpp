@@ -36,13 +36,15 @@ void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path);
 /// Writes by extension: .msh (as `format`), .vtu, or a coastal model grid: .gr3 (SCHISM
 /// hgrid.gr3: `id 4 n1..n4` quads), .14 (ADCIRC fort.14: each quad as two triangles split
 /// along its shorter diagonal) or .2dm (SMS: ND, E4Q, NS). In the model grids node ids are
-/// 1-based, every depth is 0, and every boundary loop is a land boundary (SCHISM/ADCIRC flag
+/// 1-based, the depth column from `depth` (or 0), and every boundary loop is a land boundary (SCHISM/ADCIRC flag
 /// 0 for an outer loop, 1 for an island; the mainland loops first; fort.14 repeats a loop's
 /// first node at its end, as ADCIRC asks of closed boundaries; .2dm: one closed node string
 /// per loop). Atomic like write_msh. Returns what the file holds (the report's `output`).
 /// Throws InputError for another extension.
+/// `depth` (empty: 0) gives the model grids' node depths; .msh and .vtu do not use it.
 MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
-                           MshFormat format = MshFormat::v41_ascii);
+                           MshFormat format = MshFormat::v41_ascii,
+                           const NodeDepthFunction& depth = {});
 
 /// Throws InputError (naming the file and the extensions written) unless write_mesh can
 /// write `path`: checked before meshing, so that a run does not end in that error.

@@ -4,7 +4,9 @@
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <unordered_map>
 
 #include "core/error.hpp"
@@ -137,20 +139,27 @@ void model_header_section(MeshFileFormat format, int id, const MeshOutline& o, C
   }
 }
 
-void model_vertex_section(MeshFileFormat format, std::int64_t first, std::span<const Point> coords,
-                          ChunkedOut& out) {
-  // Depth 0 at every node (no depth raster yet); coordinates in their shortest round-trip
-  // form, which Fortran's list-directed reads take.
+void model_vertex_section(MeshFileFormat format, const MeshOutline& o, std::int64_t first,
+                          std::span<const Point> coords, ChunkedOut& out) {
+  // Depths from the outline's sampler (0 without one), in batches; coordinates in their
+  // shortest round-trip form, which Fortran's list-directed reads take.
+  constexpr std::size_t kBatch = 1 << 14;
+  std::vector<double> depth;
   for (std::size_t i = 0; i < coords.size(); ++i) {
+    if (i % kBatch == 0) {
+      const auto n = std::min(kBatch, coords.size() - i);
+      depth.assign(n, 0.0);
+      if (o.depth) (void)o.depth(coords.subspan(i, n), depth);
+    }
     const Point p = coords[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       throw InternalError(fmt::format("mesh writer: vertex {} has a non-finite coordinate",
                                       first + static_cast<std::int64_t>(i)));
     const auto id = first + static_cast<std::int64_t>(i) + 1;
     if (format == MeshFileFormat::sms2dm)
-      out.line(FMT_COMPILE("ND {} {} {} {}\n"), id, p.x, p.y, 0.0);
+      out.line(FMT_COMPILE("ND {} {} {} {}\n"), id, p.x, p.y, depth[i % kBatch]);
     else
-      out.line(kNodeLine, id, p.x, p.y, 0.0);
+      out.line(kNodeLine, id, p.x, p.y, depth[i % kBatch]);
   }
 }
 

@@ -2,7 +2,9 @@
 // one-process writer built from them.
 #include "io/mesh_sections.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "io/mesh_sections_detail.hpp"
@@ -41,13 +43,14 @@ void format_header_section(MeshFileFormat format, int id, const MeshOutline& out
     detail::msh_header_section(format, id, outline, out);
 }
 
-void format_vertex_section(MeshFileFormat format, int id, const MeshOutline&, std::int64_t first,
+void format_vertex_section(MeshFileFormat format, int id, const MeshOutline& outline,
+                           std::int64_t first,
                            std::span<const Point> coords, std::span<const std::int32_t> tags,
                            ChunkedOut& out) {
   if (format == MeshFileFormat::vtu)
     detail::vtu_vertex_section(id, first, coords, tags, out);
   else if (is_model_grid(format))
-    detail::model_vertex_section(format, first, coords, out);
+    detail::model_vertex_section(format, outline, first, coords, out);
   else
     detail::msh_vertex_section(format, id, first, coords, out);
 }
@@ -64,7 +67,8 @@ void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outli
     detail::msh_quad_section(format, outline, first, quads, out);
 }
 
-MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out) {
+MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out,
+                                 const NodeDepthFunction& depth) {
   const bool vtu = format == MeshFileFormat::vtu;
   if (vtu && !mesh.quad_part.empty() && mesh.quad_part.size() != mesh.quads.size())
     throw InternalError(fmt::format("vtu writer: quad_part has {} entries, expected {}",
@@ -72,7 +76,10 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   Box box;
   for (const auto& p : mesh.coords) box.add(p);
   MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
-  if (is_model_grid(format)) add_boundary_loops(mesh, outline);
+  if (is_model_grid(format)) {
+    add_boundary_loops(mesh, outline);
+    outline.depth = depth;
+  }
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
   std::vector<std::uint8_t> split_13;
@@ -108,6 +115,19 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   }
   out.flush();
   return mesh_file_summary(format, outline);
+}
+
+DepthFigures depth_figures(const NodeDepthFunction& depth, std::span<const Point> points) {
+  DepthFigures f;
+  constexpr std::size_t kBatch = 1 << 14;
+  std::vector<double> d;
+  for (std::size_t i = 0; i < points.size(); i += kBatch) {
+    const auto n = std::min(kBatch, points.size() - i);
+    d.assign(n, 0.0);
+    f.searched += depth(points.subspan(i, n), d);
+    for (const double x : d) f.min = std::min(f.min, x), f.max = std::max(f.max, x);
+  }
+  return f;
 }
 
 void add_boundary_loops(const QuadMesh& boundary, MeshOutline& outline) {

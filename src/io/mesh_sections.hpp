@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <cstdint>
@@ -77,6 +78,11 @@ class ChunkedOut {
   fmt::memory_buffer buf_;
 };
 
+/// Node depths (metres, positive down) at a batch of points, written into the span of the
+/// same size; returns how many took a value searched around them (io/size_raster.hpp's
+/// node_depth_sampler). May throw InputError (a node without a depth).
+using NodeDepthFunction = std::function<std::int64_t(std::span<const Point>, std::span<double>)>;
+
 /// One boundary curve entity of an MSH file: the edges order[first .. first + count).
 struct MeshCurve {
   std::int32_t tag = 0;
@@ -97,6 +103,9 @@ struct MeshOutline {
   std::vector<std::vector<std::int64_t>> loops;
   std::vector<std::uint8_t> loop_island;  ///< per loop: 1 clockwise (a hole), 0 outer
   std::string crs;                        ///< the mesh's, for the model grids' title line
+  /// The model grids' node depths (metres, positive down) at a batch of vertices; empty:
+  /// 0 everywhere. May throw InputError (a node without a depth).
+  NodeDepthFunction depth;
 };
 
 /// The outline of a mesh of `n_vertices` vertices and `n_quads` quads whose vertices lie in
@@ -158,7 +167,23 @@ struct MeshFileSummary {
   /// their edges, by type; 0 for .msh and .vtu.
   std::int64_t mainland_segments = 0, island_segments = 0, open_segments = 0;
   std::int64_t mainland_edges = 0, island_edges = 0, open_edges = 0;
+  /// Node depths (model grids with a depth function): their range, and how many nodes took
+  /// a value found by the search around them (depth_figures, before anything is written).
+  bool depth = false;
+  double depth_min = 0.0, depth_max = 0.0;
+  std::int64_t depth_searched = 0;
 };
+
+/// The depths over some points, for the report.
+struct DepthFigures {
+  double min = INFINITY, max = -INFINITY;
+  std::int64_t searched = 0;  ///< points whose depth was searched around them
+};
+
+/// `depth` at every point of `points`, in batches: their figures. Throws what `depth` throws
+/// (InputError: a node without a depth); run before writing, so that such a node stops the
+/// run with exit 2 and no file.
+DepthFigures depth_figures(const NodeDepthFunction& depth, std::span<const Point> points);
 
 /// The summary of a file of `format` written from `outline` (with its loops for a model grid).
 MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outline);
@@ -169,7 +194,8 @@ MeshFileFormat mesh_file_format(const std::filesystem::path& path, MeshFileForma
 
 /// Writes a whole mesh held by one process through the sections above (`out` gets every
 /// byte; it is flushed at the end). Returns what the file holds.
-MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out);
+MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out,
+                                 const NodeDepthFunction& depth = {});
 
 /// Per-vertex boundary tag as .vtu writes it: vertex_tag, else one derived from the boundary
 /// edges (edge tag on both end vertices), else 0 everywhere.

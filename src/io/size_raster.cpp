@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <numbers>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -166,6 +168,66 @@ SampledRule wavelength_size_rule(const std::string& dem_path, const std::string&
             grid->sample(points, out);
             for (double& h : out) h = wavelength_size(depth_sign * h, wavelength);
           }};
+}
+
+std::function<std::int64_t(std::span<const Point>, std::span<double>)> node_depth_sampler(
+    const std::string& dem_path, const std::string& region_crs, double depth_sign,
+    double search_radius) {
+  if (depth_sign != 1.0 && depth_sign != -1.0)
+    throw InputError(
+        fmt::format("{}: the depth sign must be +1 (depth positive down) or -1 "
+                    "(elevations), not {}",
+                    dem_path, depth_sign));
+  if (!(search_radius >= 0.0) || !std::isfinite(search_radius))
+    throw InputError(fmt::format("--depth-search {}: must be a distance >= 0", search_radius));
+  std::shared_ptr<const RasterGrid> grid = load_raster(dem_path, region_crs);
+  return [grid, depth_sign, search_radius](std::span<const Point> points,
+                                           std::span<double> out) -> std::int64_t {
+    const std::size_t n = std::min(points.size(), out.size());
+    grid->sample(points.first(n), out.first(n));
+    std::vector<std::size_t> missing;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isnan(out[i]))
+        missing.push_back(i);
+      else
+        out[i] *= depth_sign;
+    // Circle by circle, every point still missing at once (one transformation per batch).
+    constexpr int kCircles = 8, kProbes = 16;
+    const std::size_t searching = missing.size();
+    std::vector<Point> probes;
+    std::vector<double> values;
+    for (int c = 1; c <= kCircles && !missing.empty() && search_radius > 0; ++c) {
+      const double r = search_radius * c / kCircles;
+      probes.clear();
+      for (const auto i : missing)
+        for (int k = 0; k < kProbes; ++k) {
+          const double a = 2.0 * std::numbers::pi * k / kProbes;
+          probes.push_back({points[i].x + r * std::cos(a), points[i].y + r * std::sin(a)});
+        }
+      values.assign(probes.size(), kNaN);
+      grid->sample(probes, values);
+      std::vector<std::size_t> still;
+      for (std::size_t m = 0; m < missing.size(); ++m) {
+        bool found = false;
+        for (int k = 0; k < kProbes && !found; ++k)
+          if (const double v = values[m * kProbes + k]; !std::isnan(v)) {
+            out[missing[m]] = depth_sign * v;
+            found = true;
+          }
+        if (!found) still.push_back(missing[m]);
+      }
+      missing = std::move(still);
+    }
+    if (!missing.empty()) {
+      const Point p = points[missing.front()];
+      throw InputError(fmt::format(
+          "{}: no depth for the node at ({:.10g}, {:.10g}) ({} nodes without one): it is "
+          "outside the raster or on nodata, and no cell with a value lies within "
+          "--depth-search {} of it",
+          grid->file, p.x, p.y, missing.size(), search_radius));
+    }
+    return static_cast<std::int64_t>(searching);
+  };
 }
 
 }  // namespace paraquad

@@ -26,7 +26,11 @@
 // sees -90° as outside).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
 #include <string>
 
 #include "sizing/size_field.hpp"
@@ -56,5 +60,17 @@ SampledRule wavelength_size_rule(const std::string& dem_path, const std::string&
 
 /// The wavelength rule's h for one depth (metres): T·sqrt(g·depth)/N, +inf for depth <= 0.
 double wavelength_size(double depth, double wavelength);
+
+/// Node depths for the model grids (--depth DEM): writes depth_sign × the raster's value
+/// (bilinear, as above) at every point into out[i] and returns how many points took a
+/// searched value: a point outside the raster or on nodata takes the value of the nearest
+/// probe that has one, the probes lying on circles around it at radii R/8, 2R/8, ..., R
+/// (R = search_radius, region units), 16 on each; the first probe with a value (circles
+/// outward, each counter-clockwise from +x) wins, a search with a resolution of R/8. With no
+/// value within R (or R = 0), throws InputError naming the DEM, the point and R. Throws as
+/// raster_size_rule when the DEM cannot be read. Safe to call from several threads.
+std::function<std::int64_t(std::span<const Point>, std::span<double>)> node_depth_sampler(
+    const std::string& dem_path, const std::string& region_crs, double depth_sign,
+    double search_radius);
 
 }  // namespace paraquad

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <string>
 #include <system_error>
@@ -117,7 +118,7 @@ std::int64_t write_atomically(Exchange& ex, const std::filesystem::path& path,
 
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
                                        DistributedMesh& dm, const std::filesystem::path& path,
-                                       MshFormat msh, bool split) {
+                                       MshFormat msh, bool split, const NodeDepthFunction& depth) {
   const auto ext = lower_extension(path);
   const MeshFileFormat format =
       mesh_file_format(path, msh == MshFormat::v41_binary  ? MeshFileFormat::msh41_binary
@@ -143,13 +144,47 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
     boundary.crs = plan.prepared.crs;
     outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
     if (is_model_grid(format)) add_boundary_loops(boundary, outline);
+    if (is_model_grid(format)) outline.depth = depth;
     segments = file_segments(plan, dm, format, outline);
   } catch (const std::exception& e) {
     error = e.what();
   }
   ex.throw_if_any(error);
+  MeshFileSummary summary = mesh_file_summary(format, outline);
+  if (outline.depth) {
+    // Every vertex's depth before any byte is written: rank 0 the nodes, each rank its
+    // parts' interior vertices. A node without one is the input's fault, on every rank.
+    std::vector<double> range{INFINITY, INFINITY};  // (min, -max)
+    std::int64_t searched = 0;
+    std::string input_error;
+    try {
+      const auto add = [&](std::span<const Point> points) {
+        const auto f = depth_figures(outline.depth, points);
+        range[0] = std::min(range[0], f.min);
+        range[1] = std::min(range[1], -f.max);
+        searched += f.searched;
+      };
+      if (ex.rank() == 0) add(dm.node_coords);
+      for (const auto p : dm.assignment[ex.rank()]) {
+        const auto& c = dm.meshes[p].coords;
+        const auto nb = plan.subregions.part_node[p].size();
+        add(std::span<const Point>(c.data() + nb, c.size() - nb));
+      }
+    } catch (const InputError& e) {
+      input_error = e.what();
+    }
+    if (ex.any(!input_error.empty())) {
+      const auto all = ex.allgather(std::vector<char>(input_error.begin(), input_error.end()));
+      for (const auto& text : all)
+        if (!text.empty()) throw InputError(std::string(text.begin(), text.end()));
+    }
+    ex.min(range);
+    summary.depth = true;
+    summary.depth_min = range[0];
+    summary.depth_max = -range[1];
+    summary.depth_searched = ex.sum(searched);
+  }
   dm.own.bytes_written = write_atomically(ex, path, segments);
-  const MeshFileSummary summary = mesh_file_summary(format, outline);
   if (!split) return summary;
 
   // --split: each part's file by its process, as write_mesh_parts writes it.

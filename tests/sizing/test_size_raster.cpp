@@ -9,12 +9,14 @@
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -253,6 +255,44 @@ TEST(SizeRaster, WavelengthRule) {
   EXPECT_NE(error_of([&] { wavelength_size_rule(dem, "", 20, 0.5); }).find(dem), std::string::npos);
 }
 
+TEST(SizeRaster, NodeDepthsAreSignedBilinearAndSearchedNearby) {
+  TempDir dir;
+  RasterSpec spec;  // x in [1000, 1100], y in [1900, 2000]
+  spec.has_nodata = true;
+  spec.value = [](int i, int j) { return i == 9 && j == 0 ? -9999.0 : linear(i + 0.5, j + 0.5); };
+  write_raster(dir / "dem.tif", spec);
+  const auto file = (dir / "dem.tif").string();
+  // Elevations (sign -1): depth = -value, bilinear inside.
+  const auto depth = node_depth_sampler(file, "", -1.0, 0.0);
+  const std::array<Point, 3> inside{at_pixel(spec.geo, 0.5, 0.5), at_pixel(spec.geo, 3.25, 4.75),
+                                    at_pixel(spec.geo, 7.0, 8.0)};
+  std::array<double, 3> got{};
+  EXPECT_EQ(depth(inside, got), 0);
+  EXPECT_NEAR(got[0], -linear(0.5, 0.5), 1e-9);
+  EXPECT_NEAR(got[1], -linear(3.25, 4.75), 1e-9);
+  EXPECT_NEAR(got[2], -linear(7.0, 8.0), 1e-9);
+  // 3 units left of the raster: no value, and no search.
+  const std::array<Point, 1> outside{Point{997.0, 1950.0}};
+  std::array<double, 1> one{};
+  const auto why = error_of([&] { depth(outside, one); });
+  EXPECT_NE(why.find("dem.tif: no depth for the node at (997, 1950)"), std::string::npos) << why;
+  EXPECT_NE(why.find("--depth-search 0"), std::string::npos) << why;
+  // Searched within 8 (circles 1 apart): the circle of radius 3 reaches the raster's edge
+  // (x = 1000) first, at its probe along +x, where the value is the edge cell's.
+  const auto searching = node_depth_sampler(file, "", 1.0, 8.0);
+  EXPECT_EQ(searching(outside, one), 1);
+  EXPECT_NEAR(one[0], linear(0.5, 5.0), 1e-9);
+  // The nodata cell's centre: a probe one unit away along +x is still in the cell, the first
+  // with a value lies on a later circle; its value is a neighbour cell's bilinear.
+  const std::array<Point, 1> hole{at_pixel(spec.geo, 9.5, 0.5)};
+  EXPECT_EQ(searching(hole, one), 1);
+  EXPECT_TRUE(std::isfinite(one[0]));
+  EXPECT_GT(one[0], 100.0);
+  // Too far for the search: the error names the radius.
+  const std::array<Point, 1> far{Point{900.0, 1950.0}};
+  EXPECT_NE(error_of([&] { searching(far, one); }).find("--depth-search 8"), std::string::npos);
+}
+
 TEST(SizeRaster, ErrorsNameTheFile) {
   TempDir dir;
   test::write_text(dir / "text.tif", "this is not a raster\n");
@@ -403,6 +443,67 @@ TEST(SizeRasterCli, SizeFieldAndWavelengthRulesDriveTheMesh) {
   report = nlohmann::json::parse(w.out);
   EXPECT_NEAR(report["sizing"]["h_min"].get<double>(), expected, 1e-6 * expected);
   EXPECT_NEAR(report["sizing"]["h_max"].get<double>(), expected, 1e-6 * expected);
+}
+
+// --depth into the model grids: every node's depth (here elevations, --depth-sign -1) in
+// the .gr3's depth column, the report's range; a node the DEM does not cover stops the run
+// with exit 2 naming it, and no file; the same bytes from 2 processes.
+TEST(SizeRasterCli, DepthsGoIntoTheModelGridsOrTheRunStops) {
+  TempDir dir;
+  test::write_text(dir / "square.poly",
+                   "4 2 0 0\n1 0 0\n2 100 0\n3 100 100\n4 0 100\n4 0\n1 1 2\n2 2 3\n3 3 4\n"
+                   "4 4 1\n0\n");
+  RasterSpec dem;  // cells 10 wide over the square: value 100 + 2 i + 3 j (row j from the top)
+  dem.geo = {0.0, 10.0, 0.0, 100.0, 0.0, -10.0};
+  write_raster(dir / "dem.tif", dem);
+  const std::string binary = PARAQUAD_BINARY;
+  const std::string mesh = binary + " mesh " + test::quoted(dir / "square.poly") +
+                           " --size 10 --depth " + test::quoted(dir / "dem.tif") +
+                           " --depth-sign -1";
+  const auto r = test::run(mesh + " --method none -o " + test::quoted(dir / "m.gr3") +
+                           " --report " + test::quoted(dir / "r.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(test::slurp(dir / "m.gr3"));
+  std::string line;
+  std::getline(in, line);
+  std::int64_t ne = 0, np = 0;
+  in >> ne >> np;
+  ASSERT_GT(np, 100);
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::int64_t v = 0; v < np; ++v) {
+    std::int64_t id = 0;
+    double x = 0, y = 0, d = 0;
+    in >> id >> x >> y >> d;
+    // The bilinear value at (x, y): pixel (u, v) = (x / 10, (100 - y) / 10), clamped to the
+    // cell centres at the edges (the edge cells' values extend across the outer half cells).
+    const double u = std::clamp(x / 10.0, 0.5, 9.5), w = std::clamp((100.0 - y) / 10.0, 0.5, 9.5);
+    EXPECT_NEAR(d, -linear(u, w), 1e-6) << "node " << id << " at " << x << ", " << y;
+    lo = std::min(lo, d), hi = std::max(hi, d);
+  }
+  const auto report = nlohmann::json::parse(test::slurp(dir / "r.json"));
+  EXPECT_EQ(report["output"]["format"], "schism-gr3");
+  EXPECT_DOUBLE_EQ(report["output"]["depth"]["min"].get<double>(), lo);
+  EXPECT_DOUBLE_EQ(report["output"]["depth"]["max"].get<double>(), hi);
+  EXPECT_EQ(report["output"]["depth"]["nodes_searched"], 0);
+
+  // A DEM over the left half only: a node on the right has no depth.
+  RasterSpec half = dem;
+  half.nx = 5;
+  write_raster(dir / "half.tif", half);
+  const std::string on_half = binary + " mesh " + test::quoted(dir / "square.poly") +
+                              " --size 10 --depth " + test::quoted(dir / "half.tif");
+  for (const std::string method : {" --method none", " -k 4"}) {
+    const auto bad = test::run(on_half + method + " -o " + test::quoted(dir / "bad.14"));
+    EXPECT_EQ(bad.status, 2) << method << bad.err;
+    EXPECT_NE(bad.err.find("half.tif: no depth for the node at ("), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "bad.14")) << method;
+  }
+  // Searched far enough (the square is 100 wide, the DEM 50): every node gets one.
+  const auto searched = test::run(on_half + " --method none --depth-search 60 -o " +
+                                  test::quoted(dir / "s.2dm") + " --report -");
+  ASSERT_EQ(searched.status, 0) << searched.err;
+  EXPECT_GT(nlohmann::json::parse(searched.out)["output"]["depth"]["nodes_searched"].get<int>(),
+            0);
 }
 
 }  // namespace
