@@ -10,6 +10,7 @@
 # repository root:
 #   COUNT=100 SEED0=1 bash bench/sweep.sh     (BIN=build/release/paraquad, METHODS="none 16 64",
 #                                             TIMEOUT=120 s a run, THREADS=2, MESH_ARGS="")
+#   SEEDS="82 109" sweeps the seeds listed instead (replaying findings)
 #   UNTIL=TIME (any date -d time) starts no region after TIME: the tables cover those done
 #   KEEP=DIR keeps every failing or refused region with its logs (for a replay: the
 #   region, the command line in DIR/*.cmd, its stderr and the checker's JSON)
@@ -55,7 +56,12 @@ first_line() {
   printf '%s' "${line:0:400}" | tr '\t' ' '
 }
 
-echo "commit $(git rev-parse --short HEAD), $(date -u +%FT%TZ), $COUNT regions from seed $SEED0," \
+# SEEDS="S1 S2 ..." sweeps those seeds instead of COUNT from SEED0 (the replays of findings).
+if [[ -n ${SEEDS:-} ]]; then
+  read -r -a seed_list <<< "$SEEDS"
+  COUNT=${#seed_list[@]}
+fi
+echo "commit $(git rev-parse --short HEAD), $(date -u +%FT%TZ), $COUNT regions from seed ${SEEDS:-$SEED0}," \
   "methods: $METHODS, threads $THREADS, timeout $TIMEOUT s, binary $BIN" >&2
 done_count=0
 for ((i = 0; i < COUNT; i++)); do
@@ -64,7 +70,7 @@ for ((i = 0; i < COUNT; i++)); do
     break
   fi
   done_count=$((i + 1))
-  seed=$((SEED0 + i))
+  if [[ -n ${SEEDS:-} ]]; then seed=${seed_list[i]}; else seed=$((SEED0 + i)); fi
   region=$work/coast_$seed.geojson
   rm -f "$work"/run.* "$work/gen.err"
   if ! "$PY" bench/coast_gen.py "$seed" "$region" 2> "$work/gen.err"; then

@@ -62,3 +62,12 @@ add_test(NAME ModelGrids.IndependentReaderAgreesWithTheMsh
                  $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids
                  builtin:pipe:800 -k 6 --cells 800)
 set_tests_properties(ModelGrids.IndependentReaderAgreesWithTheMsh PROPERTIES TIMEOUT 300)
+
+# The sweep's findings fixed, replayed (bench/sweep_findings/README.md): seed 82 exited 3
+# for every method (a kept channel side facing a resampled one), seed 109 left a boundary
+# vertex 20 m off the input at k = 64 (a part touching the coast along one stretch between
+# two separators had no ring for it, and its parity split fell back to the chord's midpoint).
+add_test(NAME Sweep.FixedFindingsStayFixed
+         COMMAND env SEEDS=82\ 109 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)

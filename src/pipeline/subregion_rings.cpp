@@ -48,6 +48,19 @@ RingNodes ring_nodes(const Region& region, const SeparatorCurves& curves,
     auto it = std::upper_bound(region.ring_start.begin(), region.ring_start.end(), rp);
     return static_cast<std::int32_t>(it - region.ring_start.begin() - 1);
   };
+  // The region ring of a boundary stretch between two crossings (no region vertex at either
+  // end): the ring of the first region vertex along the boundary from w. (It was left to the
+  // stretch's neighbours, and a part touching the boundary along that one stretch, between
+  // two separators, had none: its parity split could not look for the input there, and
+  // left a vertex 20 m off it, sweep seed 109.)
+  auto ring_along = [&](std::int64_t v) -> std::int32_t {
+    for (std::size_t guard = 0; v >= 0 && guard < links.next.size(); ++guard) {
+      if (links.vertex_region_point[v] >= 0)
+        return region_ring_of_point(links.vertex_region_point[v]);
+      v = links.next[v];
+    }
+    return -1;
+  };
   RingNodes raw;
   for (std::int64_t j = 0; j < len; ++j) {
     const auto u = ring[j], w = ring[(j + 1) % len];
@@ -73,7 +86,7 @@ RingNodes ring_nodes(const Region& region, const SeparatorCurves& curves,
       raw.on_boundary.push_back(1);
       const auto rp = links.vertex_region_point[u] >= 0 ? links.vertex_region_point[u]
                                                         : links.vertex_region_point[w];
-      raw.region_ring.push_back(rp >= 0 ? region_ring_of_point(rp) : -1);
+      raw.region_ring.push_back(rp >= 0 ? region_ring_of_point(rp) : ring_along(w));
     }
   }
   RingNodes out = without_repeats(raw);
