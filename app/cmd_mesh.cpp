@@ -84,10 +84,11 @@ int run_mesh(const Options& options, Session& session) {
   const Region region = load_region(options.input, options, session, timing);
   // --depth: the model grids' node depths, the DEM read before meshing (a bad one stops the
   // run at once). .msh and .vtu do not carry them yet: said, not ignored silently.
-  NodeDepthFunction node_depth;
+  ModelGridOptions model_grid;
+  model_grid.open_tag = options.open_marker;
   if (!options.depth.empty() && !options.output.empty()) {
     if (is_model_grid(mesh_file_format(options.output, MeshFileFormat::msh41_ascii)))
-      node_depth =
+      model_grid.depth =
           node_depth_sampler(options.depth, region.crs, options.depth_sign, options.depth_search);
     else if (options.wavelength <= 0)
       session.ctx.log(fmt::format("--depth {}: {} gets no node depths (only the model grids, "
@@ -139,7 +140,7 @@ int run_mesh(const Options& options, Session& session) {
     timing["fidelity"] = clock.seconds();
     clock = Stopwatch();
     if (!options.output.empty()) {
-      written = write_mesh(mesh, options.output, msh_format(options), node_depth);
+      written = write_mesh(mesh, options.output, msh_format(options), model_grid);
       if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
     }
   } else {
@@ -175,7 +176,7 @@ int run_mesh(const Options& options, Session& session) {
     if (!options.output.empty())
       written =
           write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split,
-                                 node_depth);
+                                 model_grid);
     timing["write"] = clock.seconds();
     // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
     if (!options.picture.empty() || !settled.uniform()) mesh = gather_mesh(ex, r, dm);

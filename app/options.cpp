@@ -142,6 +142,11 @@ const std::vector<OptionSpec>& option_table() {
                     "nearest to it within R (probes on circles R/8 apart); with none there the "
                     "run stops (exit 2, naming the node).",
                     "0", {"mesh"}, "depth_search"));
+    t.push_back(row(&Options::open_marker, "--open-marker", "M",
+                    "Model grids (.gr3, .14, .2dm): the boundary segments tagged M (a .poly "
+                    "segment marker) are open (ocean) boundaries, the rest land (mainland on "
+                    "the outer ring, island on a hole); 0: all land.",
+                    "0", {"mesh"}, "open_marker"));
     t.push_back(row(&Options::picture_size_field, "--picture-size-field", "P.png",
                     "Draw the size field: .png, .svg or .pdf.", "", {"mesh"}));
     t.push_back(row(&Options::max_quads, "--max-quads", "N",
@@ -222,6 +227,7 @@ void add_options(CLI::App& app, const std::string& command, Options& options) {
       opt->check(CLI::NonNegativeNumber);
     if (spec.flags == "--grade") opt->check(CLI::Range(1e-3, 10.0));
     if (spec.flags == "--cells-across") opt->check(CLI::Range(0, 1000));
+    if (spec.flags == "--open-marker") opt->check(CLI::Range(0, 2147483647));
     if (spec.flags == "--depth-sign") opt->check(CLI::IsMember({"1", "-1"}));
     if (spec.flags == "--area-rtol") opt->check(CLI::Range(0.0, 1.0));
     // At parse time, not when drawing: a refusal then would leave the mesh file written.

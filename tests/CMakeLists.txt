@@ -71,3 +71,9 @@ add_test(NAME Sweep.FixedFindingsStayFixed
          COMMAND env SEEDS=82\ 109 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)
+add_test(NAME ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/test_model_grids.py
+                 $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids_open
+                 ${CMAKE_CURRENT_SOURCE_DIR}/io/data/open_channel.poly --size 10 -k 4
+                 --open-marker 2)
+set_tests_properties(ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh PROPERTIES TIMEOUT 300)

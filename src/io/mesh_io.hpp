@@ -41,10 +41,11 @@ void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path);
 /// first node at its end, as ADCIRC asks of closed boundaries; .2dm: one closed node string
 /// per loop). Atomic like write_msh. Returns what the file holds (the report's `output`).
 /// Throws InputError for another extension.
-/// `depth` (empty: 0) gives the model grids' node depths; .msh and .vtu do not use it.
+/// `model` gives the model grids' node depths (every node's checked before anything is
+/// written) and open boundary tag; .msh and .vtu do not use it.
 MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
                            MshFormat format = MshFormat::v41_ascii,
-                           const NodeDepthFunction& depth = {});
+                           const ModelGridOptions& model = {});
 
 /// Throws InputError (naming the file and the extensions written) unless write_mesh can
 /// write `path`: checked before meshing, so that a run does not end in that error.

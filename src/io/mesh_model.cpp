@@ -1,6 +1,7 @@
 // paraquad — coastal model grids as sections (io/mesh_sections.hpp): SCHISM hgrid.gr3,
-// ADCIRC fort.14 and SMS .2dm. Node ids are 1-based in all three; every boundary loop of
-// the mesh is one land segment (no open boundary yet: every loop is mainland or island).
+// ADCIRC fort.14 and SMS .2dm. Node ids are 1-based in all three; the boundary loops are
+// cut into open segments (the edges tagged outline.open_tag) and land segments (mainland on
+// an outer loop, island on a hole's).
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
@@ -18,6 +19,7 @@ namespace detail {
 void boundary_loops(const QuadMesh& boundary, MeshOutline& o) {
   o.loops.clear();
   o.loop_island.clear();
+  o.loop_tag.clear();
   // Outgoing edges per vertex, in edge order: a pinch vertex (two loops through it) has two,
   // and the loop follows the one of its own ring first.
   std::unordered_map<std::int64_t, std::vector<std::size_t>> leaving;
@@ -26,11 +28,13 @@ void boundary_loops(const QuadMesh& boundary, MeshOutline& o) {
   for (std::size_t start = 0; start < o.edges.size(); ++start) {
     if (used[start]) continue;
     std::vector<std::int64_t> loop;
+    std::vector<std::int32_t> tags;
     std::size_t e = start;
     double twice_area = 0.0;
     while (true) {
       used[e] = 1;
       loop.push_back(o.edges[e][0]);
+      tags.push_back(o.tag[e]);
       const Point a = boundary.coords[static_cast<std::size_t>(o.edges[e][0])];
       const Point b = boundary.coords[static_cast<std::size_t>(o.edges[e][1])];
       twice_area += cross(a, b);
@@ -59,42 +63,76 @@ void boundary_loops(const QuadMesh& boundary, MeshOutline& o) {
     // counter-clockwise (positive area), an island's clockwise.
     o.loop_island.push_back(twice_area < 0 ? 1 : 0);
     o.loops.push_back(std::move(loop));
+    o.loop_tag.push_back(std::move(tags));
   }
+}
+
+std::vector<ModelSegment> model_segments(const MeshOutline& o) {
+  std::vector<ModelSegment> open, mainland, island;
+  for (std::size_t l = 0; l < o.loops.size(); ++l) {
+    const auto& loop = o.loops[l];
+    const auto& tags = o.loop_tag[l];
+    const std::size_t n = loop.size();
+    const int flag = o.loop_island[l] ? 1 : 0;
+    const auto is_open = [&](std::size_t i) { return o.open_tag > 0 && tags[i % n] == o.open_tag; };
+    std::size_t n_open = 0;
+    for (std::size_t i = 0; i < n; ++i) n_open += is_open(i);
+    if (n_open == 0 || n_open == n) {
+      (n_open ? open : flag ? island : mainland).push_back({n_open > 0, flag, true, loop});
+      continue;
+    }
+    // Runs of open and land edges, from the first edge that starts an open run; a run of
+    // edges i .. j-1 holds nodes i .. j (its neighbours share its end nodes).
+    std::size_t i0 = 0;
+    while (!(is_open(i0) && !is_open(i0 + n - 1))) ++i0;
+    for (std::size_t i = i0; i < i0 + n;) {
+      std::size_t j = i;
+      while (j < i0 + n && is_open(j) == is_open(i)) ++j;
+      ModelSegment s{is_open(i), flag, false, {}};
+      for (std::size_t k = i; k <= j; ++k) s.nodes.push_back(loop[k % n]);
+      (s.open ? open : flag ? island : mainland).push_back(std::move(s));
+      i = j;
+    }
+  }
+  std::vector<ModelSegment> all = std::move(open);
+  all.insert(all.end(), mainland.begin(), mainland.end());
+  all.insert(all.end(), island.begin(), island.end());
+  return all;
 }
 
 namespace {
 
 constexpr auto kNodeLine = FMT_COMPILE("{} {} {} {}\n");
 
-/// Land segments in the order models want them: every exterior loop first, then islands
-/// (ADCIRC lists all external boundaries before internal ones).
-std::vector<std::size_t> land_order(const MeshOutline& o) {
-  std::vector<std::size_t> order;
-  for (const bool island : {false, true})
-    for (std::size_t l = 0; l < o.loops.size(); ++l)
-      if (static_cast<bool>(o.loop_island[l]) == island) order.push_back(l);
-  return order;
-}
-
-/// SCHISM and ADCIRC share the boundary blocks; ADCIRC closes every loop by repeating its
-/// first node at its end ("all no normal flow internal boundaries ... closed by repeating
-/// the first node as the last node", as an exterior boundary that surrounds the domain),
-/// SCHISM closes island loops itself and lists each node once.
-void land_blocks(const MeshOutline& o, bool repeat_first, ChunkedOut& out) {
-  out.text("0 = Number of open boundaries\n");
-  out.text("0 = Total number of open boundary nodes\n");
-  std::size_t total = 0;
-  for (const auto& loop : o.loops) total += loop.size() + (repeat_first ? 1 : 0);
-  out.text("{} = Number of land boundaries\n", o.loops.size());
-  out.text("{} = Total number of land boundary nodes\n", total);
-  std::size_t k = 0;
-  for (const auto l : land_order(o)) {
-    const auto& loop = o.loops[l];
-    const int flag = o.loop_island[l] ? 1 : 0;
-    out.text("{} {} = Number of nodes for land boundary {} ({})\n",
-             loop.size() + (repeat_first ? 1 : 0), flag, ++k, flag ? "island" : "mainland");
-    for (const auto v : loop) out.line(FMT_COMPILE("{}\n"), v + 1);
-    if (repeat_first) out.line(FMT_COMPILE("{}\n"), loop.front() + 1);
+/// SCHISM and ADCIRC share the boundary blocks (model_segments: open segments, then
+/// mainland, then islands); ADCIRC closes every whole loop by repeating its first node at
+/// its end ("all no normal flow internal boundaries ... closed by repeating the first node
+/// as the last node", as an exterior boundary that surrounds the domain), SCHISM closes
+/// island loops itself and lists each node once. Open segments are ADCIRC's IBTYPEE 0
+/// (elevation specified).
+void boundary_blocks(const MeshOutline& o, bool repeat_first, ChunkedOut& out) {
+  const auto segments = model_segments(o);
+  const auto size = [&](const ModelSegment& s) {
+    return s.nodes.size() + (repeat_first && s.closed ? 1 : 0);
+  };
+  for (const bool open : {true, false}) {
+    std::size_t count = 0, total = 0;
+    for (const auto& s : segments)
+      if (s.open == open) ++count, total += size(s);
+    out.text("{} = Number of {} boundaries\n", count, open ? "open" : "land");
+    out.text("{} = Total number of {} boundary nodes\n", total, open ? "open" : "land");
+    std::size_t k = 0;
+    for (const auto& s : segments) {
+      if (s.open != open) continue;
+      if (open)
+        out.text("{}{} = Number of nodes for open boundary {}\n", size(s),
+                 repeat_first ? " 0" : "", ++k);
+      else
+        out.text("{} {} = Number of nodes for land boundary {} ({})\n", size(s), s.flag, ++k,
+                 s.flag ? "island" : "mainland");
+      for (const auto v : s.nodes) out.line(FMT_COMPILE("{}\n"), v + 1);
+      if (repeat_first && s.closed) out.line(FMT_COMPILE("{}\n"), s.nodes.front() + 1);
+    }
   }
 }
 
@@ -107,11 +145,11 @@ void model_header_section(MeshFileFormat format, int id, const MeshOutline& o, C
         out.text("MESH2D\n");
         out.text("MESHNAME \"paraquad\"\n");
       } else {
-        // Node strings: each loop closed (its first node again), ten ids a line, the
-        // string's last id negative.
-        for (const auto l : land_order(o)) {
-          std::vector<std::int64_t> ids(o.loops[l].begin(), o.loops[l].end());
-          ids.push_back(o.loops[l].front());
+        // Node strings, one per boundary segment (model_segments), a whole loop closed by
+        // its first node again; ten ids a line, the string's last id negative.
+        for (const auto& seg : model_segments(o)) {
+          std::vector<std::int64_t> ids = seg.nodes;
+          if (seg.closed) ids.push_back(seg.nodes.front());
           for (std::size_t i = 0; i < ids.size(); i += 10) {
             out.text("NS");
             for (std::size_t j = i; j < std::min(ids.size(), i + 10); ++j)
@@ -131,7 +169,7 @@ void model_header_section(MeshFileFormat format, int id, const MeshOutline& o, C
         out.text("{} {}\n", format == MeshFileFormat::gr3 ? o.n_quads : 2 * o.n_quads,
                  o.n_vertices);
       } else {
-        land_blocks(o, format == MeshFileFormat::adcirc14, out);
+        boundary_blocks(o, format == MeshFileFormat::adcirc14, out);
       }
       break;
     default:

@@ -68,7 +68,7 @@ void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outli
 }
 
 MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out,
-                                 const NodeDepthFunction& depth) {
+                                 const ModelGridOptions& model) {
   const bool vtu = format == MeshFileFormat::vtu;
   if (vtu && !mesh.quad_part.empty() && mesh.quad_part.size() != mesh.quads.size())
     throw InternalError(fmt::format("vtu writer: quad_part has {} entries, expected {}",
@@ -78,7 +78,8 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
   if (is_model_grid(format)) {
     add_boundary_loops(mesh, outline);
-    outline.depth = depth;
+    outline.depth = model.depth;
+    outline.open_tag = model.open_tag;
   }
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
@@ -159,9 +160,12 @@ MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outl
   s.elements = format == MeshFileFormat::adcirc14 ? 2 * outline.n_quads : outline.n_quads;
   if (format == MeshFileFormat::adcirc14) s.quads_split = outline.n_quads;
   if (is_model_grid(format))
-    for (std::size_t l = 0; l < outline.loops.size(); ++l) {
-      const auto edges = static_cast<std::int64_t>(outline.loops[l].size());
-      if (outline.loop_island[l])
+    for (const auto& seg : detail::model_segments(outline)) {
+      const auto n = static_cast<std::int64_t>(seg.nodes.size());
+      const auto edges = seg.closed ? n : n - 1;
+      if (seg.open)
+        ++s.open_segments, s.open_edges += edges;
+      else if (seg.flag)
         ++s.island_segments, s.island_edges += edges;
       else
         ++s.mainland_segments, s.mainland_edges += edges;

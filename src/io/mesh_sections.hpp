@@ -83,6 +83,13 @@ class ChunkedOut {
 /// node_depth_sampler). May throw InputError (a node without a depth).
 using NodeDepthFunction = std::function<std::int64_t(std::span<const Point>, std::span<double>)>;
 
+/// What the coastal model grids take beyond the mesh: node depths (empty: 0) and the
+/// boundary tag of the open boundary edges (0: none, every edge land).
+struct ModelGridOptions {
+  NodeDepthFunction depth;
+  std::int32_t open_tag = 0;
+};
+
 /// One boundary curve entity of an MSH file: the edges order[first .. first + count).
 struct MeshCurve {
   std::int32_t tag = 0;
@@ -102,6 +109,9 @@ struct MeshOutline {
   /// from the first edge of the loop in edge order), for the model grids' boundary blocks.
   std::vector<std::vector<std::int64_t>> loops;
   std::vector<std::uint8_t> loop_island;  ///< per loop: 1 clockwise (a hole), 0 outer
+  std::vector<std::vector<std::int32_t>> loop_tag;  ///< per loop: the tag of each edge
+  /// The boundary tag that marks open (ocean) boundary edges in the model grids; 0: none.
+  std::int32_t open_tag = 0;
   std::string crs;                        ///< the mesh's, for the model grids' title line
   /// The model grids' node depths (metres, positive down) at a batch of vertices; empty:
   /// 0 everywhere. May throw InputError (a node without a depth).
@@ -195,7 +205,7 @@ MeshFileFormat mesh_file_format(const std::filesystem::path& path, MeshFileForma
 /// Writes a whole mesh held by one process through the sections above (`out` gets every
 /// byte; it is flushed at the end). Returns what the file holds.
 MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out,
-                                 const NodeDepthFunction& depth = {});
+                                 const ModelGridOptions& model = {});
 
 /// Per-vertex boundary tag as .vtu writes it: vertex_tag, else one derived from the boundary
 /// edges (edge tag on both end vertices), else 0 everywhere.

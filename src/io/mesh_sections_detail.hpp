@@ -47,4 +47,18 @@ void model_quad_section(MeshFileFormat format, const MeshOutline& outline, std::
 /// coordinates by id). Throws InternalError when the edges do not close into loops.
 void boundary_loops(const QuadMesh& boundary, MeshOutline& outline);
 
+/// One boundary segment of a model grid: open, or land (flag 0 mainland, 1 island); a whole
+/// loop (`closed`: its nodes once, the last joined to the first) or a run of its edges
+/// (nodes from the run's first to its last, both included: the next segment starts there).
+struct ModelSegment {
+  bool open = false;
+  int flag = 0;
+  bool closed = false;
+  std::vector<std::int64_t> nodes;
+};
+
+/// The outline's loops cut into segments, in model order: open segments, then mainland,
+/// then island (each in loop order, a cut loop from the start of an open run).
+std::vector<ModelSegment> model_segments(const MeshOutline& outline);
+
 }  // namespace paraquad::detail

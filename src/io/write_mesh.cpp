@@ -6,22 +6,22 @@
 namespace paraquad {
 
 MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
-                           MshFormat format, const NodeDepthFunction& depth) {
+                           MshFormat format, const ModelGridOptions& model) {
   const MeshFileFormat msh = format == MshFormat::v41_ascii    ? MeshFileFormat::msh41_ascii
                              : format == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
                                                                : MeshFileFormat::msh22_ascii;
   const MeshFileFormat f = mesh_file_format(path, msh);
   // Every node's depth before any byte is written: a node without one stops the run.
   DepthFigures depths;
-  if (depth && is_model_grid(f)) depths = depth_figures(depth, mesh.coords);
+  if (model.depth && is_model_grid(f)) depths = depth_figures(model.depth, mesh.coords);
   MeshFileSummary summary;
   // The same bytes as write_msh and write_vtu, which are this with their format.
   write_file_atomically(path, [&](std::ostream& out) {
     ChunkedOut o(
         [&](const char* p, std::size_t n) { out.write(p, static_cast<std::streamsize>(n)); });
-    summary = format_mesh_file(f, mesh, o, depth);
+    summary = format_mesh_file(f, mesh, o, model);
   });
-  if (depth && is_model_grid(f)) {
+  if (model.depth && is_model_grid(f)) {
     summary.depth = true;
     summary.depth_min = depths.min;
     summary.depth_max = depths.max;

@@ -86,7 +86,7 @@ MeshQuality assess_quality_distributed(Exchange& ex, const PipelineResult& plan,
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
                                        DistributedMesh& dm, const std::filesystem::path& path,
                                        MshFormat format, bool split,
-                                       const NodeDepthFunction& depth = {});
+                                       const ModelGridOptions& model = {});
 
 /// The whole mesh on rank 0 (for a picture, or for a library caller): the merge of every
 /// part's mesh with the nodes at their final positions. Empty on the other ranks.

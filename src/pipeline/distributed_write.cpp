@@ -118,7 +118,7 @@ std::int64_t write_atomically(Exchange& ex, const std::filesystem::path& path,
 
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
                                        DistributedMesh& dm, const std::filesystem::path& path,
-                                       MshFormat msh, bool split, const NodeDepthFunction& depth) {
+                                       MshFormat msh, bool split, const ModelGridOptions& model) {
   const auto ext = lower_extension(path);
   const MeshFileFormat format =
       mesh_file_format(path, msh == MshFormat::v41_binary  ? MeshFileFormat::msh41_binary
@@ -144,7 +144,7 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
     boundary.crs = plan.prepared.crs;
     outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
     if (is_model_grid(format)) add_boundary_loops(boundary, outline);
-    if (is_model_grid(format)) outline.depth = depth;
+    if (is_model_grid(format)) outline.depth = model.depth, outline.open_tag = model.open_tag;
     segments = file_segments(plan, dm, format, outline);
   } catch (const std::exception& e) {
     error = e.what();

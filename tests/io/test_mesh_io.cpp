@@ -1143,6 +1143,56 @@ TEST_F(ModelGrid, Sms2dmHasNodesQuadsAndClosedNodeStrings) {
   expect_segments_cover_the_boundary(mesh, strings, false);
 }
 
+// holed_grid's bottom side is tagged 3: with open_tag 3 it is the open boundary (5 nodes,
+// from (0, 0) to (4, 0)), the rest of the outer ring one mainland segment from (4, 0) back
+// to (0, 0) (13 nodes, not closed: its ends are the open segment's), the hole an island.
+TEST_F(ModelGrid, OpenTagCutsTheOuterLoopIntoOpenAndLandSegments) {
+  const QuadMesh mesh = holed_grid(true);  // its edges start mid-side: the cut must not care
+  ModelGridOptions model;
+  model.open_tag = 3;
+  const auto summary = write_mesh(mesh, dir_ / "open.gr3", MshFormat::v41_ascii, model);
+  EXPECT_EQ(summary.open_segments, 1);
+  EXPECT_EQ(summary.open_edges, 4);
+  EXPECT_EQ(summary.mainland_segments, 1);
+  EXPECT_EQ(summary.mainland_edges, 12);
+  EXPECT_EQ(summary.island_segments, 1);
+  EXPECT_EQ(summary.island_edges, 4);
+  const auto lines = token_lines(dir_ / "open.gr3");
+  std::size_t at = 2 + 25 + 15;
+  EXPECT_EQ(lines[at][0], "1");      // open boundaries
+  EXPECT_EQ(lines[at + 1][0], "5");  // open boundary nodes
+  EXPECT_EQ(lines[at + 2][0], "5");
+  std::vector<std::int64_t> open;
+  for (int k = 0; k < 5; ++k) open.push_back(integer(lines[at + 3 + k][0]));
+  EXPECT_EQ(open, (std::vector<std::int64_t>{1, 2, 3, 4, 5}));
+  std::int64_t total = 0;
+  at += 8;
+  EXPECT_EQ(integer(lines[at][0]), 2);  // land boundaries
+  total = integer(lines[at + 1][0]);
+  EXPECT_EQ(total, 13 + 4);
+  EXPECT_EQ(lines[at + 2][0], "13");
+  EXPECT_EQ(lines[at + 2][1], "0");
+  EXPECT_EQ(integer(lines[at + 3][0]), 5);        // from the open segment's end, (4, 0)
+  EXPECT_EQ(integer(lines[at + 3 + 12][0]), 1);   // back to its start, (0, 0)
+  EXPECT_EQ(lines[at + 16][0], "4");
+  EXPECT_EQ(lines[at + 16][1], "1");
+  // fort.14: the open segment "5 0" (IBTYPEE 0), the mainland run not closed (13 nodes), the
+  // island closed (5).
+  write_mesh(mesh, dir_ / "open.14", MshFormat::v41_ascii, model);
+  const auto l14 = token_lines(dir_ / "open.14");
+  at = 2 + 25 + 30;
+  EXPECT_EQ(l14[at + 2], (std::vector<std::string>{"5", "0", "=", "Number", "of", "nodes", "for",
+                                                    "open", "boundary", "1"}));
+  EXPECT_EQ(integer(l14[at + 9][0]), 13 + 5);
+  EXPECT_EQ(l14[at + 10][0], "13");
+  EXPECT_EQ(l14[at + 24][0], "5");
+  // No edge of the tag: every loop land, as without it.
+  model.open_tag = 7;
+  EXPECT_EQ(write_mesh(mesh, dir_ / "none.gr3", MshFormat::v41_ascii, model).open_segments, 0);
+  EXPECT_EQ(read_text(dir_ / "none.gr3"),
+            (write_mesh(mesh, dir_ / "plain.gr3"), read_text(dir_ / "plain.gr3")));
+}
+
 TEST_F(ModelGrid, UnknownExtensionIsRefusedNamingTheFormats) {
   try {
     check_mesh_path(dir_ / "out.grd");

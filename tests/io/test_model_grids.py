@@ -2,7 +2,7 @@
 """The coastal model grids paraquad writes, read by an implementation of their own (numpy),
 against the Gmsh MSH file of the same run read by meshio:
 
-  test_model_grids.py PARAQUAD OUTDIR REGION [mesh options...]
+  test_model_grids.py PARAQUAD OUTDIR REGION [mesh options...] [--open-marker M ...]
 
 meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and checks:
   - the same nodes (bitwise) and, in .gr3 and .2dm, the same quads as the .msh;
@@ -12,7 +12,10 @@ meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and
     exactly once, along consecutive nodes of one segment, domain on the left; the flag 0
     (mainland) on the loops that turn counter-clockwise, 1 (island) on the others; the
     mainland segments first; the header counts equal to what follows;
-  - fort.14's segments closed (first node repeated at the end), SCHISM's not;
+  - with --open-marker M: the open segments' edges exactly the .msh's boundary lines of
+    physical tag M, the land segments' the others, each segment's ends shared with its
+    neighbours along the loop;
+  - fort.14's whole loops closed (first node repeated at the end), SCHISM's not;
   - .2dm: one node string per loop, closed, its last id negative.
 Exit 0 when all hold, else 1 with the reasons.
 """
@@ -47,17 +50,23 @@ def read_gr3_like(path, nodes_per_element):
     at = 2 + np_ + ne
     counts = lambda k: int(lines[k].split()[0])  # noqa: E731
     nope, neta = counts(at), counts(at + 1)
-    check(nope == 0 and neta == 0, f"{path}: open boundaries {nope} {neta}")
-    nbou, nvel = counts(at + 2), counts(at + 3)
+    open_segments = []
+    k = at + 2
+    for _ in range(nope):
+        n = int(lines[k].split()[0])
+        open_segments.append([int(lines[k + 1 + i].split()[0]) - 1 for i in range(n)])
+        k += 1 + n
+    check(sum(len(s) for s in open_segments) == neta, f"{path}: NETA {neta} is not the total")
+    nbou, nvel = counts(k), counts(k + 1)
     segments = []
-    k = at + 4
+    k += 2
     for _ in range(nbou):
         n, flag = (int(t) for t in lines[k].split()[:2])
         segments.append((flag, [int(lines[k + 1 + i].split()[0]) - 1 for i in range(n)]))
         k += 1 + n
     check(k == len(lines), f"{path}: {len(lines) - k} lines after the land boundaries")
     check(sum(len(s) for _, s in segments) == nvel, f"{path}: NVEL {nvel} is not the total")
-    return xy, np.array(elements, dtype=np.int64), segments
+    return xy, np.array(elements, dtype=np.int64), segments, open_segments
 
 
 def read_2dm(path):
@@ -99,23 +108,52 @@ def boundary_edges(elements):
     return Counter(d for d in directed if count[(min(d), max(d))] == 1)
 
 
-def check_segments(name, xy, elements, segments, closed_repeat):
+def segment_edges(nodes, closed, closed_repeat):
+    """The directed edges along a segment (a whole loop closed back to its start)."""
+    if closed and closed_repeat:
+        nodes = nodes[:-1]
+    edges = [(nodes[i], nodes[i + 1]) for i in range(len(nodes) - 1)]
+    if closed:
+        edges.append((nodes[-1], nodes[0]))
+    return edges
+
+
+def check_segments(name, xy, elements, segments, closed_repeat, open_segments=(), open_edges=None):
+    """segments: (flag, nodes) land segments; a segment is a whole loop when the boundary
+    comes back from its last node to its first (no open segment ends there)."""
     want = boundary_edges(elements)
     got = Counter()
     seen_island = False
+    ends = Counter()
+    for nodes in open_segments:
+        ends[nodes[0]] += 1
+        ends[nodes[-1]] += 1
+    got_open = Counter()
+    for nodes in open_segments:
+        for e in segment_edges(nodes, False, closed_repeat):
+            got[e] += 1
+            got_open[e] += 1
     for flag, nodes in segments:
-        loop = nodes[:-1] if closed_repeat else nodes
-        if closed_repeat:
-            check(nodes[0] == nodes[-1], f"{name}: a segment is not closed by its first node")
-        for i in range(len(loop)):
-            got[(loop[i], loop[(i + 1) % len(loop)])] += 1
-        area = twice_area(xy, loop)
-        check(flag == (1 if area < 0 else 0),
-              f"{name}: flag {flag} on a loop of signed area {area / 2:.6g}")
+        closed = ends[nodes[0]] == 0
+        if closed and closed_repeat:
+            check(nodes[0] == nodes[-1], f"{name}: a whole loop is not closed by its first node")
+        edges = segment_edges(nodes, closed, closed_repeat)
+        for e in edges:
+            got[e] += 1
+        if closed:
+            area = twice_area(xy, [a for a, _ in edges])
+            check(flag == (1 if area < 0 else 0),
+                  f"{name}: flag {flag} on a loop of signed area {area / 2:.6g}")
+        else:
+            check(ends[nodes[0]] > 0 and ends[nodes[-1]] > 0,
+                  f"{name}: a land segment's ends are not an open segment's")
         check(not (seen_island and flag == 0), f"{name}: a mainland segment after an island")
         seen_island |= flag == 1
     check(got == want, f"{name}: the segments' edges are not the mesh's boundary edges "
           f"({sum((got - want).values())} extra, {sum((want - got).values())} missing)")
+    if open_edges is not None:
+        check(got_open == open_edges, f"{name}: the open segments are not the edges of the "
+              f"open marker ({sum(got_open.values())} against {sum(open_edges.values())})")
 
 
 def main():
@@ -128,17 +166,24 @@ def main():
     ref = meshio.read(out / "m.msh")
     ref_xy = ref.points[:, :2]
     ref_quads = ref.get_cells_type("quad")
+    open_edges = None
+    if "--open-marker" in options:
+        marker = int(options[options.index("--open-marker") + 1])
+        lines_ = ref.get_cells_type("line")
+        tags = ref.get_cell_data("gmsh:physical", "line")
+        open_edges = Counter((int(a), int(b)) for (a, b), t in zip(lines_, tags) if t == marker)
+        check(len(open_edges) > 0, "no boundary line of the open marker in the .msh")
     print(f"{region}: {len(ref_xy)} nodes, {len(ref_quads)} quads")
 
-    xy, quads, segments = read_gr3_like(out / "m.gr3", 4)
+    xy, quads, segments, opens = read_gr3_like(out / "m.gr3", 4)
     check(np.array_equal(xy, ref_xy), "gr3: nodes differ from the .msh's")
     check(np.array_equal(quads, ref_quads), "gr3: quads differ from the .msh's")
     areas = [twice_area(xy, q) for q in quads]
     check(min(areas) > 0, "gr3: an element is not counter-clockwise")
-    check_segments("gr3", xy, quads, segments, closed_repeat=False)
-    n_loops = len(segments)
+    check_segments("gr3", xy, quads, segments, False, opens, open_edges)
+    n_segments = len(segments) + len(opens)
 
-    xy14, tris, segments14 = read_gr3_like(out / "m.14", 3)
+    xy14, tris, segments14, opens14 = read_gr3_like(out / "m.14", 3)
     check(np.array_equal(xy14, ref_xy), "fort.14: nodes differ")
     check(len(tris) == 2 * len(ref_quads), "fort.14: not two triangles per quad")
     tri_areas = np.array([twice_area(xy14, t) for t in tris])
@@ -155,17 +200,22 @@ def main():
               <= 1e-9 * abs(twice_area(xy14, quad)), f"fort.14: quad {q + 1} area")
         if len(failures) > 20:
             break
-    check_segments("fort.14", xy14, tris, segments14, closed_repeat=True)
-    check(len(segments14) == n_loops, "fort.14: not the .gr3's loops")
+    check_segments("fort.14", xy14, tris, segments14, True, opens14, open_edges)
+    check(len(segments14) + len(opens14) == n_segments, "fort.14: not the .gr3's segments")
 
     xy2, quads2, strings = read_2dm(out / "m.2dm")
     check(np.array_equal(xy2, ref_xy), "2dm: nodes differ")
     check(np.array_equal(quads2, ref_quads), "2dm: quads differ")
-    check(len(strings) == n_loops, f"2dm: {len(strings)} node strings for {n_loops} loops")
-    check_segments("2dm", xy2, quads2, [(1 if twice_area(xy2, s[:-1]) < 0 else 0, s)
-                                        for s in strings], closed_repeat=True)
-    print(f"  {n_loops} boundary loops ({sum(f == 1 for f, _ in segments)} islands), "
-          f"{len(tris)} fort.14 triangles")
+    check(len(strings) == n_segments, f"2dm: {len(strings)} node strings for {n_segments} segments")
+    # Node strings carry no type: each is a whole loop (closed) or a run; all together they
+    # cover every boundary edge once.
+    got = Counter()
+    for st in strings:
+        for e in segment_edges(st, st[0] == st[-1], True):
+            got[e] += 1
+    check(got == boundary_edges(quads2), "2dm: the node strings are not the boundary edges")
+    print(f"  {len(opens)} open, {len(segments)} land segments "
+          f"({sum(f == 1 for f, _ in segments)} islands), {len(tris)} fort.14 triangles")
     if failures:
         print("FAILED:\n  " + "\n  ".join(failures[:20]))
         return 1
