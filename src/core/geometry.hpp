@@ -24,6 +24,16 @@ inline double norm(Point a) { return std::hypot(a.x, a.y); }
 inline double distance(Point a, Point b) { return norm(b - a); }
 
 /// Distance from q to the segment [a, b] (a point when a == b).
+/// The squared distance from q to segment ab (no square root: for comparisons and minima
+/// over many segments, whose one root is taken at the end).
+inline double point_segment_distance2(Point q, Point a, Point b) {
+  const Point d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(q - a, d) / l2, 0.0, 1.0) : 0.0;
+  const Point e = q - (a + t * d);
+  return dot(e, e);
+}
+
 inline double point_segment_distance(Point q, Point a, Point b) {
   const Point d = b - a;
   const double l2 = dot(d, d);

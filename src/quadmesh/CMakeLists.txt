@@ -1,2 +1,2 @@
 add_library(paraquad_quadmesh STATIC quality.cpp fidelity.cpp prepare_boundary.cpp boundary_spacing.cpp boundary_index.cpp interior_points.cpp lattice_core.cpp band_parity.cpp triangulate.cpp merge_triangles.cpp close_triangles.cpp smooth.cpp optimize_quads.cpp optimize_jointly.cpp rotate_edges.cpp clean_topology.cpp mend_quads.cpp mesher.cpp quad_budget.cpp edge_size_ratios.cpp)
-target_link_libraries(paraquad_quadmesh PUBLIC paraquad_region PRIVATE paraquad_sizing CGAL::CGAL Boost::headers fmt::fmt)
+target_link_libraries(paraquad_quadmesh PUBLIC paraquad_region PRIVATE paraquad_sizing CGAL::CGAL Boost::headers fmt::fmt TBB::tbb)
