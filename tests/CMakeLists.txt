@@ -56,9 +56,9 @@ add_test(NAME Sweep.ThreeRandomCoasts
 set_tests_properties(Sweep.ThreeRandomCoasts PROPERTIES TIMEOUT 600)
 
 # The coastal model grids (.gr3, .14, .2dm) read by an implementation of their own
-# (tests/io/test_model_grids.py, numpy) against the .msh of the same run read by meshio.
+# (tests/tools/model_grids.py, numpy) against the .msh of the same run read by meshio.
 add_test(NAME ModelGrids.IndependentReaderAgreesWithTheMsh
-         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/test_model_grids.py
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py
                  $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids
                  builtin:pipe:800 -k 6 --cells 800)
 set_tests_properties(ModelGrids.IndependentReaderAgreesWithTheMsh PROPERTIES TIMEOUT 300)
@@ -72,8 +72,14 @@ add_test(NAME Sweep.FixedFindingsStayFixed
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)
 add_test(NAME ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh
-         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/test_model_grids.py
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py
                  $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids_open
                  ${CMAKE_CURRENT_SOURCE_DIR}/io/data/open_channel.poly --size 10 -k 4
                  --open-marker 2)
 set_tests_properties(ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh PROPERTIES TIMEOUT 300)
+# Node depths from the demo's synthetic raster (scripts/synthetic_depth.py) on the pipe:
+# every file's depths the same, and not all 0.
+add_test(NAME ModelGrids.SyntheticDepthsAgreeInEveryFormat
+         COMMAND sh -c "mkdir -p model_grids_depth && $<TARGET_FILE:paraquad> info builtin:pipe -o model_grids_depth/region.geojson > /dev/null && ${PARAQUAD_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/synthetic_depth.py model_grids_depth/region.geojson model_grids_depth/depth.tif --cell 5 --slope 0.5 --max 100 && ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py $<TARGET_FILE:paraquad> model_grids_depth builtin:pipe:800 -k 4 --cells 800 --depth model_grids_depth/depth.tif"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(ModelGrids.SyntheticDepthsAgreeInEveryFormat PROPERTIES TIMEOUT 300)

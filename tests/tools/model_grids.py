@@ -2,7 +2,7 @@
 """The coastal model grids paraquad writes, read by an implementation of their own (numpy),
 against the Gmsh MSH file of the same run read by meshio:
 
-  test_model_grids.py PARAQUAD OUTDIR REGION [mesh options...] [--open-marker M ...]
+  model_grids.py PARAQUAD OUTDIR REGION [mesh options...] [--open-marker M ...]
 
 meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and checks:
   - the same nodes (bitwise) and, in .gr3 and .2dm, the same quads as the .msh;
@@ -16,7 +16,8 @@ meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and
     physical tag M, the land segments' the others, each segment's ends shared with its
     neighbours along the loop;
   - fort.14's whole loops closed (first node repeated at the end), SCHISM's not;
-  - .2dm: one node string per loop, closed, its last id negative.
+  - .2dm: one node string per segment, a whole loop closed, its last id negative;
+  - the same node depths in the three files (with --depth, not all zero).
 Exit 0 when all hold, else 1 with the reasons.
 """
 import subprocess
@@ -28,6 +29,7 @@ import meshio
 import numpy as np
 
 failures = []
+depths = {}  # per file: the node depths read
 
 
 def check(cond, what):
@@ -39,6 +41,7 @@ def read_gr3_like(path, nodes_per_element):
     lines = Path(path).read_text().splitlines()
     ne, np_ = (int(t) for t in lines[1].split()[:2])
     xy = np.array([[float(t) for t in lines[2 + i].split()[1:3]] for i in range(np_)])
+    depths[path] = np.array([float(lines[2 + i].split()[3]) for i in range(np_)])
     ids = [int(lines[2 + i].split()[0]) for i in range(np_)]
     check(ids == list(range(1, np_ + 1)), f"{path}: node ids not 1..NP")
     elements = []
@@ -76,7 +79,7 @@ def read_2dm(path):
         if not t:
             continue
         if t[0] == "ND":
-            nodes[int(t[1])] = (float(t[2]), float(t[3]))
+            nodes[int(t[1])] = (float(t[2]), float(t[3]), float(t[4]))
         elif t[0] == "E4Q":
             quads[int(t[1])] = [int(x) - 1 for x in t[2:6]]
         elif t[0] == "NS":
@@ -86,7 +89,9 @@ def read_2dm(path):
                     strings.append(current)
                     current = []
     check(not current, f"{path}: a node string without its negative end")
-    xy = np.array([nodes[i] for i in range(1, len(nodes) + 1)])
+    xyz = np.array([nodes[i] for i in range(1, len(nodes) + 1)])
+    depths[path] = xyz[:, 2]
+    xy = xyz[:, :2]
     return xy, np.array([quads[i] for i in range(1, len(quads) + 1)], dtype=np.int64), strings
 
 
@@ -193,9 +198,13 @@ def main():
         check(t0 | t1 == set(quad), f"fort.14: triangles {2 * q + 1}, {2 * q + 2} are not quad {q + 1}")
         shared = t0 & t1
         p = xy14[quad]
-        d02, d13 = np.linalg.norm(p[2] - p[0]), np.linalg.norm(p[3] - p[1])
+        u, w = p[2] - p[0], p[3] - p[1]
+        d02, d13 = u[0] * u[0] + u[1] * u[1], w[0] * w[0] + w[1] * w[1]
         want = {quad[1], quad[3]} if d13 < d02 else {quad[0], quad[2]}
-        check(shared == want, f"fort.14: quad {q + 1} not split along its shorter diagonal")
+        tie = abs(d13 - d02) <= 1e-12 * max(d13, d02)  # either diagonal is the shorter
+        check(shared == want or (tie and shared in ({quad[1], quad[3]}, {quad[0], quad[2]})),
+              f"fort.14: quad {q + 1} not split along its shorter diagonal "
+              f"(squared {d02!r} and {d13!r})")
         check(abs(tri_areas[2 * q] + tri_areas[2 * q + 1] - twice_area(xy14, quad))
               <= 1e-9 * abs(twice_area(xy14, quad)), f"fort.14: quad {q + 1} area")
         if len(failures) > 20:
@@ -206,6 +215,8 @@ def main():
     xy2, quads2, strings = read_2dm(out / "m.2dm")
     check(np.array_equal(xy2, ref_xy), "2dm: nodes differ")
     check(np.array_equal(quads2, ref_quads), "2dm: quads differ")
+    d = list(depths.values())
+    check(all(np.array_equal(d[0], x) for x in d[1:]), "the three files' node depths differ")
     check(len(strings) == n_segments, f"2dm: {len(strings)} node strings for {n_segments} segments")
     # Node strings carry no type: each is a whole loop (closed) or a run; all together they
     # cover every boundary edge once.
@@ -214,6 +225,9 @@ def main():
         for e in segment_edges(st, st[0] == st[-1], True):
             got[e] += 1
     check(got == boundary_edges(quads2), "2dm: the node strings are not the boundary edges")
+    if "--depth" in options:
+        check(np.any(d[0] != 0), "--depth given, yet every depth is 0")
+    print(f"  depths {d[0].min():.6g} to {d[0].max():.6g}")
     print(f"  {len(opens)} open, {len(segments)} land segments "
           f"({sum(f == 1 for f, _ in segments)} islands), {len(tris)} fort.14 triangles")
     if failures:
