@@ -146,12 +146,16 @@ print(c.get("sj_min", "nan"), c.get("n_quads", 0), f.get("hausdorff", "nan"),
   done
 done
 
-"$PY" - "$runs" "$done_count" "$SEED0" "$METHODS" <<'PY'
+"$PY" - "$runs" "$done_count" "$SEED0" "$METHODS" "${SEEDS:-}" <<'PY'
 import statistics, sys
 rows = [ln.rstrip("\n").split("\t") for ln in open(sys.argv[1]) if ln.strip()]
 count, seed0, methods = int(sys.argv[2]), int(sys.argv[3]), sys.argv[4].split()
+listed = sys.argv[5].split()
 fnum = lambda s: float(s) if s not in ("", "nan") else float("nan")
-print(f"Seeds {seed0} to {seed0 + count - 1}.\n")
+if listed:
+    print(f"Seeds {' '.join(listed[:count])}.\n")
+else:
+    print(f"Seeds {seed0} to {seed0 + count - 1}.\n")
 print("| method | regions | valid | refused | failed | time median / max s | quads median / max | worst SJ min | Hausdorff/h max |")
 print("|---|---|---|---|---|---|---|---|---|")
 gen = [r for r in rows if r[1] == "generator"]
