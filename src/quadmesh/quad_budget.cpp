@@ -34,7 +34,11 @@ QuadEstimate estimate_quads(const Region& region, const Sizing& sizing, int thre
   out.area_quads = estimated_quads(region, sizing, threads);
   const auto n = region.n_points();
   if (n == 0) return out;
-  const auto [values, next] = segment_boxes(region);
+  // Not a structured binding: the lambdas below use `next`, which clang 14 (the fuzz
+  // build's compiler) does not let a lambda capture from a binding.
+  const SegmentBoxes boxes = segment_boxes(region);
+  const auto& values = boxes.values;
+  const auto& next = boxes.next;
   const detail::RingArcs arcs(region, next);
   const auto& ring_of = arcs.ring_of;
   const auto& arc = arcs.arc;
