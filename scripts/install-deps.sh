@@ -8,7 +8,7 @@ packages=(
   g++ cmake ninja-build pkg-config make git
   # geometry and GIS
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
-  libgdal-dev gdal-bin libproj-dev proj-bin zlib1g-dev
+  libgdal-dev gdal-bin python3-gdal libproj-dev proj-bin zlib1g-dev
   # parallelism and partitioning (later stages)
   libtbb-dev libmetis-dev libopenmpi-dev openmpi-bin liblbfgs-dev
   coinor-libcbc-dev coinor-libcgl-dev coinor-libosi-dev coinor-libclp-dev coinor-libcoinutils-dev

@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <unordered_map>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/mesh_sections_detail.hpp"
@@ -125,8 +125,8 @@ void boundary_blocks(const MeshOutline& o, bool repeat_first, ChunkedOut& out) {
     for (const auto& s : segments) {
       if (s.open != open) continue;
       if (open)
-        out.text("{}{} = Number of nodes for open boundary {}\n", size(s),
-                 repeat_first ? " 0" : "", ++k);
+        out.text("{}{} = Number of nodes for open boundary {}\n", size(s), repeat_first ? " 0" : "",
+                 ++k);
       else
         out.text("{} {} = Number of nodes for land boundary {} ({})\n", size(s), s.flag, ++k,
                  s.flag ? "island" : "mainland");
@@ -177,27 +177,20 @@ void model_header_section(MeshFileFormat format, int id, const MeshOutline& o, C
   }
 }
 
-void model_vertex_section(MeshFileFormat format, const MeshOutline& o, std::int64_t first,
-                          std::span<const Point> coords, ChunkedOut& out) {
-  // Depths from the outline's sampler (0 without one), in batches; coordinates in their
-  // shortest round-trip form, which Fortran's list-directed reads take.
-  constexpr std::size_t kBatch = 1 << 14;
-  std::vector<double> depth;
+void model_vertex_section(MeshFileFormat format, std::int64_t first, std::span<const Point> coords,
+                          std::span<const double> depth, ChunkedOut& out) {
+  // Coordinates in their shortest round-trip form, which Fortran's list-directed reads take.
   for (std::size_t i = 0; i < coords.size(); ++i) {
-    if (i % kBatch == 0) {
-      const auto n = std::min(kBatch, coords.size() - i);
-      depth.assign(n, 0.0);
-      if (o.depth) (void)o.depth(coords.subspan(i, n), depth);
-    }
+    const double d = depth.empty() ? 0.0 : depth[i];
     const Point p = coords[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       throw InternalError(fmt::format("mesh writer: vertex {} has a non-finite coordinate",
                                       first + static_cast<std::int64_t>(i)));
     const auto id = first + static_cast<std::int64_t>(i) + 1;
     if (format == MeshFileFormat::sms2dm)
-      out.line(FMT_COMPILE("ND {} {} {} {}\n"), id, p.x, p.y, depth[i % kBatch]);
+      out.line(FMT_COMPILE("ND {} {} {} {}\n"), id, p.x, p.y, d);
     else
-      out.line(kNodeLine, id, p.x, p.y, depth[i % kBatch]);
+      out.line(kNodeLine, id, p.x, p.y, d);
   }
 }
 

@@ -43,14 +43,13 @@ void format_header_section(MeshFileFormat format, int id, const MeshOutline& out
     detail::msh_header_section(format, id, outline, out);
 }
 
-void format_vertex_section(MeshFileFormat format, int id, const MeshOutline& outline,
-                           std::int64_t first,
+void format_vertex_section(MeshFileFormat format, int id, const MeshOutline&, std::int64_t first,
                            std::span<const Point> coords, std::span<const std::int32_t> tags,
-                           ChunkedOut& out) {
+                           std::span<const double> depth, ChunkedOut& out) {
   if (format == MeshFileFormat::vtu)
     detail::vtu_vertex_section(id, first, coords, tags, out);
   else if (is_model_grid(format))
-    detail::model_vertex_section(format, outline, first, coords, out);
+    detail::model_vertex_section(format, first, coords, depth, out);
   else
     detail::msh_vertex_section(format, id, first, coords, out);
 }
@@ -70,69 +69,71 @@ void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outli
 MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, ChunkedOut& out,
                                  const ModelGridOptions& model) {
   const bool vtu = format == MeshFileFormat::vtu;
+  const bool fort14 = format == MeshFileFormat::adcirc14;
   if (vtu && !mesh.quad_part.empty() && mesh.quad_part.size() != mesh.quads.size())
     throw InternalError(fmt::format("vtu writer: quad_part has {} entries, expected {}",
                                     mesh.quad_part.size(), mesh.quads.size()));
+  // Every node's depth first: a node without one stops the run before any byte is written.
+  DepthFigures depths;
+  std::vector<double> depth;
+  if (is_model_grid(format) && model.depth) depth = node_depths(model.depth, mesh.coords, depths);
   Box box;
   for (const auto& p : mesh.coords) box.add(p);
   MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
-  if (is_model_grid(format)) {
-    add_boundary_loops(mesh, outline);
-    outline.depth = model.depth;
-    outline.open_tag = model.open_tag;
-  }
+  if (is_model_grid(format)) add_model_grid_boundary(mesh, model.open_tag, outline);
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
   std::vector<std::uint8_t> split_13;
+  // Checked before any use of the coordinates by scaled_jacobians or the diagonals.
+  if (vtu || fort14)
+    for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+      for (auto v : mesh.quads[q])
+        if (v < 0 || v >= mesh.n_vertices())
+          throw InternalError(
+              fmt::format("{} writer: quad {} references vertex {}, but the mesh has {} vertices",
+                          vtu ? "vtu" : "fort.14", q, v, mesh.n_vertices()));
   if (vtu) {
     tags = vtu_vertex_tags(mesh);
-    // Checked before any use of the coordinates by scaled_jacobians.
-    for (std::size_t q = 0; q < mesh.quads.size(); ++q)
-      for (auto v : mesh.quads[q])
-        if (v < 0 || v >= mesh.n_vertices())
-          throw InternalError(
-              fmt::format("vtu writer: quad {} references vertex {}, but the mesh has {} vertices",
-                          q, v, mesh.n_vertices()));
     sj = scaled_jacobians(mesh);
   }
-  if (format == MeshFileFormat::adcirc14) {
-    for (std::size_t q = 0; q < mesh.quads.size(); ++q)
-      for (auto v : mesh.quads[q])
-        if (v < 0 || v >= mesh.n_vertices())
-          throw InternalError(
-              fmt::format("fort.14 writer: quad {} references vertex {}, but the mesh has {} "
-                          "vertices",
-                          q, v, mesh.n_vertices()));
+  if (fort14)
     split_13 = shorter_diagonal_13(mesh.quads, [&](std::int64_t v) { return mesh.coords[v]; });
-  }
   for (const auto& s : mesh_file_sections(format)) {
     if (s.kind == SectionKind::header)
       format_header_section(format, s.id, outline, out);
     else if (s.kind == SectionKind::vertices)
-      format_vertex_section(format, s.id, outline, 0, mesh.coords, tags, out);
+      format_vertex_section(format, s.id, outline, 0, mesh.coords, tags, depth, out);
     else
-      format_quad_section(format, s.id, outline, 0, mesh.quads, mesh.quad_part, sj, split_13,
-                          out);
+      format_quad_section(format, s.id, outline, 0, mesh.quads, mesh.quad_part, sj, split_13, out);
   }
   out.flush();
-  return mesh_file_summary(format, outline);
+  MeshFileSummary summary = mesh_file_summary(format, outline);
+  if (is_model_grid(format) && model.depth) {
+    summary.depth = true;
+    summary.depth_min = depths.min;
+    summary.depth_max = depths.max;
+    summary.depth_searched = depths.searched;
+  }
+  return summary;
 }
 
-DepthFigures depth_figures(const NodeDepthFunction& depth, std::span<const Point> points) {
-  DepthFigures f;
+std::vector<double> node_depths(const NodeDepthFunction& depth, std::span<const Point> points,
+                                DepthFigures& figures) {
+  std::vector<double> d(points.size(), 0.0);
   constexpr std::size_t kBatch = 1 << 14;
-  std::vector<double> d;
   for (std::size_t i = 0; i < points.size(); i += kBatch) {
     const auto n = std::min(kBatch, points.size() - i);
-    d.assign(n, 0.0);
-    f.searched += depth(points.subspan(i, n), d);
-    for (const double x : d) f.min = std::min(f.min, x), f.max = std::max(f.max, x);
+    figures.searched += depth(points.subspan(i, n), std::span(d).subspan(i, n));
   }
-  return f;
+  for (const double x : d)
+    figures.min = std::min(figures.min, x), figures.max = std::max(figures.max, x);
+  return d;
 }
 
-void add_boundary_loops(const QuadMesh& boundary, MeshOutline& outline) {
+void add_model_grid_boundary(const QuadMesh& boundary, std::int32_t open_tag,
+                             MeshOutline& outline) {
   detail::boundary_loops(boundary, outline);
+  outline.open_tag = open_tag;
 }
 
 MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outline) {

@@ -113,9 +113,6 @@ struct MeshOutline {
   /// The boundary tag that marks open (ocean) boundary edges in the model grids; 0: none.
   std::int32_t open_tag = 0;
   std::string crs;                        ///< the mesh's, for the model grids' title line
-  /// The model grids' node depths (metres, positive down) at a batch of vertices; empty:
-  /// 0 everywhere. May throw InputError (a node without a depth).
-  NodeDepthFunction depth;
 };
 
 /// The outline of a mesh of `n_vertices` vertices and `n_quads` quads whose vertices lie in
@@ -139,10 +136,12 @@ void format_header_section(MeshFileFormat format, int id, const MeshOutline& out
                            ChunkedOut& out);
 
 /// Formats vertex section `id` for the vertices first .. first + coords.size() - 1 (`tags`:
-/// their boundary tags, used by .vtu). Throws InternalError on a non-finite coordinate.
+/// their boundary tags, used by .vtu; `depth`: their depths, used by the model grids, empty
+/// for 0). Throws InternalError on a non-finite coordinate.
 void format_vertex_section(MeshFileFormat format, int id, const MeshOutline& outline,
                            std::int64_t first, std::span<const Point> coords,
-                           std::span<const std::int32_t> tags, ChunkedOut& out);
+                           std::span<const std::int32_t> tags, std::span<const double> depth,
+                           ChunkedOut& out);
 
 /// Formats quad section `id` for the quads first .. first + quads.size() - 1 (global vertex
 /// ids); `part` (empty: all 0) and `sj` (their scaled Jacobians) are used by .vtu,
@@ -158,15 +157,17 @@ void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outli
 std::vector<std::uint8_t> shorter_diagonal_13(std::span<const std::array<std::int64_t, 4>> quads,
                                               const std::function<Point(std::int64_t)>& at);
 
-/// Whether `format` is a coastal model grid (its outline needs add_boundary_loops).
+/// Whether `format` is a coastal model grid (its outline needs add_model_grid_boundary).
 inline bool is_model_grid(MeshFileFormat format) {
   return format == MeshFileFormat::gr3 || format == MeshFileFormat::adcirc14 ||
          format == MeshFileFormat::sms2dm;
 }
 
-/// Fills the outline's loops and loop_island from its edges (`boundary`: the boundary
-/// vertices' coordinates by id). Throws InternalError when the edges do not close into loops.
-void add_boundary_loops(const QuadMesh& boundary, MeshOutline& outline);
+/// What a model grid's outline needs beyond mesh_outline's: its loops, loop_island and
+/// loop_tag from its edges (`boundary`: the boundary vertices' coordinates by id) and the
+/// open tag. Throws InternalError when the edges do not close into loops.
+void add_model_grid_boundary(const QuadMesh& boundary, std::int32_t open_tag,
+                             MeshOutline& outline);
 
 /// What a mesh file holds, for the report's `output` block.
 struct MeshFileSummary {
@@ -178,7 +179,7 @@ struct MeshFileSummary {
   std::int64_t mainland_segments = 0, island_segments = 0, open_segments = 0;
   std::int64_t mainland_edges = 0, island_edges = 0, open_edges = 0;
   /// Node depths (model grids with a depth function): their range, and how many nodes took
-  /// a value found by the search around them (depth_figures, before anything is written).
+  /// a value found by the search around them (node_depths, before anything is written).
   bool depth = false;
   double depth_min = 0.0, depth_max = 0.0;
   std::int64_t depth_searched = 0;
@@ -190,10 +191,11 @@ struct DepthFigures {
   std::int64_t searched = 0;  ///< points whose depth was searched around them
 };
 
-/// `depth` at every point of `points`, in batches: their figures. Throws what `depth` throws
-/// (InputError: a node without a depth); run before writing, so that such a node stops the
-/// run with exit 2 and no file.
-DepthFigures depth_figures(const NodeDepthFunction& depth, std::span<const Point> points);
+/// `depth` at every point of `points` (in batches), its figures added to `figures`. Throws
+/// what `depth` throws (InputError: a node without a depth): run before writing, so that
+/// such a node stops the run with exit 2 and no file.
+std::vector<double> node_depths(const NodeDepthFunction& depth, std::span<const Point> points,
+                                DepthFigures& figures);
 
 /// The summary of a file of `format` written from `outline` (with its loops for a model grid).
 MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outline);

@@ -31,14 +31,15 @@ void vtu_quad_section(int id, const MeshOutline& outline, std::int64_t first,
                       ChunkedOut& out);
 
 /// SCHISM hgrid.gr3, ADCIRC fort.14 and SMS .2dm (mesh_model.cpp): header 0 (title and
-/// counts; .2dm: MESH2D), vertex section 0 (node lines, depth from outline.depth or 0), quad section 0 (element
+/// counts; .2dm: MESH2D), vertex section 0 (node lines, the depths given or 0), quad section 0 (element
 /// lines; fort.14: two triangles per quad), header 1 (the boundary blocks: every loop a land
 /// boundary, mainland 0 or island 1; .2dm: one node string per loop).
 void model_header_section(MeshFileFormat format, int id, const MeshOutline& outline,
                           ChunkedOut& out);
 /// See model_header_section.
-void model_vertex_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,
-                          std::span<const Point> coords, ChunkedOut& out);
+void model_vertex_section(MeshFileFormat format, std::int64_t first,
+                          std::span<const Point> coords, std::span<const double> depth,
+                          ChunkedOut& out);
 /// See model_header_section.
 void model_quad_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,
                         std::span<const std::array<std::int64_t, 4>> quads,

@@ -11,9 +11,6 @@ MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& pa
                              : format == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
                                                                : MeshFileFormat::msh22_ascii;
   const MeshFileFormat f = mesh_file_format(path, msh);
-  // Every node's depth before any byte is written: a node without one stops the run.
-  DepthFigures depths;
-  if (model.depth && is_model_grid(f)) depths = depth_figures(model.depth, mesh.coords);
   MeshFileSummary summary;
   // The same bytes as write_msh and write_vtu, which are this with their format.
   write_file_atomically(path, [&](std::ostream& out) {
@@ -21,12 +18,6 @@ MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& pa
         [&](const char* p, std::size_t n) { out.write(p, static_cast<std::streamsize>(n)); });
     summary = format_mesh_file(f, mesh, o, model);
   });
-  if (model.depth && is_model_grid(f)) {
-    summary.depth = true;
-    summary.depth_min = depths.min;
-    summary.depth_max = depths.max;
-    summary.depth_searched = depths.searched;
-  }
   return summary;
 }
 

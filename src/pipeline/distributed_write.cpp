@@ -20,8 +20,16 @@ namespace {
 using Sink = std::function<void(const char*, std::size_t)>;
 
 /// Every segment of the file, in file order; each process produces only its own.
+/// Node depths of the model grids, by process: rank 0's nodes, and each own part's interior
+/// vertices (empty: no depths).
+struct Depths {
+  std::vector<double> nodes;
+  std::vector<std::vector<double>> part;
+};
+
 std::vector<FileSegment> file_segments(const PipelineResult& plan, const DistributedMesh& dm,
-                                       MeshFileFormat format, const MeshOutline& outline) {
+                                       MeshFileFormat format, const MeshOutline& outline,
+                                       const Depths& depths) {
   const auto& sub = plan.subregions;
   const auto k = static_cast<std::int32_t>(plan.per_part.size());
   std::vector<FileSegment> segments;
@@ -39,7 +47,8 @@ std::vector<FileSegment> file_segments(const PipelineResult& plan, const Distrib
       });
     } else if (section.kind == SectionKind::vertices) {
       add(0, [&, format, id = section.id](ChunkedOut& o) {
-        format_vertex_section(format, id, outline, 0, dm.node_coords, sub.node_tag, o);
+        format_vertex_section(format, id, outline, 0, dm.node_coords, sub.node_tag, depths.nodes,
+                              o);
       });
       for (std::int32_t p = 0; p < k; ++p)
         add(dm.part_rank[p], [&, format, p, id = section.id](ChunkedOut& o) {
@@ -47,7 +56,9 @@ std::vector<FileSegment> file_segments(const PipelineResult& plan, const Distrib
           const auto nb = sub.part_node[p].size();
           const std::span<const Point> interior(c.data() + nb, c.size() - nb);
           const std::vector<std::int32_t> zeros(interior.size(), 0);
-          format_vertex_section(format, id, outline, dm.vertex_offset[p], interior, zeros, o);
+          format_vertex_section(format, id, outline, dm.vertex_offset[p], interior, zeros,
+                                depths.part.empty() ? std::span<const double>() : depths.part[p],
+                                o);
         });
     } else {
       for (std::int32_t p = 0; p < k; ++p)
@@ -143,32 +154,26 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
     boundary.coords = dm.node_coords;
     boundary.crs = plan.prepared.crs;
     outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
-    if (is_model_grid(format)) add_boundary_loops(boundary, outline);
-    if (is_model_grid(format)) outline.depth = model.depth, outline.open_tag = model.open_tag;
-    segments = file_segments(plan, dm, format, outline);
+    if (is_model_grid(format)) add_model_grid_boundary(boundary, model.open_tag, outline);
   } catch (const std::exception& e) {
     error = e.what();
   }
   ex.throw_if_any(error);
   MeshFileSummary summary = mesh_file_summary(format, outline);
-  if (outline.depth) {
+  Depths depths;
+  if (is_model_grid(format) && model.depth) {
     // Every vertex's depth before any byte is written: rank 0 the nodes, each rank its
     // parts' interior vertices. A node without one is the input's fault, on every rank.
-    std::vector<double> range{INFINITY, INFINITY};  // (min, -max)
-    std::int64_t searched = 0;
+    DepthFigures figures;
     std::string input_error;
     try {
-      const auto add = [&](std::span<const Point> points) {
-        const auto f = depth_figures(outline.depth, points);
-        range[0] = std::min(range[0], f.min);
-        range[1] = std::min(range[1], -f.max);
-        searched += f.searched;
-      };
-      if (ex.rank() == 0) add(dm.node_coords);
+      if (ex.rank() == 0) depths.nodes = node_depths(model.depth, dm.node_coords, figures);
+      depths.part.resize(dm.meshes.size());
       for (const auto p : dm.assignment[ex.rank()]) {
         const auto& c = dm.meshes[p].coords;
         const auto nb = plan.subregions.part_node[p].size();
-        add(std::span<const Point>(c.data() + nb, c.size() - nb));
+        depths.part[p] =
+            node_depths(model.depth, std::span<const Point>(c.data() + nb, c.size() - nb), figures);
       }
     } catch (const InputError& e) {
       input_error = e.what();
@@ -178,12 +183,19 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
       for (const auto& text : all)
         if (!text.empty()) throw InputError(std::string(text.begin(), text.end()));
     }
+    std::vector<double> range{figures.min, -figures.max};
     ex.min(range);
     summary.depth = true;
     summary.depth_min = range[0];
     summary.depth_max = -range[1];
-    summary.depth_searched = ex.sum(searched);
+    summary.depth_searched = ex.sum(figures.searched);
   }
+  try {
+    segments = file_segments(plan, dm, format, outline, depths);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ex.throw_if_any(error);
   dm.own.bytes_written = write_atomically(ex, path, segments);
   if (!split) return summary;
 

@@ -265,7 +265,7 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
   for (const auto& p : mesh.coords) box.add(p);
   const MeshOutline plain = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
   MeshOutline with_loops = plain;
-  add_boundary_loops(mesh, with_loops);
+  add_model_grid_boundary(mesh, 0, with_loops);
   const auto split_13 =
       shorter_diagonal_13(mesh.quads, [&](std::int64_t v) { return mesh.coords[v]; });
   const auto cuts = [](std::int64_t n) {
@@ -295,7 +295,7 @@ TEST(Pipeline, FileSectionsCutIntoBlocksGiveTheWholeFile) {
         const auto a = static_cast<std::size_t>(c[i]), n = static_cast<std::size_t>(c[i + 1]) - a;
         if (vertices)
           format_vertex_section(format, s.id, outline, c[i], std::span(mesh.coords).subspan(a, n),
-                                std::span(tags).subspan(a, n), out);
+                                std::span(tags).subspan(a, n), {}, out);
         else
           format_quad_section(format, s.id, outline, c[i], std::span(mesh.quads).subspan(a, n),
                               std::span(mesh.quad_part).subspan(a, n), std::span(sj).subspan(a, n),
