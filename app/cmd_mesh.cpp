@@ -82,19 +82,13 @@ int run_mesh(const Options& options, Session& session) {
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
   const Region region = load_region(options.input, options, session, timing);
-  // --depth: the model grids' node depths, the DEM read before meshing (a bad one stops the
-  // run at once). .msh and .vtu do not carry them yet: said, not ignored silently.
+  // --depth: every node's depth in the mesh file (the model grids' depth column, .msh's node
+  // data, .vtu's point data), the DEM read before meshing (a bad one stops the run at once).
   ModelGridOptions model_grid;
   model_grid.open_tag = options.open_marker;
-  if (!options.depth.empty() && !options.output.empty()) {
-    if (is_model_grid(mesh_file_format(options.output, MeshFileFormat::msh41_ascii)))
-      model_grid.depth =
-          node_depth_sampler(options.depth, region.crs, options.depth_sign, options.depth_search);
-    else if (options.wavelength <= 0)
-      session.ctx.log(fmt::format("--depth {}: {} gets no node depths (only the model grids, "
-                                  ".gr3, .14 and .2dm, carry them)",
-                                  options.depth, options.output));
-  }
+  if (!options.depth.empty() && !options.output.empty())
+    model_grid.depth =
+        node_depth_sampler(options.depth, region.crs, options.depth_sign, options.depth_search);
 
   Stopwatch clock;
   const CliSizing graded = build_cli_sizing(options, region, session);
@@ -141,7 +135,7 @@ int run_mesh(const Options& options, Session& session) {
     clock = Stopwatch();
     if (!options.output.empty()) {
       written = write_mesh(mesh, options.output, msh_format(options), model_grid);
-      if (options.split) write_mesh_parts(mesh, options.output, msh_format(options));
+      if (options.split) write_mesh_parts(mesh, options.output, msh_format(options), model_grid);
     }
   } else {
     PipelineOptions po;

@@ -125,9 +125,10 @@ const std::vector<OptionSpec>& option_table() {
                     "there), in the region's CRS or transformed to it.",
                     "", {"mesh", "partition"}, "size_field"));
     t.push_back(row(&Options::depth, "--depth", "DEM",
-                    "A depth raster (any GDAL reads): the depth of every node of a model grid "
-                    "(.gr3, .14, .2dm; bilinear, times --depth-sign), and with --wavelength the "
-                    "tidal size rule.",
+                    "A depth raster (any GDAL reads): the depth of every node in the mesh file "
+                    "(bilinear, times --depth-sign: the model grids' depth column, .msh node "
+                    "data and .vtu point data \"depth\"), and with --wavelength the tidal size "
+                    "rule.",
                     "", {"mesh", "partition"}, "depth"));
     t.push_back(row(&Options::wavelength, "--wavelength", "N",
                     "Graded mesh, with --depth: h <= T·sqrt(g·depth)/N, T = 12.42 h (the M2 "

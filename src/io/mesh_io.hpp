@@ -36,13 +36,15 @@ void write_vtu(const QuadMesh& mesh, const std::filesystem::path& path);
 /// Writes by extension: .msh (as `format`), .vtu, or a coastal model grid: .gr3 (SCHISM
 /// hgrid.gr3: `id 4 n1..n4` quads), .14 (ADCIRC fort.14: each quad as two triangles split
 /// along its shorter diagonal) or .2dm (SMS: ND, E4Q, NS). In the model grids node ids are
-/// 1-based, the depth column from `depth` (or 0), and every boundary loop is a land boundary (SCHISM/ADCIRC flag
-/// 0 for an outer loop, 1 for an island; the mainland loops first; fort.14 repeats a loop's
-/// first node at its end, as ADCIRC asks of closed boundaries; .2dm: one closed node string
-/// per loop). Atomic like write_msh. Returns what the file holds (the report's `output`).
-/// Throws InputError for another extension.
-/// `model` gives the model grids' node depths (every node's checked before anything is
-/// written) and open boundary tag; .msh and .vtu do not use it.
+/// 1-based, the depth column from `model.depth` (or 0); the boundary loops are land
+/// boundaries (SCHISM/ADCIRC flag 0 for an outer loop, 1 for an island; the mainland loops
+/// first; fort.14 repeats a loop's first node at its end, as ADCIRC asks of closed
+/// boundaries; .2dm: one closed node string per loop) except their runs of edges tagged
+/// `model.open_tag`, which are open boundary segments. With `model.depth`, .msh gets the
+/// node data "depth" ($NodeData after $Elements) and .vtu the point data "depth" (Float64).
+/// Every node's depth is sampled before anything is written (a node without one: its
+/// InputError, and no file). Atomic like write_msh. Returns what the file holds (the
+/// report's `output`). Throws InputError for another extension.
 MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& path,
                            MshFormat format = MshFormat::v41_ascii,
                            const ModelGridOptions& model = {});
@@ -56,17 +58,20 @@ void check_mesh_path(const std::filesystem::path& path);
 QuadMesh extract_part(const QuadMesh& mesh, std::int32_t part);
 
 /// --split: one file per part, STEM_N.EXT for part N-1 (Gmsh's convention for partitioned
-/// meshes), written as write_mesh writes; for .vtu also STEM.pvtu listing the pieces.
-/// Returns the files written.
+/// meshes), written as write_mesh writes (with `model`'s depths and open tag); for .vtu also
+/// STEM.pvtu listing the pieces. Returns the files written.
 std::vector<std::filesystem::path> write_mesh_parts(const QuadMesh& mesh,
                                                     const std::filesystem::path& path,
-                                                    MshFormat format = MshFormat::v41_ascii);
+                                                    MshFormat format = MshFormat::v41_ascii,
+                                                    const ModelGridOptions& model = {});
 
 /// The file of part `part` for --split: STEM_N.EXT with N = part + 1.
 std::filesystem::path part_file_name(const std::filesystem::path& path, std::int32_t part);
 
-/// Writes STEM.pvtu listing the pieces STEM_1.vtu .. STEM_k.vtu (atomically); returns it.
-std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::int32_t k);
+/// Writes STEM.pvtu listing the pieces STEM_1.vtu .. STEM_k.vtu (atomically), with the
+/// point data "depth" when `node_depth`; returns it.
+std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::int32_t k,
+                                       bool node_depth = false);
 
 /// Reads a Gmsh MSH file (4.1 or 2.x, ASCII or binary, either byte order): its 4-node
 /// quads become quads, other 2D elements are counted in n_non_quad_elements, 2-node line

@@ -14,6 +14,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <span>
@@ -174,6 +175,32 @@ struct Msh41Fields {
   void end_section(std::string_view name) { o.text("{}$End{}\n", binary ? "\n" : "", name); }
 };
 
+/// The header of the node depths' $NodeData (the same in 4.1 and 2.2, ASCII even in a
+/// binary file): one string tag (the view's name), one real tag (time 0), three integer tags
+/// (time step 0, 1 component, one value per node).
+void node_data_header(const MeshOutline& ol, ChunkedOut& o) {
+  o.text("$NodeData\n1\n\"depth\"\n1\n0\n3\n0\n1\n{}\n", ol.n_vertices);
+}
+
+/// The node depths' records of vertices first ..: "tag value" (ASCII), or an int tag and a
+/// double (binary, as Gmsh writes node data).
+void node_data_records(bool binary, std::int64_t first, std::span<const double> depth,
+                       ChunkedOut& o) {
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const auto tag = first + static_cast<std::int64_t>(i) + 1;
+    if (!std::isfinite(depth[i]))
+      throw InternalError(fmt::format("msh writer: node {} has a non-finite depth", tag));
+    if (binary) {
+      if (tag > std::numeric_limits<std::int32_t>::max())
+        throw InternalError(fmt::format(
+            "msh writer: node {} cannot carry data in a binary MSH file (int node tags)", tag));
+      o.bin<std::int32_t>(static_cast<std::int32_t>(tag)), o.bin<double>(depth[i]);
+    } else {
+      o.line(FMT_COMPILE("{} {}\n"), tag, depth[i]);
+    }
+  }
+}
+
 void msh41_header(int id, const MeshOutline& ol, bool binary, ChunkedOut& o) {
   Msh41Fields f{o, binary};
   const auto nv = static_cast<std::size_t>(ol.n_vertices);
@@ -234,13 +261,18 @@ void msh41_header(int id, const MeshOutline& ol, bool binary, ChunkedOut& o) {
       }
     }
     if (nq > 0) f.in(2), f.in(1), f.in(3), f.sz(nq), f.eol();
-  } else {
+  } else if (id == 2) {
     f.end_section("Elements");
+  } else if (id == 3) {
+    node_data_header(ol, o);
+  } else {
+    f.end_section("NodeData");
   }
 }
 
 void msh41_vertices(int id, bool binary, std::int64_t first, std::span<const Point> coords,
-                    ChunkedOut& o) {
+                    std::span<const double> depth, ChunkedOut& o) {
+  if (id == 2) return node_data_records(binary, first, depth, o);
   if (id == 0) {
     for (std::size_t i = 0; i < coords.size(); ++i) {
       const auto v = static_cast<std::uint64_t>(first) + i;
@@ -294,8 +326,12 @@ void msh22_header(int id, const MeshOutline& ol, ChunkedOut& o) {
         o.line(FMT_COMPILE("{} 1 2 {} {} {} {}\n"), tag++, ol.curves[c].tag, c + 1, e[0] + 1,
                e[1] + 1);
       }
-  } else {
+  } else if (id == 2) {
     o.raw("$EndElements\n");
+  } else if (id == 3) {
+    node_data_header(ol, o);
+  } else {
+    o.raw("$EndNodeData\n");
   }
 }
 
@@ -1019,11 +1055,17 @@ void msh_header_section(MeshFileFormat format, int id, const MeshOutline& outlin
 }
 
 void msh_vertex_section(MeshFileFormat format, int id, std::int64_t first,
-                        std::span<const Point> coords, ChunkedOut& out) {
-  if (format == MeshFileFormat::msh22_ascii)
+                        std::span<const Point> coords, std::span<const double> depth,
+                        ChunkedOut& out) {
+  if (id == 2 && depth.size() != coords.size())
+    throw InternalError(
+        fmt::format("msh writer: {} node depths for {} nodes", depth.size(), coords.size()));
+  if (format == MeshFileFormat::msh22_ascii && id == 2)
+    node_data_records(false, first, depth, out);
+  else if (format == MeshFileFormat::msh22_ascii)
     msh22_vertices(first, coords, out);
   else
-    msh41_vertices(id, format == MeshFileFormat::msh41_binary, first, coords, out);
+    msh41_vertices(id, format == MeshFileFormat::msh41_binary, first, coords, depth, out);
 }
 
 void msh_quad_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,

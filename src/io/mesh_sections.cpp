@@ -12,19 +12,29 @@
 
 namespace paraquad {
 
-std::vector<FileSection> mesh_file_sections(MeshFileFormat format) {
+std::vector<FileSection> mesh_file_sections(MeshFileFormat format, bool node_depth) {
   using K = SectionKind;
+  std::vector<FileSection> s;
   switch (format) {
     case MeshFileFormat::msh41_ascii:
     case MeshFileFormat::msh41_binary:
-      return {{K::header, 0}, {K::vertices, 0}, {K::vertices, 1},
-              {K::header, 1}, {K::quads, 0},    {K::header, 2}};
     case MeshFileFormat::msh22_ascii:
-      return {{K::header, 0}, {K::vertices, 1}, {K::header, 1}, {K::quads, 0}, {K::header, 2}};
+      if (format == MeshFileFormat::msh22_ascii)
+        s = {{K::header, 0}, {K::vertices, 1}, {K::header, 1}, {K::quads, 0}, {K::header, 2}};
+      else
+        s = {{K::header, 0}, {K::vertices, 0}, {K::vertices, 1},
+             {K::header, 1}, {K::quads, 0},    {K::header, 2}};
+      // $NodeData "depth" after $Elements: header, one record per node, $EndNodeData.
+      if (node_depth) s.insert(s.end(), {{K::header, 3}, {K::vertices, 2}, {K::header, 4}});
+      return s;
     case MeshFileFormat::vtu:
-      return {{K::header, 0}, {K::vertices, 0}, {K::header, 1},   {K::quads, 0},  {K::header, 2},
-              {K::quads, 1},  {K::header, 3},   {K::vertices, 1}, {K::header, 4}, {K::quads, 2},
-              {K::header, 5}, {K::quads, 3},    {K::header, 6},   {K::quads, 4},  {K::header, 7}};
+      s = {{K::header, 0}, {K::vertices, 0}, {K::header, 1},   {K::quads, 0},  {K::header, 2},
+           {K::quads, 1},  {K::header, 3},   {K::vertices, 1}, {K::header, 4}, {K::quads, 2},
+           {K::header, 5}, {K::quads, 3},    {K::header, 6},   {K::quads, 4}};
+      // The depth array appended last, so that the other arrays keep their offsets.
+      if (node_depth) s.insert(s.end(), {{K::header, 8}, {K::vertices, 2}});
+      s.push_back({K::header, 7});
+      return s;
     case MeshFileFormat::gr3:
     case MeshFileFormat::adcirc14:
     case MeshFileFormat::sms2dm:
@@ -47,11 +57,11 @@ void format_vertex_section(MeshFileFormat format, int id, const MeshOutline&, st
                            std::span<const Point> coords, std::span<const std::int32_t> tags,
                            std::span<const double> depth, ChunkedOut& out) {
   if (format == MeshFileFormat::vtu)
-    detail::vtu_vertex_section(id, first, coords, tags, out);
+    detail::vtu_vertex_section(id, first, coords, tags, depth, out);
   else if (is_model_grid(format))
     detail::model_vertex_section(format, first, coords, depth, out);
   else
-    detail::msh_vertex_section(format, id, first, coords, out);
+    detail::msh_vertex_section(format, id, first, coords, depth, out);
 }
 
 void format_quad_section(MeshFileFormat format, int id, const MeshOutline& outline,
@@ -76,11 +86,12 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   // Every node's depth first: a node without one stops the run before any byte is written.
   DepthFigures depths;
   std::vector<double> depth;
-  if (is_model_grid(format) && model.depth) depth = node_depths(model.depth, mesh.coords, depths);
+  if (model.depth) depth = node_depths(model.depth, mesh.coords, depths);
   Box box;
   for (const auto& p : mesh.coords) box.add(p);
   MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
   if (is_model_grid(format)) add_model_grid_boundary(mesh, model.open_tag, outline);
+  outline.node_depth = !is_model_grid(format) && model.depth;
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
   std::vector<std::uint8_t> split_13;
@@ -98,7 +109,7 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   }
   if (fort14)
     split_13 = shorter_diagonal_13(mesh.quads, [&](std::int64_t v) { return mesh.coords[v]; });
-  for (const auto& s : mesh_file_sections(format)) {
+  for (const auto& s : mesh_file_sections(format, outline.node_depth)) {
     if (s.kind == SectionKind::header)
       format_header_section(format, s.id, outline, out);
     else if (s.kind == SectionKind::vertices)
@@ -108,7 +119,7 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   }
   out.flush();
   MeshFileSummary summary = mesh_file_summary(format, outline);
-  if (is_model_grid(format) && model.depth) {
+  if (model.depth) {
     summary.depth = true;
     summary.depth_min = depths.min;
     summary.depth_max = depths.max;

@@ -83,8 +83,9 @@ class ChunkedOut {
 /// node_depth_sampler). May throw InputError (a node without a depth).
 using NodeDepthFunction = std::function<std::int64_t(std::span<const Point>, std::span<double>)>;
 
-/// What the coastal model grids take beyond the mesh: node depths (empty: 0) and the
-/// boundary tag of the open boundary edges (0: none, every edge land).
+/// What a mesh file takes beyond the mesh: node depths (empty: none; the model grids write
+/// 0, .msh and .vtu no depth data) and the boundary tag of the model grids' open boundary
+/// edges (0: none, every edge land).
 struct ModelGridOptions {
   NodeDepthFunction depth;
   std::int32_t open_tag = 0;
@@ -112,6 +113,9 @@ struct MeshOutline {
   std::vector<std::vector<std::int32_t>> loop_tag;  ///< per loop: the tag of each edge
   /// The boundary tag that marks open (ocean) boundary edges in the model grids; 0: none.
   std::int32_t open_tag = 0;
+  /// Whether the file carries node depths: .msh as node data "depth", .vtu as point data
+  /// "depth" (the model grids always have their depth column).
+  bool node_depth = false;
   std::string crs;                        ///< the mesh's, for the model grids' title line
 };
 
@@ -128,16 +132,17 @@ struct FileSection {
   int id;  ///< which section of its kind, for the format_* functions
 };
 
-/// The sections of a file of `format`, in file order.
-std::vector<FileSection> mesh_file_sections(MeshFileFormat format);
+/// The sections of a file of `format`, in file order; `node_depth`: with the node depths'
+/// sections (.msh, .vtu; MeshOutline::node_depth).
+std::vector<FileSection> mesh_file_sections(MeshFileFormat format, bool node_depth = false);
 
 /// Formats header section `id`.
 void format_header_section(MeshFileFormat format, int id, const MeshOutline& outline,
                            ChunkedOut& out);
 
 /// Formats vertex section `id` for the vertices first .. first + coords.size() - 1 (`tags`:
-/// their boundary tags, used by .vtu; `depth`: their depths, used by the model grids, empty
-/// for 0). Throws InternalError on a non-finite coordinate.
+/// their boundary tags, used by .vtu; `depth`: their depths, used by the model grids (empty
+/// for 0) and by the depth sections of .msh and .vtu). Throws InternalError on a non-finite coordinate.
 void format_vertex_section(MeshFileFormat format, int id, const MeshOutline& outline,
                            std::int64_t first, std::span<const Point> coords,
                            std::span<const std::int32_t> tags, std::span<const double> depth,
@@ -178,7 +183,7 @@ struct MeshFileSummary {
   /// their edges, by type; 0 for .msh and .vtu.
   std::int64_t mainland_segments = 0, island_segments = 0, open_segments = 0;
   std::int64_t mainland_edges = 0, island_edges = 0, open_edges = 0;
-  /// Node depths (model grids with a depth function): their range, and how many nodes took
+  /// Node depths (any format, with a depth function): their range, and how many nodes took
   /// a value found by the search around them (node_depths, before anything is written).
   bool depth = false;
   double depth_min = 0.0, depth_max = 0.0;

@@ -11,7 +11,8 @@ namespace paraquad::detail {
 void msh_header_section(MeshFileFormat format, int id, const MeshOutline& outline, ChunkedOut& out);
 /// See msh_header_section.
 void msh_vertex_section(MeshFileFormat format, int id, std::int64_t first,
-                        std::span<const Point> coords, ChunkedOut& out);
+                        std::span<const Point> coords, std::span<const double> depth,
+                        ChunkedOut& out);
 /// See msh_header_section.
 void msh_quad_section(MeshFileFormat format, const MeshOutline& outline, std::int64_t first,
                       std::span<const std::array<std::int64_t, 4>> quads, ChunkedOut& out);
@@ -23,7 +24,8 @@ void msh_quad_section(MeshFileFormat format, const MeshOutline& outline, std::in
 void vtu_header_section(int id, const MeshOutline& outline, ChunkedOut& out);
 /// See vtu_header_section.
 void vtu_vertex_section(int id, std::int64_t first, std::span<const Point> coords,
-                        std::span<const std::int32_t> tags, ChunkedOut& out);
+                        std::span<const std::int32_t> tags, std::span<const double> depth,
+                        ChunkedOut& out);
 /// See vtu_header_section.
 void vtu_quad_section(int id, const MeshOutline& outline, std::int64_t first,
                       std::span<const std::array<std::int64_t, 4>> quads,

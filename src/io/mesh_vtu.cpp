@@ -22,11 +22,12 @@ namespace {
 
 constexpr std::uint8_t kVtkQuad = 9;
 
-/// Byte sizes of the appended arrays, in file order.
-std::array<std::uint64_t, 7> array_sizes(const MeshOutline& ol) {
+/// Byte sizes of the appended arrays, in file order (the last, the node depths, only in a
+/// file with them).
+std::array<std::uint64_t, 8> array_sizes(const MeshOutline& ol) {
   const auto nv = static_cast<std::uint64_t>(ol.n_vertices);
   const auto nq = static_cast<std::uint64_t>(ol.n_quads);
-  return {nv * 4, nq * 8, nq * 4, nv * 24, nq * 32, nq * 8, nq * 1};
+  return {nv * 4, nq * 8, nq * 4, nv * 24, nq * 32, nq * 8, nq * 1, nv * 8};
 }
 
 }  // namespace
@@ -56,6 +57,10 @@ void vtu_header_section(int id, const MeshOutline& ol, ChunkedOut& out) {
     out.bin<std::uint64_t>(sizes[static_cast<std::size_t>(id)]);
     return;
   }
+  if (id == 8) {  // the node depths' block size
+    out.bin<std::uint64_t>(sizes[7]);
+    return;
+  }
   if (id == 7) {
     // The newline before </AppendedData> matters: meshio 5.0 strips the data at the last
     // newline before that tag.
@@ -64,9 +69,9 @@ void vtu_header_section(int id, const MeshOutline& ol, ChunkedOut& out) {
   }
   // Appended blocks in this order; each offset counts from the byte after '_'.
   const std::uint64_t header = sizeof(std::uint64_t);
-  std::uint64_t off[7];
+  std::uint64_t off[8];
   off[0] = 0;
-  for (int i = 1; i < 7; ++i) off[i] = off[i - 1] + header + sizes[i - 1];
+  for (int i = 1; i < 8; ++i) off[i] = off[i - 1] + header + sizes[i - 1];
   const char* order = std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
   out.text(
       "<?xml version=\"1.0\"?>\n"
@@ -78,7 +83,14 @@ void vtu_header_section(int id, const MeshOutline& ol, ChunkedOut& out) {
   out.text(
       "      <PointData Scalars=\"boundary_tag\">\n"
       "        <DataArray type=\"Int32\" Name=\"boundary_tag\" format=\"appended\" "
-      "offset=\"{}\"/>\n"
+      "offset=\"{}\"/>\n",
+      off[0]);
+  if (ol.node_depth)
+    out.text(
+        "        <DataArray type=\"Float64\" Name=\"depth\" format=\"appended\" "
+        "offset=\"{}\"/>\n",
+        off[7]);
+  out.text(
       "      </PointData>\n"
       "      <CellData Scalars=\"scaled_jacobian\">\n"
       "        <DataArray type=\"Float64\" Name=\"scaled_jacobian\" "
@@ -86,7 +98,7 @@ void vtu_header_section(int id, const MeshOutline& ol, ChunkedOut& out) {
       "        <DataArray type=\"Int32\" Name=\"part\" format=\"appended\" "
       "offset=\"{}\"/>\n"
       "      </CellData>\n",
-      off[0], off[1], off[2]);
+      off[1], off[2]);
   out.text(
       "      <Points>\n"
       "        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
@@ -108,7 +120,15 @@ void vtu_header_section(int id, const MeshOutline& ol, ChunkedOut& out) {
 }
 
 void vtu_vertex_section(int id, std::int64_t first, std::span<const Point> coords,
-                        std::span<const std::int32_t> tags, ChunkedOut& out) {
+                        std::span<const std::int32_t> tags, std::span<const double> depth,
+                        ChunkedOut& out) {
+  if (id == 2) {
+    if (depth.size() != coords.size())
+      throw InternalError(
+          fmt::format("vtu writer: {} node depths for {} vertices", depth.size(), coords.size()));
+    for (auto d : depth) out.bin<double>(d);
+    return;
+  }
   if (id == 0) {
     if (tags.size() != coords.size())
       throw InternalError(

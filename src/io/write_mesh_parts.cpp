@@ -48,7 +48,8 @@ std::filesystem::path part_file_name(const std::filesystem::path& path, std::int
   return stem.string() + "_" + std::to_string(part + 1) + path.extension().string();
 }
 
-std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::int32_t k) {
+std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::int32_t k,
+                                       bool node_depth) {
   std::string x =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
       "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PUnstructuredGrid "
@@ -56,7 +57,9 @@ std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::i
       "    <PPoints><PDataArray type=\"Float64\" NumberOfComponents=\"3\"/></PPoints>\n"
       "    <PCellData><PDataArray type=\"Float64\" Name=\"scaled_jacobian\"/>"
       "<PDataArray type=\"Int32\" Name=\"part\"/></PCellData>\n"
-      "    <PPointData><PDataArray type=\"Int32\" Name=\"boundary_tag\"/></PPointData>\n";
+      "    <PPointData><PDataArray type=\"Int32\" Name=\"boundary_tag\"/>";
+  if (node_depth) x += "<PDataArray type=\"Float64\" Name=\"depth\"/>";
+  x += "</PPointData>\n";
   for (std::int32_t p = 0; p < k; ++p)
     x += fmt::format("    <Piece Source=\"{}\"/>\n", part_file_name(path, p).filename().string());
   x += "  </PUnstructuredGrid>\n</VTKFile>\n";
@@ -68,16 +71,17 @@ std::filesystem::path write_pvtu_index(const std::filesystem::path& path, std::i
 
 std::vector<std::filesystem::path> write_mesh_parts(const QuadMesh& mesh,
                                                     const std::filesystem::path& path,
-                                                    MshFormat format) {
+                                                    MshFormat format,
+                                                    const ModelGridOptions& model) {
   std::int32_t k = 0;
   for (const auto p : mesh.quad_part) k = std::max(k, p + 1);
   std::vector<std::filesystem::path> files;
   for (std::int32_t p = 0; p < k; ++p) {
     const auto file = part_file_name(path, p);
-    write_mesh(extract_part(mesh, p), file, format);
+    write_mesh(extract_part(mesh, p), file, format, model);
     files.push_back(file);
   }
-  if (path.extension().string() == ".vtu") files.push_back(write_pvtu_index(path, k));
+  if (path.extension().string() == ".vtu") files.push_back(write_pvtu_index(path, k, bool(model.depth)));
   return files;
 }
 

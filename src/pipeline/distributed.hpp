@@ -80,9 +80,9 @@ MeshQuality assess_quality_distributed(Exchange& ex, const PipelineResult& plan,
 /// no partial file on failure. With `split` also one file per part (written by its rank,
 /// as write_mesh_parts names them) and, for .vtu, the .pvtu index (rank 0). Throws
 /// InputError for another extension, InternalError on a failure (on every rank). Returns
-/// what the file holds (the same on every rank). `depth`: the model grids' node depths,
-/// checked at every vertex (each rank its own) before anything is written: a node without
-/// one is an InputError on every rank.
+/// what the file holds (the same on every rank). `model.depth`: the node depths (every
+/// format's, as write_mesh writes them), sampled at every vertex (each rank its own) before
+/// anything is written: a node without one is an InputError on every rank.
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
                                        DistributedMesh& dm, const std::filesystem::path& path,
                                        MshFormat format, bool split,

@@ -40,7 +40,7 @@ std::vector<FileSegment> file_segments(const PipelineResult& plan, const Distrib
                           out.flush();
                         }});
   };
-  for (const auto& section : mesh_file_sections(format)) {
+  for (const auto& section : mesh_file_sections(format, outline.node_depth)) {
     if (section.kind == SectionKind::header) {
       add(0, [&, format, id = section.id](ChunkedOut& o) {
         format_header_section(format, id, outline, o);
@@ -155,13 +155,14 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
     boundary.crs = plan.prepared.crs;
     outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
     if (is_model_grid(format)) add_model_grid_boundary(boundary, model.open_tag, outline);
+    outline.node_depth = !is_model_grid(format) && model.depth;
   } catch (const std::exception& e) {
     error = e.what();
   }
   ex.throw_if_any(error);
   MeshFileSummary summary = mesh_file_summary(format, outline);
   Depths depths;
-  if (is_model_grid(format) && model.depth) {
+  if (model.depth) {
     // Every vertex's depth before any byte is written: rank 0 the nodes, each rank its
     // parts' interior vertices. A node without one is the input's fault, on every rank.
     DepthFigures figures;
@@ -220,9 +221,9 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
       g.boundary_edges = dm.boundary.boundary_edges;
       g.boundary_edge_tag = dm.boundary.boundary_edge_tag;
       g.boundary_edge_ring = dm.boundary.boundary_edge_ring;
-      write_mesh(extract_part(g, p), part_file_name(path, p), msh);
+      write_mesh(extract_part(g, p), part_file_name(path, p), msh, model);
     }
-    if (ex.rank() == 0 && ext == ".vtu") write_pvtu_index(path, k);
+    if (ex.rank() == 0 && ext == ".vtu") write_pvtu_index(path, k, bool(model.depth));
   } catch (const std::exception& e) {
     error = e.what();
   }

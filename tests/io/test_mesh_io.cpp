@@ -1193,6 +1193,76 @@ TEST_F(ModelGrid, OpenTagCutsTheOuterLoopIntoOpenAndLandSegments) {
             (write_mesh(mesh, dir_ / "plain.gr3"), read_text(dir_ / "plain.gr3")));
 }
 
+// --depth in the files that are not model grids: .msh's $NodeData "depth" after
+// $Elements (ASCII, binary with int tags, 2.2), .vtu's point data "depth" appended last; the
+// mesh itself read back as before, and without depths not a byte different.
+TEST_F(ModelGrid, DepthsGoIntoMshNodeDataAndVtuPointData) {
+  const QuadMesh mesh = holed_grid();
+  ModelGridOptions model;
+  model.depth = [](std::span<const Point> p, std::span<double> d) {
+    for (std::size_t i = 0; i < p.size(); ++i) d[i] = 10 * p[i].x + p[i].y + 0.25;
+    return std::int64_t{0};
+  };
+  const auto want = [&](std::size_t v) { return 10 * mesh.coords[v].x + mesh.coords[v].y + 0.25; };
+  for (const auto format : {MshFormat::v41_ascii, MshFormat::v41_binary, MshFormat::v22_ascii}) {
+    SCOPED_TRACE(static_cast<int>(format));
+    const auto summary = write_mesh(mesh, dir_ / "d.msh", format, model);
+    EXPECT_TRUE(summary.depth);
+    EXPECT_EQ(summary.depth_max, want(24));
+    const std::string text = read_text(dir_ / "d.msh");
+    const auto at = text.find("$NodeData\n1\n\"depth\"\n1\n0\n3\n0\n1\n25\n");
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_GT(at, text.find("$EndElements"));
+    const auto data = at + std::string("$NodeData\n1\n\"depth\"\n1\n0\n3\n0\n1\n25\n").size();
+    if (format == MshFormat::v41_binary) {
+      for (std::size_t v = 0; v < 25; ++v) {
+        std::int32_t tag = 0;
+        double d = 0;
+        std::memcpy(&tag, text.data() + data + 12 * v, 4);
+        std::memcpy(&d, text.data() + data + 12 * v + 4, 8);
+        EXPECT_EQ(tag, static_cast<std::int32_t>(v) + 1);
+        EXPECT_EQ(d, want(v));
+      }
+      EXPECT_EQ(text.substr(data + 12 * 25), "\n$EndNodeData\n");
+    } else {
+      std::istringstream in(text.substr(data));
+      for (std::size_t v = 0; v < 25; ++v) {
+        std::int64_t tag = 0;
+        double d = 0;
+        in >> tag >> d;
+        EXPECT_EQ(tag, static_cast<std::int64_t>(v) + 1);
+        EXPECT_EQ(d, want(v));
+      }
+      std::string end;
+      in >> end;
+      EXPECT_EQ(end, "$EndNodeData");
+    }
+    // The reader skips the node data: the same mesh as from the file without it.
+    write_mesh(mesh, dir_ / "plain.msh", format);
+    const QuadMesh a = read_msh(dir_ / "d.msh"), b = read_msh(dir_ / "plain.msh");
+    EXPECT_EQ(a.quads, b.quads);
+    EXPECT_EQ(a.boundary_edges, b.boundary_edges);
+    EXPECT_EQ(text.substr(0, at), read_text(dir_ / "plain.msh"));
+  }
+  write_mesh(mesh, dir_ / "d.vtu", MshFormat::v41_ascii, model);
+  write_mesh(mesh, dir_ / "plain.vtu");
+  const std::string vtu = read_text(dir_ / "d.vtu"), plain = read_text(dir_ / "plain.vtu");
+  const auto tag = vtu.find("<DataArray type=\"Float64\" Name=\"depth\" format=\"appended\" offset=\"");
+  ASSERT_NE(tag, std::string::npos);
+  const auto offset = std::stoull(vtu.substr(vtu.find("offset=\"", tag) + 8));
+  const auto base = vtu.find("_", vtu.find("<AppendedData")) + 1;
+  std::uint64_t size = 0;
+  std::memcpy(&size, vtu.data() + base + offset, 8);
+  EXPECT_EQ(size, 25u * 8);
+  for (std::size_t v = 0; v < 25; ++v) {
+    double d = 0;
+    std::memcpy(&d, vtu.data() + base + offset + 8 + 8 * v, 8);
+    EXPECT_EQ(d, want(v));
+  }
+  EXPECT_EQ(vtu.substr(base + offset + 8 + 200), "\n  </AppendedData>\n</VTKFile>\n");
+  EXPECT_EQ(plain.find("Name=\"depth\""), std::string::npos);
+}
+
 TEST_F(ModelGrid, UnknownExtensionIsRefusedNamingTheFormats) {
   try {
     check_mesh_path(dir_ / "out.grd");

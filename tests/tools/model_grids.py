@@ -17,7 +17,9 @@ meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and
     neighbours along the loop;
   - fort.14's whole loops closed (first node repeated at the end), SCHISM's not;
   - .2dm: one node string per segment, a whole loop closed, its last id negative;
-  - the same node depths in the three files (with --depth, not all zero).
+  - the same node depths in the three files (with --depth, not all zero), and (with
+    --depth) the same in the .msh's node data and in OUTDIR/m.vtu's point data "depth", as
+    meshio reads them.
 Exit 0 when all hold, else 1 with the reasons.
 """
 import subprocess
@@ -165,7 +167,8 @@ def main():
     paraquad, out, region, *options = sys.argv[1:]
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    for ext in ("msh", "gr3", "14", "2dm"):
+    with_depth = "--depth" in options
+    for ext in ("msh", "gr3", "14", "2dm") + (("vtu",) if with_depth else ()):
         subprocess.run([paraquad, "mesh", region, *options, "-o", str(out / f"m.{ext}")],
                        check=True, stdout=subprocess.DEVNULL)
     ref = meshio.read(out / "m.msh")
@@ -225,8 +228,16 @@ def main():
         for e in segment_edges(st, st[0] == st[-1], True):
             got[e] += 1
     check(got == boundary_edges(quads2), "2dm: the node strings are not the boundary edges")
-    if "--depth" in options:
+    if with_depth:
         check(np.any(d[0] != 0), "--depth given, yet every depth is 0")
+        # The same depths as node data (.msh) and point data (.vtu), read by meshio.
+        for name, mesh in (("msh", ref), ("vtu", meshio.read(out / "m.vtu"))):
+            got = mesh.point_data.get("depth")
+            check(got is not None, f"{name}: no node depths")
+            if got is not None:
+                check(np.array_equal(got.ravel(), d[0]), f"{name}: node depths differ from the gr3's")
+    else:
+        check("depth" not in ref.point_data, "msh: node depths without --depth")
     print(f"  depths {d[0].min():.6g} to {d[0].max():.6g}")
     print(f"  {len(opens)} open, {len(segments)} land segments "
           f"({sum(f == 1 for f, _ in segments)} islands), {len(tris)} fort.14 triangles")
