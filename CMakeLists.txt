@@ -27,6 +27,7 @@ find_package(GDAL CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Boost REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 find_package(TBB REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)
 # Debian ships liblbfgs and METIS without CMake packages: find them by hand.

@@ -322,6 +322,7 @@ int run_mesh(const Options& options, Session& session) {
                           {"island_edges", written.island_edges},
                           {"open_segments", written.open_segments},
                           {"open_edges", written.open_edges}}}};
+  if (written.edges > 0) report["output"]["edges"] = written.edges;
   if (written.depth)
     report["output"]["depth"] = {{"raster", options.depth},
                                  {"min", written.depth_min},

@@ -61,7 +61,7 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::output, "-o,--output", "FILE",
                     "info: write the validated, normalised region (.geojson or .poly); mesh: "
                     "write the mesh (.msh, .vtu, or a coastal model grid: .gr3 SCHISM, .14 "
-                    "ADCIRC, .2dm SMS); partition: write the parts (.geojson, one feature per "
+                    "ADCIRC, .2dm SMS, .nc UGRID netCDF); partition: write the parts (.geojson, one feature per "
                     "part).",
                     "", {"info", "mesh", "partition"}));
     t.push_back(row(&Options::method, "--method", "M",

@@ -9,6 +9,7 @@ packages=(
   # geometry and GIS
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libgdal-dev gdal-bin python3-gdal libproj-dev proj-bin zlib1g-dev
+  libnetcdf-dev
   # parallelism and partitioning (later stages)
   libtbb-dev libmetis-dev libopenmpi-dev openmpi-bin liblbfgs-dev
   coinor-libcbc-dev coinor-libcgl-dev coinor-libosi-dev coinor-libclp-dev coinor-libcoinutils-dev
@@ -16,7 +17,7 @@ packages=(
   libcairo2-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  gmsh python3 python3-numpy python3-meshio python3-matplotlib
+  gmsh python3 python3-numpy python3-meshio python3-matplotlib python3-netcdf4
   # fuzzing (make fuzz): Debian's default clang (14 in bookworm) and its libFuzzer and
   # sanitizer runtimes, which clang does not pull in without recommends; llvm for
   # llvm-symbolizer (sanitizer reports with file and line)

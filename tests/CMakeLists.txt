@@ -56,7 +56,8 @@ add_test(NAME Sweep.ThreeRandomCoasts
 set_tests_properties(Sweep.ThreeRandomCoasts PROPERTIES TIMEOUT 600)
 
 # The coastal model grids (.gr3, .14, .2dm) read by an implementation of their own
-# (tests/tools/model_grids.py, numpy) against the .msh of the same run read by meshio.
+# (tests/tools/model_grids.py, numpy) and UGRID (.nc) by netCDF4, against the .msh of the
+# same run read by meshio.
 add_test(NAME ModelGrids.IndependentReaderAgreesWithTheMsh
          COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py
                  $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids
@@ -77,6 +78,13 @@ add_test(NAME ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh
                  ${CMAKE_CURRENT_SOURCE_DIR}/io/data/open_channel.poly --size 10 -k 4
                  --open-marker 2)
 set_tests_properties(ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh PROPERTIES TIMEOUT 300)
+# UGRID with a CRS (a made-up bay in EPSG:6372): the grid-mapping variable, and the
+# coordinates of a projected CRS (millions of metres) through every format.
+add_test(NAME ModelGrids.UgridWithACrsAgreesWithTheMsh
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py
+                 $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids_crs
+                 ${CMAKE_CURRENT_SOURCE_DIR}/io/data/bay_epsg6372.geojson --size 400 -k 4)
+set_tests_properties(ModelGrids.UgridWithACrsAgreesWithTheMsh PROPERTIES TIMEOUT 300)
 # Node depths from the demo's synthetic raster (scripts/synthetic_depth.py) on the pipe:
 # every file's depths the same, and not all 0.
 add_test(NAME ModelGrids.SyntheticDepthsAgreeInEveryFormat

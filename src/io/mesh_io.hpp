@@ -49,6 +49,20 @@ MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& pa
                            MshFormat format = MshFormat::v41_ascii,
                            const ModelGridOptions& model = {});
 
+/// Writes `mesh` as UGRID-1.0 netCDF (.nc, netCDF 64-bit offset format; Delft3D-FM's names):
+/// the topology variable `mesh2d` (cf_role mesh_topology), mesh2d_node_x/y, mesh2d_face_nodes
+/// (faces × 4, counter-clockwise), mesh2d_edge_nodes (every edge once, by lower then higher
+/// node id), mesh2d_face_x/y (centroids), ids with start_index 1; mesh2d_node_z, the bed
+/// level (minus `model.depth`'s node depths, 0 without); the boundary as
+/// mesh2d_boundary_nodes (boundary_node_connectivity: the edges of the model grids'
+/// segments, in their order) with mesh2d_boundary_type (0 mainland, 1 island, 2 open) and
+/// mesh2d_boundary_segment; the CRS as a grid-mapping variable (crs_wkt, EPSG code); the
+/// global Conventions "CF-1.8 UGRID-1.0". Written through libnetcdf in the GDAL module into
+/// a temporary file renamed onto `path`. Throws InputError for more than 2^31 - 1 nodes or
+/// for a node without a depth (before anything is written), InternalError on a failure.
+MeshFileSummary write_ugrid(const QuadMesh& mesh, const std::filesystem::path& path,
+                            const ModelGridOptions& model = {});
+
 /// Throws InputError (naming the file and the extensions written) unless write_mesh can
 /// write `path`: checked before meshing, so that a run does not end in that error.
 void check_mesh_path(const std::filesystem::path& path);

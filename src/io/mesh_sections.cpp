@@ -39,6 +39,8 @@ std::vector<FileSection> mesh_file_sections(MeshFileFormat format, bool node_dep
     case MeshFileFormat::adcirc14:
     case MeshFileFormat::sms2dm:
       return {{K::header, 0}, {K::vertices, 0}, {K::quads, 0}, {K::header, 1}};
+    case MeshFileFormat::ugrid:
+      throw InternalError("UGRID netCDF files are not written as sections (write_ugrid)");
   }
   return {};
 }
@@ -83,14 +85,10 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   if (vtu && !mesh.quad_part.empty() && mesh.quad_part.size() != mesh.quads.size())
     throw InternalError(fmt::format("vtu writer: quad_part has {} entries, expected {}",
                                     mesh.quad_part.size(), mesh.quads.size()));
-  // Every node's depth first: a node without one stops the run before any byte is written.
-  DepthFigures depths;
-  std::vector<double> depth;
-  if (model.depth) depth = node_depths(model.depth, mesh.coords, depths);
-  Box box;
-  for (const auto& p : mesh.coords) box.add(p);
-  MeshOutline outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
-  if (is_model_grid(format)) add_model_grid_boundary(mesh, model.open_tag, outline);
+  PreparedMeshFile prepared = prepare_mesh_file(mesh, model, is_model_grid(format));
+  const DepthFigures& depths = prepared.depths;
+  const std::vector<double>& depth = prepared.depth;
+  MeshOutline& outline = prepared.outline;
   outline.node_depth = !is_model_grid(format) && model.depth;
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
@@ -119,13 +117,26 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   }
   out.flush();
   MeshFileSummary summary = mesh_file_summary(format, outline);
-  if (model.depth) {
-    summary.depth = true;
-    summary.depth_min = depths.min;
-    summary.depth_max = depths.max;
-    summary.depth_searched = depths.searched;
-  }
+  if (model.depth) add_depth_figures(depths, summary);
   return summary;
+}
+
+PreparedMeshFile prepare_mesh_file(const QuadMesh& mesh, const ModelGridOptions& model,
+                                   bool boundary_segments) {
+  PreparedMeshFile f;
+  if (model.depth) f.depth = node_depths(model.depth, mesh.coords, f.depths);
+  Box box;
+  for (const auto& p : mesh.coords) box.add(p);
+  f.outline = mesh_outline(mesh, mesh.n_vertices(), mesh.n_quads(), box);
+  if (boundary_segments) add_model_grid_boundary(mesh, model.open_tag, f.outline);
+  return f;
+}
+
+void add_depth_figures(const DepthFigures& depths, MeshFileSummary& summary) {
+  summary.depth = true;
+  summary.depth_min = depths.min;
+  summary.depth_max = depths.max;
+  summary.depth_searched = depths.searched;
 }
 
 std::vector<double> node_depths(const NodeDepthFunction& depth, std::span<const Point> points,
@@ -167,11 +178,14 @@ MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outl
     case MeshFileFormat::sms2dm:
       s.format = "sms-2dm";
       break;
+    case MeshFileFormat::ugrid:
+      s.format = "ugrid-netcdf";
+      break;
   }
   s.nodes = outline.n_vertices;
   s.elements = format == MeshFileFormat::adcirc14 ? 2 * outline.n_quads : outline.n_quads;
   if (format == MeshFileFormat::adcirc14) s.quads_split = outline.n_quads;
-  if (is_model_grid(format))
+  if (is_model_grid(format) || format == MeshFileFormat::ugrid)
     for (const auto& seg : detail::model_segments(outline)) {
       const auto n = static_cast<std::int64_t>(seg.nodes.size());
       const auto edges = seg.closed ? n : n - 1;
@@ -193,9 +207,10 @@ MeshFileFormat mesh_file_format(const std::filesystem::path& path, MeshFileForma
   if (ext == ".gr3") return MeshFileFormat::gr3;
   if (ext == ".14") return MeshFileFormat::adcirc14;
   if (ext == ".2dm") return MeshFileFormat::sms2dm;
+  if (ext == ".nc") return MeshFileFormat::ugrid;
   throw InputError(fmt::format(
       "{}: unsupported mesh file extension '{}' (use .msh, .vtu, .gr3 for SCHISM, .14 for "
-      "ADCIRC or .2dm for SMS)",
+      "ADCIRC, .2dm for SMS or .nc for UGRID netCDF)",
       path.string(), ext));
 }
 

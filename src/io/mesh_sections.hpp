@@ -27,7 +27,18 @@ namespace paraquad {
 
 /// The mesh file formats: Gmsh MSH, VTK XML, and the coastal models' grids (SCHISM
 /// hgrid.gr3, ADCIRC fort.14, SMS .2dm).
-enum class MeshFileFormat { msh41_ascii, msh41_binary, msh22_ascii, vtu, gr3, adcirc14, sms2dm };
+/// ugrid (UGRID-1.0 netCDF) is not written as sections: write_ugrid (mesh_io.hpp) writes it
+/// through libnetcdf, from the whole mesh.
+enum class MeshFileFormat {
+  msh41_ascii,
+  msh41_binary,
+  msh22_ascii,
+  vtu,
+  gr3,
+  adcirc14,
+  sms2dm,
+  ugrid
+};
 
 /// Output staged in a memory buffer and handed to `sink` in large chunks: formatting 10^7
 /// elements through iostream operators would dominate the run time.
@@ -176,11 +187,13 @@ void add_model_grid_boundary(const QuadMesh& boundary, std::int32_t open_tag,
 
 /// What a mesh file holds, for the report's `output` block.
 struct MeshFileSummary {
-  std::string format;  ///< "msh", "vtu", "schism-gr3", "adcirc-fort14" or "sms-2dm"
+  /// "msh", "vtu", "schism-gr3", "adcirc-fort14", "sms-2dm" or "ugrid-netcdf"
+  std::string format;
   std::int64_t nodes = 0, elements = 0;  ///< as written (fort.14: triangles)
+  std::int64_t edges = 0;                ///< UGRID: the edges written (0 for the others)
   std::int64_t quads_split = 0;          ///< fort.14: quads written as two triangles each
-  /// The model grids' boundary segments (one per boundary loop: no open boundary yet) and
-  /// their edges, by type; 0 for .msh and .vtu.
+  /// The model grids' and UGRID's boundary segments and their edges, by type; 0 for .msh
+  /// and .vtu.
   std::int64_t mainland_segments = 0, island_segments = 0, open_segments = 0;
   std::int64_t mainland_edges = 0, island_edges = 0, open_edges = 0;
   /// Node depths (any format, with a depth function): their range, and how many nodes took
@@ -201,6 +214,21 @@ struct DepthFigures {
 /// such a node stops the run with exit 2 and no file.
 std::vector<double> node_depths(const NodeDepthFunction& depth, std::span<const Point> points,
                                 DepthFigures& figures);
+
+/// A whole mesh held by one process, ready to write: every node's depth (sampled first, so
+/// that a node without one stops the run before any byte is written; empty without
+/// model.depth), and its outline (box of every vertex; with the model grids' loops and open
+/// tag when `boundary_segments`).
+struct PreparedMeshFile {
+  DepthFigures depths;
+  std::vector<double> depth;
+  MeshOutline outline;
+};
+PreparedMeshFile prepare_mesh_file(const QuadMesh& mesh, const ModelGridOptions& model,
+                                   bool boundary_segments);
+
+/// `depths` into the summary (its depth flag set).
+void add_depth_figures(const DepthFigures& depths, MeshFileSummary& summary);
 
 /// The summary of a file of `format` written from `outline` (with its loops for a model grid).
 MeshFileSummary mesh_file_summary(MeshFileFormat format, const MeshOutline& outline);

@@ -52,13 +52,13 @@ void* ogr_module_symbol(const std::string& file, const char* symbol) {
   });
   if (!handle)
     throw InputError(fmt::format(
-        "{}: cannot read a GIS file: paraquad's GDAL reader module cannot be loaded (set "
-        "PARAQUAD_OGR_MODULE to libparaquad_ogr.so):{}",
+        "{}: needs paraquad's GDAL module (GIS files, rasters, UGRID netCDF), which cannot be "
+        "loaded (set PARAQUAD_OGR_MODULE to libparaquad_ogr.so):{}",
         file, why));
   if (void* f = dlsym(handle, symbol)) return f;
   throw InputError(fmt::format(
-      "{}: cannot read a GIS file: paraquad's GDAL reader module {} has no symbol {} (set "
-      "PARAQUAD_OGR_MODULE to the libparaquad_ogr.so of this build)",
+      "{}: paraquad's GDAL module {} has no symbol {} (set PARAQUAD_OGR_MODULE to the "
+      "libparaquad_ogr.so of this build)",
       file, why, symbol));
 }
 

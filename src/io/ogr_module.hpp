@@ -74,4 +74,25 @@ using TransformFunction = void (*)(const char* from, const char* to, std::int64_
                                    double* y, std::string* error);
 inline constexpr const char* kTransformSymbol = "paraquad_transform_points_v1";
 
+/// A UGRID-1.0 netCDF file's content (io/mesh_ugrid.cpp fills it, ugrid_module.cpp writes
+/// it): every id 0-based here, written 1-based (start_index 1, as the model grids).
+struct UgridMesh {
+  std::vector<double> node_x, node_y;
+  std::vector<double> node_z;              ///< bed level, positive up: minus the node depth
+  std::vector<std::int32_t> face_nodes;    ///< 4 per face, counter-clockwise
+  std::vector<std::int32_t> edge_nodes;    ///< 2 per edge
+  std::vector<double> face_x, face_y;      ///< each face's centroid
+  std::vector<std::int32_t> boundary_nodes;     ///< 2 per boundary edge, segment by segment
+  std::vector<std::int8_t> boundary_type;       ///< per boundary edge: 0 mainland, 1 island, 2 open
+  std::vector<std::int32_t> boundary_segment;   ///< per boundary edge: its segment, from 1
+  std::string crs;     ///< the coordinates' CRS (user input: "EPSG:6372", PROJ, WKT); "" none
+  std::string source;  ///< the global attribute `source` ("paraquad VERSION")
+};
+
+/// Writes `mesh` into the netCDF file `path` (64-bit offset format: the same bytes for the
+/// same mesh). `error` gets a message when it cannot (the file may then be partial: the
+/// caller writes to a temporary name). Never throws.
+using UgridWriteFunction = void (*)(const char* path, const UgridMesh* mesh, std::string* error);
+inline constexpr const char* kUgridWriteSymbol = "paraquad_ugrid_write_v1";
+
 }  // namespace paraquad::ogr_module

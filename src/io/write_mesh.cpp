@@ -11,6 +11,7 @@ MeshFileSummary write_mesh(const QuadMesh& mesh, const std::filesystem::path& pa
                              : format == MshFormat::v41_binary ? MeshFileFormat::msh41_binary
                                                                : MeshFileFormat::msh22_ascii;
   const MeshFileFormat f = mesh_file_format(path, msh);
+  if (f == MeshFileFormat::ugrid) return write_ugrid(mesh, path, model);
   MeshFileSummary summary;
   // The same bytes as write_msh and write_vtu, which are this with their format.
   write_file_atomically(path, [&](std::ostream& out) {

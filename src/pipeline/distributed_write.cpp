@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
+#include <cstring>
 #include <string>
 #include <system_error>
 
 #include "core/error.hpp"
+#include "io/mesh_io.hpp"
 #include "io/mesh_sections.hpp"
 #include "pipeline/distributed.hpp"
 
@@ -125,6 +127,101 @@ std::int64_t write_atomically(Exchange& ex, const std::filesystem::path& path,
   return mine;
 }
 
+/// Part `p` (one of this rank's) as write_mesh_parts writes it: in ids that keep the global
+/// order (nodes by node id, the part's interior vertices after them), its region-boundary
+/// edges kept.
+QuadMesh split_part_mesh(const PipelineResult& plan, const DistributedMesh& dm, std::int32_t p) {
+  const auto& sub = plan.subregions;
+  const auto N = dm.n_nodes;
+  const auto& m = dm.meshes[p];
+  const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
+  QuadMesh g;
+  g.crs = plan.prepared.crs;
+  g.coords.assign(N + (m.n_vertices() - nb), Point{0, 0});
+  g.vertex_tag.assign(g.coords.size(), 0);
+  const auto id = [&](std::int64_t i) { return i < nb ? sub.part_node[p][i] : N + (i - nb); };
+  for (std::int64_t i = 0; i < m.n_vertices(); ++i) {
+    g.coords[id(i)] = m.coords[i];
+    if (i < nb) g.vertex_tag[id(i)] = sub.node_tag[id(i)];
+  }
+  for (const auto& q : m.quads) g.quads.push_back({id(q[0]), id(q[1]), id(q[2]), id(q[3])});
+  g.quad_part.assign(g.quads.size(), p);
+  g.boundary_edges = dm.boundary.boundary_edges;
+  g.boundary_edge_tag = dm.boundary.boundary_edge_tag;
+  g.boundary_edge_ring = dm.boundary.boundary_edge_ring;
+  return extract_part(g, p);
+}
+
+/// The figures of a summary (every field but the format), to send from rank 0.
+std::vector<char> summary_bytes(const MeshFileSummary& s) {
+  const std::int64_t i[] = {s.nodes,          s.elements,     s.edges,
+                            s.quads_split,    s.mainland_segments, s.island_segments,
+                            s.open_segments,  s.mainland_edges,    s.island_edges,
+                            s.open_edges,     s.depth,             s.depth_searched};
+  const double d[] = {s.depth_min, s.depth_max};
+  std::vector<char> bytes(sizeof i + sizeof d);
+  std::memcpy(bytes.data(), i, sizeof i);
+  std::memcpy(bytes.data() + sizeof i, d, sizeof d);
+  return bytes;
+}
+
+MeshFileSummary summary_from_bytes(const std::vector<char>& bytes, std::string format) {
+  std::int64_t i[12];
+  double d[2];
+  std::memcpy(i, bytes.data(), sizeof i);
+  std::memcpy(d, bytes.data() + sizeof i, sizeof d);
+  MeshFileSummary s;
+  s.format = std::move(format);
+  s.nodes = i[0], s.elements = i[1], s.edges = i[2], s.quads_split = i[3];
+  s.mainland_segments = i[4], s.island_segments = i[5], s.open_segments = i[6];
+  s.mainland_edges = i[7], s.island_edges = i[8], s.open_edges = i[9];
+  s.depth = i[10] != 0, s.depth_searched = i[11];
+  s.depth_min = d[0], s.depth_max = d[1];
+  return s;
+}
+
+/// UGRID netCDF goes through libnetcdf, not byte segments: the whole mesh is gathered on
+/// rank 0 (the numbering of the other formats' files) and written there by write_ugrid;
+/// --split files by the ranks of their parts.
+MeshFileSummary write_ugrid_distributed(Exchange& ex, const PipelineResult& plan,
+                                        DistributedMesh& dm, const std::filesystem::path& path,
+                                        bool split, const ModelGridOptions& model) {
+  QuadMesh whole = gather_mesh(ex, plan, dm);
+  std::string error, input_error;
+  std::vector<char> bytes;
+  if (ex.rank() == 0) {
+    whole.boundary_edges = dm.boundary.boundary_edges;
+    whole.boundary_edge_tag = dm.boundary.boundary_edge_tag;
+    whole.boundary_edge_ring = dm.boundary.boundary_edge_ring;
+    try {
+      bytes = summary_bytes(write_ugrid(whole, path, model));
+    } catch (const InputError& e) {
+      input_error = e.what();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  whole = QuadMesh();
+  if (ex.any(!input_error.empty())) {
+    std::vector<char> text(input_error.begin(), input_error.end());
+    ex.broadcast(text, 0);
+    throw InputError(std::string(text.begin(), text.end()));
+  }
+  ex.throw_if_any(error);
+  ex.broadcast(bytes, 0);
+  MeshFileSummary summary = summary_from_bytes(bytes, "ugrid-netcdf");
+  if (!split) return summary;
+  try {
+    for (const auto p : dm.assignment[ex.rank()]) {
+      write_ugrid(split_part_mesh(plan, dm, p), part_file_name(path, p), model);
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ex.throw_if_any(error);
+  return summary;
+}
+
 }  // namespace
 
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
@@ -135,8 +232,8 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
       mesh_file_format(path, msh == MshFormat::v41_binary  ? MeshFileFormat::msh41_binary
                              : msh == MshFormat::v22_ascii ? MeshFileFormat::msh22_ascii
                                                            : MeshFileFormat::msh41_ascii);
-  const auto& sub = plan.subregions;
-  const auto N = dm.n_nodes;
+  if (format == MeshFileFormat::ugrid)
+    return write_ugrid_distributed(ex, plan, dm, path, split, model);
   std::string error;
   std::vector<FileSegment> segments;
   MeshOutline outline;
@@ -204,24 +301,7 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
   const auto k = static_cast<std::int32_t>(plan.per_part.size());
   try {
     for (const auto p : dm.assignment[ex.rank()]) {
-      const auto& m = dm.meshes[p];
-      const auto nb = static_cast<std::int64_t>(sub.part_node[p].size());
-      // The part in ids that keep the global order: nodes by node id, interior after them.
-      QuadMesh g;
-      g.crs = plan.prepared.crs;
-      g.coords.assign(N + (m.n_vertices() - nb), Point{0, 0});
-      g.vertex_tag.assign(g.coords.size(), 0);
-      const auto id = [&](std::int64_t i) { return i < nb ? sub.part_node[p][i] : N + (i - nb); };
-      for (std::int64_t i = 0; i < m.n_vertices(); ++i) {
-        g.coords[id(i)] = m.coords[i];
-        if (i < nb) g.vertex_tag[id(i)] = sub.node_tag[id(i)];
-      }
-      for (const auto& q : m.quads) g.quads.push_back({id(q[0]), id(q[1]), id(q[2]), id(q[3])});
-      g.quad_part.assign(g.quads.size(), p);
-      g.boundary_edges = dm.boundary.boundary_edges;
-      g.boundary_edge_tag = dm.boundary.boundary_edge_tag;
-      g.boundary_edge_ring = dm.boundary.boundary_edge_ring;
-      write_mesh(extract_part(g, p), part_file_name(path, p), msh, model);
+      write_mesh(split_part_mesh(plan, dm, p), part_file_name(path, p), msh, model);
     }
     if (ex.rank() == 0 && ext == ".vtu") write_pvtu_index(path, k, bool(model.depth));
   } catch (const std::exception& e) {

@@ -124,7 +124,7 @@ TEST(MpiCli, SameBytesInBinaryMshAndMsh22WithSplit) {
 // like the others: the same bytes from 2 processes as from one.
 TEST(MpiCli, SameModelGridsForOneAndTwoProcesses) {
   TempDir dir;
-  for (const std::string ext : {".gr3", ".14", ".2dm"}) {
+  for (const std::string ext : {".gr3", ".14", ".2dm", ".nc"}) {
     const auto single = dir / ("one" + ext), two = dir / ("two" + ext);
     ASSERT_EQ(run(kBinary + kKey + " --threads 1 -o " + quoted(single)).status, 0);
     const auto r = run(kMpirun + "2 " + kBinary + kKey + " --threads 1 -o " + quoted(two));

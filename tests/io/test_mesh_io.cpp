@@ -1274,6 +1274,7 @@ TEST_F(ModelGrid, UnknownExtensionIsRefusedNamingTheFormats) {
   EXPECT_NO_THROW(check_mesh_path(dir_ / "hgrid.GR3"));
   EXPECT_NO_THROW(check_mesh_path(dir_ / "fort.14"));
   EXPECT_NO_THROW(check_mesh_path(dir_ / "mesh.2dm"));
+  EXPECT_NO_THROW(check_mesh_path(dir_ / "mesh2d_net.nc"));
 }
 
 }  // namespace

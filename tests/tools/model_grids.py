@@ -17,6 +17,13 @@ meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and
     neighbours along the loop;
   - fort.14's whole loops closed (first node repeated at the end), SCHISM's not;
   - .2dm: one node string per segment, a whole loop closed, its last id negative;
+  - UGRID netCDF (OUTDIR/m.nc, read with netCDF4): the CF and UGRID Conventions, the
+    topology variable's attributes naming variables that exist with the dimensions they
+    name, start_index on every connectivity; nodes bitwise and faces equal to the .msh's;
+    every edge of the quads once in the edges; face coordinates the quads' centroids;
+    node_z minus the .gr3's depths; the boundary edges the mesh's boundary edges, each once,
+    as chains segment by segment with the .gr3's segments' nodes and types (2 open, else
+    the flag); with a CRS, the grid-mapping variable (crs_wkt, EPSG code) named by node_z;
   - the same node depths in the three files (with --depth, not all zero), and (with
     --depth) the same in the .msh's node data and in OUTDIR/m.vtu's point data "depth", as
     meshio reads them.
@@ -28,6 +35,7 @@ from collections import Counter
 from pathlib import Path
 
 import meshio
+import netCDF4
 import numpy as np
 
 failures = []
@@ -163,12 +171,100 @@ def check_segments(name, xy, elements, segments, closed_repeat, open_segments=()
               f"open marker ({sum(got_open.values())} against {sum(open_edges.values())})")
 
 
+def check_ugrid(path, ref_xy, ref_quads, depth, segments, opens):
+    """The UGRID-1.0 file against the .msh (nodes, quads) and the .gr3 (depths, segments)."""
+    ds = netCDF4.Dataset(path)
+    conventions = ds.getncattr("Conventions")
+    check("UGRID-1.0" in conventions and "CF-" in conventions, f"nc: Conventions '{conventions}'")
+    topologies = [v for v in ds.variables.values()
+                  if "cf_role" in v.ncattrs() and v.getncattr("cf_role") == "mesh_topology"]
+    check(len(topologies) == 1, f"nc: {len(topologies)} mesh_topology variables")
+    if len(topologies) != 1:
+        return
+    mesh = topologies[0]
+    att = {a: mesh.getncattr(a) for a in mesh.ncattrs()}
+    check(att.get("topology_dimension") == 2, "nc: topology_dimension is not 2")
+    check(mesh.name == "mesh2d", f"nc: the topology is '{mesh.name}', not Delft3D-FM's mesh2d")
+    for key in ("node_coordinates", "face_node_connectivity", "edge_node_connectivity",
+                "face_coordinates", "boundary_node_connectivity"):
+        check(key in att, f"nc: the topology has no {key}")
+        for name in att.get(key, "").split():
+            check(name in ds.variables, f"nc: {key} names '{name}', not in the file")
+    for key in ("node_dimension", "face_dimension", "edge_dimension", "max_face_nodes_dimension"):
+        check(att.get(key) in ds.dimensions, f"nc: {key} '{att.get(key)}' is not a dimension")
+    if failures:
+        return
+    var = ds.variables
+    nx, ny = (var[n][:].data for n in att["node_coordinates"].split())
+    check(np.array_equal(np.column_stack([nx, ny]), ref_xy), "nc: nodes differ from the .msh's")
+    check(var[att["node_coordinates"].split()[0]].dimensions == (att["node_dimension"],),
+          "nc: node coordinates not on the node dimension")
+
+    def ids(name, role):
+        v = var[name]
+        check(v.getncattr("cf_role") == role, f"nc: {name} cf_role is not {role}")
+        check("start_index" in v.ncattrs(), f"nc: {name} has no start_index")
+        return v[:].data.astype(np.int64) - int(v.getncattr("start_index"))
+
+    faces = ids(att["face_node_connectivity"], "face_node_connectivity")
+    check(var[att["face_node_connectivity"]].dimensions ==
+          (att["face_dimension"], att["max_face_nodes_dimension"]), "nc: faces' dimensions")
+    check(np.array_equal(faces, ref_quads), "nc: faces differ from the .msh's quads")
+    edges = ids(att["edge_node_connectivity"], "edge_node_connectivity")
+    want = Counter()
+    for q in ref_quads:
+        for i in range(4):
+            a, b = int(q[i]), int(q[(i + 1) % 4])
+            want[(min(a, b), max(a, b))] = 1
+    got = Counter((min(a, b), max(a, b)) for a, b in edges)
+    check(got == want, f"nc: {len(edges)} edges, not the quads' {len(want)} edges once each")
+    fx, fy = (var[n][:].data for n in att["face_coordinates"].split())
+    origin = ref_xy[ref_quads[:, 0]][:, None, :]
+    p = ref_xy[ref_quads] - origin  # faces x 4 x 2, about the first corner (no cancellation)
+    q = np.roll(p, -1, axis=1)
+    cross = p[:, :, 0] * q[:, :, 1] - q[:, :, 0] * p[:, :, 1]
+    area = cross.sum(axis=1) / 2
+    cx = origin[:, 0, 0] + ((p[:, :, 0] + q[:, :, 0]) * cross).sum(axis=1) / (6 * area)
+    cy = origin[:, 0, 1] + ((p[:, :, 1] + q[:, :, 1]) * cross).sum(axis=1) / (6 * area)
+    scale = np.abs(ref_xy).max() + 1
+    check(np.abs(fx - cx).max() <= 1e-9 * scale and np.abs(fy - cy).max() <= 1e-9 * scale,
+          "nc: face coordinates are not the quads' centroids")
+    z = var["mesh2d_node_z"]
+    check(np.array_equal(-z[:].data, depth), "nc: mesh2d_node_z is not minus the .gr3's depths")
+    check(z.getncattr("positive") == "up", "nc: mesh2d_node_z not positive up")
+    # Boundary: the mesh's boundary edges once each, chains segment by segment.
+    bnd = ids(att["boundary_node_connectivity"], "boundary_node_connectivity")
+    btype = var["mesh2d_boundary_type"][:].data
+    bseg = var["mesh2d_boundary_segment"][:].data
+    check(Counter(map(tuple, bnd.tolist())) == boundary_edges(ref_quads),
+          "nc: the boundary edges are not the mesh's boundary edges once each")
+    gr3 = [(2, nodes) for nodes in opens] + list(segments)
+    check(bseg.max() == len(gr3) and np.all(np.diff(bseg) >= 0),
+          f"nc: segments 1..{bseg.max()} (not in order, or not the .gr3's {len(gr3)})")
+    for s, (kind, nodes) in enumerate(gr3, start=1):
+        rows = np.nonzero(bseg == s)[0]
+        chain = bnd[rows]
+        check(np.all(chain[1:, 0] == chain[:-1, 1]), f"nc: segment {s} is not a chain")
+        check(np.all(btype[rows] == kind), f"nc: segment {s} type {set(btype[rows])}, not {kind}")
+        starts = list(chain[:, 0])
+        whole = chain[-1, 1] == chain[0, 0]
+        check((starts if whole else starts + [chain[-1, 1]]) == list(nodes),
+              f"nc: segment {s}'s nodes are not the .gr3's")
+    mapping = z.getncattr("grid_mapping") if "grid_mapping" in z.ncattrs() else None
+    if mapping is not None:
+        g = var[mapping]
+        check("crs_wkt" in g.ncattrs() and "grid_mapping_name" in g.ncattrs(),
+              f"nc: grid mapping {mapping} without crs_wkt or grid_mapping_name")
+        print(f"  nc CRS {g.getncattr('EPSG_code') if 'EPSG_code' in g.ncattrs() else '?'}")
+    print(f"  nc: {len(faces)} faces, {len(edges)} edges, {len(bnd)} boundary edges")
+
+
 def main():
     paraquad, out, region, *options = sys.argv[1:]
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with_depth = "--depth" in options
-    for ext in ("msh", "gr3", "14", "2dm") + (("vtu",) if with_depth else ()):
+    for ext in ("msh", "gr3", "14", "2dm", "nc") + (("vtu",) if with_depth else ()):
         subprocess.run([paraquad, "mesh", region, *options, "-o", str(out / f"m.{ext}")],
                        check=True, stdout=subprocess.DEVNULL)
     ref = meshio.read(out / "m.msh")
@@ -228,6 +324,7 @@ def main():
         for e in segment_edges(st, st[0] == st[-1], True):
             got[e] += 1
     check(got == boundary_edges(quads2), "2dm: the node strings are not the boundary edges")
+    check_ugrid(out / "m.nc", ref_xy, ref_quads, d[0], segments, opens)
     if with_depth:
         check(np.any(d[0] != 0), "--depth given, yet every depth is 0")
         # The same depths as node data (.msh) and point data (.vtu), read by meshio.
