@@ -8,6 +8,7 @@
 #include "core/resources.hpp"
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
+#include "io/output_crs.hpp"
 #include "io/size_raster.hpp"
 #include "pipeline/distributed.hpp"
 #include "quadmesh/fidelity.hpp"
@@ -84,11 +85,22 @@ int run_mesh(const Options& options, Session& session) {
   const Region region = load_region(options.input, options, session, timing);
   // --depth: every node's depth in the mesh file (the model grids' depth column, .msh's node
   // data, .vtu's point data), the DEM read before meshing (a bad one stops the run at once).
+  // --output-crs: the writers get coordinates in that CRS, so the depths are sampled from it.
   ModelGridOptions model_grid;
   model_grid.open_tag = options.open_marker;
+  model_grid.crs = options.output_crs;
+  if (!options.output.empty() && std::filesystem::path(options.output).extension() == ".ll" &&
+      options.output_crs.empty())
+    throw InputError(fmt::format("{}: SCHISM's hgrid.ll holds lon/lat coordinates: give "
+                                 "--output-crs EPSG:4326 (or write .gr3)",
+                                 options.output));
+  if (!options.output_crs.empty() && region.crs.empty())
+    throw InputError(fmt::format("--output-crs {}: {} has no CRS (model units) to transform from",
+                                 options.output_crs, options.input));
   if (!options.depth.empty() && !options.output.empty())
-    model_grid.depth =
-        node_depth_sampler(options.depth, region.crs, options.depth_sign, options.depth_search);
+    model_grid.depth = node_depth_sampler(
+        options.depth, options.output_crs.empty() ? region.crs : options.output_crs,
+        options.depth_sign, options.depth_search);
 
   Stopwatch clock;
   const CliSizing graded = build_cli_sizing(options, region, session);
@@ -114,6 +126,7 @@ int run_mesh(const Options& options, Session& session) {
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   Fidelity fidelity;
   MeshFileSummary written;  // the output file's figures (none without -o)
+  double round_trip_error = 0.0;  // --output-crs: the largest, in the region's units
   if (options.method == "none") {
     PreparedRegion p = prepare_boundary(region, mesh_options, stats);
     settled = p.sizing;
@@ -134,8 +147,15 @@ int run_mesh(const Options& options, Session& session) {
     timing["fidelity"] = clock.seconds();
     clock = Stopwatch();
     if (!options.output.empty()) {
+      // --output-crs: the file's coordinates transformed, the mesh's kept for what follows.
+      std::vector<Point> kept;
+      if (!options.output_crs.empty()) {
+        kept = mesh.coords;
+        round_trip_error = transform_for_output(region.crs, options.output_crs, mesh.coords);
+      }
       written = write_mesh(mesh, options.output, msh_format(options), model_grid);
       if (options.split) write_mesh_parts(mesh, options.output, msh_format(options), model_grid);
+      if (!kept.empty()) mesh.coords = std::move(kept);
     }
   } else {
     PipelineOptions po;
@@ -167,10 +187,23 @@ int run_mesh(const Options& options, Session& session) {
     session.progress.finish();
     if (!quality.valid) throw_invalid(options.input, quality);
     clock = Stopwatch();
-    if (!options.output.empty())
-      written =
-          write_mesh_distributed(ex, r, dm, options.output, msh_format(options), options.split,
-                                 model_grid);
+    if (!options.output.empty()) {
+      // --output-crs: every rank's coordinates transformed for the file, then put back.
+      std::vector<Point> kept_nodes;
+      std::vector<std::vector<Point>> kept_parts(dm.meshes.size());
+      if (!options.output_crs.empty()) {
+        kept_nodes = dm.node_coords;
+        for (const auto p : dm.assignment[ex.rank()]) kept_parts[p] = dm.meshes[p].coords;
+        round_trip_error =
+            transform_distributed_for_output(ex, dm, region.crs, options.output_crs);
+      }
+      written = write_mesh_distributed(ex, r, dm, options.output, msh_format(options),
+                                       options.split, model_grid);
+      if (!options.output_crs.empty()) {
+        dm.node_coords = std::move(kept_nodes);
+        for (const auto p : dm.assignment[ex.rank()]) dm.meshes[p].coords = std::move(kept_parts[p]);
+      }
+    }
     timing["write"] = clock.seconds();
     // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
     if (!options.picture.empty() || !settled.uniform()) mesh = gather_mesh(ex, r, dm);
@@ -323,6 +356,10 @@ int run_mesh(const Options& options, Session& session) {
                           {"open_segments", written.open_segments},
                           {"open_edges", written.open_edges}}}};
   if (written.edges > 0) report["output"]["edges"] = written.edges;
+  if (!options.output.empty() && !options.output_crs.empty())
+    report["output"]["crs"] = {{"crs", options.output_crs},
+                               {"from", region.crs},
+                               {"round_trip_error", round_trip_error}};
   if (written.depth)
     report["output"]["depth"] = {{"raster", options.depth},
                                  {"min", written.depth_min},
@@ -361,6 +398,8 @@ int run_mesh(const Options& options, Session& session) {
              quality.n_quads / std::max(1e-9, timing["mesh"].get<double>()));
   if (!options.output.empty()) {
     fmt::print("  wrote                {}", options.output);
+    if (!options.output_crs.empty())
+      fmt::print(" (in {}, round trip error {:.3g})", options.output_crs, round_trip_error);
     if (written.quads_split > 0)
       fmt::print(" ({} triangles: each quad split along its shorter diagonal)", written.elements);
     if (written.depth)

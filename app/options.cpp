@@ -143,6 +143,12 @@ const std::vector<OptionSpec>& option_table() {
                     "nearest to it within R (probes on circles R/8 apart); with none there the "
                     "run stops (exit 2, naming the node).",
                     "0", {"mesh"}, "depth_search"));
+    t.push_back(row(&Options::output_crs, "--output-crs", "CRS",
+                    "Write the mesh file's coordinates in this CRS (e.g. EPSG:4326: SCHISM's "
+                    "hgrid.ll, ADCIRC in lon/lat), transformed with PROJ; the report gives the "
+                    "round trip's largest error. The mesh is made and measured in the region's "
+                    "CRS.",
+                    "", {"mesh"}, "output_crs"));
     t.push_back(row(&Options::open_marker, "--open-marker", "M",
                     "Model grids (.gr3, .14, .2dm): the boundary segments tagged M (a .poly "
                     "segment marker) are open (ocean) boundaries, the rest land (mainland on "

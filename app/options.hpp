@@ -40,6 +40,7 @@ struct Options {
   double wavelength = 0.0;
   double depth_sign = 1.0;
   double depth_search = 0.0;
+  std::string output_crs;  ///< --output-crs: the CRS of the mesh file's coordinates
   int open_marker = 0;  ///< --open-marker M: boundary tag of the open (ocean) boundary  ///< --depth-search R: the search for a node without a depth
   std::string picture_size_field;
   double max_quads = 0.0;  ///< 0: what fits in memory (kBytesPerQuadBudget)

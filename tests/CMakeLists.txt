@@ -85,6 +85,12 @@ add_test(NAME ModelGrids.UgridWithACrsAgreesWithTheMsh
                  $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids_crs
                  ${CMAKE_CURRENT_SOURCE_DIR}/io/data/bay_epsg6372.geojson --size 400 -k 4)
 set_tests_properties(ModelGrids.UgridWithACrsAgreesWithTheMsh PROPERTIES TIMEOUT 300)
+# --output-crs EPSG:4326 (SCHISM's hgrid.ll, ADCIRC in lon/lat): every file in lon/lat, the
+# nodes those of the native run transformed by GDAL's osr, depths sampled from lon/lat.
+add_test(NAME ModelGrids.OutputCrsLonLatAgreesWithOsr
+         COMMAND sh -c "mkdir -p model_grids_ll && ${PARAQUAD_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/synthetic_depth.py ${CMAKE_CURRENT_SOURCE_DIR}/io/data/bay_epsg6372.geojson model_grids_ll/depth.tif --cell 100 --slope 0.01 --max 50 && ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py $<TARGET_FILE:paraquad> model_grids_ll ${CMAKE_CURRENT_SOURCE_DIR}/io/data/bay_epsg6372.geojson --size 400 -k 4 --output-crs EPSG:4326 --depth model_grids_ll/depth.tif"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(ModelGrids.OutputCrsLonLatAgreesWithOsr PROPERTIES TIMEOUT 300)
 # Node depths from the demo's synthetic raster (scripts/synthetic_depth.py) on the pipe:
 # every file's depths the same, and not all 0.
 add_test(NAME ModelGrids.SyntheticDepthsAgreeInEveryFormat

@@ -90,6 +90,7 @@ MeshFileSummary format_mesh_file(MeshFileFormat format, const QuadMesh& mesh, Ch
   const std::vector<double>& depth = prepared.depth;
   MeshOutline& outline = prepared.outline;
   outline.node_depth = !is_model_grid(format) && model.depth;
+  if (!model.crs.empty()) outline.crs = model.crs;
   std::vector<std::int32_t> tags;
   std::vector<double> sj;
   std::vector<std::uint8_t> split_13;
@@ -204,13 +205,13 @@ MeshFileFormat mesh_file_format(const std::filesystem::path& path, MeshFileForma
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".msh") return msh;
   if (ext == ".vtu") return MeshFileFormat::vtu;
-  if (ext == ".gr3") return MeshFileFormat::gr3;
+  if (ext == ".gr3" || ext == ".ll") return MeshFileFormat::gr3;  // .ll: hgrid.ll, lon/lat
   if (ext == ".14") return MeshFileFormat::adcirc14;
   if (ext == ".2dm") return MeshFileFormat::sms2dm;
   if (ext == ".nc") return MeshFileFormat::ugrid;
   throw InputError(fmt::format(
-      "{}: unsupported mesh file extension '{}' (use .msh, .vtu, .gr3 for SCHISM, .14 for "
-      "ADCIRC, .2dm for SMS or .nc for UGRID netCDF)",
+      "{}: unsupported mesh file extension '{}' (use .msh, .vtu, .gr3 or .ll for SCHISM, .14 "
+      "for ADCIRC, .2dm for SMS or .nc for UGRID netCDF)",
       path.string(), ext));
 }
 

@@ -100,6 +100,9 @@ using NodeDepthFunction = std::function<std::int64_t(std::span<const Point>, std
 struct ModelGridOptions {
   NodeDepthFunction depth;
   std::int32_t open_tag = 0;
+  /// The CRS of the coordinates written when it is not the mesh's (--output-crs: the
+  /// caller transformed them), for the files that name it (.gr3 title, .nc grid mapping).
+  std::string crs;
 };
 
 /// One boundary curve entity of an MSH file: the edges order[first .. first + count).

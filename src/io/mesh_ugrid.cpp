@@ -90,7 +90,7 @@ MeshFileSummary write_ugrid(const QuadMesh& mesh, const std::filesystem::path& p
   const MeshOutline& outline = prepared.outline;
 
   ogr_module::UgridMesh u;
-  u.crs = mesh.crs;
+  u.crs = model.crs.empty() ? mesh.crs : model.crs;
   u.source = std::string("paraquad ") + PARAQUAD_VERSION;
   u.node_x.reserve(mesh.coords.size());
   u.node_y.reserve(mesh.coords.size());

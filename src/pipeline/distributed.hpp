@@ -83,6 +83,13 @@ MeshQuality assess_quality_distributed(Exchange& ex, const PipelineResult& plan,
 /// what the file holds (the same on every rank). `model.depth`: the node depths (every
 /// format's, as write_mesh writes them), sampled at every vertex (each rank its own) before
 /// anything is written: a node without one is an InputError on every rank.
+/// --output-crs: every vertex's coordinates this rank holds (dm.node_coords, its parts'
+/// meshes) transformed in place from `from` to `to` (io/output_crs.hpp); returns the largest
+/// round-trip error over every rank. Throws InputError on every rank when a point cannot be
+/// transformed on any (rank 0's message first).
+double transform_distributed_for_output(Exchange& ex, DistributedMesh& dm, const std::string& from,
+                                        const std::string& to);
+
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
                                        DistributedMesh& dm, const std::filesystem::path& path,
                                        MshFormat format, bool split,

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "io/mesh_io.hpp"
 #include "io/mesh_sections.hpp"
+#include "io/output_crs.hpp"
 #include "pipeline/distributed.hpp"
 
 namespace paraquad {
@@ -127,6 +128,15 @@ std::int64_t write_atomically(Exchange& ex, const std::filesystem::path& path,
   return mine;
 }
 
+/// The input's fault found on some ranks (`input_error` non-empty there) thrown on every
+/// rank as an InputError, with the message of the lowest such rank.
+void throw_input_error_if_any(Exchange& ex, const std::string& input_error) {
+  if (!ex.any(!input_error.empty())) return;
+  const auto all = ex.allgather(std::vector<char>(input_error.begin(), input_error.end()));
+  for (const auto& text : all)
+    if (!text.empty()) throw InputError(std::string(text.begin(), text.end()));
+}
+
 /// Part `p` (one of this rank's) as write_mesh_parts writes it: in ids that keep the global
 /// order (nodes by node id, the part's interior vertices after them), its region-boundary
 /// edges kept.
@@ -202,11 +212,7 @@ MeshFileSummary write_ugrid_distributed(Exchange& ex, const PipelineResult& plan
     }
   }
   whole = QuadMesh();
-  if (ex.any(!input_error.empty())) {
-    std::vector<char> text(input_error.begin(), input_error.end());
-    ex.broadcast(text, 0);
-    throw InputError(std::string(text.begin(), text.end()));
-  }
+  throw_input_error_if_any(ex, input_error);
   ex.throw_if_any(error);
   ex.broadcast(bytes, 0);
   MeshFileSummary summary = summary_from_bytes(bytes, "ugrid-netcdf");
@@ -223,6 +229,23 @@ MeshFileSummary write_ugrid_distributed(Exchange& ex, const PipelineResult& plan
 }
 
 }  // namespace
+
+double transform_distributed_for_output(Exchange& ex, DistributedMesh& dm, const std::string& from,
+                                        const std::string& to) {
+  double worst = 0.0;
+  std::string input_error;
+  try {
+    worst = transform_for_output(from, to, dm.node_coords);
+    for (const auto p : dm.assignment[ex.rank()])
+      worst = std::max(worst, transform_for_output(from, to, dm.meshes[p].coords));
+  } catch (const InputError& e) {
+    input_error = e.what();
+  }
+  throw_input_error_if_any(ex, input_error);
+  std::vector<double> w{worst};
+  ex.max(w);
+  return w[0];
+}
 
 MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
                                        DistributedMesh& dm, const std::filesystem::path& path,
@@ -249,7 +272,7 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
     box = Box{lo[0], lo[1], hi[0], hi[1]};
     QuadMesh boundary = dm.boundary;
     boundary.coords = dm.node_coords;
-    boundary.crs = plan.prepared.crs;
+    boundary.crs = model.crs.empty() ? plan.prepared.crs : model.crs;
     outline = mesh_outline(boundary, dm.n_vertices, dm.n_quads, box);
     if (is_model_grid(format)) add_model_grid_boundary(boundary, model.open_tag, outline);
     outline.node_depth = !is_model_grid(format) && model.depth;
@@ -276,11 +299,7 @@ MeshFileSummary write_mesh_distributed(Exchange& ex, const PipelineResult& plan,
     } catch (const InputError& e) {
       input_error = e.what();
     }
-    if (ex.any(!input_error.empty())) {
-      const auto all = ex.allgather(std::vector<char>(input_error.begin(), input_error.end()));
-      for (const auto& text : all)
-        if (!text.empty()) throw InputError(std::string(text.begin(), text.end()));
-    }
+    throw_input_error_if_any(ex, input_error);
     std::vector<double> range{figures.min, -figures.max};
     ex.min(range);
     summary.depth = true;

@@ -106,6 +106,31 @@ TEST(MissingInputCli, BadMeshExtensionIsRefusedBeforeMeshing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out.obj"));
 }
 
+// --output-crs needs a CRS to transform from, and hgrid.ll needs --output-crs (lon/lat):
+// both refused before meshing (exit 2, no file), as is an unknown CRS (after meshing, but
+// before any byte of the file).
+TEST(MissingInputCli, OutputCrsNeedsACrsAndHgridLlNeedsOutputCrs) {
+  TempDir dir;
+  auto r = run(kBinary + " mesh builtin:key --output-crs EPSG:4326 -o " + quoted(dir / "k.gr3"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--output-crs EPSG:4326: builtin:key has no CRS (model units)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("meshing"), std::string::npos) << "meshed first: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "k.gr3"));
+  r = run(kBinary + " mesh builtin:key -o " + quoted(dir / "hgrid.ll"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("hgrid.ll holds lon/lat coordinates: give --output-crs"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "hgrid.ll"));
+  const std::filesystem::path bay = std::string(PARAQUAD_TESTS_ROOT) + "/io/data/bay_epsg6372.geojson";
+  r = run(kBinary + " mesh " + quoted(bay) + " --size 2000 --method none --output-crs EPSG:999999 -o " +
+          quoted(dir / "b.gr3"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--output-crs EPSG:999999"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "b.gr3"));
+}
+
 // Was: "cannot read as vector data" (GDAL's answer) for a missing GeoJSON, open(2)'s words
 // for a missing mesh.
 TEST(MissingInputCli, EveryCommandSaysNoSuchFile) {

@@ -22,6 +22,7 @@
 
 #include "core/error.hpp"
 #include "io/mesh_io.hpp"
+#include "io/output_crs.hpp"
 #include "quadmesh/quality.hpp"
 
 namespace paraquad {
@@ -1261,6 +1262,29 @@ TEST_F(ModelGrid, DepthsGoIntoMshNodeDataAndVtuPointData) {
   }
   EXPECT_EQ(vtu.substr(base + offset + 8 + 200), "\n  </AppendedData>\n</VTKFile>\n");
   EXPECT_EQ(plain.find("Name=\"depth\""), std::string::npos);
+}
+
+// --output-crs: EPSG:6372 (Mexico ITRF2008 / LCC: lat_0 12, lon_0 -102, x_0 2 500 000,
+// y_0 0) takes its origin to (-102, 12) exactly; a round trip loses nanometres; an unknown
+// CRS, model units and a point off the projection's domain are InputErrors naming them.
+TEST(OutputCrs, ProjectedToLonLatWithItsRoundTripError) {
+  std::vector<Point> p{{2500000.0, 0.0}, {3500000.0, 2000000.0}};
+  const double error = transform_for_output("EPSG:6372", "EPSG:4326", p);
+  EXPECT_NEAR(p[0].x, -102.0, 1e-9);
+  EXPECT_NEAR(p[0].y, 12.0, 1e-9);
+  EXPECT_GT(p[1].x, -93.0);  // about (-91.7, 29.7): north-east of the origin
+  EXPECT_LT(p[1].x, -90.0);
+  EXPECT_GT(p[1].y, 28.0);
+  EXPECT_LT(p[1].y, 31.0);
+  EXPECT_LT(error, 1e-6);
+  std::vector<Point> q{{2500000.0, 0.0}};
+  EXPECT_THAT([&] { transform_for_output("EPSG:6372", "EPSG:999999", q); },
+              ThrowsMessage<InputError>(HasSubstr("--output-crs EPSG:999999")));
+  EXPECT_THAT([&] { transform_for_output("", "EPSG:4326", q); },
+              ThrowsMessage<InputError>(HasSubstr("no CRS (model units)")));
+  std::vector<Point> beyond_the_pole{{0.0, 100.0}};  // latitude 100: no Mercator image
+  EXPECT_THAT([&] { transform_for_output("EPSG:4326", "EPSG:3857", beyond_the_pole); },
+              ThrowsMessage<InputError>(HasSubstr("the node at (0, 100) cannot be transformed")));
 }
 
 TEST_F(ModelGrid, UnknownExtensionIsRefusedNamingTheFormats) {

@@ -24,6 +24,9 @@ meshes REGION into OUTDIR/m.msh, m.gr3, m.14 and m.2dm with the same options and
     node_z minus the .gr3's depths; the boundary edges the mesh's boundary edges, each once,
     as chains segment by segment with the .gr3's segments' nodes and types (2 open, else
     the flag); with a CRS, the grid-mapping variable (crs_wkt, EPSG code) named by node_z;
+  - with --output-crs C: every file in C (the checks above hold there), and the .msh's nodes
+    those of the same run without --output-crs transformed to C by GDAL's osr (python3-gdal)
+    within 1e-9 of a degree (or metre);
   - the same node depths in the three files (with --depth, not all zero), and (with
     --depth) the same in the .msh's node data and in OUTDIR/m.vtu's point data "depth", as
     meshio reads them.
@@ -259,6 +262,32 @@ def check_ugrid(path, ref_xy, ref_quads, depth, segments, opens):
     print(f"  nc: {len(faces)} faces, {len(edges)} edges, {len(bnd)} boundary edges")
 
 
+def check_output_crs(paraquad, out, region, options, ref_xy):
+    """The nodes written in --output-crs against the run without it, transformed by osr."""
+    from osgeo import osr
+    at = options.index("--output-crs")
+    target = options[at + 1]
+    native_options = options[:at] + options[at + 2:]
+    report = out / "native.json"
+    subprocess.run([paraquad, "mesh", region, *native_options, "-o", str(out / "native.msh"),
+                    "--report", str(report)], check=True, stdout=subprocess.DEVNULL)
+    import json
+    source_crs = json.loads(report.read_text())["input"]["crs"]
+    native = meshio.read(out / "native.msh").points[:, :2]
+    src, dst = osr.SpatialReference(), osr.SpatialReference()
+    src.SetFromUserInput(source_crs)
+    dst.SetFromUserInput(target)
+    for s in (src, dst):
+        s.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
+    ct = osr.CoordinateTransformation(src, dst)
+    want = np.array([ct.TransformPoint(float(x), float(y))[:2] for x, y in native])
+    check(len(want) == len(ref_xy), "output-crs: not the native run's node count")
+    if len(want) == len(ref_xy):
+        err = np.abs(want - ref_xy).max()
+        check(err <= 1e-9, f"output-crs: nodes {err:.3g} from osr's transformation of the native run")
+        print(f"  --output-crs {target}: nodes within {err:.3g} of osr's ({source_crs} to {target})")
+
+
 def main():
     paraquad, out, region, *options = sys.argv[1:]
     out = Path(out)
@@ -325,6 +354,8 @@ def main():
             got[e] += 1
     check(got == boundary_edges(quads2), "2dm: the node strings are not the boundary edges")
     check_ugrid(out / "m.nc", ref_xy, ref_quads, d[0], segments, opens)
+    if "--output-crs" in options:
+        check_output_crs(paraquad, out, region, options, ref_xy)
     if with_depth:
         check(np.any(d[0] != 0), "--depth given, yet every depth is 0")
         # The same depths as node data (.msh) and point data (.vtu), read by meshio.
