@@ -8,6 +8,7 @@
 #include "core/resources.hpp"
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
+#include "io/open_boundary.hpp"
 #include "io/output_crs.hpp"
 #include "io/size_raster.hpp"
 #include "pipeline/distributed.hpp"
@@ -82,7 +83,7 @@ int run_mesh(const Options& options, Session& session) {
   if (!options.output.empty()) check_mesh_path(options.output);      // before meshing
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
-  const Region region = load_region(options.input, options, session, timing);
+  Region region = load_region(options.input, options, session, timing);
   // --depth: every node's depth in the mesh file (the model grids' depth column, .msh's node
   // data, .vtu's point data), the DEM read before meshing (a bad one stops the run at once).
   // --output-crs: the writers get coordinates in that CRS, so the depths are sampled from it.
@@ -97,6 +98,22 @@ int run_mesh(const Options& options, Session& session) {
   if (!options.output_crs.empty() && region.crs.empty())
     throw InputError(fmt::format("--output-crs {}: {} has no CRS (model units) to transform from",
                                  options.output_crs, options.input));
+  // --open-boundary: the segments along the lines get the open tag (--open-marker's, or one
+  // the region does not use), which the model grids write as open segments.
+  OpenBoundaryMarking open_marked;
+  if (!options.open_boundary.empty()) {
+    std::int32_t tag = options.open_marker;
+    if (tag <= 0) {
+      tag = 2;
+      for (const auto t : region.segment_tag) tag = std::max(tag, t + 1);
+    }
+    open_marked = mark_open_boundary(region, options.open_boundary, options.open_tolerance, tag);
+    model_grid.open_tag = tag;
+    session.ctx.log(fmt::format(
+        "--open-boundary {}: {} boundary segments ({:.6g} long) along its {} lines are open "
+        "(tag {})",
+        options.open_boundary, open_marked.segments, open_marked.length, open_marked.lines, tag));
+  }
   if (!options.depth.empty() && !options.output.empty())
     model_grid.depth = node_depth_sampler(
         options.depth, options.output_crs.empty() ? region.crs : options.output_crs,
@@ -356,6 +373,12 @@ int run_mesh(const Options& options, Session& session) {
                           {"open_segments", written.open_segments},
                           {"open_edges", written.open_edges}}}};
   if (written.edges > 0) report["output"]["edges"] = written.edges;
+  if (!options.output.empty() && !options.open_boundary.empty())
+    report["output"]["open_boundary"] = {{"lines_file", options.open_boundary},
+                                         {"lines", open_marked.lines},
+                                         {"region_segments", open_marked.segments},
+                                         {"length", open_marked.length},
+                                         {"tag", model_grid.open_tag}};
   if (!options.output.empty() && !options.output_crs.empty())
     report["output"]["crs"] = {{"crs", options.output_crs},
                                {"from", region.crs},

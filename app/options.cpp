@@ -149,6 +149,16 @@ const std::vector<OptionSpec>& option_table() {
                     "round trip's largest error. The mesh is made and measured in the region's "
                     "CRS.",
                     "", {"mesh"}, "output_crs"));
+    t.push_back(row(&Options::open_boundary, "--open-boundary", "LINES",
+                    "A vector file of lines (any GDAL reads): the boundary segments along them "
+                    "(both ends and the midpoint within --open-tolerance) are open (ocean) "
+                    "boundaries of the model grids, tagged --open-marker (or a new tag).",
+                    "", {"mesh"}, "open_boundary"));
+    t.push_back(row(&Options::open_tolerance, "--open-tolerance", "D",
+                    "With --open-boundary: how far from the lines a boundary segment may lie "
+                    "(region units; 0: 1e-9 of the region's diagonal, for lines taken from the "
+                    "boundary itself).",
+                    "0", {"mesh"}, "open_tolerance"));
     t.push_back(row(&Options::open_marker, "--open-marker", "M",
                     "Model grids (.gr3, .14, .2dm): the boundary segments tagged M (a .poly "
                     "segment marker) are open (ocean) boundaries, the rest land (mainland on "

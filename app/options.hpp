@@ -41,6 +41,8 @@ struct Options {
   double depth_sign = 1.0;
   double depth_search = 0.0;
   std::string output_crs;  ///< --output-crs: the CRS of the mesh file's coordinates
+  std::string open_boundary;  ///< --open-boundary LINES: open boundaries along these lines
+  double open_tolerance = 0.0;  ///< --open-tolerance D (0: 1e-9 of the region's diagonal)
   int open_marker = 0;  ///< --open-marker M: boundary tag of the open (ocean) boundary  ///< --depth-search R: the search for a node without a depth
   std::string picture_size_field;
   double max_quads = 0.0;  ///< 0: what fits in memory (kBytesPerQuadBudget)

@@ -99,7 +99,20 @@ Bounds bounds(const std::vector<Ring>& rings) {
   return b;
 }
 
-void read(Reader& r, const std::string& layer_name, const std::string& target_crs) {
+/// Appends one OGR line string (as an open Ring: `ring` is its index in its feature).
+void add_line(Reader& r, const OGRLineString& line, std::int64_t feature, int index) {
+  Ring out{feature, 0, index, false, {}};
+  for (int i = 0; i < line.getNumPoints(); ++i) {
+    out.xy.push_back(line.getX(i));
+    out.xy.push_back(line.getY(i));
+  }
+  if (out.xy.size() >= 4) r.out.rings.push_back(std::move(out));
+}
+
+/// Reads the polygons of the layer (`lines`: its line strings instead, for
+/// --open-boundary) and projects them: polygons to `target_crs` (--crs) or, from lon/lat, to
+/// a local equal-area CRS; lines to `target_crs` (the region's CRS) when the file has a CRS.
+void read(Reader& r, const std::string& layer_name, const std::string& target_crs, bool lines) {
   const std::string& path = r.file;
   GDALAllRegister();
   CPLErrorReset();
@@ -129,7 +142,19 @@ void read(Reader& r, const std::string& layer_name, const std::string& target_cr
       continue;
     }
     const auto fid = feature->GetFID();
-    switch (wkbFlatten(g->getGeometryType())) {
+    const auto type = wkbFlatten(g->getGeometryType());
+    if (lines) {
+      if (type == wkbLineString) {
+        add_line(r, *g->toLineString(), fid, 0);
+      } else if (type == wkbMultiLineString) {
+        int i = 0;
+        for (const auto* line : *g->toMultiLineString()) add_line(r, *line, fid, i++);
+      } else {
+        ++skipped;
+      }
+      continue;
+    }
+    switch (type) {
       case wkbPolygon:
         add_polygon(r, *g->toPolygon(), fid, 0);
         break;
@@ -142,12 +167,13 @@ void read(Reader& r, const std::string& layer_name, const std::string& target_cr
         ++skipped;
     }
   }
+  const char* kind = lines ? "lines" : "polygons";
   if (skipped)
-    r.out.notes.push_back(fmt::format("{}: {} of {} features are not polygons and were ignored",
-                                      path, skipped, n_features));
+    r.out.notes.push_back(fmt::format("{}: {} of {} features are not {} and were ignored", path,
+                                      skipped, n_features, kind));
   if (r.out.rings.empty())
-    throw ReadError(fmt::format("{}: layer '{}' has no Polygon or MultiPolygon feature", path,
-                                layer->GetName()));
+    throw ReadError(fmt::format("{}: layer '{}' has no {} feature", path, layer->GetName(),
+                                lines ? "LineString or MultiLineString" : "Polygon or MultiPolygon"));
 
   // The CRS. GeoJSON (RFC 7946) declares WGS 84 even for files in projected metres; when
   // the coordinates cannot be lon/lat, trust them as metric and take the CRS name from a
@@ -178,6 +204,17 @@ void read(Reader& r, const std::string& layer_name, const std::string& target_cr
   }
   source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
 
+  if (lines) {
+    // Lines without a CRS are taken to be in the region's; with one, transformed to it.
+    if (target_crs.empty() || !have_source) return;
+    OGRSpatialReference target;
+    if (target.SetFromUserInput(target_crs.c_str()) != OGRERR_NONE)
+      throw ReadError(fmt::format("{}: the region's CRS {} is not one GDAL knows", path, target_crs));
+    target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    if (!source.IsSame(&target)) transform_points(r, source, target);
+    r.out.crs = target_crs;
+    return;
+  }
   if (!target_crs.empty()) {
     if (!have_source)
       throw ReadError(fmt::format("{}: the file has no CRS, so it cannot be projected to {}", path,
@@ -221,9 +258,23 @@ extern "C" __attribute__((visibility("default"))) void paraquad_ogr_read_v1(
   *out = Result{};
   Reader r{path, *out};
   try {
-    read(r, layer, target_crs);
+    read(r, layer, target_crs, false);
   } catch (const std::exception& e) {
     out->rings.clear();  // the notes written before the error are kept
+    out->crs.clear();
+    out->error = e.what();
+  }
+}
+
+extern "C" __attribute__((visibility("default"))) void paraquad_ogr_read_lines_v1(
+    const char* path, const char* region_crs, paraquad::ogr_module::Result* out) {
+  using namespace paraquad::ogr_module;
+  *out = Result{};
+  Reader r{path, *out};
+  try {
+    read(r, "", region_crs, true);
+  } catch (const std::exception& e) {
+    out->rings.clear();
     out->crs.clear();
     out->error = e.what();
   }

@@ -40,6 +40,12 @@ using ReadFunction = void (*)(const char* path, const char* layer, const char* t
                               Result* out);
 inline constexpr const char* kReadSymbol = "paraquad_ogr_read_v1";
 
+/// Reads the LineString and MultiLineString features of `path`'s first layer into `out`
+/// (each line string a Ring, open: no closing point dropped), transformed to `region_crs`
+/// when both it and the file have a CRS (else taken as they are). Never throws.
+using ReadLinesFunction = void (*)(const char* path, const char* region_crs, Result* out);
+inline constexpr const char* kReadLinesSymbol = "paraquad_ogr_read_lines_v1";
+
 /// Band 1 of a raster, read whole.
 struct Raster {
   std::int64_t nx = 0, ny = 0;  ///< columns, rows

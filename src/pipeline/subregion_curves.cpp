@@ -96,9 +96,16 @@ std::vector<std::int64_t> place_nodes(const Tessellation& t, const Region& regio
                                       const std::vector<std::int64_t>& snap_to, Subregions& out) {
   const std::int64_t nv = t.n_vertices();
   const auto& sep_at = curves.sep_at;
+  // A boundary vertex's tag: that of the region segment leaving it, and for a vertex inside
+  // a region segment (a separator's end) that of the segment it lies on, found at the
+  // segment's first point, back along the boundary. (It was 1 there: the stretch from a
+  // separator's end to the next region point lost its tag, an --open-marker side cut in two.)
   auto vertex_tag = [&](std::int64_t v) -> std::int32_t {
     if (!t.vertex_on_boundary[v]) return 0;
-    const auto rp = links.vertex_region_point[v];
+    std::int64_t u = v;
+    for (std::int64_t guard = 0; u >= 0 && links.vertex_region_point[u] < 0 && guard < nv; ++guard)
+      u = links.prev[u];
+    const auto rp = u >= 0 ? links.vertex_region_point[u] : -1;
     return rp >= 0 ? std::max(1, region.segment_tag[rp]) : 1;
   };
   auto dropped = [&](std::int64_t v) {

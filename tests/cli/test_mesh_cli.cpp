@@ -271,5 +271,57 @@ TEST(MeshCli, ClosedFeaturesAreNotedOrRefused) {
   EXPECT_EQ(kp.status, 2) << kp.err;
 }
 
+
+// --open-boundary LINES marks the boundary along the lines open: on the channel, the east
+// side drawn as a line (past its ends) gives the .gr3 of --open-marker 2, byte for byte.
+TEST(MeshCli, OpenBoundaryLinesGiveTheOpenMarkersGrid) {
+  TempDir dir;
+  const std::filesystem::path channel = kTests + "/io/data/open_channel.poly";
+  const auto marker = dir / "marker.gr3", lines = dir / "lines.gr3";
+  ASSERT_EQ(run(kBinary + " mesh " + quoted(channel) + " --size 10 -k 4 --open-marker 2 -o " +
+                quoted(marker))
+                .status,
+            0);
+  const auto r = run(kBinary + " mesh " + quoted(channel) + " --size 10 -k 4 --open-boundary " +
+                     quoted(std::filesystem::path(kTests + "/io/data/open_channel_east.geojson")) + " -o " +
+                     quoted(lines) + " --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(slurp(lines) == slurp(marker));
+  const auto out = nlohmann::json::parse(r.out)["output"];
+  EXPECT_EQ(out["open_boundary"]["region_segments"], 1);
+  EXPECT_EQ(out["open_boundary"]["length"], 100.0);
+  EXPECT_EQ(out["open_boundary"]["tag"], 3);  // the region uses 1 and 2
+  EXPECT_EQ(out["boundary"]["open_segments"], 1);
+  // Lines nowhere near the boundary: exit 2 naming the file, no mesh file.
+  const auto far = run(kBinary + " mesh builtin:key --open-boundary " +
+                       quoted(std::filesystem::path(kTests + "/io/data/open_channel_east.geojson")) + " -o " +
+                       quoted(dir / "far.gr3"));
+  EXPECT_EQ(far.status, 2);
+  EXPECT_NE(far.err.find("open_channel_east.geojson: no boundary segment of builtin:key lies"),
+            std::string::npos)
+      << far.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "far.gr3"));
+}
+
+// Regression (separator end lost its tag): a separator ending inside a boundary segment
+// started a stretch tagged 1 whatever the segment's tag, so an open side crossed by
+// separators came out as several open segments with land between them. The bay's south
+// side, given in lon/lat (transformed to EPSG:6372), stays one open segment at every k.
+TEST(MeshCli, OpenSideCrossedBySeparatorsStaysOneSegment) {
+  TempDir dir;
+  for (const std::string k : {"--method none", "-k 4", "-k 16"}) {
+    const auto r = run(kBinary + " mesh " + quoted(std::filesystem::path(kTests + "/io/data/bay_epsg6372.geojson")) +
+                       " --size 400 " + k + " --open-boundary " +
+                       quoted(std::filesystem::path(kTests + "/io/data/bay_south_lonlat.geojson")) +
+                       " --open-tolerance 1 -o " + quoted(dir / "bay.gr3") + " --report -");
+    ASSERT_EQ(r.status, 0) << k << r.err;
+    const auto out = nlohmann::json::parse(r.out)["output"];
+    EXPECT_EQ(out["boundary"]["open_segments"], 1) << k;
+    EXPECT_EQ(out["boundary"]["mainland_segments"], 1) << k;
+    EXPECT_GE(out["boundary"]["open_edges"].get<int>(), 50) << k;  // 20 km at 400 m
+    EXPECT_EQ(out["open_boundary"]["length"], 20000.0) << k;
+  }
+}
+
 }  // namespace
 }  // namespace paraquad::test

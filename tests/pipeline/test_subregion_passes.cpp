@@ -142,7 +142,9 @@ TEST(SubregionNodes, CrossingsInsideOnePartAreNoNodes) {
   EXPECT_EQ(vn[vertex_at(t, {2, 0})], -1);
   EXPECT_EQ(vn[vertex_at(t, {2, 4})], -1);
   expect_points(out.node, {{0, 0}, {0, 4}, {6, 0}, {5, 4}, {10, 0}, {10, 4}});
-  EXPECT_EQ(out.node_tag, (std::vector<std::int32_t>{3, 6, 1, 1, 4, 5}));
+  // The separator's ends take the tag of the segment they lie on ((6, 0) on the bottom, 3;
+  // (5, 4) on the top, 5), not 1: the regression "separator end lost its tag".
+  EXPECT_EQ(out.node_tag, (std::vector<std::int32_t>{3, 6, 3, 5, 4, 5}));
   EXPECT_EQ(out.node_on_separator, (std::vector<std::uint8_t>{0, 0, 1, 1, 0, 0}));
   // A snapped end takes its vertex's node, which is then on a separator.
   std::vector<std::int64_t> snap(t.n_vertices(), -1);
