@@ -315,6 +315,15 @@ int run_mesh(const Options& options, Session& session) {
         fmt::format("{} — {} quads, h = {:.4g}, SJ mean {:.3f} min {:.3f}, {} singular vertices",
                     region.source, quality.n_quads, stats.size, quality.sj_mean, quality.sj_min,
                     quality.singularities)};
+    // A model grid's picture shows its boundary types (as the file has them).
+    if (!options.output.empty()) {
+      const auto format = mesh_file_format(options.output, MeshFileFormat::msh41_ascii);
+      picture.boundary_types = is_model_grid(format) || format == MeshFileFormat::ugrid;
+    }
+    picture.boundary_types = picture.boundary_types || model_grid.open_tag > 0;
+    picture.open_tag = model_grid.open_tag;
+    if (picture.boundary_types)
+      picture.caption += "; boundary: open red, mainland black, islands brown";
     // A partitioned run keeps no per-quad figures: measure the gathered mesh for the picture.
     draw_mesh(mesh, partitioned ? assess_quality(mesh, &prepared) : quality, options.picture,
               picture);

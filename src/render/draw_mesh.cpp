@@ -144,6 +144,48 @@ std::vector<std::array<std::int64_t, 2>> single_use_edges_as(const QuadMesh& mes
   return edges;
 }
 
+enum class BoundaryType { mainland, island, open };
+
+Rgb boundary_colour(BoundaryType t) {
+  switch (t) {
+    case BoundaryType::open:
+      return Rgb{215, 25, 28};
+    case BoundaryType::island:
+      return Rgb{140, 81, 10};
+    default:
+      return Rgb{0, 0, 0};
+  }
+}
+
+/// Per boundary edge its model-grid type: open when tagged `open_tag`, else mainland on a
+/// ring (boundary_edge_ring; all one ring without them) of positive signed area (counter-
+/// clockwise, the domain inside) and island on one of negative area, as the model grids'
+/// loops are typed.
+std::vector<BoundaryType> boundary_types(const QuadMesh& mesh,
+                                         const std::vector<std::array<std::int64_t, 2>>& edges,
+                                         std::int32_t open_tag) {
+  const bool listed = &edges == &mesh.boundary_edges;
+  const auto ring = [&](std::size_t k) -> std::int64_t {
+    return listed && k < mesh.boundary_edge_ring.size() ? mesh.boundary_edge_ring[k] : 0;
+  };
+  std::unordered_map<std::int64_t, double> area;  // ring -> twice its signed area
+  const auto nv = mesh.n_vertices();
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const auto& e = edges[k];
+    if (e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;
+    const Point a = mesh.coords[e[0]], b = mesh.coords[e[1]];
+    area[ring(k)] += a.x * b.y - b.x * a.y;
+  }
+  std::vector<BoundaryType> type(edges.size(), BoundaryType::mainland);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const bool open = open_tag > 0 && listed && k < mesh.boundary_edge_tag.size() &&
+                      mesh.boundary_edge_tag[k] == open_tag;
+    type[k] = open ? BoundaryType::open
+                   : (area[ring(k)] < 0 ? BoundaryType::island : BoundaryType::mainland);
+  }
+  return type;
+}
+
 /// The boundary of a mesh that does not list it, ordered into chains (loops, as far as
 /// orientation allows) so that it is drawn as polylines rather than as separate edges.
 std::vector<std::array<std::int64_t, 2>> chained_boundary(const QuadMesh& mesh) {
@@ -486,20 +528,27 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::file
                                 ? chained_boundary(mesh)
                                 : std::vector<std::array<std::int64_t, 2>>{};
       const auto& edges = mesh.boundary_edges.empty() ? computed : mesh.boundary_edges;
-      set_colour(cr, Rgb{0, 0, 0});
-      cairo_set_line_width(cr, 1.25);
+      const std::vector<BoundaryType> type =
+          options.boundary_types ? boundary_types(mesh, edges, options.open_tag)
+                                 : std::vector<BoundaryType>(edges.size(), BoundaryType::mainland);
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-      cairo_new_path(cr);
-      PolylinePath line(cr, 0.2, kStrokeEvery);
-      std::int64_t last = -1;
-      for (const auto& e : edges) {
-        if (e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;
-        if (!line.open() || e[0] != last) line.start(lay.to_device(mesh.coords[e[0]]));
-        line.to(lay.to_device(mesh.coords[e[1]]));
-        last = e[1];
+      // Land first, the open boundary (thicker) over it.
+      for (const auto kind : {BoundaryType::mainland, BoundaryType::island, BoundaryType::open}) {
+        set_colour(cr, boundary_colour(kind));
+        cairo_set_line_width(cr, kind == BoundaryType::open ? 2.5 : 1.25);
+        cairo_new_path(cr);
+        PolylinePath line(cr, 0.2, kStrokeEvery);
+        std::int64_t last = -1;
+        for (std::size_t k = 0; k < edges.size(); ++k) {
+          const auto& e = edges[k];
+          if (type[k] != kind || e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;
+          if (!line.open() || e[0] != last) line.start(lay.to_device(mesh.coords[e[0]]));
+          line.to(lay.to_device(mesh.coords[e[1]]));
+          last = e[1];
+        }
+        line.finish();
       }
-      line.finish();
     }
 
     // 6. Singular vertices, legend, caption.

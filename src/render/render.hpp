@@ -23,6 +23,11 @@ inline constexpr int kMinPictureSide = 16, kMaxPictureSide = 16384;
 struct PictureOptions {
   int long_side_px = 1600;  ///< size of the drawing's long side (points for SVG/PDF), 16..16384
   std::string caption;      ///< a line under the drawing; empty for none
+  /// draw_mesh: the boundary drawn by the model grids' types (a coastal model grid is
+  /// written): open edges (tag open_tag) red, mainland (a loop turning counter-clockwise)
+  /// black, islands brown; the caption says so.
+  bool boundary_types = false;
+  std::int32_t open_tag = 0;
 };
 
 /// Throws InputError naming the file unless its extension is a picture format (.png, .svg,
@@ -40,7 +45,7 @@ void draw_region(const Region& region, const std::filesystem::path& path,
 /// Draws the mesh: quads coloured by quality.quad_sj (viridis over [0, 1], SJ ≤ 0 magenta;
 /// render/colormap.hpp) with a colour bar, singular vertices marked (fewer quads than
 /// regular blue, more red; boundary ones hollow), boundary edges in black (mesh.boundary_edges,
-/// or the edges used by one quad when it is empty). Quads smaller than a pixel are
+/// or the edges used by one quad when it is empty; by type with options.boundary_types). Quads smaller than a pixel are
 /// rasterised directly, each pixel showing the worst SJ among them, so 10^7 quads render in
 /// about a second. Throws as draw_region, and InternalError when quality.quad_sj does not
 /// have one value per quad.

@@ -312,6 +312,66 @@ TEST_F(RenderTest, MeshPngColoursQuadsBySjAndMarksSingularities) {
   EXPECT_EQ(darkest(img, 32, 400, 1672, 1703), 255) << "bottom margin";
 }
 
+// A model grid's picture: the open side (tag 2) red, the outer loop's other sides black,
+// the hole (an island: its ring turns clockwise) brown; without boundary_types all black.
+TEST_F(RenderTest, MeshBoundaryTypesInTheirColours) {
+  QuadMesh m = grid_mesh(10, 10, true);
+  m.boundary_edge_tag.assign(m.boundary_edges.size(), 1);
+  m.boundary_edge_ring.assign(m.boundary_edges.size(), 0);
+  for (std::int64_t j = 0; j < 10; ++j) m.boundary_edge_tag[10 + j] = 2;  // the east side x = 10
+  std::vector<std::array<std::int64_t, 4>> kept;
+  for (std::int64_t j = 0; j < 10; ++j)
+    for (std::int64_t i = 0; i < 10; ++i)
+      if (!(i >= 4 && i < 6 && j >= 4 && j < 6)) kept.push_back(m.quads[j * 10 + i]);
+  m.quads = kept;
+  const auto id = [](std::int64_t i, std::int64_t j) { return j * 11 + i; };
+  // The hole's edges, clockwise (the domain on their left), ring 1.
+  for (const auto& e : std::vector<std::array<std::int64_t, 2>>{
+           {id(4, 4), id(4, 5)}, {id(4, 5), id(4, 6)}, {id(4, 6), id(5, 6)}, {id(5, 6), id(6, 6)},
+           {id(6, 6), id(6, 5)}, {id(6, 5), id(6, 4)}, {id(6, 4), id(5, 4)}, {id(5, 4), id(4, 4)}}) {
+    m.boundary_edges.push_back(e);
+    m.boundary_edge_tag.push_back(1);
+    m.boundary_edge_ring.push_back(1);
+  }
+  PictureOptions opt;
+  opt.boundary_types = true;
+  opt.open_tag = 2;
+  const auto out = dir_ / "types.png";
+  draw_mesh(m, uniform_quality(m, 1.0), out, opt);
+  const Image img = read_png(out);
+  auto X = [](double x) { return static_cast<int>(32 + x * 160); };
+  auto Y = [](double y) { return static_cast<int>(32 + (10 - y) * 160); };
+  const auto reddest = [&](int x0, int x1, int y) {
+    int best = -255;
+    for (int x = x0; x <= x1; ++x) {
+      const Rgb c = img.at(x, y);
+      best = std::max(best, int(c.r) - std::max(int(c.g), int(c.b)));
+    }
+    return best;
+  };
+  EXPECT_GT(reddest(X(10) - 2, X(10) + 1, Y(5.5)), 150) << "the open side is red";
+  EXPECT_LT(reddest(30, 33, Y(5.5)), 40) << "the west side (mainland) is not";
+  EXPECT_LT(darkest(img, 30, 33, Y(5.5), Y(5.5)), 90) << "the west side is black";
+  opt.boundary_types = false;
+  draw_mesh(m, uniform_quality(m, 1.0), out, opt);
+  const Image plain = read_png(out);
+  // The hole's side x = 4 (on a pixel border: two half-covered pixels): where the plain
+  // picture's black line is darkest, the typed one is brown (140, 81, 10) blended the same
+  // way: its red up by about half of 140, its blue by about half of 10.
+  int at = X(4) - 2;
+  for (int x = X(4) - 2; x <= X(4) + 1; ++x)
+    if (brightest_channel(plain.at(x, Y(4.5))) < brightest_channel(plain.at(at, Y(4.5)))) at = x;
+  const Rgb typed = img.at(at, Y(4.5)), black = plain.at(at, Y(4.5));
+  EXPECT_GT(int(typed.r) - int(black.r), 40) << "the island is brown";
+  EXPECT_GT(int(typed.r) - int(black.r), 2 * (int(typed.b) - int(black.b)) + 20);
+  int red = -255;
+  for (int x = X(10) - 2; x <= X(10) + 1; ++x) {
+    const Rgb c = plain.at(x, Y(5.5));
+    red = std::max(red, int(c.r) - std::max(int(c.g), int(c.b)));
+  }
+  EXPECT_LT(red, 40) << "no types asked: no red";
+}
+
 TEST_F(RenderTest, MeshWithoutBoundaryListGetsItsHoleOutlined) {
   QuadMesh m = grid_mesh(10, 10);  // boundary_edges empty: found from single-use edges
   std::vector<std::array<std::int64_t, 4>> kept;
