@@ -9,6 +9,7 @@
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
 #include "io/open_boundary.hpp"
+#include "region/water_region.hpp"
 #include "io/output_crs.hpp"
 #include "io/size_raster.hpp"
 #include "pipeline/distributed.hpp"
@@ -89,6 +90,8 @@ int run_mesh(const Options& options, Session& session) {
   // --output-crs: the writers get coordinates in that CRS, so the depths are sampled from it.
   ModelGridOptions model_grid;
   model_grid.open_tag = options.open_marker;
+  // --domain: the domain's edges are the open boundary (unless --open-marker says another).
+  if (!options.domain.empty() && options.open_marker == 0) model_grid.open_tag = kDomainEdgeTag;
   model_grid.crs = options.output_crs;
   if (!options.output.empty() && std::filesystem::path(options.output).extension() == ".ll" &&
       options.output_crs.empty())

@@ -205,6 +205,16 @@ const std::vector<OptionSpec>& option_table() {
     t.push_back(row(&Options::layer, "--layer", "NAME",
                     "The OGR layer to read (default: the first).", "",
                     {"info", "quality", "mesh", "partition"}, "layer"));
+    t.push_back(row(&Options::domain, "--domain", "W,S,E,N|AREA",
+                    "The input is land (shoreline polygons): mesh the water inside this box (in "
+                    "the region's CRS, as info prints its bounding box) or polygon file, the "
+                    "domain minus the land; its edges are open boundary (tag 2), the "
+                    "shorelines land; water pieces not connected to the largest (or to "
+                    "--seed-point) are dropped, with a note.",
+                    "", {"info", "mesh", "partition"}, "domain"));
+    t.push_back(row(&Options::seed_point, "--seed-point", "X,Y",
+                    "With --domain: keep the water piece containing this point.", "",
+                    {"info", "mesh", "partition"}, "seed_point"));
     t.push_back(row(&Options::crs, "--crs", "CRS",
                     "Project the input to this CRS (e.g. EPSG:32615) instead of the automatic "
                     "local equal-area one used for lon/lat input.",

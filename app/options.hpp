@@ -19,6 +19,8 @@ struct Options {
   int picture_size = 1600;
   std::string layer;
   std::string crs;
+  std::string domain;      ///< --domain W,S,E,N | AREA: the input is land, mesh the water
+  std::string seed_point;  ///< --seed-point X,Y: the water piece to keep
   std::string region;
   double area_rtol = 1e-9;  ///< quality --region: the area difference still valid
   std::string method;       ///< "" until parsed: then the command's default (default_method)

@@ -1,13 +1,19 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <vector>
 #include <cstdio>
 #include <iostream>
 
 #include "commands.hpp"
 #include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "core/resources.hpp"
 #include "io/region_io.hpp"
+#include "region/water_region.hpp"
 
 namespace paraquad::cli {
 
@@ -22,11 +28,62 @@ Session::Session() {
   };
 }
 
+namespace {
+
+/// "A,B,..." as `n` finite numbers, or nothing.
+std::optional<std::vector<double>> numbers(const std::string& text, std::size_t n) {
+  std::vector<double> v;
+  std::size_t at = 0;
+  while (at <= text.size() && v.size() < n + 1) {
+    const auto comma = std::min(text.find(',', at), text.size());
+    const std::string part = text.substr(at, comma - at);
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(x)) return std::nullopt;
+    v.push_back(x);
+    at = comma + 1;
+  }
+  if (v.size() != n) return std::nullopt;
+  return v;
+}
+
+/// --domain: `land` (the input) turned into the water inside the domain.
+Region water_inside_domain(const Region& land, const Options& options, Session& session) {
+  Region domain;
+  if (const auto box = numbers(options.domain, 4)) {
+    const auto& b = *box;
+    if (!(b[0] < b[2] && b[1] < b[3]))
+      throw InputError(fmt::format("--domain {}: W,S,E,N with W < E and S < N", options.domain));
+    domain = box_region(Box{b[0], b[1], b[2], b[3]}, land.crs);
+  } else {
+    domain = read_region(options.domain, {"", ""}, session.ctx);
+    if (!domain.crs.empty() && !land.crs.empty() && domain.crs != land.crs)
+      domain = read_region(options.domain, {"", land.crs}, session.ctx);
+  }
+  std::optional<Point> seed;
+  if (!options.seed_point.empty()) {
+    const auto xy = numbers(options.seed_point, 2);
+    if (!xy) throw InputError(fmt::format("--seed-point {}: give X,Y", options.seed_point));
+    seed = Point{(*xy)[0], (*xy)[1]};
+  }
+  WaterRegion w = water_region(land, domain, seed);
+  for (const auto& note : w.notes) session.ctx.log(note);
+  session.ctx.log(fmt::format(
+      "--domain {}: the water is {} minus {} land polygons: {} piece(s), one kept ({:.6g} of "
+      "area), {} segments on the domain's edges (open boundary, tag {})",
+      options.domain, domain.source, w.land_polygons, w.pieces, w.area_kept, w.open_segments,
+      kDomainEdgeTag));
+  return std::move(w.region);
+}
+
+}  // namespace
+
 Region load_region(const std::string& input, const Options& options, Session& session,
                    nlohmann::json& timing, ValidationSummary* summary) {
   Stopwatch clock;
   session.progress.update("reading");
   Region region = read_region(input, {options.layer, options.crs}, session.ctx);
+  if (!options.domain.empty()) region = water_inside_domain(region, options, session);
   timing["read"] = clock.seconds();
   clock = Stopwatch();
   session.progress.update("validating");

@@ -91,6 +91,14 @@ add_test(NAME ModelGrids.OutputCrsLonLatAgreesWithOsr
          COMMAND sh -c "mkdir -p model_grids_ll && ${PARAQUAD_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/synthetic_depth.py ${CMAKE_CURRENT_SOURCE_DIR}/io/data/bay_epsg6372.geojson model_grids_ll/depth.tif --cell 100 --slope 0.01 --max 50 && ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py $<TARGET_FILE:paraquad> model_grids_ll ${CMAKE_CURRENT_SOURCE_DIR}/io/data/bay_epsg6372.geojson --size 400 -k 4 --output-crs EPSG:4326 --depth model_grids_ll/depth.tif"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(ModelGrids.OutputCrsLonLatAgreesWithOsr PROPERTIES TIMEOUT 300)
+# --domain from land polygons (issue 22 item 7): the bundled Gulf turned into land around a
+# box, cut by the box again, is the bundled water inside it (GEOS through python3-gdal's
+# ogr: area, symmetric difference, the open segments on the box's sides).
+add_test(NAME Domain.WaterFromLandIsTheBundledWaterInsideTheBox
+         COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/domain_from_land.py
+                 $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/domain_from_land
+                 ${PROJECT_SOURCE_DIR}/data/gulf_of_mexico.geojson.gz 3600000,1800000,4000000,2150000)
+set_tests_properties(Domain.WaterFromLandIsTheBundledWaterInsideTheBox PROPERTIES TIMEOUT 600)
 # Node depths from the demo's synthetic raster (scripts/synthetic_depth.py) on the pipe:
 # every file's depths the same, and not all 0.
 add_test(NAME ModelGrids.SyntheticDepthsAgreeInEveryFormat

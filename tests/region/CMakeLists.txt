@@ -1,2 +1,3 @@
 paraquad_add_gtest(test_builtin SOURCES test_builtin.cpp LIBS paraquad_region)
 paraquad_add_gtest(test_validate_fuzz SOURCES test_validate_fuzz.cpp LIBS paraquad_region)
+paraquad_add_gtest(test_water_region SOURCES test_water_region.cpp LIBS paraquad_region)
