@@ -81,6 +81,7 @@ int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
+  (void)zoom_window(options.zoom);                                      // a bad --zoom too
   if (!options.output.empty()) check_mesh_path(options.output);      // before meshing
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
@@ -324,6 +325,11 @@ int run_mesh(const Options& options, Session& session) {
       picture.boundary_types = is_model_grid(format) || format == MeshFileFormat::ugrid;
     }
     picture.boundary_types = picture.boundary_types || model_grid.open_tag > 0;
+    picture.zoom = zoom_window(options.zoom);
+    if (picture.zoom)
+      picture.caption += fmt::format("; window [{:.8g}, {:.8g}] x [{:.8g}, {:.8g}]",
+                                     picture.zoom->xmin, picture.zoom->xmax, picture.zoom->ymin,
+                                     picture.zoom->ymax);
     picture.open_tag = model_grid.open_tag;
     if (picture.boundary_types)
       picture.caption += "; boundary: open red, mainland black, islands brown";

@@ -15,6 +15,7 @@ int run_quality(const Options& options, Session& session) {
   const Stopwatch total;
   nlohmann::json timing;
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
+  (void)zoom_window(options.zoom);                                      // a bad --zoom too
 
   Stopwatch clock;
   session.progress.update("reading mesh");
@@ -41,6 +42,7 @@ int run_quality(const Options& options, Session& session) {
         fmt::format("{} — {} quads, SJ mean {:.3f} min {:.3f}, {} + {} singular vertices",
                     options.input, quality.n_quads, quality.sj_mean, quality.sj_min,
                     quality.singularities, quality.singularities_boundary)};
+    picture.zoom = zoom_window(options.zoom);
     draw_mesh(mesh, quality, options.picture, picture);
   }
   timing["write"] = clock.seconds();

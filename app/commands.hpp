@@ -2,6 +2,9 @@
 // throws InputError / InternalError for main() to turn into a message and a status.
 #pragma once
 
+#include <optional>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -41,6 +44,13 @@ int run_partition(const Options& options, Session& session);
 /// validates it, recording timing["read"] and timing["validate"]. Throws InputError.
 Region load_region(const std::string& input, const Options& options, Session& session,
                    nlohmann::json& timing, ValidationSummary* summary = nullptr);
+
+/// "A,B,..." as exactly `n` finite numbers, or nothing (for --domain, --seed-point, --zoom).
+std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t n);
+
+/// --zoom X0,Y0,X1,Y1 as a window (empty text: none). Throws InputError unless it is four
+/// numbers with X0 < X1 and Y0 < Y1.
+std::optional<Box> zoom_window(const std::string& text);
 
 /// The report's "input" block for a validated region.
 nlohmann::json input_json(const Region& region);

@@ -228,6 +228,11 @@ const std::vector<OptionSpec>& option_table() {
                     fmt::format("Long side of the picture in pixels ({} to {}).", kMinPictureSide,
                                 kMaxPictureSide),
                     "1600", {"info", "quality", "mesh", "partition"}));
+    t.push_back(row(&Options::zoom, "--zoom", "X0,Y0,X1,Y1",
+                    "Draw the mesh picture of this window only (region coordinates), at the "
+                    "picture's full size: the quads' edges where they are too small to see "
+                    "whole.",
+                    "", {"quality", "mesh"}, "zoom"));
     return t;
   }();
   return table;

@@ -17,6 +17,7 @@ struct Options {
   std::string report;
   std::string picture;
   int picture_size = 1600;
+  std::string zoom;  ///< --zoom X0,Y0,X1,Y1: the mesh picture's window
   std::string layer;
   std::string crs;
   std::string domain;      ///< --domain W,S,E,N | AREA: the input is land, mesh the water

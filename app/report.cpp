@@ -28,10 +28,7 @@ Session::Session() {
   };
 }
 
-namespace {
-
-/// "A,B,..." as `n` finite numbers, or nothing.
-std::optional<std::vector<double>> numbers(const std::string& text, std::size_t n) {
+std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t n) {
   std::vector<double> v;
   std::size_t at = 0;
   while (at <= text.size() && v.size() < n + 1) {
@@ -47,10 +44,20 @@ std::optional<std::vector<double>> numbers(const std::string& text, std::size_t 
   return v;
 }
 
+std::optional<Box> zoom_window(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const auto v = parse_numbers(text, 4);
+  if (!v || !((*v)[0] < (*v)[2] && (*v)[1] < (*v)[3]))
+    throw InputError(fmt::format("--zoom {}: give X0,Y0,X1,Y1 with X0 < X1 and Y0 < Y1", text));
+  return Box{(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
+}
+
+namespace {
+
 /// --domain: `land` (the input) turned into the water inside the domain.
 Region water_inside_domain(const Region& land, const Options& options, Session& session) {
   Region domain;
-  if (const auto box = numbers(options.domain, 4)) {
+  if (const auto box = parse_numbers(options.domain, 4)) {
     const auto& b = *box;
     if (!(b[0] < b[2] && b[1] < b[3]))
       throw InputError(fmt::format("--domain {}: W,S,E,N with W < E and S < N", options.domain));
@@ -62,7 +69,7 @@ Region water_inside_domain(const Region& land, const Options& options, Session& 
   }
   std::optional<Point> seed;
   if (!options.seed_point.empty()) {
-    const auto xy = numbers(options.seed_point, 2);
+    const auto xy = parse_numbers(options.seed_point, 2);
     if (!xy) throw InputError(fmt::format("--seed-point {}: give X,Y", options.seed_point));
     seed = Point{(*xy)[0], (*xy)[1]};
   }

@@ -186,6 +186,40 @@ std::vector<BoundaryType> boundary_types(const QuadMesh& mesh,
   return type;
 }
 
+/// The edges between quads of different parts (quad_part), each once. Only edges between
+/// two vertices used by several parts can be such an edge: they alone go into a map.
+std::vector<std::array<std::int64_t, 2>> part_boundary_edges(const QuadMesh& mesh) {
+  std::vector<std::array<std::int64_t, 2>> out;
+  if (mesh.quad_part.size() != mesh.quads.size()) return out;
+  const auto nv = static_cast<std::size_t>(mesh.n_vertices());
+  std::vector<std::int32_t> first(nv, -1);
+  std::vector<std::uint8_t> shared(nv, 0);
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+    for (const auto v : mesh.quads[q]) {
+      auto& f = first[static_cast<std::size_t>(v)];
+      if (f < 0) f = mesh.quad_part[q];
+      else if (f != mesh.quad_part[q]) shared[static_cast<std::size_t>(v)] = 1;
+    }
+  std::unordered_map<std::uint64_t, std::int32_t> part_of_edge;  // (a, b), a < b -> part
+  std::vector<std::uint64_t> keys;
+  for (std::size_t q = 0; q < mesh.quads.size(); ++q)
+    for (int i = 0; i < 4; ++i) {
+      auto a = mesh.quads[q][i], b = mesh.quads[q][(i + 1) % 4];
+      if (!shared[static_cast<std::size_t>(a)] || !shared[static_cast<std::size_t>(b)]) continue;
+      if (a > b) std::swap(a, b);
+      const auto key = static_cast<std::uint64_t>(a) * nv + static_cast<std::uint64_t>(b);
+      const auto [it, fresh] = part_of_edge.emplace(key, mesh.quad_part[q]);
+      if (!fresh && it->second != mesh.quad_part[q] && it->second >= 0) {
+        keys.push_back(key);
+        it->second = -1;  // reported once
+      }
+    }
+  std::sort(keys.begin(), keys.end());  // the map's order is not the input's
+  for (const auto key : keys)
+    out.push_back({static_cast<std::int64_t>(key / nv), static_cast<std::int64_t>(key % nv)});
+  return out;
+}
+
 /// The boundary of a mesh that does not list it, ordered into chains (loops, as far as
 /// orientation allows) so that it is drawn as polylines rather than as separate edges.
 std::vector<std::array<std::int64_t, 2>> chained_boundary(const QuadMesh& mesh) {
@@ -215,6 +249,8 @@ struct Dot {
   Point at;
   DotKind kind;
   bool boundary;
+  double scale = 1;  ///< of the markers' radius: 1/4, 1/2, 3/4 or 1, by the quads around it
+  std::int64_t vertex = -1;
 };
 
 /// Classifies the singular vertices. Interior: valence < 4 is "fewer", > 4 "more". On the
@@ -248,7 +284,7 @@ std::vector<Dot> classify_singular(const QuadMesh& mesh, const MeshQuality& qual
     const DotKind kind = s.valence < regular   ? DotKind::fewer
                          : s.valence > regular ? DotKind::more
                                                : DotKind::other;
-    dots.push_back({lay.to_device(mesh.coords[s.vertex]), kind, s.on_boundary});
+    dots.push_back({lay.to_device(mesh.coords[s.vertex]), kind, s.on_boundary, 1.0, s.vertex});
   }
   return dots;
 }
@@ -268,14 +304,16 @@ Rgb dot_colour(DotKind kind) {
 /// Filled dots for interior singularities, rings for boundary ones, each on a thin white
 /// halo so that a blue dot stays visible on a blue-green quad. Batched per colour and
 /// style, because 10^5 singular vertices are not rare in a large unstructured mesh.
-void draw_dots(cairo_t* cr, const std::vector<Dot>& dots, double radius) {
-  const double ring_r = 0.8 * radius, ring_w = 0.45 * radius, halo = 0.25 * radius;
+void draw_dots(cairo_t* cr, const std::vector<Dot>& dots, double full_radius) {
   std::vector<Point> at;
+  for (const double scale : {0.25, 0.5, 0.75, 1.0})
   for (DotKind kind : {DotKind::fewer, DotKind::more, DotKind::other})
     for (bool boundary : {false, true}) {
+      const double radius = scale * full_radius;
+      const double ring_r = 0.8 * radius, ring_w = 0.45 * radius, halo = 0.25 * radius;
       at.clear();
       for (const auto& d : dots)
-        if (d.kind == kind && d.boundary == boundary) at.push_back(d.at);
+        if (d.kind == kind && d.boundary == boundary && d.scale == scale) at.push_back(d.at);
       for (std::size_t b = 0; b < at.size(); b += kStrokeEvery / 8) {
         const std::size_t e = std::min(at.size(), b + kStrokeEvery / 8);
         for (int pass = 0; pass < 2; ++pass) {  // halo, then the dot
@@ -400,11 +438,29 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::file
             fmt::format("cannot draw {}: quad {} uses vertex {}, the mesh has {} vertices",
                         path.string(), q, v, nv));
   Box bounds;
-  for (const auto& p : mesh.coords) bounds.add(p);
+  if (options.zoom) {
+    bounds = *options.zoom;
+    if (!(bounds.xmin < bounds.xmax && bounds.ymin < bounds.ymax))
+      throw InputError(fmt::format("{}: the zoom window [{}, {}] x [{}, {}] is empty",
+                                   path.string(), bounds.xmin, bounds.xmax, bounds.ymin,
+                                   bounds.ymax));
+  } else {
+    for (const auto& p : mesh.coords) bounds.add(p);
+  }
   const Layout lay = make_layout(bounds, options, /*with_legend=*/true, path);
+  // What lies outside the drawing (by a margin, for line widths and markers) is left out:
+  // with a zoom window far coordinates would also overflow Cairo's fixed-point range.
+  const auto outside = [&](double xmin, double xmax, double ymin, double ymax) {
+    const double pad = 2 * lay.font;
+    return xmax < -pad || ymax < -pad || xmin > lay.draw_w + pad || ymin > lay.draw_h + pad;
+  };
 
   render_to_file(path, lay, [&](cairo_t* cr, Format format) {
     const double m = lay.margin;
+    // Everything of the mesh stays inside the drawing area (a zoom window cuts through it).
+    cairo_save(cr);
+    cairo_rectangle(cr, m, m, lay.draw_w, lay.draw_h);
+    cairo_clip(cr);
     auto device = [&](std::int64_t v) {
       const Point p = mesh.coords[v];
       return Point{(p.x - lay.x0) * lay.scale, (lay.y1 - p.y) * lay.scale};
@@ -424,10 +480,20 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::file
     KeyRaster raster(lay.draw_w, lay.draw_h);
     std::array<std::vector<std::int64_t>, kSjKeys> crisp, smooth;  // per colour key
     std::array<std::vector<std::int64_t>, kEdgeLevels> edged;      // per edge opacity
+    std::int64_t n_drawn = 0, n_edged = 0;
+    // Per vertex the smallest drawn quad around it (device px), for its marker's size.
+    std::vector<float> vertex_px(static_cast<std::size_t>(nv), std::numeric_limits<float>::max());
     for (std::size_t q = 0; q < mesh.quads.size(); ++q) {
       const DeviceQuad d = device_quad(mesh.quads[q]);
+      if (outside(d.xmin, d.xmax, d.ymin, d.ymax)) continue;
       const auto key = static_cast<std::uint16_t>(sj_key(quality.quad_sj[q]));
       const double size = d.size();
+      ++n_drawn;
+      n_edged += size > kEdgesFrom;
+      for (const auto v : mesh.quads[q]) {
+        auto& px = vertex_px[static_cast<std::size_t>(v)];
+        px = std::min(px, static_cast<float>(size));
+      }
       const auto id = static_cast<std::int64_t>(q);
       if (size <= raster_below)
         raster.add(d, key);
@@ -543,6 +609,12 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::file
         for (std::size_t k = 0; k < edges.size(); ++k) {
           const auto& e = edges[k];
           if (type[k] != kind || e[0] < 0 || e[0] >= nv || e[1] < 0 || e[1] >= nv) continue;
+          const Point a = device(e[0]), b = device(e[1]);
+          if (outside(std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y),
+                      std::max(a.y, b.y))) {
+            last = -1;
+            continue;
+          }
           if (!line.open() || e[0] != last) line.start(lay.to_device(mesh.coords[e[0]]));
           line.to(lay.to_device(mesh.coords[e[1]]));
           last = e[1];
@@ -551,11 +623,48 @@ void draw_mesh(const QuadMesh& mesh, const MeshQuality& quality, const std::file
       }
     }
 
-    // 6. Singular vertices, legend, caption.
+    // 5b. The boundaries between parts: white over a dark halo, visible on any colour.
+    {
+      const auto edges = part_boundary_edges(mesh);
+      for (const auto pass : {0, 1}) {
+        set_colour(cr, pass ? Rgb{255, 255, 255} : Rgb{40, 40, 40});
+        cairo_set_line_width(cr, pass ? 1.0 : 2.5);
+        cairo_new_path(cr);
+        std::int64_t in_path = 0;
+        for (const auto& e : edges) {
+          const Point a = device(e[0]), b = device(e[1]);
+          if (outside(std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y),
+                      std::max(a.y, b.y)))
+            continue;
+          cairo_move_to(cr, m + a.x, m + a.y);
+          cairo_line_to(cr, m + b.x, m + b.y);
+          if (++in_path >= kStrokeEvery) cairo_stroke(cr), in_path = 0;
+        }
+        cairo_stroke(cr);
+      }
+    }
+
+    // 6. Singular vertices, each marker at most about a third of the smallest quad at its
+    // vertex (in quarter steps, down to a quarter of the full size), so that a coast of
+    // small quads is not buried under them; then the legend and caption, unclipped.
     const double dot_radius = 0.25 * lay.font;
-    draw_dots(cr, classify_singular(mesh, quality, lay), dot_radius);
+    std::vector<Dot> dots = classify_singular(mesh, quality, lay);
+    for (std::size_t i = 0; i < dots.size(); ++i) {
+      const double px = vertex_px[static_cast<std::size_t>(dots[i].vertex)];
+      dots[i].scale = std::clamp(std::ceil(4 * px / (3 * dot_radius)) / 4, 0.25, 1.0);
+    }
+    std::erase_if(dots, [&](const Dot& d) {
+      const double x = d.at.x - m, y = d.at.y - m;
+      return outside(x, x, y, y);
+    });
+    draw_dots(cr, dots, dot_radius);
+    cairo_restore(cr);  // the drawing area's clip
     draw_legend(cr, lay, dot_radius);
-    draw_caption(cr, lay, options.caption);
+    std::string caption = options.caption;
+    if (n_drawn > 0 && n_edged < n_drawn)
+      caption += fmt::format("{}quad edges shown on {:.3g} % of the quads (those of 5 px or more)",
+                             caption.empty() ? "" : "; ", 100.0 * n_edged / n_drawn);
+    draw_caption(cr, lay, caption);
   });
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "partition/part_geometry.hpp"
@@ -28,6 +29,9 @@ struct PictureOptions {
   /// black, islands brown; the caption says so.
   bool boundary_types = false;
   std::int32_t open_tag = 0;
+  /// draw_mesh: draw only this window (model coordinates) at the picture's full size;
+  /// quads, edges and markers outside it are left out. Empty: the whole mesh.
+  std::optional<Box> zoom = std::nullopt;
 };
 
 /// Throws InputError naming the file unless its extension is a picture format (.png, .svg,
@@ -44,8 +48,12 @@ void draw_region(const Region& region, const std::filesystem::path& path,
 
 /// Draws the mesh: quads coloured by quality.quad_sj (viridis over [0, 1], SJ ≤ 0 magenta;
 /// render/colormap.hpp) with a colour bar, singular vertices marked (fewer quads than
-/// regular blue, more red; boundary ones hollow), boundary edges in black (mesh.boundary_edges,
-/// or the edges used by one quad when it is empty; by type with options.boundary_types). Quads smaller than a pixel are
+/// regular blue, more red; boundary ones hollow; their size follows the quads' median size
+/// on the picture, so that they do not cover a coast of small quads), boundary edges in
+/// black (mesh.boundary_edges, or the edges used by one quad when it is empty; by type with
+/// options.boundary_types), the boundaries between parts (quad_part) white on a dark halo.
+/// Quad edges are drawn on quads of at least 5 px; when some are smaller, the caption says
+/// which share of the quads shows its edges (zoom in with options.zoom for the others). Quads smaller than a pixel are
 /// rasterised directly, each pixel showing the worst SJ among them, so 10^7 quads render in
 /// about a second. Throws as draw_region, and InternalError when quality.quad_sj does not
 /// have one value per quad.

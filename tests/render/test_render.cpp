@@ -372,6 +372,60 @@ TEST_F(RenderTest, MeshBoundaryTypesInTheirColours) {
   EXPECT_LT(red, 40) << "no types asked: no red";
 }
 
+// Two parts (x < 5 part 0, x > 5 part 1): the line x = 5 between them is drawn white over
+// a dark halo; the line x = 3 inside part 0 is a thin grey quad edge.
+TEST_F(RenderTest, PartBoundariesAreWhiteOnADarkHalo) {
+  QuadMesh m = grid_mesh(10, 10, true);
+  for (std::size_t q = 0; q < m.quads.size(); ++q) m.quad_part[q] = (q % 10) < 5 ? 0 : 1;
+  const auto out = dir_ / "parts.png";
+  draw_mesh(m, uniform_quality(m, 1.0), out);
+  const Image img = read_png(out);
+  auto X = [](double x) { return static_cast<int>(32 + x * 160); };
+  auto Y = [](double y) { return static_cast<int>(32 + (10 - y) * 160); };
+  // At x = 5: a white core (the two half pixels of a 1 px line on a pixel border) between
+  // dark ones; at x = 3 no white.
+  int whitest = 0;
+  for (int x = X(5) - 1; x <= X(5); ++x) whitest = std::max(whitest, int(img.at(x, Y(2.5)).b));
+  EXPECT_GT(whitest, 120) << "white core: viridis yellow has almost no blue";
+  // The halo: beside the core, darker than the same pixel of a one-part picture.
+  for (auto& p : m.quad_part) p = 0;
+  draw_mesh(m, uniform_quality(m, 1.0), dir_ / "one.png");
+  const Image one = read_png(dir_ / "one.png");
+  EXPECT_LT(brightest_channel(img.at(X(5) - 2, Y(2.5))) + 30,
+            brightest_channel(one.at(X(5) - 2, Y(2.5))))
+      << "dark halo";
+  int blue3 = 0;
+  for (int x = X(3) - 1; x <= X(3); ++x) blue3 = std::max(blue3, int(img.at(x, Y(2.5)).b));
+  EXPECT_LT(blue3, 90) << "no part boundary inside part 0";
+}
+
+// --zoom: the window [2, 4] x [2, 4] of the 10 x 10 grid fills the picture (800 px per
+// unit at 1600 px); quad (2, 2) at its bottom-left keeps its colour, and nothing of the
+// mesh beyond the window spills into the margin before the legend.
+TEST_F(RenderTest, ZoomWindowFillsThePicture) {
+  const QuadMesh m = grid_mesh(10, 10, true);
+  MeshQuality q = uniform_quality(m, 1.0);
+  q.quad_sj[2 * 10 + 2] = 0.3;  // quad (2, 2): inside the window
+  q.quad_sj[9 * 10 + 9] = 0.0;  // quad (9, 9): outside
+  PictureOptions opt;
+  opt.zoom = Box{2, 2, 4, 4};
+  const auto out = dir_ / "zoom.png";
+  draw_mesh(m, q, out, opt);
+  const Image img = read_png(out);
+  ASSERT_EQ(img.w, 1664 + 170);
+  auto X = [](double x) { return static_cast<int>(32 + (x - 2) * 800); };
+  auto Y = [](double y) { return static_cast<int>(32 + (4 - y) * 800); };
+  EXPECT_TRUE(colour_near(img.at(X(2.5), Y(2.5)), sj_colour(0.3), 1));
+  EXPECT_TRUE(colour_near(img.at(X(3.5), Y(3.5)), sj_colour(1.0), 1));
+  // Right of the window (x = 4 at X = 1632): the margin and the legend band stay white,
+  // though the mesh goes on to x = 10 there.
+  EXPECT_TRUE(colour_near(img.at(1632 + 10, Y(3.5)), kBackground, 0));
+  EXPECT_TRUE(colour_near(img.at(1632 + 10, 20), kBackground, 0));
+  for (int x = 1633; x < 1645; ++x)  // between the drawing and the legend's swatches
+    for (int y = 32; y < 1632; y += 3)
+      ASSERT_TRUE(colour_near(img.at(x, y), kBackground, 0)) << "the mesh at " << x << "," << y;
+}
+
 TEST_F(RenderTest, MeshWithoutBoundaryListGetsItsHoleOutlined) {
   QuadMesh m = grid_mesh(10, 10);  // boundary_edges empty: found from single-use edges
   std::vector<std::array<std::int64_t, 4>> kept;
