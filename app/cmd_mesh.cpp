@@ -111,7 +111,9 @@ int run_mesh(const Options& options, Session& session) {
       tag = 2;
       for (const auto t : region.segment_tag) tag = std::max(tag, t + 1);
     }
-    open_marked = mark_open_boundary(region, options.open_boundary, options.open_tolerance, tag);
+    open_marked = mark_open_boundary(region, options.open_boundary, options.open_tolerance, tag,
+                                     options.open_attribute);
+    for (const auto& note : open_marked.notes) session.ctx.log(note);
     model_grid.open_tag = tag;
     session.ctx.log(fmt::format(
         "--open-boundary {}: {} boundary segments ({:.6g} long) along its {} lines are open "
@@ -393,6 +395,7 @@ int run_mesh(const Options& options, Session& session) {
   if (written.edges > 0) report["output"]["edges"] = written.edges;
   if (!options.output.empty() && !options.open_boundary.empty())
     report["output"]["open_boundary"] = {{"lines_file", options.open_boundary},
+                                         {"attribute", options.open_attribute},
                                          {"lines", open_marked.lines},
                                          {"region_segments", open_marked.segments},
                                          {"length", open_marked.length},
@@ -447,8 +450,8 @@ int run_mesh(const Options& options, Session& session) {
       fmt::print(" (depths {:.4g} to {:.4g}, {} nodes searched)", written.depth_min,
                  written.depth_max, written.depth_searched);
     if (written.mainland_segments + written.island_segments > 0)
-      fmt::print(" ({} mainland and {} island boundaries)", written.mainland_segments,
-                 written.island_segments);
+      fmt::print(" ({} open, {} mainland and {} island boundaries)", written.open_segments,
+                 written.mainland_segments, written.island_segments);
     fmt::print("\n");
   }
   return 0;

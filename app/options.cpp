@@ -159,6 +159,10 @@ const std::vector<OptionSpec>& option_table() {
                     "(region units; 0: 1e-9 of the region's diagonal, for lines taken from the "
                     "boundary itself).",
                     "0", {"mesh"}, "open_tolerance"));
+    t.push_back(row(&Options::open_attribute, "--open-attribute", "NAME",
+                    "With --open-boundary: only the line features whose attribute NAME is set "
+                    "and true (not 0, false, no or empty) are open boundary.",
+                    "", {"mesh"}, "open_attribute"));
     t.push_back(row(&Options::open_marker, "--open-marker", "M",
                     "Model grids (.gr3, .14, .2dm): the boundary segments tagged M (a .poly "
                     "segment marker) are open (ocean) boundaries, the rest land (mainland on "

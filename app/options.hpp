@@ -46,6 +46,7 @@ struct Options {
   std::string output_crs;  ///< --output-crs: the CRS of the mesh file's coordinates
   std::string open_boundary;  ///< --open-boundary LINES: open boundaries along these lines
   double open_tolerance = 0.0;  ///< --open-tolerance D (0: 1e-9 of the region's diagonal)
+  std::string open_attribute;   ///< --open-attribute NAME: the lines' field marking them
   int open_marker = 0;  ///< --open-marker M: boundary tag of the open (ocean) boundary  ///< --depth-search R: the search for a node without a depth
   std::string picture_size_field;
   double max_quads = 0.0;  ///< 0: what fits in memory (kBytesPerQuadBudget)

@@ -11,6 +11,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -112,7 +113,19 @@ void add_line(Reader& r, const OGRLineString& line, std::int64_t feature, int in
 /// Reads the polygons of the layer (`lines`: its line strings instead, for
 /// --open-boundary) and projects them: polygons to `target_crs` (--crs) or, from lon/lat, to
 /// a local equal-area CRS; lines to `target_crs` (the region's CRS) when the file has a CRS.
-void read(Reader& r, const std::string& layer_name, const std::string& target_crs, bool lines) {
+/// Whether `feature`'s field `attribute` marks it: set, and not 0, "0", "false", "no" or
+/// "" (any case). An empty `attribute` marks every feature.
+bool marked(const OGRFeature& feature, const std::string& attribute) {
+  if (attribute.empty()) return true;
+  const int field = feature.GetFieldIndex(attribute.c_str());
+  if (field < 0 || !feature.IsFieldSetAndNotNull(field)) return false;
+  std::string v = feature.GetFieldAsString(field);
+  for (auto& c : v) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return !(v.empty() || v == "0" || v == "false" || v == "no");
+}
+
+void read(Reader& r, const std::string& layer_name, const std::string& target_crs, bool lines,
+          const std::string& attribute = "") {
   const std::string& path = r.file;
   GDALAllRegister();
   CPLErrorReset();
@@ -132,7 +145,7 @@ void read(Reader& r, const std::string& layer_name, const std::string& target_cr
   OGRLayer* layer = layer_name.empty() ? ds->GetLayer(0) : ds->GetLayerByName(layer_name.c_str());
   if (!layer) throw ReadError(fmt::format("{}: no layer named '{}'", path, layer_name));
 
-  std::int64_t skipped = 0, n_features = 0;
+  std::int64_t skipped = 0, n_features = 0, unmarked = 0;
   layer->ResetReading();
   for (auto& feature : *layer) {
     ++n_features;
@@ -144,6 +157,13 @@ void read(Reader& r, const std::string& layer_name, const std::string& target_cr
     const auto fid = feature->GetFID();
     const auto type = wkbFlatten(g->getGeometryType());
     if (lines) {
+      if (!attribute.empty() && n_features == 1 &&
+          feature->GetFieldIndex(attribute.c_str()) < 0)
+        throw ReadError(fmt::format("{}: the features have no attribute '{}'", path, attribute));
+      if (!marked(*feature, attribute)) {
+        ++unmarked;
+        continue;
+      }
       if (type == wkbLineString) {
         add_line(r, *g->toLineString(), fid, 0);
       } else if (type == wkbMultiLineString) {
@@ -168,6 +188,9 @@ void read(Reader& r, const std::string& layer_name, const std::string& target_cr
     }
   }
   const char* kind = lines ? "lines" : "polygons";
+  if (unmarked)
+    r.out.notes.push_back(fmt::format("{}: {} of {} features not marked by '{}' were left out",
+                                      path, unmarked, n_features, attribute));
   if (skipped)
     r.out.notes.push_back(fmt::format("{}: {} of {} features are not {} and were ignored", path,
                                       skipped, n_features, kind));
@@ -266,13 +289,14 @@ extern "C" __attribute__((visibility("default"))) void paraquad_ogr_read_v1(
   }
 }
 
-extern "C" __attribute__((visibility("default"))) void paraquad_ogr_read_lines_v1(
-    const char* path, const char* region_crs, paraquad::ogr_module::Result* out) {
+extern "C" __attribute__((visibility("default"))) void paraquad_ogr_read_lines_v2(
+    const char* path, const char* region_crs, const char* attribute,
+    paraquad::ogr_module::Result* out) {
   using namespace paraquad::ogr_module;
   *out = Result{};
   Reader r{path, *out};
   try {
-    read(r, "", region_crs, true);
+    read(r, "", region_crs, true, attribute);
   } catch (const std::exception& e) {
     out->rings.clear();
     out->crs.clear();

@@ -42,9 +42,12 @@ inline constexpr const char* kReadSymbol = "paraquad_ogr_read_v1";
 
 /// Reads the LineString and MultiLineString features of `path`'s first layer into `out`
 /// (each line string a Ring, open: no closing point dropped), transformed to `region_crs`
-/// when both it and the file have a CRS (else taken as they are). Never throws.
-using ReadLinesFunction = void (*)(const char* path, const char* region_crs, Result* out);
-inline constexpr const char* kReadLinesSymbol = "paraquad_ogr_read_lines_v1";
+/// when both it and the file have a CRS (else taken as they are); with an `attribute`
+/// (not ""), only the features whose field of that name is set and not 0/false/no/empty
+/// (the file lacking the field is an error). Never throws.
+using ReadLinesFunction = void (*)(const char* path, const char* region_crs,
+                                   const char* attribute, Result* out);
+inline constexpr const char* kReadLinesSymbol = "paraquad_ogr_read_lines_v2";
 
 /// Band 1 of a raster, read whole.
 struct Raster {

@@ -21,14 +21,17 @@ using BgPoint = bg::model::d2::point_xy<double>;
 using BgSegment = bg::model::segment<BgPoint>;
 
 OpenBoundaryMarking mark_open_boundary(Region& region, const std::string& lines_path,
-                                       double tolerance, std::int32_t tag) {
+                                       double tolerance, std::int32_t tag,
+                                       const std::string& attribute) {
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     throw InputError(fmt::format("--open-tolerance {}: must be a distance >= 0", tolerance));
   ogr_module::Result lines;
   reinterpret_cast<ogr_module::ReadLinesFunction>(
-      ogr_module_symbol(lines_path, ogr_module::kReadLinesSymbol))(lines_path.c_str(),
-                                                                    region.crs.c_str(), &lines);
+      ogr_module_symbol(lines_path, ogr_module::kReadLinesSymbol))(
+      lines_path.c_str(), region.crs.c_str(), attribute.c_str(), &lines);
   if (!lines.error.empty()) throw InputError(lines.error);
+  OpenBoundaryMarking marked;
+  marked.notes = std::move(lines.notes);
   std::vector<BgSegment> segments;
   for (const auto& line : lines.rings)
     for (std::size_t i = 0; i + 3 < line.xy.size(); i += 2)
@@ -46,7 +49,6 @@ OpenBoundaryMarking mark_open_boundary(Region& region, const std::string& lines_
       return bg::distance(p, *it) <= tol;
     return false;
   };
-  OpenBoundaryMarking marked;
   marked.lines = static_cast<std::int64_t>(lines.rings.size());
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
     for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {

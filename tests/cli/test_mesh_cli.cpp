@@ -292,6 +292,20 @@ TEST(MeshCli, OpenBoundaryLinesGiveTheOpenMarkersGrid) {
   EXPECT_EQ(out["open_boundary"]["length"], 100.0);
   EXPECT_EQ(out["open_boundary"]["tag"], 3);  // the region uses 1 and 2
   EXPECT_EQ(out["boundary"]["open_segments"], 1);
+  // --open-attribute: of three sides drawn, only the one marked open=1 (west has open=0,
+  // south no value): the same grid again; an attribute the file lacks is an error.
+  const std::filesystem::path sides = kTests + "/io/data/open_channel_sides.geojson";
+  const auto attributed = dir / "attributed.gr3";
+  ASSERT_EQ(run(kBinary + " mesh " + quoted(channel) + " --size 10 -k 4 --open-boundary " +
+                quoted(sides) + " --open-attribute open -o " + quoted(attributed))
+                .status,
+            0);
+  EXPECT_TRUE(slurp(attributed) == slurp(marker));
+  const auto lacking = run(kBinary + " mesh " + quoted(channel) + " --size 10 -k 4 --open-boundary " +
+                           quoted(sides) + " --open-attribute kind -o " + quoted(dir / "x.gr3"));
+  EXPECT_EQ(lacking.status, 2);
+  EXPECT_NE(lacking.err.find("the features have no attribute 'kind'"), std::string::npos)
+      << lacking.err;
   // Lines nowhere near the boundary: exit 2 naming the file, no mesh file.
   const auto far = run(kBinary + " mesh builtin:key --open-boundary " +
                        quoted(std::filesystem::path(kTests + "/io/data/open_channel_east.geojson")) + " -o " +
