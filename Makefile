@@ -2,6 +2,9 @@
 PRESET ?= release
 BUILD  := build/$(PRESET)
 JOBS   ?= $(shell nproc)
+# Debian's python3 (where install-deps puts numpy, GDAL's bindings, meshio), not one that a
+# virtualenv or pyenv puts first on PATH.
+PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
 .PHONY: all deps configure build test test-asan demo bench sweep fuzz clean format
 
@@ -40,7 +43,7 @@ demo: build
 	$(BUILD)/paraquad quality out/key.msh --region builtin:key
 	$(BUILD)/paraquad mesh builtin:key -k 16 --size-min 2 --size-max 20 -o out/key-graded.msh --picture out/key-graded.png --picture-size-field out/key-size-field.png --report out/key-graded.json
 	$(BUILD)/paraquad info data/gulf_of_mexico.geojson.gz -o out/gulf-region.geojson
-	python3 scripts/synthetic_depth.py out/gulf-region.geojson out/gulf-depth.tif
+	$(PYTHON) scripts/synthetic_depth.py out/gulf-region.geojson out/gulf-depth.tif
 	$(BUILD)/paraquad mesh data/gulf_of_mexico.poly.gz --size 5000 -k 16 --open-marker 2 --depth out/gulf-depth.tif -o out/gulf.gr3 --picture out/gulf.png --report out/gulf.json
 	@echo "wrote out/key.geojson, out/key-region.png, out/key.msh, out/key.png, out/key.json, out/key-graded.msh (graded 2 to 20), out/key-graded.png, out/key-size-field.png, out/key-graded.json, out/gulf.gr3 (SCHISM grid of the Gulf of Mexico at 5 km: open boundary from the .poly's marker 2, depths from out/gulf-depth.tif, a synthetic raster), out/gulf.png (its boundary types coloured: open red, mainland black, islands brown), out/gulf.json"
 
