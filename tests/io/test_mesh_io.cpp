@@ -1282,6 +1282,22 @@ TEST(OutputCrs, ProjectedToLonLatWithItsRoundTripError) {
               ThrowsMessage<InputError>(HasSubstr("--output-crs EPSG:999999")));
   EXPECT_THAT([&] { transform_for_output("", "EPSG:4326", q); },
               ThrowsMessage<InputError>(HasSubstr("no CRS (model units)")));
+  // 10^5 points (several batches, on the worker threads): each point's image is the one it
+  // gets alone, bitwise, and a failing point among them names itself.
+  std::vector<Point> many;
+  for (int i = 0; i < 100000; ++i) many.push_back({3.4e6 + 7.0 * i, 1.9e6 + 3.0 * (i % 1000)});
+  const std::vector<Point> given = many;
+  transform_for_output("EPSG:6372", "EPSG:4326", many);
+  for (int i = 0; i < 100000; i += 9973) {
+    std::vector<Point> one{given[i]};
+    transform_for_output("EPSG:6372", "EPSG:4326", one);
+    EXPECT_EQ(bits(one[0].x), bits(many[i].x)) << i;
+    EXPECT_EQ(bits(one[0].y), bits(many[i].y)) << i;
+  }
+  std::vector<Point> lonlat(70000, Point{10.0, 45.0});
+  lonlat[65432] = {0.0, 100.0};
+  EXPECT_THAT([&] { transform_for_output("EPSG:4326", "EPSG:3857", lonlat); },
+              ThrowsMessage<InputError>(HasSubstr("the node at (0, 100)")));
   std::vector<Point> beyond_the_pole{{0.0, 100.0}};  // latitude 100: no Mercator image
   EXPECT_THAT([&] { transform_for_output("EPSG:4326", "EPSG:3857", beyond_the_pole); },
               ThrowsMessage<InputError>(HasSubstr("the node at (0, 100) cannot be transformed")));
