@@ -10,6 +10,7 @@ option(PARAQUAD_BUILD_TESTS "Build the test suite" ON)
 option(PARAQUAD_BUILD_BENCH "Build the benchmarks" ON)
 # libFuzzer harnesses (fuzz/): only with clang, whose -fsanitize=fuzzer GCC lacks; the
 # `fuzz` preset also instruments the libraries (fuzzer-no-link, address, undefined).
+option(PARAQUAD_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 option(PARAQUAD_BUILD_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -17,6 +18,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# Every library is position-independent, so that libparaquad.so (src/api, the library API)
+# and the Python module can hold them; without semantic interposition, so that -fPIC costs
+# the command line no inlining.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 find_package(PkgConfig REQUIRED)
 find_package(fmt REQUIRED)
@@ -54,6 +60,11 @@ add_subdirectory(src/pipeline)
 add_subdirectory(src/io)
 add_subdirectory(src/render)
 add_subdirectory(app)
+# The library API (include/paraquad, libparaquad.so), its CMake package, the Python module.
+add_subdirectory(src/api)
+if(PARAQUAD_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PARAQUAD_BUILD_TESTS)
   enable_testing()

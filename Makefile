@@ -6,7 +6,7 @@ JOBS   ?= $(shell nproc)
 # virtualenv or pyenv puts first on PATH.
 PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
-.PHONY: all deps configure build test test-asan demo bench sweep fuzz clean format
+.PHONY: all deps configure build test test-asan demo bench sweep fuzz docs clean format
 
 all: build
 
@@ -70,6 +70,13 @@ fuzz: deps
 	cmake --preset fuzz >/dev/null
 	cmake --build --preset fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
 	bash fuzz/run.sh $(FUZZ_SECONDS) $(FUZZ_RUN)
+
+# The library's API reference (Doxygen over include/paraquad and docs/API.md): HTML in
+# build/docs/html; an undocumented public name or a doc error fails it.
+docs: deps
+	@rm -rf build/docs && mkdir -p build/docs
+	PARAQUAD_DOCS_OUTPUT=build/docs doxygen docs/Doxyfile
+	@echo "wrote build/docs/html/index.html"
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

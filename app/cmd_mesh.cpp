@@ -229,7 +229,9 @@ int run_mesh(const Options& options, Session& session) {
     }
     timing["write"] = clock.seconds();
     // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
-    if (!options.picture.empty() || !settled.uniform()) mesh = gather_mesh(ex, r, dm);
+    // The library (session.capture) takes the whole mesh back.
+    if (!options.picture.empty() || !settled.uniform() || session.capture)
+      mesh = gather_mesh(ex, r, dm);
     const std::vector<RankTiming> ranks = gather_timings(ex, dm.own);
     if (ex.rank() != 0) return 0;
     for (const auto& t : ranks) halo_vertices += t.halo_vertices;
@@ -414,10 +416,15 @@ int run_mesh(const Options& options, Session& session) {
     report["partition"] = partition_block;
     report["pipeline"] = pipeline_block;
   }
-  if (!options.report.empty()) {
-    write_report(options.report, report);
+  if (!options.report.empty()) write_report(options.report, report);
+  if (session.capture) {
+    if (mesh.quad_part.empty()) mesh.quad_part.assign(mesh.quads.size(), 0);
+    session.capture->report = std::move(report);
+    session.capture->mesh = std::move(mesh);
+    session.capture->open_tag = model_grid.open_tag;
     return 0;
   }
+  if (!options.report.empty()) return 0;
   fmt::print("{}\n", region.source);
   fmt::print("  h                    {:.6g} ({} boundary segments)\n", stats.size,
              stats.n_boundary_segments);

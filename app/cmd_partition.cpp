@@ -105,10 +105,28 @@ int run_partition(const Options& options, Session& session) {
                            {"pinch_moves", rp.report.pinch_moves},
                            {"metis_calls", rp.report.metis_calls},
                            {"notes", rp.report.notes}};
-  if (!options.report.empty()) {
-    write_report(options.report, report);
+  if (!options.report.empty()) write_report(options.report, report);
+  if (session.capture) {
+    // The library gets the parts' polygons as rings of coordinates, beside the report.
+    const PartPolygons polygons = part_polygons(rp.tessellation, rp.partition);
+    auto parts = nlohmann::json::array();
+    for (std::int64_t q = 0; q < polygons.n_polygons(); ++q) {
+      auto rings = nlohmann::json::array();
+      for (auto r = polygons.polygon_ring_start[q]; r < polygons.polygon_ring_start[q + 1]; ++r) {
+        auto ring = nlohmann::json::array();
+        for (auto i = polygons.ring_start[r]; i < polygons.ring_start[r + 1]; ++i) {
+          const Point p = rp.tessellation.vertices[polygons.ring_vertex[i]];
+          ring.push_back({p.x, p.y});
+        }
+        rings.push_back(std::move(ring));
+      }
+      parts.push_back({{"part", polygons.polygon_part[q]}, {"rings", std::move(rings)}});
+    }
+    session.capture->parts = std::move(parts);
+    session.capture->report = std::move(report);
     return 0;
   }
+  if (!options.report.empty()) return 0;
   const auto& f = rp.figures;
   fmt::print("{}\n", region.source);
   fmt::print("  method / parts       {} / {}\n", options.method, rp.partition.k);

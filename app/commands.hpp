@@ -16,6 +16,7 @@
 #include "pipeline/exchange.hpp"
 #include "progress.hpp"
 #include "quadmesh/mesher.hpp"
+#include "quadmesh/quad_mesh.hpp"
 #include "quadmesh/fidelity.hpp"
 #include "quadmesh/quality.hpp"
 #include "region/region.hpp"
@@ -23,6 +24,17 @@
 #include "sizing/size_field.hpp"
 
 namespace paraquad::cli {
+
+/// What a library call (src/api) takes back from a command instead of its printed summary:
+/// the command's report and, for `mesh`, the whole mesh (gathered from its parts).
+struct JobCapture {
+  nlohmann::json report;
+  QuadMesh mesh;
+  std::int32_t open_tag = 0;  ///< the model grids' open-boundary tag the run used
+  /// `partition`: per polygon of a part {"part": p, "rings": [[[x, y], ...], ...]}, outer
+  /// ring first.
+  nlohmann::json parts;
+};
 
 /// What every command shares: the stage context, the progress display, the notes the
 /// stages left (printed on stderr, and kept in the report).
@@ -32,7 +44,12 @@ struct Session {
   std::vector<std::string> notes;
   /// The processes of the job: one (InProcessExchange), or the ranks of mpirun.
   Exchange* exchange = nullptr;
-  Session();
+  /// A region given in memory (the library's): load_region takes it instead of reading.
+  const Region* given_region = nullptr;
+  /// Set by the library: the command fills it and prints nothing on stdout.
+  JobCapture* capture = nullptr;
+  /// `quiet`: the notes are kept (in the report) but not printed, and no progress is shown.
+  explicit Session(bool quiet = false);
 };
 
 int run_info(const Options& options, Session& session);

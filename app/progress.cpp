@@ -14,7 +14,8 @@ double now_s() {
 }
 }  // namespace
 
-ProgressDisplay::ProgressDisplay() : enabled_(::isatty(STDERR_FILENO) == 1) {
+ProgressDisplay::ProgressDisplay(bool enabled)
+    : enabled_(enabled && ::isatty(STDERR_FILENO) == 1) {
   if (const char* delay = std::getenv("PARAQUAD_PROGRESS_DELAY")) delay_s_ = std::atof(delay);
   if (enabled_) ticker_ = std::thread([this] { run(); });
 }

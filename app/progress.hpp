@@ -17,7 +17,8 @@ namespace paraquad::cli {
 /// nothing of it.
 class ProgressDisplay {
  public:
-  ProgressDisplay();
+  /// `enabled` false: never shown (the library's quiet sessions).
+  explicit ProgressDisplay(bool enabled = true);
   ~ProgressDisplay();
   ProgressDisplay(const ProgressDisplay&) = delete;
   ProgressDisplay& operator=(const ProgressDisplay&) = delete;

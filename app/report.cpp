@@ -17,10 +17,10 @@
 
 namespace paraquad::cli {
 
-Session::Session() {
-  ctx.log = [this](std::string_view note) {
+Session::Session(bool quiet) : progress(!quiet) {
+  ctx.log = [this, quiet](std::string_view note) {
     progress.finish();
-    std::fprintf(stderr, "note: %.*s\n", static_cast<int>(note.size()), note.data());
+    if (!quiet) std::fprintf(stderr, "note: %.*s\n", static_cast<int>(note.size()), note.data());
     notes.emplace_back(note);
   };
   ctx.progress = [this](std::string_view stage, double fraction) {
@@ -89,7 +89,8 @@ Region load_region(const std::string& input, const Options& options, Session& se
                    nlohmann::json& timing, ValidationSummary* summary) {
   Stopwatch clock;
   session.progress.update("reading");
-  Region region = read_region(input, {options.layer, options.crs}, session.ctx);
+  Region region = session.given_region ? *session.given_region
+                                       : read_region(input, {options.layer, options.crs}, session.ctx);
   if (!options.domain.empty()) region = water_inside_domain(region, options, session);
   timing["read"] = clock.seconds();
   clock = Stopwatch();

@@ -18,6 +18,10 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   gmsh python3 python3-numpy python3-meshio python3-matplotlib python3-netcdf4
+  # the library's Python module (pybind11), its tests (pytest, shapely polygons), its pip
+  # install into a virtual environment (setuptools, wheel, venv), and the API reference
+  pybind11-dev python3-dev python3-pytest python3-shapely python3-setuptools python3-wheel
+  python3-venv doxygen
   # fuzzing (make fuzz): Debian's default clang (14 in bookworm) and its libFuzzer and
   # sanitizer runtimes, which clang does not pull in without recommends; llvm for
   # llvm-symbolizer (sanitizer reports with file and line)

@@ -22,7 +22,7 @@ function(paraquad_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir core region sizing quadmesh cvt partition pipeline io render cli)
+foreach(dir core region sizing quadmesh cvt partition pipeline io render cli api)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -105,3 +105,35 @@ add_test(NAME ModelGrids.SyntheticDepthsAgreeInEveryFormat
          COMMAND sh -c "mkdir -p model_grids_depth && $<TARGET_FILE:paraquad> info builtin:pipe -o model_grids_depth/region.geojson > /dev/null && ${PARAQUAD_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/synthetic_depth.py model_grids_depth/region.geojson model_grids_depth/depth.tif --cell 5 --slope 0.5 --max 100 && ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py $<TARGET_FILE:paraquad> model_grids_depth builtin:pipe:800 -k 4 --cells 800 --depth model_grids_depth/depth.tif"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(ModelGrids.SyntheticDepthsAgreeInEveryFormat PROPERTIES TIMEOUT 300)
+
+# The Python module (issue 23): pytest (Debian's python3-pytest) on build/<preset>/python.
+if(PARAQUAD_BUILD_PYTHON)
+  add_test(NAME Python.Pytest
+           COMMAND env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+                   PARAQUAD_BINARY=$<TARGET_FILE:paraquad>
+                   PARAQUAD_TESTS_ROOT=${PROJECT_SOURCE_DIR}/tests
+                   ${PARAQUAD_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 600)
+endif()
+
+# The installed CMake package (issue 23): install, then examples/mesh_plate built against it.
+add_test(NAME Package.InstalledExampleBuildsAndRuns
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_installed_example.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PARAQUAD_PYTHON})
+set_tests_properties(Package.InstalledExampleBuildsAndRuns PROPERTIES TIMEOUT 600)
+if(PARAQUAD_BUILD_PYTHON)
+  add_test(NAME Python.PipInstallInAVirtualEnvironment
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pip_install.sh
+                   ${PROJECT_SOURCE_DIR} ${PARAQUAD_PYTHON} ${PROJECT_BINARY_DIR})
+  set_tests_properties(Python.PipInstallInAVirtualEnvironment PROPERTIES TIMEOUT 600)
+endif()
+
+# The API reference (make docs): Doxygen fails on any undocumented public name.
+find_program(DOXYGEN_EXECUTABLE doxygen)
+if(DOXYGEN_EXECUTABLE)
+  add_test(NAME Docs.ApiReferenceHasEveryPublicNameDocumented
+           COMMAND ${CMAKE_COMMAND} -E env PARAQUAD_DOCS_OUTPUT=${PROJECT_BINARY_DIR}/docs
+                   ${DOXYGEN_EXECUTABLE} docs/Doxyfile
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

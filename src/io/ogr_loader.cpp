@@ -16,14 +16,24 @@ namespace paraquad {
 
 namespace {
 
-/// Where the module may be, in order: $PARAQUAD_OGR_MODULE; beside the running binary;
-/// in the build tree it was built in (tests and benchmarks run from elsewhere).
+/// Where the module may be, in order: $PARAQUAD_OGR_MODULE; beside the file this code is in
+/// (libparaquad.so, the Python module's folder, or the binary); beside the running binary
+/// and in ../lib from it (an installed paraquad); in the build tree it was built in (tests
+/// and benchmarks run from elsewhere).
 std::vector<std::string> module_candidates() {
   std::vector<std::string> paths;
   if (const char* env = std::getenv("PARAQUAD_OGR_MODULE"); env && *env) paths.emplace_back(env);
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&module_candidates), &info) != 0 && info.dli_fname &&
+      std::filesystem::path(info.dli_fname).is_absolute())
+    paths.push_back(
+        (std::filesystem::path(info.dli_fname).parent_path() / "libparaquad_ogr.so").string());
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) paths.push_back((self.parent_path() / "libparaquad_ogr.so").string());
+  if (!ec) {
+    paths.push_back((self.parent_path() / "libparaquad_ogr.so").string());
+    paths.push_back((self.parent_path().parent_path() / "lib" / "libparaquad_ogr.so").string());
+  }
   paths.emplace_back(PARAQUAD_OGR_MODULE_BUILD_PATH);
   return paths;
 }
