@@ -12,6 +12,9 @@ list of rings (N×2 arrays; holes follow from nesting), any object with
 :class:`Region`. Options are the command line's (docs/OPTIONS.md): ``grade=0.1`` is
 ``--grade 0.1``, ``keep_features=True`` is ``--keep-features``. The same options give the
 same mesh as the command line, bitwise. Meshing releases the GIL.
+
+Speed: start Python with GLIBC_TUNABLES=glibc.malloc.hugetlb=1 (as the command line starts
+itself) for the command line's speed on large meshes (docs/API.md).
 """
 
 import json
