@@ -186,3 +186,18 @@ def test_read_mesh_and_graded_options(tmp_path):
     m.write(path)
     back = paraquad.read_mesh(path)
     assert np.array_equal(back.points, m.points) and np.array_equal(back.quads, m.quads)
+
+
+@pytest.mark.parametrize("extension", [".msh", ".vtu", ".gr3", ".14", ".2dm", ".nc"])
+def test_write_gives_the_command_lines_bytes_in_every_format(tmp_path, extension):
+    cli = tmp_path / ("cli" + extension)
+    subprocess.run([BINARY, "mesh", "builtin:key", "-k", "4", "--size", "8", "-o", str(cli)],
+                   check=True, capture_output=True)
+    m = paraquad.mesh("builtin:key", k=4, size=8)
+    lib = tmp_path / ("lib" + extension)
+    m.write(lib)
+    assert lib.read_bytes() == cli.read_bytes()
+    assert m.report["fidelity"]["boundary_vertices_off_input"] == 0
+    with pytest.raises(paraquad.InvalidInput, match="extension|format"):
+        m.write(tmp_path / "mesh.unknown")
+    assert not (tmp_path / "mesh.unknown").exists()
