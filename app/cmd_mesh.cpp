@@ -79,13 +79,18 @@ void note_changes(const Fidelity& f, const Context& ctx) {
 
 int run_mesh(const Options& options, Session& session) {
   const Stopwatch total;
-  nlohmann::json timing;
+  // Per stage: wall seconds (timing_s) and the process's CPU seconds (cpu_s, every thread).
+  nlohmann::json timing, cpu;
+  const auto stamp = [&](const char* stage, const Stopwatch& clock) {
+    timing[stage] = clock.seconds();
+    cpu[stage] = clock.cpu_seconds();
+  };
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
   (void)zoom_window(options.zoom);                                      // a bad --zoom too
   if (!options.output.empty()) check_mesh_path(options.output);      // before meshing
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
-  Region region = load_region(options.input, options, session, timing);
+  Region region = load_region(options.input, options, session, timing, nullptr, &cpu);
   // --depth: every node's depth in the mesh file (the model grids' depth column, .msh's node
   // data, .vtu's point data), the DEM read before meshing (a bad one stops the run at once).
   // --output-crs: the writers get coordinates in that CRS, so the depths are sampled from it.
@@ -127,7 +132,7 @@ int run_mesh(const Options& options, Session& session) {
 
   Stopwatch clock;
   const CliSizing graded = build_cli_sizing(options, region, session);
-  if (graded.field) timing["size_field"] = clock.seconds();
+  if (graded.field) stamp("size_field", clock);
   clock = Stopwatch();
   MeshOptions mesh_options;
   mesh_options.size = options.size;
@@ -157,17 +162,17 @@ int run_mesh(const Options& options, Session& session) {
     const Sizing sizing = p.sizing;
     mesh = mesh_prepared_region(p, mesh_options, session.ctx, stats);
     prepared = std::move(p.region);
-    timing["mesh"] = clock.seconds();
+    stamp("mesh", clock);
     clock = Stopwatch();
     session.progress.update("measuring");
     quality = assess_quality(mesh, &prepared);
-    timing["quality"] = clock.seconds();
+    stamp("quality", clock);
     session.progress.finish();
     if (!quality.valid) throw_invalid(options.input, quality);
     // The mesh's boundary is exactly the prepared boundary.
     clock = Stopwatch();
     fidelity = measure_fidelity(region, prepared, sizing);
-    timing["fidelity"] = clock.seconds();
+    stamp("fidelity", clock);
     clock = Stopwatch();
     if (!options.output.empty()) {
       // --output-crs: the file's coordinates transformed, the mesh's kept for what follows.
@@ -206,7 +211,7 @@ int run_mesh(const Options& options, Session& session) {
     clock = Stopwatch();
     session.progress.update("measuring");
     quality = assess_quality_distributed(ex, r, dm, session.ctx);
-    timing["quality"] = clock.seconds();
+    stamp("quality", clock);
     session.progress.finish();
     if (!quality.valid) throw_invalid(options.input, quality);
     clock = Stopwatch();
@@ -227,7 +232,7 @@ int run_mesh(const Options& options, Session& session) {
         for (const auto p : dm.assignment[ex.rank()]) dm.meshes[p].coords = std::move(kept_parts[p]);
       }
     }
-    timing["write"] = clock.seconds();
+    stamp("write", clock);
     // The picture and a graded mesh's edge/size ratios read the whole mesh (collective).
     // The library (session.capture) takes the whole mesh back.
     if (!options.picture.empty() || !settled.uniform() || session.capture)
@@ -239,7 +244,7 @@ int run_mesh(const Options& options, Session& session) {
     clock = Stopwatch();
     fidelity =
         measure_fidelity(region, boundary_as_meshed(r.prepared, r.subregions, true), r.sizing);
-    timing["fidelity"] = clock.seconds();
+    stamp("fidelity", clock);
     prepared = std::move(r.prepared);
     stats.size = r.sizing.h;
     stats.n_boundary_segments = prepared.n_points();
@@ -266,10 +271,21 @@ int run_mesh(const Options& options, Session& session) {
     timing["mesh"] = r.seconds_mesh;
     timing["merge"] = r.seconds_merge;
     timing["relax"] = r.seconds_relax;
+    cpu["prepare"] = r.cpu_seconds_prepare;
+    cpu["cvt"] = r.partition.cpu_seconds_cvt;
+    cpu["partition"] = r.partition.cpu_seconds_partition;
+    cpu["subregions"] = r.cpu_seconds_subregions;
+    cpu["merge"] = r.cpu_seconds_merge;
+    // Meshing and relaxation: the slowest rank's wall time, every rank's CPU time.
+    double mesh_cpu = 0.0, relax_cpu = 0.0;
     for (const auto& t : ranks) {
       timing["mesh"] = std::max(timing["mesh"].get<double>(), t.mesh_s);
       timing["relax"] = std::max(timing["relax"].get<double>(), t.relax_s);
+      mesh_cpu += t.mesh_cpu_s;
+      relax_cpu += t.relax_cpu_s;
     }
+    cpu["mesh"] = mesh_cpu;
+    cpu["relax"] = relax_cpu;
     partition_block = partition_json(r.partition.figures);
     // Balance by what was made: R_W by the quads each part actually holds.
     double q_lo = INFINITY, q_hi = 0;
@@ -296,6 +312,8 @@ int run_mesh(const Options& options, Session& session) {
                           {"parts", t.parts},
                           {"mesh_s", t.mesh_s},
                           {"relax_s", t.relax_s},
+                          {"mesh_cpu_s", t.mesh_cpu_s},
+                          {"relax_cpu_s", t.relax_cpu_s},
                           {"halo_vertices", t.halo_vertices},
                           {"bytes_written", t.bytes_written}});
     pipeline_block["per_rank"] = per_rank;
@@ -344,7 +362,9 @@ int run_mesh(const Options& options, Session& session) {
   // The picture counts as output (with --method none `clock` runs since the write began).
   timing["write"] =
       partitioned ? timing["write"].get<double>() + picture_clock.seconds() : clock.seconds();
-  timing["total"] = total.seconds();
+  cpu["write"] = partitioned ? cpu["write"].get<double>() + picture_clock.cpu_seconds()
+                             : clock.cpu_seconds();
+  stamp("total", total);
 
   nlohmann::json params = params_json("mesh", options);
   params["size"] = stats.size;
@@ -380,6 +400,7 @@ int run_mesh(const Options& options, Session& session) {
                                {"check", stats.t_check}}}}},
                            {"notes", session.notes},
                            {"timing_s", timing},
+                           {"cpu_s", cpu},
                            {"peak_rss_mb", peak_rss_mb()}};
   if (!options.output.empty())
     report["output"] = {{"file", options.output},

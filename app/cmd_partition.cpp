@@ -50,9 +50,9 @@ nlohmann::json cvt_json(const CvtResult& c, std::int64_t pieces) {
 
 int run_partition(const Options& options, Session& session) {
   const Stopwatch total;
-  nlohmann::json timing;
+  nlohmann::json timing, cpu;  // wall and CPU seconds per stage
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
-  const Region region = load_region(options.input, options, session, timing);
+  const Region region = load_region(options.input, options, session, timing, nullptr, &cpu);
 
   PartitionOptions po;
   po.method = options.method;
@@ -64,7 +64,10 @@ int run_partition(const Options& options, Session& session) {
   // A graded field weighs the cells by their estimated quads (balance by work).
   Stopwatch field_clock;
   const CliSizing graded = build_cli_sizing(options, region, session);
-  if (graded.field) timing["size_field"] = field_clock.seconds();
+  if (graded.field) {
+    timing["size_field"] = field_clock.seconds();
+    cpu["size_field"] = field_clock.cpu_seconds();
+  }
   const Sizing sizing = graded.field ? Sizing{graded.field->h_max(), graded.field}
                                      : settle_sizing(region, options.size);
   session.progress.update("partitioning");
@@ -72,6 +75,8 @@ int run_partition(const Options& options, Session& session) {
   session.progress.finish();
   timing["cvt"] = rp.seconds_cvt;
   timing["partition"] = rp.seconds_partition;
+  cpu["cvt"] = rp.cpu_seconds_cvt;
+  cpu["partition"] = rp.cpu_seconds_partition;
 
   Stopwatch clock;
   if (!options.output.empty() || !options.picture.empty()) {
@@ -88,6 +93,8 @@ int run_partition(const Options& options, Session& session) {
   }
   timing["write"] = clock.seconds();
   timing["total"] = total.seconds();
+  cpu["write"] = clock.cpu_seconds();
+  cpu["total"] = total.cpu_seconds();
 
   nlohmann::json params = params_json("partition", options);
   nlohmann::json report = {{"command", "partition"},
@@ -96,6 +103,7 @@ int run_partition(const Options& options, Session& session) {
                            {"partition", partition_json(rp.figures)},
                            {"notes", session.notes},
                            {"timing_s", timing},
+                           {"cpu_s", cpu},
                            {"peak_rss_mb", peak_rss_mb()}};
   if (rp.cvt) report["cvt"] = cvt_json(*rp.cvt, rp.tessellation.n_cells());
   report["partitioner"] = {{"cut", rp.report.cut},

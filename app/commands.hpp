@@ -58,9 +58,11 @@ int run_mesh(const Options& options, Session& session);
 int run_partition(const Options& options, Session& session);
 
 /// Reads `input` (a file or builtin:NAME, with the --layer and --crs options) and
-/// validates it, recording timing["read"] and timing["validate"]. Throws InputError.
+/// validates it, recording timing["read"] and timing["validate"] (and their CPU seconds in
+/// `cpu`, when given). Throws InputError.
 Region load_region(const std::string& input, const Options& options, Session& session,
-                   nlohmann::json& timing, ValidationSummary* summary = nullptr);
+                   nlohmann::json& timing, ValidationSummary* summary = nullptr,
+                   nlohmann::json* cpu = nullptr);
 
 /// "A,B,..." as exactly `n` finite numbers, or nothing (for --domain, --seed-point, --zoom).
 std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t n);

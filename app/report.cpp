@@ -86,18 +86,20 @@ Region water_inside_domain(const Region& land, const Options& options, Session& 
 }  // namespace
 
 Region load_region(const std::string& input, const Options& options, Session& session,
-                   nlohmann::json& timing, ValidationSummary* summary) {
+                   nlohmann::json& timing, ValidationSummary* summary, nlohmann::json* cpu) {
   Stopwatch clock;
   session.progress.update("reading");
   Region region = session.given_region ? *session.given_region
                                        : read_region(input, {options.layer, options.crs}, session.ctx);
   if (!options.domain.empty()) region = water_inside_domain(region, options, session);
   timing["read"] = clock.seconds();
+  if (cpu) (*cpu)["read"] = clock.cpu_seconds();
   clock = Stopwatch();
   session.progress.update("validating");
   const auto s = validate_region(region, session.ctx);
   if (summary) *summary = s;
   timing["validate"] = clock.seconds();
+  if (cpu) (*cpu)["validate"] = clock.cpu_seconds();
   session.progress.finish();
   return region;
 }

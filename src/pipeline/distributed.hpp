@@ -25,6 +25,8 @@ struct RankTiming {
   std::int64_t parts = 0;
   double mesh_s = 0.0;
   double relax_s = 0.0;
+  double mesh_cpu_s = 0.0;         ///< this process's CPU time while meshing its parts
+  double relax_cpu_s = 0.0;        ///< and while relaxing
   std::int64_t halo_vertices = 0;  ///< ghost vertices this rank receives every exchange
   std::int64_t bytes_written = 0;  ///< of the main output file
 };

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/resources.hpp"
 #include "pipeline/distributed.hpp"
 
 namespace paraquad {
@@ -19,10 +20,12 @@ DistributedMesh mesh_parts_distributed(Exchange& ex, PipelineResult& plan,
   const auto& mine = dm.assignment[ex.rank()];
   dm.meshes.resize(k);
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   mesh_parts(plan, mine, options, ctx, dm.meshes);
   dm.own.rank = ex.rank();
   dm.own.parts = static_cast<std::int64_t>(mine.size());
   dm.own.mesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  dm.own.mesh_cpu_s = process_cpu_seconds() - cpu_start;
 
   // Every part's report and counts on every rank.
   ByteWriter w;
@@ -68,6 +71,7 @@ DistributedMesh mesh_parts_distributed(Exchange& ex, PipelineResult& plan,
 
   // The global numbering: nodes, then each part's interior vertices; quads part by part.
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   dm.n_nodes = static_cast<std::int64_t>(plan.subregions.node.size());
   dm.vertex_offset.assign(k, 0);
   dm.quad_offset.assign(k, 0);
@@ -84,6 +88,7 @@ DistributedMesh mesh_parts_distributed(Exchange& ex, PipelineResult& plan,
   add_merged_boundary(plan.subregions, dm.boundary);
   dm.boundary.crs = plan.prepared.crs;
   plan.seconds_merge = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  plan.cpu_seconds_merge = process_cpu_seconds() - cpu0;
   return dm;
 }
 

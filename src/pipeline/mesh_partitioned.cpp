@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/resources.hpp"
+
 #ifdef __linux__
 #include <sys/mman.h>
 #endif
@@ -142,25 +144,29 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
                                 const Context& ctx) {
   PipelineResult out;
   auto t0 = std::chrono::steady_clock::now();
+  double cpu0 = process_cpu_seconds();
   MeshStats prep;
   PreparedRegion prepared = prepare_boundary(region, options.mesh, prep);
   out.prepared = std::move(prepared.region);
   out.sizing = prepared.sizing;
   out.estimate = prep.estimate;
   out.seconds_prepare = seconds_since(t0);
+  out.cpu_seconds_prepare = process_cpu_seconds() - cpu0;
 
   out.partition = partition_region(out.prepared, out.sizing, options.partition, ctx);
 
   t0 = std::chrono::steady_clock::now();
-  out.subregions = build_subregions(out.prepared, out.partition.tessellation,
-                                    out.partition.partition, out.sizing.h, &region,
-                                    out.sizing.field.get());
+  cpu0 = process_cpu_seconds();
+  out.subregions =
+      build_subregions(out.prepared, out.partition.tessellation, out.partition.partition,
+                       out.sizing.h, &region, out.sizing.field.get());
   // Separator ends moved onto the input ring are points of the prepared boundary too.
   if (out.subregions.boundary_points_added > 0) {
     out.tessellated = out.prepared;
     out.prepared = boundary_as_meshed(out.tessellated, out.subregions);
   }
   out.seconds_subregions = seconds_since(t0);
+  out.cpu_seconds_subregions = process_cpu_seconds() - cpu0;
   const auto k = out.partition.partition.k;
   out.per_part.resize(k);
   for (std::int32_t p = 0; p < k; ++p) {
@@ -180,6 +186,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
                 const PipelineOptions& options, const Context& ctx, std::vector<QuadMesh>& meshes) {
   // Largest estimated work (∫ h⁻² dA) first; each task keyed by part id.
   auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   std::vector<std::int32_t> order = parts;
   std::stable_sort(order.begin(), order.end(),
                    [&](auto a, auto b) { return out.per_part[a].work > out.per_part[b].work; });
@@ -223,6 +230,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
         tbb::simple_partitioner());
   });
   out.seconds_mesh += seconds_since(t0);
+  out.cpu_seconds_mesh += process_cpu_seconds() - cpu0;
 }
 
 std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, int ranks) {
@@ -249,9 +257,11 @@ PipelineResult mesh_partitioned(const Region& region, const PipelineOptions& opt
   DistributedMesh dm = mesh_parts_distributed(ex, out, options, ctx);
   relax_distributed(ex, out, options, ctx, dm);
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   arena.execute([&] { out.mesh = gather_mesh(ex, out, dm); });
   out.seconds_merge += seconds_since(t0);
+  out.cpu_seconds_merge += process_cpu_seconds() - cpu0;
   return out;
 }
 

@@ -50,7 +50,7 @@ struct PipelineResult {
   /// subregions added boundary points to it (then `prepared` has them too); else empty and
   /// the same as `prepared`.
   Region tessellated;
-  Sizing sizing;  ///< settled by boundary preparation; what every later stage reads
+  Sizing sizing;          ///< settled by boundary preparation; what every later stage reads
   QuadEstimate estimate;  ///< boundary preparation's estimate of the quads needed
   RegionPartition partition;
   Subregions subregions;
@@ -58,6 +58,9 @@ struct PipelineResult {
   /// seconds_merge: the global numbering of the parts (and, in mesh_partitioned, the merge)
   double seconds_prepare = 0.0, seconds_subregions = 0.0, seconds_mesh = 0.0, seconds_merge = 0.0,
          seconds_relax = 0.0;
+  /// The process's CPU time over the same stages (every thread).
+  double cpu_seconds_prepare = 0.0, cpu_seconds_subregions = 0.0, cpu_seconds_mesh = 0.0,
+         cpu_seconds_merge = 0.0, cpu_seconds_relax = 0.0;
   std::int64_t relax_band_vertices = 0;  ///< vertices in the band
   std::int64_t relaxed_vertices = 0;     ///< vertices that moved
   int relax_iterations_done = 0;
@@ -76,8 +79,8 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
 void mesh_parts(PipelineResult& plan, const std::vector<std::int32_t>& parts,
                 const PipelineOptions& options, const Context& ctx, std::vector<QuadMesh>& meshes);
 
-/// Parts assigned to `ranks` processes by estimated work (PartMeshReport::work), longest first, each to the
-/// least loaded process (ties: the lowest rank). Result: per rank, its parts ascending.
+/// Parts assigned to `ranks` processes by estimated work (PartMeshReport::work), longest first,
+/// each to the least loaded process (ties: the lowest rank). Result: per rank, its parts ascending.
 std::vector<std::vector<std::int32_t>> assign_parts(const PipelineResult& plan, int ranks);
 
 /// Runs the whole pipeline on a validated region in one process: plan_partitioned, then the

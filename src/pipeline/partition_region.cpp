@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/resources.hpp"
 #include "partition/exact_partition.hpp"
 #include "partition/madd.hpp"
 #include "partition/part_geometry.hpp"
@@ -65,6 +66,7 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
   if (options.k < 1) throw InputError("-k must be at least 1");
   RegionPartition out;
   auto start = std::chrono::steady_clock::now();
+  double cpu_start = process_cpu_seconds();
   if (options.method == "madd") {
     MaddResult madd = partition_madd(region, options.k, sizing, options.imbalance, ctx);
     out.tessellation = std::move(madd.tessellation);
@@ -75,6 +77,7 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
     repair_pinches(out, options.imbalance, ctx);
     measure_figures(out, sizing);
     out.seconds_partition = seconds_since(start);
+    out.cpu_seconds_partition = process_cpu_seconds() - cpu_start;
     return out;
   }
   if (options.method == "metis") {
@@ -91,6 +94,7 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
     repair_pinches(out, options.imbalance, ctx);
     measure_figures(out, sizing);
     out.seconds_partition = seconds_since(start);
+    out.cpu_seconds_partition = process_cpu_seconds() - cpu_start;
     return out;
   }
   CvtOptions cvt = options.cvt;
@@ -106,8 +110,10 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
   result.tessellation = Tessellation{};
   out.cvt = std::move(result);
   out.seconds_cvt = seconds_since(start);
+  out.cpu_seconds_cvt = process_cpu_seconds() - cpu_start;
 
   start = std::chrono::steady_clock::now();
+  cpu_start = process_cpu_seconds();
   out.graph = build_dual_graph(out.tessellation);
   weigh_by_work(out, sizing, ctx);
   if (options.method == "cvt") {
@@ -140,6 +146,7 @@ RegionPartition partition_region(const Region& region, const Sizing& sizing,
   repair_pinches(out, options.imbalance, ctx);
   measure_figures(out, sizing);
   out.seconds_partition = seconds_since(start);
+  out.cpu_seconds_partition = process_cpu_seconds() - cpu_start;
   return out;
 }
 

@@ -7,12 +7,12 @@
 
 #include "core/context.hpp"
 #include "cvt/cvt.hpp"
-#include "tessellation/dual_graph.hpp"
 #include "partition/figures.hpp"
 #include "partition/graph_partition.hpp"
 #include "partition/partition.hpp"
 #include "region/region.hpp"
 #include "region/sizing.hpp"
+#include "tessellation/dual_graph.hpp"
 
 namespace paraquad {
 
@@ -36,6 +36,8 @@ struct RegionPartition {
   PartitionReport report;        ///< what the graph partitioner did (cvt-gp, metis)
   double seconds_cvt = 0.0;
   double seconds_partition = 0.0;
+  double cpu_seconds_cvt = 0.0;  ///< the process's CPU time over the same stages
+  double cpu_seconds_partition = 0.0;
 };
 
 /// Partitions the validated region.

@@ -39,6 +39,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/resources.hpp"
 #include "pipeline/distributed.hpp"
 
 namespace paraquad {
@@ -649,6 +650,7 @@ int optimize_band(Exchange& ex, BandProblem& bp, const PipelineOptions& options,
 void relax_distributed(Exchange& ex, PipelineResult& plan, const PipelineOptions& options,
                        const Context& ctx, DistributedMesh& dm) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = process_cpu_seconds();
   const auto& sub = plan.subregions;
   tbb::task_arena arena(std::clamp(ctx.threads, 1, tbb::info::default_concurrency()));
   arena.execute([&] {
@@ -694,6 +696,8 @@ void relax_distributed(Exchange& ex, PipelineResult& plan, const PipelineOptions
   });
   dm.own.relax_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   plan.seconds_relax = dm.own.relax_s;
+  dm.own.relax_cpu_s = process_cpu_seconds() - cpu0;
+  plan.cpu_seconds_relax = dm.own.relax_cpu_s;
 }
 
 }  // namespace paraquad

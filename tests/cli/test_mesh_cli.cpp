@@ -337,5 +337,33 @@ TEST(MeshCli, OpenSideCrossedBySeparatorsStaysOneSegment) {
   }
 }
 
+
+// Issue 24: every stage's CPU seconds (every thread) beside its wall seconds.
+TEST(MeshCli, ReportsCpuSecondsBesideWallSecondsPerStage) {
+  for (const char* method : {"none", "cvt-gp"}) {
+    const auto r = run(kBinary + " mesh builtin:key:400 --method " + method +
+                       " -k 4 --threads 2 --report -");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto report = nlohmann::json::parse(r.out);
+    const auto& wall = report["timing_s"];
+    const auto& cpu = report["cpu_s"];
+    ASSERT_TRUE(cpu.is_object()) << method;
+    for (const auto& [stage, seconds] : wall.items()) {
+      ASSERT_TRUE(cpu.contains(stage)) << method << " " << stage;
+      EXPECT_GE(cpu[stage].get<double>(), 0.0) << method << " " << stage;
+    }
+    EXPECT_EQ(cpu.size(), wall.size()) << method;
+    // The whole run: some CPU, at most two threads' worth (and a little for the runtime).
+    const double w = wall["total"].get<double>(), c = cpu["total"].get<double>();
+    EXPECT_GT(c, 0.2 * w) << method;
+    EXPECT_LT(c, 2.0 * w + 0.05) << method;
+    if (std::string(method) != "none") {
+      const auto& rank = report["pipeline"]["per_rank"][0];
+      EXPECT_DOUBLE_EQ(rank["mesh_cpu_s"].get<double>(), cpu["mesh"].get<double>());
+      EXPECT_DOUBLE_EQ(rank["relax_cpu_s"].get<double>(), cpu["relax"].get<double>());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace paraquad::test
