@@ -9,12 +9,12 @@
 #include "huge_pages.hpp"
 #include "io/mesh_io.hpp"
 #include "io/open_boundary.hpp"
-#include "region/water_region.hpp"
 #include "io/output_crs.hpp"
 #include "io/size_raster.hpp"
 #include "pipeline/distributed.hpp"
 #include "quadmesh/fidelity.hpp"
 #include "quadmesh/mesher.hpp"
+#include "region/water_region.hpp"
 #include "render/render.hpp"
 #include "sizing/size_field.hpp"
 
@@ -35,9 +35,11 @@ MshFormat msh_format(const Options& options) {
 
 /// --keep-features: refuses (InputError, exit 2) a region whose prepared boundary closes a
 /// feature or drops a ring, naming the largest such feature (or the first ring).
-void refuse_closed_features(const Region& region, const Region& prepared, const Sizing& sizing) {
+void refuse_closed_features(const Region& region, const Region& prepared, const Sizing& sizing,
+                            int threads) {
   FidelityOptions fo;
   fo.max_listed = 1;
+  fo.threads = threads;
   const Fidelity f = measure_fidelity(region, prepared, sizing, fo);
   if (!f.features_closed.empty()) {
     const auto& c = f.features_closed.front();
@@ -86,8 +88,8 @@ int run_mesh(const Options& options, Session& session) {
     cpu[stage] = clock.cpu_seconds();
   };
   if (!options.picture.empty()) check_picture_path(options.picture);  // before any output
-  (void)zoom_window(options.zoom);                                      // a bad --zoom too
-  if (!options.output.empty()) check_mesh_path(options.output);      // before meshing
+  (void)zoom_window(options.zoom);                                    // a bad --zoom too
+  if (!options.output.empty()) check_mesh_path(options.output);       // before meshing
   if (!options.picture_size_field.empty()) check_picture_path(options.picture_size_field);
 
   Region region = load_region(options.input, options, session, timing, nullptr, &cpu);
@@ -101,9 +103,10 @@ int run_mesh(const Options& options, Session& session) {
   model_grid.crs = options.output_crs;
   if (!options.output.empty() && std::filesystem::path(options.output).extension() == ".ll" &&
       options.output_crs.empty())
-    throw InputError(fmt::format("{}: SCHISM's hgrid.ll holds lon/lat coordinates: give "
-                                 "--output-crs EPSG:4326 (or write .gr3)",
-                                 options.output));
+    throw InputError(
+        fmt::format("{}: SCHISM's hgrid.ll holds lon/lat coordinates: give "
+                    "--output-crs EPSG:4326 (or write .gr3)",
+                    options.output));
   if (!options.output_crs.empty() && region.crs.empty())
     throw InputError(fmt::format("--output-crs {}: {} has no CRS (model units) to transform from",
                                  options.output_crs, options.input));
@@ -153,12 +156,15 @@ int run_mesh(const Options& options, Session& session) {
   std::int64_t halo_vertices = 0;  // ghost vertices received per exchange, all ranks
   nlohmann::json pipeline_block, per_part = nlohmann::json::array(), partition_block;
   Fidelity fidelity;
-  MeshFileSummary written;  // the output file's figures (none without -o)
+  FidelityOptions fidelity_options;
+  fidelity_options.threads = session.ctx.threads;
+  MeshFileSummary written;        // the output file's figures (none without -o)
   double round_trip_error = 0.0;  // --output-crs: the largest, in the region's units
   if (options.method == "none") {
     PreparedRegion p = prepare_boundary(region, mesh_options, stats);
     settled = p.sizing;
-    if (options.keep_features) refuse_closed_features(region, p.region, p.sizing);
+    if (options.keep_features)
+      refuse_closed_features(region, p.region, p.sizing, session.ctx.threads);
     const Sizing sizing = p.sizing;
     mesh = mesh_prepared_region(p, mesh_options, session.ctx, stats);
     prepared = std::move(p.region);
@@ -171,7 +177,7 @@ int run_mesh(const Options& options, Session& session) {
     if (!quality.valid) throw_invalid(options.input, quality);
     // The mesh's boundary is exactly the prepared boundary.
     clock = Stopwatch();
-    fidelity = measure_fidelity(region, prepared, sizing);
+    fidelity = measure_fidelity(region, prepared, sizing, fidelity_options);
     stamp("fidelity", clock);
     clock = Stopwatch();
     if (!options.output.empty()) {
@@ -197,7 +203,7 @@ int run_mesh(const Options& options, Session& session) {
     if (options.keep_features) {
       MeshStats scratch;
       const PreparedRegion p = prepare_boundary(region, mesh_options, scratch);
-      refuse_closed_features(region, p.region, p.sizing);
+      refuse_closed_features(region, p.region, p.sizing, session.ctx.threads);
     }
     session.progress.update("meshing subregions");
     // Every process plans the same partition and meshes, relaxes, measures and writes its
@@ -222,14 +228,14 @@ int run_mesh(const Options& options, Session& session) {
       if (!options.output_crs.empty()) {
         kept_nodes = dm.node_coords;
         for (const auto p : dm.assignment[ex.rank()]) kept_parts[p] = dm.meshes[p].coords;
-        round_trip_error =
-            transform_distributed_for_output(ex, dm, region.crs, options.output_crs);
+        round_trip_error = transform_distributed_for_output(ex, dm, region.crs, options.output_crs);
       }
       written = write_mesh_distributed(ex, r, dm, options.output, msh_format(options),
                                        options.split, model_grid);
       if (!options.output_crs.empty()) {
         dm.node_coords = std::move(kept_nodes);
-        for (const auto p : dm.assignment[ex.rank()]) dm.meshes[p].coords = std::move(kept_parts[p]);
+        for (const auto p : dm.assignment[ex.rank()])
+          dm.meshes[p].coords = std::move(kept_parts[p]);
       }
     }
     stamp("write", clock);
@@ -242,8 +248,8 @@ int run_mesh(const Options& options, Session& session) {
     for (const auto& t : ranks) halo_vertices += t.halo_vertices;
     // The mesh's boundary: the parts' region-boundary segments (relaxation moves none).
     clock = Stopwatch();
-    fidelity =
-        measure_fidelity(region, boundary_as_meshed(r.prepared, r.subregions, true), r.sizing);
+    fidelity = measure_fidelity(region, boundary_as_meshed(r.prepared, r.subregions, true),
+                                r.sizing, fidelity_options);
     stamp("fidelity", clock);
     prepared = std::move(r.prepared);
     stats.size = r.sizing.h;
@@ -292,8 +298,8 @@ int run_mesh(const Options& options, Session& session) {
     for (const auto& p : r.per_part)
       q_lo = std::min(q_lo, static_cast<double>(p.n_quads)),
       q_hi = std::max(q_hi, static_cast<double>(p.n_quads));
-    partition_block["R_W_quads"] = q_lo > 0 && std::isfinite(q_lo) ? nlohmann::json(q_hi / q_lo)
-                                                                   : nlohmann::json(nullptr);
+    partition_block["R_W_quads"] =
+        q_lo > 0 && std::isfinite(q_lo) ? nlohmann::json(q_hi / q_lo) : nlohmann::json(nullptr);
     pipeline_block = {{"separator_curves", r.subregions.n_curves},
                       {"subregion_vertices", r.subregions.node.size()},
                       {"parity_splits", r.subregions.parity_splits},
@@ -349,9 +355,9 @@ int run_mesh(const Options& options, Session& session) {
     picture.boundary_types = picture.boundary_types || model_grid.open_tag > 0;
     picture.zoom = zoom_window(options.zoom);
     if (picture.zoom)
-      picture.caption += fmt::format("; window [{:.8g}, {:.8g}] x [{:.8g}, {:.8g}]",
-                                     picture.zoom->xmin, picture.zoom->xmax, picture.zoom->ymin,
-                                     picture.zoom->ymax);
+      picture.caption +=
+          fmt::format("; window [{:.8g}, {:.8g}] x [{:.8g}, {:.8g}]", picture.zoom->xmin,
+                      picture.zoom->xmax, picture.zoom->ymin, picture.zoom->ymax);
     picture.open_tag = model_grid.open_tag;
     if (picture.boundary_types)
       picture.caption += "; boundary: open red, mainland black, islands brown";
@@ -362,8 +368,8 @@ int run_mesh(const Options& options, Session& session) {
   // The picture counts as output (with --method none `clock` runs since the write began).
   timing["write"] =
       partitioned ? timing["write"].get<double>() + picture_clock.seconds() : clock.seconds();
-  cpu["write"] = partitioned ? cpu["write"].get<double>() + picture_clock.cpu_seconds()
-                             : clock.cpu_seconds();
+  cpu["write"] =
+      partitioned ? cpu["write"].get<double>() + picture_clock.cpu_seconds() : clock.cpu_seconds();
   stamp("total", total);
 
   nlohmann::json params = params_json("mesh", options);
@@ -417,16 +423,13 @@ int run_mesh(const Options& options, Session& session) {
                           {"open_edges", written.open_edges}}}};
   if (written.edges > 0) report["output"]["edges"] = written.edges;
   if (!options.output.empty() && !options.open_boundary.empty())
-    report["output"]["open_boundary"] = {{"lines_file", options.open_boundary},
-                                         {"attribute", options.open_attribute},
-                                         {"lines", open_marked.lines},
-                                         {"region_segments", open_marked.segments},
-                                         {"length", open_marked.length},
-                                         {"tag", model_grid.open_tag}};
+    report["output"]["open_boundary"] = {
+        {"lines_file", options.open_boundary}, {"attribute", options.open_attribute},
+        {"lines", open_marked.lines},          {"region_segments", open_marked.segments},
+        {"length", open_marked.length},        {"tag", model_grid.open_tag}};
   if (!options.output.empty() && !options.output_crs.empty())
-    report["output"]["crs"] = {{"crs", options.output_crs},
-                               {"from", region.crs},
-                               {"round_trip_error", round_trip_error}};
+    report["output"]["crs"] = {
+        {"crs", options.output_crs}, {"from", region.crs}, {"round_trip_error", round_trip_error}};
   if (written.depth)
     report["output"]["depth"] = {{"raster", options.depth},
                                  {"min", written.depth_min},
@@ -450,9 +453,10 @@ int run_mesh(const Options& options, Session& session) {
   fmt::print("  h                    {:.6g} ({} boundary segments)\n", stats.size,
              stats.n_boundary_segments);
   if (!settled.uniform())
-    fmt::print("  edge / h(x)          {:.3f} / {:.3f} / {:.3f} (5th / 50th / 95th), {:.1f} % in "
-               "[0.7, 1.4]\n",
-               ratios.p5, ratios.p50, ratios.p95, 100 * ratios.share_within);
+    fmt::print(
+        "  edge / h(x)          {:.3f} / {:.3f} / {:.3f} (5th / 50th / 95th), {:.1f} % in "
+        "[0.7, 1.4]\n",
+        ratios.p5, ratios.p50, ratios.p95, 100 * ratios.share_within);
   fmt::print("  vertices / quads     {} / {}\n", quality.n_vertices, quality.n_quads);
   fmt::print("  SJ mean / std / min  {:.4f} / {:.4f} / {:.4f}\n", quality.sj_mean, quality.sj_std,
              quality.sj_min);

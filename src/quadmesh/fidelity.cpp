@@ -1,12 +1,17 @@
 // Geometric fidelity of a mesh boundary to the input region (quadmesh/fidelity.hpp).
 #include "quadmesh/fidelity.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <boost/geometry.hpp>
 #include <boost/geometry/algorithms/point_on_surface.hpp>
 #include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 #include "quadmesh/boundary_index.hpp"
@@ -43,6 +48,7 @@ class SegmentTree {
   /// The parameter of p on ring r (s = j + t: at fraction t of the ring's j-th segment) of
   /// its nearest segment of ring r within `tolerance`, or -1 when it is not on ring r.
   double locate(Point p, std::int64_t r, double tolerance) const {
+    auto& hits_ = scratch();
     hits_.clear();
     tree_.query(bgi::intersects(BBox(BPoint(p.x - tolerance, p.y - tolerance),
                                      BPoint(p.x + tolerance, p.y + tolerance))),
@@ -73,6 +79,7 @@ class SegmentTree {
       const double d = point_segment_distance(p, region_.points[i], region_.points[next_[i]]);
       if (d < best || (d == best && i < best_i)) best = d, best_i = i;
     };
+    auto& hits_ = scratch();
     hits_.clear();
     tree_.query(bgi::nearest(BPoint(p.x, p.y), 4), std::back_inserter(hits_));
     for (const auto& [box, i] : hits_) consider(i);
@@ -91,21 +98,40 @@ class SegmentTree {
   const Region& region_;
   std::vector<std::int64_t> next_, ring_;
   bgi::rtree<std::pair<BBox, std::int64_t>, bgi::rstar<16>> tree_;
-  mutable std::vector<std::pair<BBox, std::int64_t>> hits_;
+  /// The queries' hits: one buffer per thread (the queries run on every worker at once).
+  static std::vector<std::pair<BBox, std::int64_t>>& scratch() {
+    thread_local std::vector<std::pair<BBox, std::int64_t>> hits;
+    return hits;
+  }
 };
 
-/// Calls f(point) for the samples of ring r's segments (FidelityOptions::sample_fraction):
-/// each segment's start and its inner piece ends.
+/// Calls f(point) for the samples of segment a→b (FidelityOptions::sample_fraction): its
+/// start and its inner piece ends.
 template <class F>
-void for_each_sample(const Region& r, std::int64_t ring, double delta, F&& f) {
-  for (auto i = r.ring_start[ring]; i < r.ring_start[ring + 1]; ++i) {
-    const Point a = r.points[i], b = r.points[r.next_in_ring(ring, i)];
-    const double l = distance(a, b);
-    const auto m = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(l / delta)));
-    f(a);
-    for (std::int64_t j = 1; j < m; ++j)
-      f(a + (static_cast<double>(j) / static_cast<double>(m)) * (b - a));
-  }
+void for_each_sample(Point a, Point b, double delta, F&& f) {
+  const double l = distance(a, b);
+  const auto m = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(l / delta)));
+  f(a);
+  for (std::int64_t j = 1; j < m; ++j)
+    f(a + (static_cast<double>(j) / static_cast<double>(m)) * (b - a));
+}
+
+/// Per point of `r`: its ring.
+std::vector<std::int64_t> ring_of_points(const Region& r) {
+  std::vector<std::int64_t> ring(r.points.size());
+  for (std::int64_t q = 0; q < r.n_rings(); ++q)
+    std::fill(ring.begin() + r.ring_start[q], ring.begin() + r.ring_start[q + 1], q);
+  return ring;
+}
+
+/// Runs f(i) for i in [0, n) on the workers (the results go into slots keyed by i, folded
+/// afterwards in index order: the same figures whatever the threads).
+template <class F>
+void for_each_index(std::int64_t n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 256),
+                    [&](const tbb::blocked_range<std::int64_t>& range) {
+                      for (auto i = range.begin(); i != range.end(); ++i) f(i);
+                    });
 }
 
 }  // namespace
@@ -144,51 +170,84 @@ Region mesh_boundary_region(const QuadMesh& mesh) {
 
 Fidelity measure_fidelity(const Region& input, const Region& boundary, const Sizing& sizing,
                           const FidelityOptions& options) {
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    FidelityOptions inner = options;
+    inner.threads = 0;
+    return arena.execute([&] { return measure_fidelity(input, boundary, sizing, inner); });
+  }
   Fidelity f;
   const Box bounds = region_bounds(input);
   f.tolerance = options.on_boundary_rel * std::hypot(bounds.width(), bounds.height());
   const double delta = options.sample_fraction * sizing.h;
   f.sample_spacing = delta;
   const SegmentTree input_tree(input), mesh_tree(boundary);
+  const std::int64_t nb = boundary.n_points(), ni = input.n_points();
+  const std::vector<std::int64_t> boundary_ring = ring_of_points(boundary);
+  const std::vector<std::int64_t> input_ring = ring_of_points(input);
+  const auto boundary_next = [&](std::int64_t i) {
+    return boundary.points[boundary.next_in_ring(boundary_ring[i], i)];
+  };
 
   // Vertices, and which input ring each mesh loop follows (most of its vertices nearest).
+  std::vector<double> vertex_distance(nb);
+  std::vector<std::int64_t> vertex_ring(nb);
+  for_each_index(nb, [&](std::int64_t i) {
+    vertex_distance[i] = input_tree.nearest(boundary.points[i], &vertex_ring[i]);
+  });
   std::vector<std::int64_t> loop_ring(boundary.n_rings(), -1);
   for (std::int64_t l = 0; l < boundary.n_rings(); ++l) {
     std::map<std::int64_t, std::int64_t> votes;
     for (auto i = boundary.ring_start[l]; i < boundary.ring_start[l + 1]; ++i) {
-      std::int64_t ring = -1;
-      const double d = input_tree.nearest(boundary.points[i], &ring);
+      const double d = vertex_distance[i];
       ++f.boundary_vertices;
       f.max_vertex_distance = std::max(f.max_vertex_distance, d);
       if (d > f.tolerance) ++f.boundary_vertices_off_input;
-      ++votes[ring];
+      ++votes[vertex_ring[i]];
     }
     std::int64_t best = 0;
     for (const auto& [ring, n] : votes)
       if (n > best) best = n, loop_ring[l] = ring;
   }
 
-  // Hausdorff, both ways, per input ring.
+  // Hausdorff, both ways, per input ring: each segment's samples' largest distance to the
+  // other boundary (and relative to the size there), then the maxima folded.
+  struct Directed {
+    double d = 0.0, dh = 0.0;
+  };
+  const auto sample_segment = [&](Point a, Point b, const SegmentTree& other) {
+    Directed out;
+    for_each_sample(a, b, delta, [&](Point p) {
+      const double d = other.nearest(p);
+      out.d = std::max(out.d, d);
+      out.dh = std::max(out.dh, d / sizing.at(p));
+    });
+    return out;
+  };
+  std::vector<Directed> mesh_side(nb), input_side(ni);
+  for_each_index(nb, [&](std::int64_t i) {
+    mesh_side[i] = sample_segment(boundary.points[i], boundary_next(i), input_tree);
+  });
+  for_each_index(ni, [&](std::int64_t i) {
+    input_side[i] = sample_segment(input.points[i],
+                                   input.points[input.next_in_ring(input_ring[i], i)], mesh_tree);
+  });
   std::vector<RingFidelity> per_ring(input.n_rings());
   for (std::int64_t r = 0; r < input.n_rings(); ++r) per_ring[r].ring = r;
-  auto record = [&](std::int64_t ring, double d, Point p, double& directed) {
-    directed = std::max(directed, d);
-    const double dh = d / sizing.at(p);
-    f.hausdorff_h = std::max(f.hausdorff_h, dh);
+  const auto record = [&](std::int64_t ring, const Directed& s, double& directed) {
+    directed = std::max(directed, s.d);
+    f.hausdorff_h = std::max(f.hausdorff_h, s.dh);
     if (ring >= 0) {
-      per_ring[ring].hausdorff = std::max(per_ring[ring].hausdorff, d);
-      per_ring[ring].hausdorff_h = std::max(per_ring[ring].hausdorff_h, dh);
+      per_ring[ring].hausdorff = std::max(per_ring[ring].hausdorff, s.d);
+      per_ring[ring].hausdorff_h = std::max(per_ring[ring].hausdorff_h, s.dh);
     }
   };
   for (std::int64_t l = 0; l < boundary.n_rings(); ++l) {
     if (loop_ring[l] >= 0) ++per_ring[loop_ring[l]].loops;
-    for_each_sample(boundary, l, delta, [&](Point p) {
-      record(loop_ring[l], input_tree.nearest(p), p, f.mesh_to_input);
-    });
+    for (auto i = boundary.ring_start[l]; i < boundary.ring_start[l + 1]; ++i)
+      record(loop_ring[l], mesh_side[i], f.mesh_to_input);
   }
-  for (std::int64_t r = 0; r < input.n_rings(); ++r)
-    for_each_sample(input, r, delta,
-                    [&](Point p) { record(r, mesh_tree.nearest(p), p, f.input_to_mesh); });
+  for (std::int64_t i = 0; i < ni; ++i) record(input_ring[i], input_side[i], f.input_to_mesh);
   f.hausdorff = std::max(f.mesh_to_input, f.input_to_mesh);
   for (std::int64_t r = 0; r < input.n_rings(); ++r) {
     if (per_ring[r].loops > 0) {
@@ -211,54 +270,58 @@ Fidelity measure_fidelity(const Region& input, const Region& boundary, const Siz
   // mesh segment whose ends lie on that ring (parameters sa, sb) and between which the ring
   // has vertices bounds one piece with that stretch of the ring: a local symmetric
   // difference, computed without a global overlay (which on a coastline with thousands of
-  // islands and most vertices shared takes minutes).
+  // islands and most vertices shared takes minutes). Each segment's piece is found on the
+  // workers, then the pieces are taken in segment order.
   const double min_area = options.feature_area_rel * std::abs(f.area_input);
-  for (std::int64_t l = 0; l < boundary.n_rings(); ++l) {
-    const auto r = loop_ring[l];
-    if (r < 0) continue;
+  std::vector<std::optional<ClosedFeature>> piece_of(nb);
+  for_each_index(nb, [&](std::int64_t i) {
+    const auto r = loop_ring[boundary_ring[i]];
+    if (r < 0) return;
     const auto start = input.ring_start[r];
     const auto n = input.ring_size(r);
-    for (auto i = boundary.ring_start[l]; i < boundary.ring_start[l + 1]; ++i) {
-      const Point a = boundary.points[i], b = boundary.points[boundary.next_in_ring(l, i)];
-      const double sa = input_tree.locate(a, r, f.tolerance);
-      double sb = input_tree.locate(b, r, f.tolerance);
-      if (sa < 0 || sb < 0) continue;
-      if (sb <= sa) sb += static_cast<double>(n);
-      // The ring's vertices strictly between a and b.
-      const auto j0 = static_cast<std::int64_t>(std::floor(sa)) + 1;
-      const auto j1 = static_cast<std::int64_t>(std::ceil(sb)) - 1;
-      if (j1 < j0 || j1 - j0 >= n) continue;
-      BPolygon piece;
-      const Point o = a;  // local origin
-      piece.outer().push_back(BPoint(0, 0));
-      double depth = 0.0;
-      for (auto j = j0; j <= j1; ++j) {
-        const Point q = input.points[start + j % n];
-        depth = std::max(depth, point_segment_distance(q, a, b));
-        piece.outer().push_back(BPoint(q.x - o.x, q.y - o.y));
-      }
-      piece.outer().push_back(BPoint(b.x - o.x, b.y - o.y));
-      const double signed_area = bg::area(piece);
-      const double area = std::abs(signed_area);
-      if (!(area > min_area) || !(depth > f.tolerance)) continue;
-      const double perimeter = bg::perimeter(piece);
-      if (!(depth >= options.feature_depth_of_perimeter * perimeter)) continue;
-      ClosedFeature c;
-      c.area = area, c.width = 2.0 * area / perimeter, c.depth = depth;
-      // The ring runs to the right of the segment (outside the mesh): counter-clockwise.
-      c.lost = signed_area > 0;
-      bg::correct(piece);
-      BPoint inside(0, 0);
-      try {
-        bg::point_on_surface(piece, inside);
-      } catch (const std::exception&) {
-        bg::centroid(piece, inside);
-      }
-      c.location = {inside.x() + o.x, inside.y() + o.y};
-      ++f.features_closed_count;
-      f.features_closed_area += area;
-      f.features_closed.push_back(c);
+    const Point a = boundary.points[i], b = boundary_next(i);
+    const double sa = input_tree.locate(a, r, f.tolerance);
+    double sb = input_tree.locate(b, r, f.tolerance);
+    if (sa < 0 || sb < 0) return;
+    if (sb <= sa) sb += static_cast<double>(n);
+    // The ring's vertices strictly between a and b.
+    const auto j0 = static_cast<std::int64_t>(std::floor(sa)) + 1;
+    const auto j1 = static_cast<std::int64_t>(std::ceil(sb)) - 1;
+    if (j1 < j0 || j1 - j0 >= n) return;
+    BPolygon piece;
+    const Point o = a;  // local origin
+    piece.outer().push_back(BPoint(0, 0));
+    double depth = 0.0;
+    for (auto j = j0; j <= j1; ++j) {
+      const Point q = input.points[start + j % n];
+      depth = std::max(depth, point_segment_distance(q, a, b));
+      piece.outer().push_back(BPoint(q.x - o.x, q.y - o.y));
     }
+    piece.outer().push_back(BPoint(b.x - o.x, b.y - o.y));
+    const double signed_area = bg::area(piece);
+    const double area = std::abs(signed_area);
+    if (!(area > min_area) || !(depth > f.tolerance)) return;
+    const double perimeter = bg::perimeter(piece);
+    if (!(depth >= options.feature_depth_of_perimeter * perimeter)) return;
+    ClosedFeature c;
+    c.area = area, c.width = 2.0 * area / perimeter, c.depth = depth;
+    // The ring runs to the right of the segment (outside the mesh): counter-clockwise.
+    c.lost = signed_area > 0;
+    bg::correct(piece);
+    BPoint inside(0, 0);
+    try {
+      bg::point_on_surface(piece, inside);
+    } catch (const std::exception&) {
+      bg::centroid(piece, inside);
+    }
+    c.location = {inside.x() + o.x, inside.y() + o.y};
+    piece_of[i] = c;
+  });
+  for (const auto& c : piece_of) {
+    if (!c) continue;
+    ++f.features_closed_count;
+    f.features_closed_area += c->area;
+    f.features_closed.push_back(*c);
   }
   std::stable_sort(f.features_closed.begin(), f.features_closed.end(),
                    [](const auto& a, const auto& b) { return a.area > b.area; });

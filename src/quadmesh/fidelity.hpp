@@ -38,6 +38,9 @@ struct FidelityOptions {
   double feature_depth_of_perimeter = 0.25;
   /// At most this many rings and features listed (the counts and areas cover all).
   std::size_t max_listed = 100;
+  /// Worker threads (0: the calling arena's, every core unless inside one). The figures do
+  /// not depend on it.
+  int threads = 0;
 };
 
 /// Per input ring: the Hausdorff distance between it and the mesh loops that follow it.

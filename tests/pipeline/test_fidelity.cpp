@@ -173,6 +173,42 @@ TEST(Fidelity, CombResolvedAtAFineSizeClosesNothing) {
   EXPECT_LT(coarse.area_difference, 0.0);
 }
 
+// The measure runs on the workers (issue 24): the same figures, bitwise, on 1, 2 and 3
+// threads, on the comb whose ~200 closed slots exercise every pass.
+TEST(Fidelity, SameFiguresOnOneTwoAndThreeThreads) {
+  const Region c = comb(200, 0.1);
+  MeshOptions o;
+  MeshStats stats;
+  PreparedRegion p = prepare_boundary(c, o, stats);
+  const Region boundary = mesh_boundary_region(mesh_prepared_region(p, o, Context{}, stats));
+  std::vector<Fidelity> f;
+  for (const int threads : {1, 2, 3}) {
+    FidelityOptions fo;
+    fo.threads = threads;
+    fo.max_listed = 1000;
+    f.push_back(measure_fidelity(c, boundary, p.sizing, fo));
+  }
+  ASSERT_GE(f[0].features_closed_count, 190);
+  for (std::size_t t = 1; t < f.size(); ++t) {
+    EXPECT_EQ(f[t].hausdorff, f[0].hausdorff);
+    EXPECT_EQ(f[t].hausdorff_h, f[0].hausdorff_h);
+    EXPECT_EQ(f[t].mesh_to_input, f[0].mesh_to_input);
+    EXPECT_EQ(f[t].input_to_mesh, f[0].input_to_mesh);
+    EXPECT_EQ(f[t].max_vertex_distance, f[0].max_vertex_distance);
+    EXPECT_EQ(f[t].boundary_vertices, f[0].boundary_vertices);
+    EXPECT_EQ(f[t].features_closed_count, f[0].features_closed_count);
+    EXPECT_EQ(f[t].features_closed_area, f[0].features_closed_area);
+    ASSERT_EQ(f[t].features_closed.size(), f[0].features_closed.size());
+    for (std::size_t i = 0; i < f[0].features_closed.size(); ++i) {
+      EXPECT_EQ(f[t].features_closed[i].location.x, f[0].features_closed[i].location.x);
+      EXPECT_EQ(f[t].features_closed[i].area, f[0].features_closed[i].area);
+    }
+    ASSERT_EQ(f[t].rings.size(), f[0].rings.size());
+    for (std::size_t r = 0; r < f[0].rings.size(); ++r)
+      EXPECT_EQ(f[t].rings[r].hausdorff, f[0].rings[r].hausdorff);
+  }
+}
+
 // An island smaller than anything the mesh keeps, measured against a mesh without it.
 TEST(Fidelity, ARingNoLoopFollowsIsListedAsDropped) {
   Region r;
