@@ -48,12 +48,11 @@ class PARAQUAD_API Region {
   std::shared_ptr<const detail::RegionData> data_;
 };
 
-/// How a region file is read: the command line's --layer, --crs, --domain, --seed-point.
+/// How a region file is read: the command line's --layer and --crs (--domain and
+/// --seed-point go into mesh()'s and partition()'s `arguments`).
 struct ReadOptions {
-  std::string layer;       ///< OGR layer (a GeoPackage's), "" for the first
-  std::string crs;         ///< the CRS to project a lon/lat input to, "" for the default
-  std::string domain;      ///< "W,S,E,N" or an area file: the input is land, mesh the water
-  std::string seed_point;  ///< "X,Y": the piece of water to keep (with `domain`)
+  std::string layer;  ///< OGR layer (a GeoPackage's), "" for the first
+  std::string crs;    ///< the CRS to project a lon/lat input to, "" for the default
 };
 
 /// Reads and validates the region in `path` (a file or `builtin:NAME`, e.g.

@@ -71,7 +71,7 @@ PYBIND11_MODULE(_paraquad, m) {
   m.def(
       "read_region",
       [](const std::string& path, const std::string& layer, const std::string& crs) {
-        return paraquad::read_region(path, {layer, crs, "", ""});
+        return paraquad::read_region(path, {layer, crs});
       },
       py::arg("path"), py::arg("layer") = "", py::arg("crs") = "",
       py::call_guard<py::gil_scoped_release>());

@@ -51,4 +51,10 @@ void translate_errors(bool region_errors, const std::function<void()>& body);
 /// "%.17g" of a number, as an argument (exact round trip through the options parser).
 std::string number_argument(double value);
 
+/// The arguments mesh() and partition() share: --method, -k, then --size, --threads,
+/// --seed and -o when set (non-zero, non-empty).
+std::vector<std::string> common_arguments(const std::string& method, int k, double size,
+                                          int threads, std::uint64_t seed,
+                                          const std::string& output);
+
 }  // namespace paraquad::detail

@@ -38,15 +38,12 @@ void Mesh::write(const std::string& path) const {
 }
 
 Mesh mesh(const Region& region, const MeshOptions& options) {
-  std::vector<std::string> args{"--method", options.method, "-k", std::to_string(options.k)};
-  if (options.size > 0) args.insert(args.end(), {"--size", detail::number_argument(options.size)});
+  std::vector<std::string> args = detail::common_arguments(
+      options.method, options.k, options.size, options.threads, options.seed, options.output);
   if (options.size_min > 0)
     args.insert(args.end(), {"--size-min", detail::number_argument(options.size_min)});
   if (options.size_max > 0)
     args.insert(args.end(), {"--size-max", detail::number_argument(options.size_max)});
-  if (options.threads > 0) args.insert(args.end(), {"--threads", std::to_string(options.threads)});
-  if (options.seed != 0) args.insert(args.end(), {"--seed", std::to_string(options.seed)});
-  if (!options.output.empty()) args.insert(args.end(), {"-o", options.output});
   if (!options.report.empty()) args.insert(args.end(), {"--report", options.report});
   args.insert(args.end(), options.arguments.begin(), options.arguments.end());
   detail::CommandResult r = detail::run_command("mesh", region.data().region, args);

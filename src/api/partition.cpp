@@ -11,11 +11,8 @@ namespace paraquad {
 inline namespace api {
 
 PartitionResult partition(const Region& region, const PartitionOptions& options) {
-  std::vector<std::string> args{"--method", options.method, "-k", std::to_string(options.k)};
-  if (options.size > 0) args.insert(args.end(), {"--size", detail::number_argument(options.size)});
-  if (options.threads > 0) args.insert(args.end(), {"--threads", std::to_string(options.threads)});
-  if (options.seed != 0) args.insert(args.end(), {"--seed", std::to_string(options.seed)});
-  if (!options.output.empty()) args.insert(args.end(), {"-o", options.output});
+  std::vector<std::string> args = detail::common_arguments(
+      options.method, options.k, options.size, options.threads, options.seed, options.output);
   args.insert(args.end(), options.arguments.begin(), options.arguments.end());
   const detail::CommandResult r = detail::run_command("partition", region.data().region, args);
   PartitionResult out;

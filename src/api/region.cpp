@@ -65,10 +65,6 @@ Region read_region(const std::string& path, const ReadOptions& options) {
     ctx.log = [](std::string_view) {};
     region = paraquad::read_region(path, {options.layer, options.crs}, ctx);
   });
-  if (!options.domain.empty() || !options.seed_point.empty())
-    throw InvalidInput(
-        "read_region: domain and seed_point are applied by mesh() and partition(): pass "
-        "{\"--domain\", ..., \"--seed-point\", ...} in their arguments");
   return validated(std::move(region));
 }
 

@@ -36,6 +36,17 @@ void translate_errors(bool region_errors, const std::function<void()>& body) {
 
 std::string number_argument(double value) { return fmt::format("{}", value); }
 
+std::vector<std::string> common_arguments(const std::string& method, int k, double size,
+                                          int threads, std::uint64_t seed,
+                                          const std::string& output) {
+  std::vector<std::string> args{"--method", method, "-k", std::to_string(k)};
+  if (size > 0) args.insert(args.end(), {"--size", number_argument(size)});
+  if (threads > 0) args.insert(args.end(), {"--threads", std::to_string(threads)});
+  if (seed != 0) args.insert(args.end(), {"--seed", std::to_string(seed)});
+  if (!output.empty()) args.insert(args.end(), {"-o", output});
+  return args;
+}
+
 CommandResult run_command(const std::string& command, const InternalRegion& region,
                           const std::vector<std::string>& arguments) {
   cli::Options options;
