@@ -142,7 +142,8 @@ print(c.get("sj_min", "nan"), c.get("n_quads", 0), f.get("hausdorff", "nan"),
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$seed" "$m" "$cls" "$status" "$WALL" \
       "$sj" "$quads" "$haus" "$size" "$msg" "$islands" >> "$runs"
     [[ $cls == valid ]] || keep "$seed" "$m"
-    printf '%s %s: %s %s s%s\n' "$seed" "$m" "$cls" "$WALL" "${msg:+ ($msg)}" >&2
+    printf '%s %s: %s %s s%s%s\n' "$seed" "$m" "$cls" "$WALL" "${sj:+, SJ min $sj}" \
+      "${msg:+ ($msg)}" >&2
   done
 done
 

@@ -67,9 +67,15 @@ set_tests_properties(ModelGrids.IndependentReaderAgreesWithTheMsh PROPERTIES TIM
 # The sweep's findings fixed, replayed (bench/sweep_findings/README.md): seed 82 exited 3
 # for every method (a kept channel side facing a resampled one), seed 109 left a boundary
 # vertex 20 m off the input at k = 64 (a part touching the coast along one stretch between
-# two separators had no ring for it, and its parity split fell back to the chord's midpoint).
+# two separators had no ring for it, and its parity split fell back to the chord's midpoint);
+# seed 917 left a separator end 31.7 m off the input at k = 16 (its nearest input point had
+# no room, 8.6 m from the chord's end: an input vertex between is taken instead); seed 960
+# exited 3 at k = 64 (a junction of three curves 4.7 m off the coast: the part between two
+# of its curves a 4.5-degree needle; the junction now moves onto the coast), and so did 1455;
+# seed 768 exited 3 at k = 16 and 64 (a curve's first chord 0.11 m from a coast vertex at
+# h = 452, a needle: the end now moves onto that vertex).
 add_test(NAME Sweep.FixedFindingsStayFixed
-         COMMAND env SEEDS=82\ 109 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
+         COMMAND env SEEDS=82\ 109\ 768\ 917\ 960\ 1455 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)
 add_test(NAME ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh

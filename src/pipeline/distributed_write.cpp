@@ -5,8 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <system_error>
@@ -83,8 +83,7 @@ std::vector<FileSegment> file_segments(const PipelineResult& plan, const Distrib
               format == MeshFileFormat::adcirc14
                   ? shorter_diagonal_13(m.quads, [&](std::int64_t v) { return m.coords[v]; })
                   : std::vector<std::uint8_t>();
-          format_quad_section(format, id, outline, dm.quad_offset[p], quads, part, sj, split_13,
-                              o);
+          format_quad_section(format, id, outline, dm.quad_offset[p], quads, part, sj, split_13, o);
         });
     }
   }
@@ -164,10 +163,10 @@ QuadMesh split_part_mesh(const PipelineResult& plan, const DistributedMesh& dm, 
 
 /// The figures of a summary (every field but the format), to send from rank 0.
 std::vector<char> summary_bytes(const MeshFileSummary& s) {
-  const std::int64_t i[] = {s.nodes,          s.elements,     s.edges,
-                            s.quads_split,    s.mainland_segments, s.island_segments,
-                            s.open_segments,  s.mainland_edges,    s.island_edges,
-                            s.open_edges,     s.depth,             s.depth_searched};
+  const std::int64_t i[] = {
+      s.nodes,           s.elements,      s.edges,          s.quads_split,  s.mainland_segments,
+      s.island_segments, s.open_segments, s.mainland_edges, s.island_edges, s.open_edges,
+      s.depth,           s.depth_searched};
   const double d[] = {s.depth_min, s.depth_max};
   std::vector<char> bytes(sizeof i + sizeof d);
   std::memcpy(bytes.data(), i, sizeof i);

@@ -135,7 +135,8 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
                           const std::vector<std::int64_t>& vertex_node,
                           const std::vector<std::int64_t>& snap_to,
                           const std::vector<std::vector<std::int64_t>>& curve_nodes,
-                          double tolerance, double keep, Subregions& out) {
+                          double tolerance, double keep, Subregions& out,
+                          std::vector<std::int64_t>* ends_left_off) {
   if (input.n_rings() != region.n_rings()) return;
   const std::int64_t nv = t.n_vertices();
   // Per node: its neighbours along its curves (the samples next to each end).
@@ -212,8 +213,11 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
     const double sa = rings.locate(r, pa, tolerance), sb = rings.locate(r, pb, tolerance);
     if (sa < 0 || sb < 0) {
       out.ends_off_input += static_cast<std::int64_t>(crossings.size());
+      if (ends_left_off)
+        for (const auto v : crossings) ends_left_off->push_back(vertex_node[v]);
       continue;
     }
+    const double sb_unwrapped = sb > sa ? sb : sb + static_cast<double>(input.ring_size(r));
     std::vector<Point> to(crossings.size());
     std::vector<double> param(crossings.size());
     bool ordered = true;
@@ -227,42 +231,91 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
         to[k] =
             rings.at_fraction(r, sa, sb, distance(pa, t.vertices[crossings[k]]) / chord, param[k]);
     }
+    // The parameters a crossing's new place must lie strictly between: the previous
+    // crossing's (as placed) and the next one's (as aimed), so the ends keep their order.
+    double placed_before = sa;
     for (std::size_t k = 0; k < crossings.size(); ++k) {
       const auto id = vertex_node[crossings[k]];
-      const double moved = distance(out.node[id], to[k]);
-      if (!(moved > keep)) continue;
+      if (!(distance(out.node[id], to[k]) > keep)) {
+        placed_before = param[k];
+        continue;
+      }
       // Nodes next to it: the chord's ends or the crossings between, and its curves' samples.
       std::vector<std::int64_t> near{
           k == 0 ? vertex_node[a] : vertex_node[crossings[k - 1]],
           k + 1 == crossings.size() ? vertex_node[b] : vertex_node[crossings[k + 1]]};
       if (auto it = curve_neighbours.find(id); it != curve_neighbours.end())
         near.insert(near.end(), it->second.begin(), it->second.end());
-      // A move shorter than its nearest neighbour's distance that keeps at least half of
-      // that distance to every neighbour (a move along the boundary towards a neighbour is
-      // the one that must stay under half the distance).
-      bool room = true;
-      for (const auto o : near) {
-        if (o < 0 || o == id) continue;
-        const double before = distance(out.node[o], out.node[id]);
-        if (!(moved < before) || !(distance(out.node[o], to[k]) > 0.5 * before)) room = false;
+      // A place that keeps at least half of each neighbour's distance to it (a move along
+      // the boundary towards a neighbour is the one that must stay under half the
+      // distance), whose boundary segments are clear_split and whose new segments cross no
+      // curve chord; the nearest place must besides be a move shorter than its nearest
+      // neighbour's distance (the others are tried only when it fails).
+      auto room_at = [&](Point p, bool nearest_place) {
+        const double moved = distance(out.node[id], p);
+        for (const auto o : near) {
+          if (o < 0 || o == id) continue;
+          const double before = distance(out.node[o], out.node[id]);
+          if ((nearest_place && !(moved < before)) || !(distance(out.node[o], p) > 0.5 * before))
+            return false;
+        }
+        if (!rings.clear_split(out.node[near[0]], p, out.node[near[1]])) return false;
+        for (std::size_t j = 0; j < near.size(); ++j) {
+          if (near[j] < 0) continue;
+          if (!clear_of_chords(id, p, near[j])) return false;
+          // A first curve chord crosses the prepared chord it left (when the input lies
+          // outside it), but no other prepared segment.
+          const Point o = out.node[near[j]];
+          if (j >= 2 && rings.crosses_prepared(p, o + 1e-7 * (p - o), ia)) return false;
+        }
+        return true;
+      };
+      const double placed_after = k + 1 == crossings.size() ? sb_unwrapped : param[k + 1];
+      std::optional<Point> place;
+      double place_param = param[k];
+      if (room_at(to[k], true)) place = to[k];
+      // (An end within the tolerance of the input is on it all the same: not moved farther.)
+      if (!place && distance(out.node[id], to[k]) > tolerance) {
+        // The nearest place has no room (a neighbour too near, a chord in the way): the
+        // input's own vertices between the neighbours' places, and the arc-length midpoint
+        // between them, nearest first.
+        std::vector<std::pair<double, double>> others;  // (distance, parameter)
+        const auto n = input.ring_size(r);
+        const auto start = input.ring_start[r];
+        auto input_point = [&](double s) {
+          const auto j = static_cast<std::int64_t>(std::floor(s));
+          const double f = s - static_cast<double>(j);
+          const auto i = start + j % n;
+          const Point p0 = input.points[i];
+          return f == 0.0 ? p0 : p0 + f * (input.points[input.next_in_ring(r, i)] - p0);
+        };
+        for (auto j = static_cast<std::int64_t>(std::floor(placed_before)) + 1;
+             static_cast<double>(j) < placed_after; ++j)
+          others.emplace_back(distance(out.node[id], input_point(static_cast<double>(j))),
+                              static_cast<double>(j));
+        double mid = 0.0;
+        rings.at_fraction(r, placed_before, placed_after, 0.5, mid);
+        if (mid > placed_before && mid < placed_after)
+          others.emplace_back(distance(out.node[id], input_point(mid)), mid);
+        std::sort(others.begin(), others.end());
+        for (const auto& [d, s] : others)
+          if (room_at(input_point(s), false)) {
+            place = input_point(s), place_param = s;
+            break;
+          }
       }
-      if (room && !rings.clear_split(out.node[near[0]], to[k], out.node[near[1]])) room = false;
-      for (std::size_t j = 0; j < near.size() && room; ++j) {
-        if (near[j] < 0) continue;
-        room = clear_of_chords(id, to[k], near[j]);
-        // A first curve chord crosses the prepared chord it left (when the input lies outside
-        // it), but no other prepared segment.
-        const Point o = out.node[near[j]];
-        if (room && j >= 2 && rings.crosses_prepared(to[k], o + 1e-7 * (to[k] - o), ia))
-          room = false;
-      }
-      if (!room) {
+      const double moved = distance(out.node[id], place ? *place : to[k]);
+      if (!place) {
         // Within the tolerance it is on the input all the same (SPEC §2 "Fidelity").
-        out.ends_off_input += moved > tolerance;
+        if (moved > tolerance) {
+          ++out.ends_off_input;
+          if (ends_left_off) ends_left_off->push_back(id);
+        }
         continue;
       }
+      placed_before = place_param;
       max_move = std::max(max_move, moved);
-      out.node[id] = to[k];
+      out.node[id] = *place;
       ++out.boundary_points_added;
     }
   }

@@ -117,8 +117,9 @@ bool flag_crossing_chords(const std::vector<Chord>& boundary,
   std::vector<Chord> chords = boundary;
   for (std::size_t c = 0; c < curve_nodes.size(); ++c)
     for (std::size_t j = 0; j + 1 < curve_nodes[c].size(); ++j)
-      chords.push_back({curve_nodes[c][j], curve_nodes[c][j + 1], static_cast<std::int64_t>(c),
-                        static_cast<std::int64_t>(j)});
+      if (curve_nodes[c][j] != curve_nodes[c][j + 1])  // not a vanished curve
+        chords.push_back({curve_nodes[c][j], curve_nodes[c][j + 1], static_cast<std::int64_t>(c),
+                          static_cast<std::int64_t>(j)});
   std::vector<std::pair<BBox, std::size_t>> values;
   values.reserve(chords.size());
   for (std::size_t i = 0; i < chords.size(); ++i) {
@@ -240,7 +241,8 @@ std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunctio
       done += step;
       const Point p = pts[i - 1] + (done / l) * (pts[i] - pts[i - 1]);
       const double h_here = field.at(p);
-      cum.emplace_back(along[i - 1] + done, cum.back().second + step * 0.5 * (1 / h_prev + 1 / h_here));
+      cum.emplace_back(along[i - 1] + done,
+                       cum.back().second + step * 0.5 * (1 / h_prev + 1 / h_here));
       h_prev = h_here;
     }
   }
@@ -273,6 +275,11 @@ std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
     const auto& pts = line.pts;
     const auto& along = line.along;
     const double length = along.back();
+    if (vertex_node[vs.front()] == vertex_node[vs.back()] && !(length > 0)) {
+      // A junction's curve to the boundary, gone with the junction's snap onto its end.
+      curve_nodes[c] = {vertex_node[vs.front()], vertex_node[vs.back()]};
+      continue;
+    }
     if (field) {
       at = graded_curve_samples(line, *field);
     } else {
@@ -312,6 +319,8 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
     if (nodes.size() < 3) continue;
     for (int end = 0; end < 2; ++end) {
       auto tv = end == 0 ? curves.curve_vertices[c].front() : curves.curve_vertices[c].back();
+      // A junction snapped onto the boundary holds several curves: none is turned there.
+      if (!t.vertex_on_boundary[tv] && snap_to[tv] >= 0) continue;
       if (snap_to[tv] >= 0) tv = snap_to[tv];
       if (!t.vertex_on_boundary[tv] || links.prev[tv] < 0 || links.next[tv] < 0) continue;
       const Point e = t.vertices[tv];
@@ -396,6 +405,168 @@ std::int64_t repair_crossing_chords(const Tessellation& t, const SeparatorCurves
   }
   if (renumber) drop_unused_nodes(out, vertex_node, curve_nodes);
   return std::count(changed.begin(), changed.end(), 1);
+}
+
+}  // namespace paraquad::subregions_detail
+
+namespace paraquad::subregions_detail {
+
+namespace {
+
+/// The unsigned angle between directions u and v, in [0, pi].
+double angle_between(Point u, Point v) {
+  return std::atan2(std::abs(u.x * v.y - u.y * v.x), dot(u, v));
+}
+
+/// The next boundary vertex from v (along `step`) that has a node, or -1.
+std::int64_t next_node_vertex(const std::vector<std::int64_t>& step,
+                              const std::vector<std::int64_t>& vertex_node, std::int64_t v) {
+  std::int64_t u = step[v];
+  for (std::size_t guard = 0; u >= 0 && vertex_node[u] < 0 && guard < step.size(); ++guard)
+    u = step[u];
+  return u >= 0 && vertex_node[u] >= 0 ? u : -1;
+}
+
+}  // namespace
+
+std::int64_t snap_needle_ends(const Tessellation& t, const SeparatorCurves& curves,
+                              const BoundaryLinks& links, std::vector<std::int64_t>& snap_to,
+                              std::vector<std::int64_t>& vertex_node,
+                              std::vector<std::vector<std::int64_t>>& curve_nodes,
+                              const std::vector<std::int64_t>& ends_left_off, Subregions& out) {
+  constexpr double kNeedle = 15.0 * 3.14159265358979323846 / 180.0;
+  std::vector<std::uint8_t> left_off(out.node.size(), 0);
+  for (const auto id : ends_left_off) left_off[id] = 1;
+  // Curve ends per node (a snap target must hold none).
+  std::vector<std::int32_t> ends_at(out.node.size(), 0);
+  for (const auto& nodes : curve_nodes)
+    if (nodes.size() >= 2 && nodes.front() != nodes.back())
+      ++ends_at[nodes.front()], ++ends_at[nodes.back()];
+  // Every chord (boundary and curve) once, for the crossing tests of the new chords; chords
+  // through a removed end are skipped, the new chords are tested one against the other.
+  std::vector<Chord> chords = boundary_chords(t, links, vertex_node);
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+    for (std::size_t j = 0; j + 1 < curve_nodes[c].size(); ++j)
+      if (curve_nodes[c][j] != curve_nodes[c][j + 1])
+        chords.push_back({curve_nodes[c][j], curve_nodes[c][j + 1], static_cast<std::int64_t>(c),
+                          static_cast<std::int64_t>(j)});
+  std::vector<std::pair<BBox, std::size_t>> values;
+  values.reserve(chords.size());
+  for (std::size_t i = 0; i < chords.size(); ++i) {
+    const Point p = out.node[chords[i].a], q = out.node[chords[i].b];
+    values.emplace_back(BBox(BPoint(std::min(p.x, q.x), std::min(p.y, q.y)),
+                             BPoint(std::max(p.x, q.x), std::max(p.y, q.y))),
+                        i);
+  }
+  const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> chord_tree(values);
+  std::vector<std::pair<BPoint, std::size_t>> node_values;
+  node_values.reserve(out.node.size());
+  for (std::size_t id = 0; id < out.node.size(); ++id)
+    node_values.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
+  const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>> node_tree(node_values);
+  std::vector<std::uint8_t> removed(out.node.size(), 0);
+  std::vector<Chord> added;
+  auto box_of = [&](std::int64_t a, std::int64_t b) {
+    const Point p = out.node[a], q = out.node[b];
+    return BBox(BPoint(std::min(p.x, q.x), std::min(p.y, q.y)),
+                BPoint(std::max(p.x, q.x), std::max(p.y, q.y)));
+  };
+  auto crosses_any = [&](const Chord& g) {
+    std::vector<std::pair<BBox, std::size_t>> hits;
+    chord_tree.query(bgi::intersects(box_of(g.a, g.b)), std::back_inserter(hits));
+    for (const auto& [box, i] : hits) {
+      const Chord& o = chords[i];
+      if (removed[o.a] || removed[o.b]) continue;
+      if (chords_cross(out.node, g, o)) return true;
+    }
+    for (const Chord& o : added)
+      if (chords_cross(out.node, g, o)) return true;
+    return false;
+  };
+  std::int64_t snapped = 0;
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
+    auto& nodes = curve_nodes[c];
+    if (nodes.size() < 2 || nodes.front() == nodes.back()) continue;
+    for (int end = 0; end < 2; ++end) {
+      const auto tv = end == 0 ? curves.curve_vertices[c].front() : curves.curve_vertices[c].back();
+      // Only an unsnapped crossing: a region vertex or a snapped end is where it should be.
+      if (!t.vertex_on_boundary[tv] || snap_to[tv] >= 0 || links.vertex_region_point[tv] >= 0)
+        continue;
+      const std::size_t m = nodes.size();
+      const auto e = end == 0 ? nodes[0] : nodes[m - 1];
+      const auto s1 = end == 0 ? nodes[1] : nodes[m - 2];
+      const auto other_end = end == 0 ? nodes[m - 1] : nodes[0];
+      if (vertex_node[tv] != e || ends_at[e] != 1) continue;
+      const auto pv = next_node_vertex(links.prev, vertex_node, tv);
+      const auto nv = next_node_vertex(links.next, vertex_node, tv);
+      if (pv < 0 || nv < 0) continue;
+      const Point pe = out.node[e], ps = out.node[s1];
+      const double before = std::min(angle_between(ps - pe, out.node[vertex_node[pv]] - pe),
+                                     angle_between(ps - pe, out.node[vertex_node[nv]] - pe));
+      const bool needle = before < kNeedle;
+      if (!needle && !left_off[e]) continue;
+      // A needle's end moves where the smallest angle grows; an end left off the input
+      // moves where it does not fall below the needle angle (or the angle it had).
+      const double floor_angle = needle ? before : std::min(before, kNeedle);
+      std::int64_t best = -1;
+      double best_after = 0.0;
+      for (const auto w : {pv, nv}) {
+        if (links.vertex_region_point[w] < 0 || !curves.sep_at[w].empty()) continue;
+        const auto wn = vertex_node[w];
+        if (ends_at[wn] != 0 || wn == other_end || removed[wn]) continue;
+        const auto beyond = next_node_vertex(w == pv ? links.prev : links.next, vertex_node, w);
+        const auto across = w == pv ? nv : pv;
+        if (beyond < 0) continue;
+        const Point pw = out.node[wn];
+        const double after = std::min(angle_between(ps - pw, out.node[vertex_node[beyond]] - pw),
+                                      angle_between(ps - pw, out.node[vertex_node[across]] - pw));
+        if (needle ? !(after > floor_angle) : !(after >= floor_angle)) continue;
+        if (best >= 0 && !(after > best_after)) continue;
+        // The new curve chord and the boundary chord that replaces the two at e cross
+        // nothing, and no node lies in the triangle (e, w, s1) that changes part.
+        removed[e] = 1;
+        const bool crossing = crosses_any({wn, s1, static_cast<std::int64_t>(c), 0}) ||
+                              crosses_any({vertex_node[pv], vertex_node[nv], -1, 0});
+        removed[e] = 0;
+        if (crossing) continue;
+        const K::Triangle_2 triangle(K::Point_2(pe.x, pe.y), K::Point_2(pw.x, pw.y),
+                                     K::Point_2(ps.x, ps.y));
+        bool empty = true;
+        if (!triangle.is_degenerate()) {
+          std::vector<std::pair<BPoint, std::size_t>> inside;
+          node_tree.query(bgi::intersects(BBox(
+                              BPoint(std::min({pe.x, pw.x, ps.x}), std::min({pe.y, pw.y, ps.y})),
+                              BPoint(std::max({pe.x, pw.x, ps.x}), std::max({pe.y, pw.y, ps.y})))),
+                          std::back_inserter(inside));
+          for (const auto& [bp, id] : inside) {
+            const auto i = static_cast<std::int64_t>(id);
+            if (i == e || i == wn || i == s1 || removed[i]) continue;
+            if (triangle.bounded_side(K::Point_2(out.node[i].x, out.node[i].y)) !=
+                CGAL::ON_UNBOUNDED_SIDE)
+              empty = false;
+          }
+        }
+        if (!empty) continue;
+        best = w, best_after = after;
+      }
+      if (best < 0) continue;
+      const auto wn = vertex_node[best];
+      removed[e] = 1;
+      added.push_back({wn, s1, static_cast<std::int64_t>(c), 0});
+      added.push_back({vertex_node[pv], vertex_node[nv], -1, 0});
+      if (left_off[e]) --out.ends_off_input;
+      snap_to[tv] = best;
+      vertex_node[tv] = wn;
+      (end == 0 ? nodes[0] : nodes[m - 1]) = wn;
+      out.node_on_separator[wn] = 1;
+      ends_at[wn] = 1;
+      ends_at[e] = 0;
+      ++out.snapped_endpoints;
+      ++snapped;
+    }
+  }
+  if (snapped > 0) drop_unused_nodes(out, vertex_node, curve_nodes);
+  return snapped;
 }
 
 }  // namespace paraquad::subregions_detail

@@ -33,6 +33,7 @@ bool SnapRules::free(std::int64_t w, const std::vector<std::uint8_t>& taken) con
 bool SnapRules::first_edges_clear(std::int64_t v, std::int64_t w) const {
   for (const auto e : curves_.sep_at[v]) {
     const auto x = first_edge_end(v, e);
+    if (x == w) continue;  // a junction's own edge to w (it collapses)
     Point to = t_.vertices[x];
     if (t_.vertex_on_boundary[x]) to = to + policy_.touch_offset * (t_.vertices[w] - to);
     if (region_index_.crosses(t_.vertices[w], to, links_.vertex_region_point[w])) return false;
@@ -73,6 +74,7 @@ bool SnapRules::keeps_clear(std::int64_t v, std::int64_t w) const {
   const double h = h_at(v);
   for (const auto e : curves_.sep_at[v]) {
     const auto x = first_edge_end(v, e);
+    if (x == w) continue;  // a junction's own edge to w (it collapses)
     Point to = t_.vertices[x];
     if (t_.vertex_on_boundary[x]) {
       const double l = distance(t_.vertices[v], to);
@@ -100,8 +102,8 @@ bool SnapRules::grazes(std::int64_t v, std::int64_t w) const {
 
 std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
                                           const SeparatorCurves& curves, const BoundaryLinks& links,
-                                          double h, const SnapPolicy& policy,
-                                          std::int64_t& snapped, const SizeFunction* field) {
+                                          double h, const SnapPolicy& policy, std::int64_t& snapped,
+                                          const SizeFunction* field) {
   const std::int64_t nv = t.n_vertices();
   std::vector<std::int64_t> snap_to(nv, -1);
   std::vector<std::uint8_t> taken(nv, 0);
@@ -126,6 +128,45 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
       taken[best] = 1;
       ++snapped;
     }
+  }
+  // Junctions next to the boundary: a break inside the region whose curve to the boundary
+  // is one edge, ending within the snap radius at a region vertex w (itself or through its
+  // snap), moves onto w and that curve vanishes. Left inside, the junction's other curves
+  // leave it nearly along the coast, and the part between them and the short curve is a
+  // needle its mesher cannot close (sweep seed 960, -k 64 part 17: a junction 4.7 m off
+  // the coast at h = 88, an angle of 4.5 degrees).
+  for (std::int64_t v = 0; v < nv; ++v) {
+    if (t.vertex_on_boundary[v] || !curves.is_break[v] || curves.sep_at[v].size() < 2) continue;
+    const double radius = policy.snap_radius.of(rules.h_at(v));
+    std::int64_t best = -1;
+    double best_d = radius;
+    for (const auto e : curves.sep_at[v]) {
+      const auto& cv = curves.curve_vertices[curves.edge_curve[e]];
+      if (cv.size() != 2) continue;
+      auto w = cv.front() == v ? cv.back() : cv.front();
+      if (snap_to[w] >= 0) w = snap_to[w];
+      if (!t.vertex_on_boundary[w] || links.vertex_region_point[w] < 0) continue;
+      const double d = distance(t.vertices[v], t.vertices[w]);
+      if (d < best_d) best = w, best_d = d;
+    }
+    if (best < 0) continue;
+    // Every other curve keeps two distinct ends, and its first edge, from w, crosses no
+    // boundary segment and keeps its clearance.
+    bool loops = false;
+    for (const auto e : curves.sep_at[v]) {
+      const auto& cv = curves.curve_vertices[curves.edge_curve[e]];
+      if (cv.size() == 2) {
+        auto w = cv.front() == v ? cv.back() : cv.front();
+        if (snap_to[w] >= 0) w = snap_to[w];
+        if (w == best) continue;  // the curve that vanishes (or another one to w)
+      }
+      auto x = cv.front() == v ? cv.back() : cv.front();
+      if (snap_to[x] >= 0) x = snap_to[x];
+      if (x == best || x == v) loops = true;
+    }
+    if (loops || !rules.first_edges_clear(v, best) || !rules.keeps_clear(v, best)) continue;
+    snap_to[v] = best;
+    ++snapped;
   }
   return snap_to;
 }

@@ -16,7 +16,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   const SeparatorCurves curves = separator_curves(t, partition);
   out.n_curves = static_cast<std::int64_t>(curves.curve_vertices.size());
   const BoundaryLinks links = boundary_links(region, t);
-  const std::vector<std::int64_t> snap_to =
+  std::vector<std::int64_t> snap_to =
       snap_curve_ends(t, region, curves, links, h, SnapPolicy{}, out.snapped_endpoints, field);
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
   auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field);
@@ -27,6 +27,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   std::optional<BoundaryIndex> input_index;
   std::optional<InputRings> input_rings;
   double on_input_tolerance = 0.0;
+  std::vector<std::int64_t> ends_left_off;
   if (input) {
     input_index.emplace(*input);
     if (input->n_rings() == region.n_rings()) input_rings.emplace(*input, region);
@@ -36,8 +37,10 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     // same bytes as before ends were moved).
     if (input_rings)
       move_ends_onto_input(t, region, *input, *input_rings, links, vertex_node, snap_to,
-                           curve_nodes, on_input_tolerance, 0.01 * on_input_tolerance, out);
+                           curve_nodes, on_input_tolerance, 0.01 * on_input_tolerance, out,
+                           &ends_left_off);
   }
+  snap_needle_ends(t, curves, links, snap_to, vertex_node, curve_nodes, ends_left_off, out);
   out.repaired_curves =
       repair_crossing_chords(t, curves, snap_to, links, vertex_node, turned, out, curve_nodes);
   build_part_rings(region, t, partition, curves, links, vertex_node, curve_nodes,

@@ -61,6 +61,7 @@ Region boundary_as_meshed(const Region& prepared, const Subregions& sub, bool al
 ///  - snapping: a curve end on a region segment moves onto a nearby region vertex under one
 ///    policy of tolerances relative to h (SnapPolicy: within h/3, or where its first edge
 ///    grazes the vertex), unless that would squeeze a part or swing an edge onto the coast;
+///    a junction of curves within h/3 of the boundary, one edge from it, moves onto it;
 ///  - nodes: a crossing of the boundary by an edge inside one part is no node (the part's
 ///    ring keeps the region's segment whole);
 ///  - sampling: a curve of length l gets 2·⌈l/(2h)⌉ equal segments along its polyline;
@@ -70,6 +71,8 @@ Region boundary_as_meshed(const Region& prepared, const Subregions& sub, bool al
 ///  - ends on the input: a separator end on a resampled chord, off the `input` ring (when
 ///    given), moves onto the input ring between the chord's ends (then the prepared
 ///    region is boundary_as_meshed);
+///  - needle ends: an end whose first chord meets the boundary at under 15 degrees, or that
+///    was left off the input, moves onto a boundary neighbour where that is better;
 ///  - chord repair: a curve whose chords cross the boundary or another curve is sampled
 ///    finer there (a departure from SPEC §1.5's count that validity needs; counts stay
 ///    even, both neighbours share the samples);

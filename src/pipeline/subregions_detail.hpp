@@ -142,11 +142,15 @@ class SnapRules {
 /// Input: the tessellation, the prepared region, its curves and links, h and the policy.
 /// Output: per vertex, the region vertex its curves' end moves onto, or -1. Vertices in
 /// ascending order; of the two boundary neighbours (prev first) the nearest within the snap
-/// radius, or a grazed one, that the rules allow. Adds the snaps to `snapped`.
+/// radius, or a grazed one, that the rules allow. Then every junction inside the region (a
+/// break with two or more separators) whose curve to the boundary is a single edge ending,
+/// directly or through its snap, at a region vertex w within the snap radius moves onto w
+/// (that curve vanishes: both its ends are w), when no other curve of it would end at w
+/// too and first_edges_clear and keeps_clear allow w. Adds the snaps to `snapped`.
 std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
                                           const SeparatorCurves& curves, const BoundaryLinks& links,
-                                          double h, const SnapPolicy& policy,
-                                          std::int64_t& snapped, const SizeFunction* field = nullptr);
+                                          double h, const SnapPolicy& policy, std::int64_t& snapped,
+                                          const SizeFunction* field = nullptr);
 
 /// Appends a node to `out` (coordinates, tag, on a separator or not); returns its id.
 std::int64_t add_node(Subregions& out, Point p, std::int32_t tag, bool on_separator);
@@ -243,21 +247,44 @@ class InputRings {
 /// farther than `keep` from the `input` ring that segment follows is moved onto that input
 /// ring, between the input positions of the segment's two end points (both on the input
 /// ring, within `tolerance`): to its nearest point there (several ends on one segment keep
-/// their order, else they go by arc-length fraction). An end whose move would be no shorter
-/// than the distance to a node next to it (along the boundary or its curves), or would leave
-/// it nearer than half that distance to such a node, or whose new
-/// boundary segments would not be clear_split, or whose new segments (boundary and first
-/// curve chords) would cross a curve chord, or its first curve chords the prepared boundary
-/// away from its chord, stays, and is counted in out.ends_off_input when it is farther than
-/// `tolerance` from the input ring. Moved ends are listed in
-/// out.inserted. Requires the prepared region's rings to follow the input's ring by ring
-/// (prepare_boundary).
+/// their order, else they go by arc-length fraction). A place has no room when it would
+/// leave the end nearer than half its distance to a node next to it (along the boundary or
+/// its curves), or its new boundary segments would not be clear_split, or its new segments
+/// (boundary and first curve chords) would cross a curve chord, or its first curve chords
+/// the prepared boundary away from its chord; the nearest place has no room either when the
+/// move is no shorter than the distance to a node next to it. Without room there, the
+/// input's vertices between the neighbouring ends' places and the arc-length midpoint
+/// between them are tried, nearest first (sweep seed 917, -k 16: the nearest place 8.6 m
+/// from the chord's end, 31.7 m off the input at h = 163, and an input vertex 50 m from
+/// both). An end with no place stays, and is counted in out.ends_off_input when it is
+/// farther than `tolerance` from the input ring (its node listed in `ends_left_off`). Moved ends
+/// are listed in out.inserted. Requires the prepared region's rings to follow the input's ring by
+/// ring (prepare_boundary).
 void move_ends_onto_input(const Tessellation& t, const Region& region, const Region& input,
                           const InputRings& rings, const BoundaryLinks& links,
                           const std::vector<std::int64_t>& vertex_node,
                           const std::vector<std::int64_t>& snap_to,
                           const std::vector<std::vector<std::int64_t>>& curve_nodes,
-                          double tolerance, double keep, Subregions& out);
+                          double tolerance, double keep, Subregions& out,
+                          std::vector<std::int64_t>* ends_left_off = nullptr);
+
+/// Needles at separator ends. A curve end at an unsnapped crossing e (a node of that curve
+/// only) whose first chord (e, s1) meets the boundary at less than 15 degrees on either side
+/// — the part there a needle its mesher cannot close (sweep seed 768, -k 16: a chord 0.11 m
+/// from a coast vertex at h = 452) — or that move_ends_onto_input left off the input
+/// (`ends_left_off`, node ids), moves onto a boundary neighbour w (a region vertex with no
+/// separator and no curve end, not the curve's other end), as a snap (snap_to,
+/// vertex_node, the curve's end node): for a needle only where the smallest angle at the end
+/// grows, for an end off the input where it stays at least min(15 degrees, its angle), the
+/// larger of the two neighbours' angles first; never when the new chord (w, s1) or the
+/// boundary chord that replaces the two at e would cross a chord, or a node lies in the
+/// triangle (e, w, s1). Unused nodes are dropped (ids kept in order). Returns the number of
+/// ends moved (added to out.snapped_endpoints; the off-input ones leave out.ends_off_input).
+std::int64_t snap_needle_ends(const Tessellation& t, const SeparatorCurves& curves,
+                              const BoundaryLinks& links, std::vector<std::int64_t>& snap_to,
+                              std::vector<std::int64_t>& vertex_node,
+                              std::vector<std::vector<std::int64_t>>& curve_nodes,
+                              const std::vector<std::int64_t>& ends_left_off, Subregions& out);
 
 /// Chords between consecutive samples are tested against the boundary between nodes and
 /// against each other, exactly; a curve with a crossing chord first loses its right-angle

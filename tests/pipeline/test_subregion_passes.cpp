@@ -617,5 +617,76 @@ TEST(SubregionSnap, NoSnapThatClosesACurveOntoASegment) {
   EXPECT_EQ(snap[c.at({9.5, 0})], c.at({10, 0}));
 }
 
+// Junctions next to the coast (sweep seed 960, -k 64): three cells meet at (5, 0.3), 0.3
+// from the region vertex (5, 0) its fourth edge goes to (h = 3, snap radius 1). The
+// junction moves onto (5, 0), where its curve to the boundary vanishes (both ends there);
+// at (5, 1.5) it stays.
+SnapCase junction_at(double y) {
+  const std::vector<Point> rect5{{0, 0}, {5, 0}, {10, 0}, {10, 4}, {0, 4}};
+  return SnapCase({{{{0, 0}, {5, 0}, {5, y}, {4, 4}, {0, 4}}},
+                   {{{5, 0}, {10, 0}, {10, 4}, {6, 4}, {5, y}}},
+                   {{{5, y}, {6, 4}, {4, 4}}}},
+                  {rect5}, {0, 1, 2});
+}
+
+TEST(SubregionSnap, AJunctionNextToTheCoastMovesOntoIt) {
+  {
+    const SnapCase c = junction_at(0.3);
+    const auto [snap, n] = c.snaps();
+    EXPECT_EQ(n, 1);
+    EXPECT_EQ(snap[c.at({5, 0.3})], c.at({5, 0}));
+    // The vanished curve keeps its two (equal) ends and no sample; the others end at (5, 0).
+    Subregions out;
+    const auto vn = place_nodes(c.t, c.region, c.curves, c.links, snap, out);
+    const auto cn = sample_curves(c.t, c.curves, snap, vn, SnapCase::h, out);
+    int vanished = 0, at_corner = 0;
+    for (const auto& nodes : cn) {
+      if (nodes.front() == nodes.back()) {
+        ++vanished;
+        EXPECT_EQ(nodes.size(), 2u);
+        continue;
+      }
+      at_corner += nodes.front() == vn[c.at({5, 0})] || nodes.back() == vn[c.at({5, 0})];
+    }
+    EXPECT_EQ(vanished, 1);
+    EXPECT_EQ(at_corner, 2);
+  }
+  const SnapCase c = junction_at(1.5);
+  EXPECT_EQ(c.snaps().second, 0);
+}
+
+// Needles at a separator end (sweep seed 768, -k 16). The curve (1.5, 0) → (8, 1) → (8, 4)
+// off the headland (4, 0) (h = 3): no edge grazes the headland (no snap), but the first
+// chord, to the sample at (3.87, 0.37), meets the coast at 8.8 degrees — the part between
+// it and the coast a needle. The end moves onto the headland, where the smallest angle is
+// 70 degrees; the end's node is gone. With the edge to (8, 3) the angle is 25 degrees: no
+// needle, nothing moves.
+TEST(SubregionEnds, ANeedleEndMovesOntoTheHeadlandItPasses) {
+  for (const double y1 : {1.0, 3.0}) {
+    const SnapCase c = headland(y1);
+    auto [snap, n] = c.snaps();
+    ASSERT_EQ(n, 0);
+    Subregions out;
+    auto vn = place_nodes(c.t, c.region, c.curves, c.links, snap, out);
+    auto cn = sample_curves(c.t, c.curves, snap, vn, SnapCase::h, out);
+    ASSERT_EQ(cn.size(), 1u);
+    const auto nodes_before = out.node.size();
+    const auto moved = snap_needle_ends(c.t, c.curves, c.links, snap, vn, cn, {}, out);
+    if (y1 == 3.0) {
+      EXPECT_EQ(moved, 0);
+      EXPECT_EQ(out.node.size(), nodes_before);
+      continue;
+    }
+    EXPECT_EQ(moved, 1);
+    EXPECT_EQ(out.snapped_endpoints, 1);
+    EXPECT_EQ(snap[c.at({1.5, 0})], c.at({4, 0}));
+    EXPECT_EQ(vn[c.at({1.5, 0})], vn[c.at({4, 0})]);
+    EXPECT_EQ(cn[0].front(), vn[c.at({4, 0})]);
+    EXPECT_EQ(out.node_on_separator[vn[c.at({4, 0})]], 1);
+    EXPECT_EQ(out.node.size(), nodes_before - 1);
+    for (const Point p : out.node) EXPECT_FALSE(p.x == 1.5 && p.y == 0);
+  }
+}
+
 }  // namespace
 }  // namespace paraquad
