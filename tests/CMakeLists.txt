@@ -73,9 +73,10 @@ set_tests_properties(ModelGrids.IndependentReaderAgreesWithTheMsh PROPERTIES TIM
 # exited 3 at k = 64 (a junction of three curves 4.7 m off the coast: the part between two
 # of its curves a 4.5-degree needle; the junction now moves onto the coast), and so did 1455;
 # seed 768 exited 3 at k = 16 and 64 (a curve's first chord 0.11 m from a coast vertex at
-# h = 452, a needle: the end now moves onto that vertex).
+# h = 452, a needle: the end now moves onto that vertex); seed 1437 left an end 6 m off the
+# input at k = 64 (no room on the input: it now moves onto a coast vertex at 10.6 degrees).
 add_test(NAME Sweep.FixedFindingsStayFixed
-         COMMAND env SEEDS=82\ 109\ 768\ 917\ 960\ 1455 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
+         COMMAND env SEEDS=82\ 109\ 768\ 917\ 960\ 1437\ 1455 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)
 add_test(NAME ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh

@@ -434,7 +434,13 @@ std::int64_t snap_needle_ends(const Tessellation& t, const SeparatorCurves& curv
                               std::vector<std::int64_t>& vertex_node,
                               std::vector<std::vector<std::int64_t>>& curve_nodes,
                               const std::vector<std::int64_t>& ends_left_off, Subregions& out) {
-  constexpr double kNeedle = 15.0 * 3.14159265358979323846 / 180.0;
+  constexpr double kDegree = 3.14159265358979323846 / 180.0;
+  constexpr double kNeedle = 15.0 * kDegree;
+  // An end off the input may take a sharper angle than a needle's to get onto it: a corner
+  // of 10 degrees is one its part's mesher closes (sweep seeds 956, 1363, 1437 at -k 64:
+  // ends 54, 25 and 6 m off the input whose neighbours meet the curve at 10.6 to 13.9
+  // degrees).
+  constexpr double kOffInputFloor = 10.0 * kDegree;
   std::vector<std::uint8_t> left_off(out.node.size(), 0);
   for (const auto id : ends_left_off) left_off[id] = 1;
   // Curve ends per node (a snap target must hold none).
@@ -506,8 +512,8 @@ std::int64_t snap_needle_ends(const Tessellation& t, const SeparatorCurves& curv
       const bool needle = before < kNeedle;
       if (!needle && !left_off[e]) continue;
       // A needle's end moves where the smallest angle grows; an end left off the input
-      // moves where it does not fall below the needle angle (or the angle it had).
-      const double floor_angle = needle ? before : std::min(before, kNeedle);
+      // moves where it does not fall below kOffInputFloor (or the angle it had).
+      const double floor_angle = needle ? before : std::min(before, kOffInputFloor);
       std::int64_t best = -1;
       double best_after = 0.0;
       for (const auto w : {pv, nv}) {

@@ -275,7 +275,7 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
 /// (`ends_left_off`, node ids), moves onto a boundary neighbour w (a region vertex with no
 /// separator and no curve end, not the curve's other end), as a snap (snap_to,
 /// vertex_node, the curve's end node): for a needle only where the smallest angle at the end
-/// grows, for an end off the input where it stays at least min(15 degrees, its angle), the
+/// grows, for an end off the input where it stays at least min(10 degrees, its angle), the
 /// larger of the two neighbours' angles first; never when the new chord (w, s1) or the
 /// boundary chord that replaces the two at e would cross a chord, or a node lies in the
 /// triangle (e, w, s1). Unused nodes are dropped (ids kept in order). Returns the number of
