@@ -144,3 +144,13 @@ if(DOXYGEN_EXECUTABLE)
                    ${DOXYGEN_EXECUTABLE} docs/Doxyfile
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# A development tool (tests/tools/dump_subregions.cpp: every part's rings as GeoJSON, to look
+# at a partitioned mesh's bad corners with the parts over it); built with the tests so that
+# it keeps compiling, and run once on a small job so that it keeps working.
+add_executable(dump_subregions tools/dump_subregions.cpp)
+target_link_libraries(dump_subregions PRIVATE paraquad_pipeline paraquad_io nlohmann_json::nlohmann_json)
+add_test(NAME Tools.DumpSubregions
+         COMMAND dump_subregions builtin:key:400 0 4 ${CMAKE_CURRENT_BINARY_DIR}/dump_subregions.geojson)
+set_tests_properties(Tools.DumpSubregions PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "^4 parts, [0-9]+ nodes")

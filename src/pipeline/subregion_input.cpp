@@ -108,6 +108,14 @@ Point InputRings::at_fraction(std::int64_t r, double s0, double s1, double g, do
   return input_.points[start + j0 % n];
 }
 
+Point InputRings::point_at(std::int64_t r, double s) const {
+  const auto j = static_cast<std::int64_t>(std::floor(s));
+  const double f = s - static_cast<double>(j);
+  const auto i = input_.ring_start[r] + j % input_.ring_size(r);
+  const Point p0 = input_.points[i];
+  return f == 0.0 ? p0 : p0 + f * (input_.points[input_.next_in_ring(r, i)] - p0);
+}
+
 bool InputRings::clear_split(Point a, Point p, Point b) const {
   constexpr double kShort = 1e-7;
   return !prepared_index_.crosses(a + kShort * (p - a), p, -1) &&
@@ -280,27 +288,18 @@ void move_ends_onto_input(const Tessellation& t, const Region& region, const Reg
         // input's own vertices between the neighbours' places, and the arc-length midpoint
         // between them, nearest first.
         std::vector<std::pair<double, double>> others;  // (distance, parameter)
-        const auto n = input.ring_size(r);
-        const auto start = input.ring_start[r];
-        auto input_point = [&](double s) {
-          const auto j = static_cast<std::int64_t>(std::floor(s));
-          const double f = s - static_cast<double>(j);
-          const auto i = start + j % n;
-          const Point p0 = input.points[i];
-          return f == 0.0 ? p0 : p0 + f * (input.points[input.next_in_ring(r, i)] - p0);
-        };
         for (auto j = static_cast<std::int64_t>(std::floor(placed_before)) + 1;
              static_cast<double>(j) < placed_after; ++j)
-          others.emplace_back(distance(out.node[id], input_point(static_cast<double>(j))),
+          others.emplace_back(distance(out.node[id], rings.point_at(r, static_cast<double>(j))),
                               static_cast<double>(j));
         double mid = 0.0;
         rings.at_fraction(r, placed_before, placed_after, 0.5, mid);
         if (mid > placed_before && mid < placed_after)
-          others.emplace_back(distance(out.node[id], input_point(mid)), mid);
+          others.emplace_back(distance(out.node[id], rings.point_at(r, mid)), mid);
         std::sort(others.begin(), others.end());
         for (const auto& [d, s] : others)
-          if (room_at(input_point(s), false)) {
-            place = input_point(s), place_param = s;
+          if (room_at(rings.point_at(r, s), false)) {
+            place = rings.point_at(r, s), place_param = s;
             break;
           }
       }

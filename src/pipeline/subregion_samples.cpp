@@ -77,6 +77,15 @@ struct Chord {
   std::int64_t index;
 };
 
+/// The next boundary vertex from v (along `step`) that has a node, or -1.
+std::int64_t next_node_vertex(const std::vector<std::int64_t>& step,
+                              const std::vector<std::int64_t>& vertex_node, std::int64_t v) {
+  std::int64_t u = step[v];
+  for (std::size_t guard = 0; u >= 0 && vertex_node[u] < 0 && guard < step.size(); ++guard)
+    u = step[u];
+  return u >= 0 && vertex_node[u] >= 0 ? u : -1;
+}
+
 /// The boundary between consecutive nodes, over the boundary vertices that are no node
 /// (where a cell edge inside one part meets the boundary).
 std::vector<Chord> boundary_chords(const Tessellation& t, const BoundaryLinks& links,
@@ -84,10 +93,8 @@ std::vector<Chord> boundary_chords(const Tessellation& t, const BoundaryLinks& l
   std::vector<Chord> boundary;
   for (std::int64_t v = 0; v < t.n_vertices(); ++v) {
     if (vertex_node[v] < 0 || links.next[v] < 0) continue;
-    std::int64_t w = links.next[v];
-    for (std::int64_t guard = 0; w >= 0 && vertex_node[w] < 0 && guard < t.n_vertices(); ++guard)
-      w = links.next[w];
-    if (w >= 0 && vertex_node[w] >= 0 && vertex_node[w] != vertex_node[v])
+    const std::int64_t w = next_node_vertex(links.next, vertex_node, v);
+    if (w >= 0 && vertex_node[w] != vertex_node[v])
       boundary.push_back({vertex_node[v], vertex_node[w], -1, 0});
   }
   return boundary;
@@ -214,6 +221,83 @@ void drop_unused_nodes(Subregions& out, std::vector<std::int64_t>& vertex_node,
     for (auto& id : nodes) id = new_id[id];
 }
 
+/// The arc length along `line` of the point nearest to p, searched from segment `from`
+/// on (samples are in order along their polyline); `from` is left at that segment.
+double arc_length_of(const Polyline& line, Point p, std::size_t& from) {
+  const auto& pts = line.pts;
+  double best = INFINITY, at = line.along[std::min(from, pts.size() - 1)];
+  std::size_t best_seg = from;
+  for (std::size_t k = std::max<std::size_t>(from, 1); k < pts.size(); ++k) {
+    const Point a = pts[k - 1], d = pts[k] - a;
+    const double l2 = dot(d, d);
+    const double f = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+    const double dist = distance(p, a + f * d);
+    if (dist < best) {
+      best = dist, best_seg = k;
+      at = line.along[k - 1] + f * (line.along[k] - line.along[k - 1]);
+    }
+    if (best == 0.0) break;
+  }
+  from = best_seg;
+  return at;
+}
+
+/// Even-odd test: q strictly inside the closed polygon `poly` (as far as doubles tell).
+bool inside_polygon(const std::vector<Point>& poly, Point q) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Point a = poly[i], b = poly[j];
+    if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x)) in = !in;
+  }
+  return in;
+}
+
+/// Per curve, per pair of segments: flags (in `flagged`, as flag_crossing_chords) every
+/// chord whose shortcut — the polygon between the chord and the polyline piece it stands
+/// for, between its nodes' arc lengths `s` — holds a boundary node: the chord would put
+/// that node's island (or coast) on its other side without crossing its boundary (Gulf of
+/// Mexico, --method cvt -k 256, with samples graded at fine ends: part 299's hole outside
+/// every outer ring). Returns true when it flagged any.
+bool flag_shortcuts(
+    const std::vector<Polyline>& lines, const std::vector<std::vector<double>>& s,
+    const std::vector<std::vector<std::int64_t>>& curve_nodes, const std::vector<Point>& node,
+    const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>>& boundary_nodes,
+    std::vector<std::vector<std::uint8_t>>& flagged) {
+  bool any = false;
+  std::vector<Point> poly;
+  std::vector<std::pair<BPoint, std::size_t>> hits;
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
+    const auto& nodes = curve_nodes[c];
+    const auto& line = lines[c];
+    for (std::size_t j = 0; j + 1 < nodes.size(); ++j) {
+      if (nodes[j] == nodes[j + 1]) continue;
+      const double s0 = s[c][j], s1 = s[c][j + 1];
+      poly.assign(1, node[nodes[j]]);
+      for (std::size_t k = 1; k + 1 < line.pts.size(); ++k)
+        if (line.along[k] > s0 && line.along[k] < s1) poly.push_back(line.pts[k]);
+      if (poly.size() < 2) continue;  // the chord is on one polyline segment
+      poly.push_back(node[nodes[j + 1]]);
+      double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+      for (const Point p : poly)
+        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
+        y1 = std::max(y1, p.y);
+      hits.clear();
+      boundary_nodes.query(bgi::intersects(BBox(BPoint(x0, y0), BPoint(x1, y1))),
+                           std::back_inserter(hits));
+      for (const auto& [bp, id] : hits) {
+        const auto i = static_cast<std::int64_t>(id);
+        if (i == nodes[j] || i == nodes[j + 1] || !inside_polygon(poly, node[i])) continue;
+        auto& f = flagged[c];
+        if (f.empty()) f.assign(nodes.size() / 2, 0);
+        f[j / 2] = 1;
+        any = true;
+        break;
+      }
+    }
+  }
+  return any;
+}
+
 }  // namespace
 
 Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& vertices,
@@ -226,12 +310,18 @@ Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& 
   return line;
 }
 
-std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunction& field) {
+namespace {
+
+/// The inner samples of a polyline at the size size_at(p, s) (p at arc length s): the
+/// polyline cut into pieces no longer than a fifth of the size at their start, ∫ ds / h
+/// summed by the trapezoid rule, 2·⌈n/2⌉ − 1 samples at equal fractions of it.
+template <class SizeAt>
+std::vector<double> samples_at_size(const Polyline& line, SizeAt&& size_at) {
   const auto& pts = line.pts;
   const auto& along = line.along;
   // (arc length, spacings so far) at every cut.
   std::vector<std::pair<double, double>> cum{{0.0, 0.0}};
-  double h_prev = field.at(pts.front());
+  double h_prev = size_at(pts.front(), 0.0);
   for (std::size_t i = 1; i < pts.size(); ++i) {
     const double l = along[i] - along[i - 1];
     if (!(l > 0)) continue;
@@ -240,7 +330,7 @@ std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunctio
       const double step = std::min(l - done, 0.2 * h_prev);
       done += step;
       const Point p = pts[i - 1] + (done / l) * (pts[i] - pts[i - 1]);
-      const double h_here = field.at(p);
+      const double h_here = size_at(p, along[i - 1] + done);
       cum.emplace_back(along[i - 1] + done,
                        cum.back().second + step * 0.5 * (1 / h_prev + 1 / h_here));
       h_prev = h_here;
@@ -261,12 +351,43 @@ std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunctio
   return at;
 }
 
-std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
-                                                     const SeparatorCurves& curves,
-                                                     const std::vector<std::int64_t>& snap_to,
-                                                     const std::vector<std::int64_t>& vertex_node,
-                                                     double h, Subregions& out,
-                                                     const SizeFunction* field) {
+/// The region's own spacing at a curve end (tessellation vertex v, snapped): the length of
+/// the region segment a crossing lies on, the mean of a region vertex's two segments; 0
+/// inside the region (a junction) or where the boundary cannot be followed.
+double boundary_spacing_at(const Tessellation& t, const BoundaryLinks& links, std::int64_t v) {
+  if (!t.vertex_on_boundary[v] || links.prev[v] < 0 || links.next[v] < 0) return 0.0;
+  auto region_point = [&](const std::vector<std::int64_t>& step) {
+    std::int64_t u = step[v];
+    for (std::size_t guard = 0; u >= 0 && links.vertex_region_point[u] < 0 && guard < step.size();
+         ++guard)
+      u = step[u];
+    return u;
+  };
+  const auto p = region_point(links.prev), n = region_point(links.next);
+  if (p < 0 || n < 0) return 0.0;
+  if (links.vertex_region_point[v] < 0) return distance(t.vertices[p], t.vertices[n]);
+  return 0.5 * (distance(t.vertices[p], t.vertices[v]) + distance(t.vertices[v], t.vertices[n]));
+}
+
+}  // namespace
+
+std::vector<double> graded_curve_samples(const Polyline& line, const SizeFunction& field) {
+  return samples_at_size(line, [&](Point p, double) { return field.at(p); });
+}
+
+std::vector<std::vector<std::int64_t>> sample_curves(
+    const Tessellation& t, const SeparatorCurves& curves, const std::vector<std::int64_t>& snap_to,
+    const std::vector<std::int64_t>& vertex_node, double h, Subregions& out,
+    const SizeFunction* field, const BoundaryLinks* links_or_null) {
+  // An end is fine when its region spacing is under half of h; samples grow from it by 0.3
+  // of the distance (a spacing ratio of about 1.3 from one to the next).
+  constexpr double kFineEnd = 0.5, kEndGrowth = 0.3;
+  const BoundaryLinks no_links;
+  const BoundaryLinks& links = links_or_null ? *links_or_null : no_links;
+  auto end_vertex = [&](std::int64_t v) { return snap_to[v] >= 0 ? snap_to[v] : v; };
+  auto spacing_at = [&](std::int64_t v) {
+    return links_or_null ? boundary_spacing_at(t, links, end_vertex(v)) : 0.0;
+  };
   std::vector<std::vector<std::int64_t>> curve_nodes(curves.curve_vertices.size());
   std::vector<double> at;  // arc-length positions of the inner samples
   for (std::size_t c = 0; c < curves.curve_vertices.size(); ++c) {
@@ -282,6 +403,17 @@ std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
     }
     if (field) {
       at = graded_curve_samples(line, *field);
+    } else if (const double b0 = spacing_at(vs.front()), b1 = spacing_at(vs.back());
+               (b0 > 0 && b0 < kFineEnd * h) || (b1 > 0 && b1 < kFineEnd * h)) {
+      // An end where the region's own segments are much shorter than h (a channel's mouth,
+      // an inlet kept at its width): the samples start at that spacing and grow by
+      // kEndGrowth of the distance, up to h (Gulf of Mexico at 2 km, -k 256: a separator
+      // sampled at 2 km into a 200 m inlet made quads of SJ 0.105).
+      const double s0 = b0 > 0 && b0 < kFineEnd * h ? b0 : h;
+      const double s1 = b1 > 0 && b1 < kFineEnd * h ? b1 : h;
+      at = samples_at_size(line, [&](Point, double s) {
+        return std::min({h, s0 + kEndGrowth * s, s1 + kEndGrowth * (length - s)});
+      });
     } else {
       const auto n =
           2 * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / (2 * h))));
@@ -314,6 +446,24 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
   for (std::size_t c = 0; c < curve_nodes.size(); ++c)
     for (const auto id : curve_nodes[c]) node_curve[id] = static_cast<std::int64_t>(c);
   const NodeGrid grid(out.node, h);
+  std::vector<std::pair<BPoint, std::size_t>> bn;
+  for (std::size_t id = 0; id < out.node.size(); ++id)
+    if (out.node_tag[id] > 0) bn.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
+  const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>> boundary_nodes(bn);
+  // True when a boundary node lies strictly inside `poly` (but its own corners).
+  auto holds_boundary_node = [&](const std::vector<Point>& poly, std::int64_t corner) {
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (const Point p : poly)
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
+      y1 = std::max(y1, p.y);
+    std::vector<std::pair<BPoint, std::size_t>> hits;
+    boundary_nodes.query(bgi::intersects(BBox(BPoint(x0, y0), BPoint(x1, y1))),
+                         std::back_inserter(hits));
+    for (const auto& [bp, id] : hits)
+      if (static_cast<std::int64_t>(id) != corner && inside_polygon(poly, out.node[id]))
+        return true;
+    return false;
+  };
   for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
     const auto& nodes = curve_nodes[c];
     if (nodes.size() < 3) continue;
@@ -353,7 +503,15 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
         });
         moved.emplace_back(at(j), p);
       }
-      if (!clear) continue;
+      if (!clear || moved.empty()) continue;
+      // The turned samples must keep every island on the side it was: no boundary node in
+      // the polygon between the new chain and the old one (a 300 m island at h = 2 km is
+      // clear of every moved sample by h/2 and can still change sides).
+      std::vector<Point> swept{e};
+      for (const auto& [id, p] : moved) swept.push_back(p);
+      swept.push_back(out.node[at(moved.size() + 1)]);
+      for (std::size_t j = moved.size(); j >= 1; --j) swept.push_back(out.node[at(j)]);
+      if (holds_boundary_node(swept, at(0))) continue;
       for (const auto& [id, p] : moved) out.node[id] = p;
       if (!moved.empty()) ++out.orthogonalised_ends, turned[c] = 1;
     }
@@ -372,13 +530,44 @@ std::int64_t repair_crossing_chords(const Tessellation& t, const SeparatorCurves
   std::vector<std::uint8_t> changed(curve_nodes.size(), 0);
   bool renumber = false;
   std::vector<std::vector<std::uint8_t>> flagged;
+  std::vector<Polyline> lines;
+  lines.reserve(curve_nodes.size());
+  for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+    lines.push_back(curve_polyline(t, curves.curve_vertices[c], snap_to));
+  // The boundary nodes (they do not move here), for the shortcut test.
+  std::vector<std::pair<BPoint, std::size_t>> bn;
+  for (std::size_t id = 0; id < out.node.size(); ++id)
+    if (out.node_tag[id] > 0) bn.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
+  const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>> boundary_nodes(bn);
+  // A curve's samples' arc lengths: its own once it was refined, else their projections
+  // onto its polyline.
+  auto arc_lengths = [&](std::size_t c) {
+    if (!params[c].s.empty()) return params[c].s;
+    std::vector<double> s;
+    std::size_t from = 1;
+    const auto& nodes = curve_nodes[c];
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+      s.push_back(j == 0                  ? 0.0
+                  : j + 1 == nodes.size() ? lines[c].along.back()
+                                          : arc_length_of(lines[c], out.node[nodes[j]], from));
+    return s;
+  };
   for (int round = 0; round < 12; ++round) {
-    if (!flag_crossing_chords(boundary, curve_nodes, out.node, flagged)) break;
+    bool any = flag_crossing_chords(boundary, curve_nodes, out.node, flagged);
+    std::vector<std::vector<double>> s(curve_nodes.size());
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+      if (!curve_orthogonalised[c]) s[c] = arc_lengths(c);
+    // (Turned ends are off their polyline: they go back onto it when flagged, and are
+    // tested from then on.)
+    for (std::size_t c = 0; c < curve_nodes.size(); ++c)
+      if (curve_orthogonalised[c]) s[c].assign(curve_nodes[c].size(), 0.0);
+    any = flag_shortcuts(lines, s, curve_nodes, out.node, boundary_nodes, flagged) || any;
+    if (!any) break;
     for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
       if (flagged[c].empty()) continue;
       changed[c] = 1;
       auto& nodes = curve_nodes[c];
-      const Polyline line = curve_polyline(t, curves.curve_vertices[c], snap_to);
+      const Polyline& line = lines[c];
       const double length = line.along.back();
       const auto n = static_cast<double>(nodes.size() - 1);
       if (curve_orthogonalised[c]) {
@@ -390,8 +579,16 @@ std::int64_t repair_crossing_chords(const Tessellation& t, const SeparatorCurves
       }
       auto& cp = params[c];
       if (cp.s.empty()) {
-        for (std::size_t j = 0; j < nodes.size(); ++j)
-          cp.s.push_back(j + 1 == nodes.size() ? length : length * static_cast<double>(j) / n);
+        // Uniform samples keep their exact arc lengths; others (graded) their projections.
+        bool uniform = true;
+        for (std::size_t j = 1; j + 1 < nodes.size() && uniform; ++j) {
+          const Point u = point_along(line, length * static_cast<double>(j) / n);
+          uniform = u.x == out.node[nodes[j]].x && u.y == out.node[nodes[j]].y;
+        }
+        cp.s = uniform ? std::vector<double>() : arc_lengths(c);
+        if (uniform)
+          for (std::size_t j = 0; j < nodes.size(); ++j)
+            cp.s.push_back(j + 1 == nodes.size() ? length : length * static_cast<double>(j) / n);
         cp.level.assign(nodes.size() / 2, 0);
       }
       refine_params(cp, flagged[c], line.along);
@@ -416,15 +613,6 @@ namespace {
 /// The unsigned angle between directions u and v, in [0, pi].
 double angle_between(Point u, Point v) {
   return std::atan2(std::abs(u.x * v.y - u.y * v.x), dot(u, v));
-}
-
-/// The next boundary vertex from v (along `step`) that has a node, or -1.
-std::int64_t next_node_vertex(const std::vector<std::int64_t>& step,
-                              const std::vector<std::int64_t>& vertex_node, std::int64_t v) {
-  std::int64_t u = step[v];
-  for (std::size_t guard = 0; u >= 0 && vertex_node[u] < 0 && guard < step.size(); ++guard)
-    u = step[u];
-  return u >= 0 && vertex_node[u] >= 0 ? u : -1;
 }
 
 }  // namespace

@@ -135,6 +135,11 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
   // leave it nearly along the coast, and the part between them and the short curve is a
   // needle its mesher cannot close (sweep seed 960, -k 64 part 17: a junction 4.7 m off
   // the coast at h = 88, an angle of 4.5 degrees).
+  // The other end of curve vertices cv from v, through its snap.
+  auto far_end = [&](const std::vector<std::int64_t>& cv, std::int64_t v) {
+    const auto w = cv.front() == v ? cv.back() : cv.front();
+    return snap_to[w] >= 0 ? snap_to[w] : w;
+  };
   for (std::int64_t v = 0; v < nv; ++v) {
     if (t.vertex_on_boundary[v] || !curves.is_break[v] || curves.sep_at[v].size() < 2) continue;
     const double radius = policy.snap_radius.of(rules.h_at(v));
@@ -143,8 +148,7 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
     for (const auto e : curves.sep_at[v]) {
       const auto& cv = curves.curve_vertices[curves.edge_curve[e]];
       if (cv.size() != 2) continue;
-      auto w = cv.front() == v ? cv.back() : cv.front();
-      if (snap_to[w] >= 0) w = snap_to[w];
+      const auto w = far_end(cv, v);
       if (!t.vertex_on_boundary[w] || links.vertex_region_point[w] < 0) continue;
       const double d = distance(t.vertices[v], t.vertices[w]);
       if (d < best_d) best = w, best_d = d;
@@ -155,13 +159,8 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
     bool loops = false;
     for (const auto e : curves.sep_at[v]) {
       const auto& cv = curves.curve_vertices[curves.edge_curve[e]];
-      if (cv.size() == 2) {
-        auto w = cv.front() == v ? cv.back() : cv.front();
-        if (snap_to[w] >= 0) w = snap_to[w];
-        if (w == best) continue;  // the curve that vanishes (or another one to w)
-      }
-      auto x = cv.front() == v ? cv.back() : cv.front();
-      if (snap_to[x] >= 0) x = snap_to[x];
+      const auto x = far_end(cv, v);
+      if (cv.size() == 2 && x == best) continue;  // the curve that vanishes (or another to w)
       if (x == best || x == v) loops = true;
     }
     if (loops || !rules.first_edges_clear(v, best) || !rules.keeps_clear(v, best)) continue;

@@ -19,7 +19,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   std::vector<std::int64_t> snap_to =
       snap_curve_ends(t, region, curves, links, h, SnapPolicy{}, out.snapped_endpoints, field);
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
-  auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field);
+  auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field, &links);
   const auto turned =
       orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out, field);
   // Ends on the input ring, and parity splits preferring segments whose midpoint lies on

@@ -172,17 +172,18 @@ struct Polyline {
 Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& vertices,
                         const std::vector<std::int64_t>& snap_to);
 
-/// Input: curves, snaps, vertex nodes, h, and a graded size field or null. Output: per
-/// curve its node ids, first end to last: uniform, 2·⌈l/(2h)⌉ (at least 2) equal segments
-/// along its polyline; graded, 2·⌈n/2⌉ segments of equal spacing count, n = ∫ ds / h(s)
-/// (graded_curve_samples). The inner samples are appended to `out` as separator nodes,
-/// curve by curve.
-std::vector<std::vector<std::int64_t>> sample_curves(const Tessellation& t,
-                                                     const SeparatorCurves& curves,
-                                                     const std::vector<std::int64_t>& snap_to,
-                                                     const std::vector<std::int64_t>& vertex_node,
-                                                     double h, Subregions& out,
-                                                     const SizeFunction* field = nullptr);
+/// Input: curves, snaps, vertex nodes, h, a graded size field or null, and the boundary
+/// links or null. Output: per curve its node ids, first end to last: uniform, 2·⌈l/(2h)⌉ (at
+/// least 2) equal segments along its polyline — but with `links`, a curve with an end where
+/// the region's spacing b (the region segment a crossing lies on, a region vertex's mean
+/// segment) is under h/2 takes 2·⌈n/2⌉ segments of equal spacing count at the size
+/// min(h, b + 0.3·d) (d the distance along it from that end); graded, 2·⌈n/2⌉ segments of equal
+/// spacing count, n = ∫ ds / h(s) (graded_curve_samples). The inner samples are appended to `out`
+/// as separator nodes, curve by curve.
+std::vector<std::vector<std::int64_t>> sample_curves(
+    const Tessellation& t, const SeparatorCurves& curves, const std::vector<std::int64_t>& snap_to,
+    const std::vector<std::int64_t>& vertex_node, double h, Subregions& out,
+    const SizeFunction* field = nullptr, const BoundaryLinks* links = nullptr);
 
 /// The arc-length positions of the inner samples of a polyline (`along` its cumulative
 /// lengths) sampled at a graded size: the polyline is cut into pieces no longer than a
@@ -229,6 +230,8 @@ class InputRings {
   /// The point at fraction g of the arc length of ring r between s0 and s1, and its
   /// parameter in `s`.
   Point at_fraction(std::int64_t r, double s0, double s1, double g, double& s) const;
+  /// The point of ring r at parameter s (wrapping; exactly the vertex where s is whole).
+  Point point_at(std::int64_t r, double s) const;
   /// A point of ring r between a and b (both on it within `tolerance`, forward from a) to
   /// split the segment (a, b) with: the nearest to its midpoint, else the arc-length
   /// midpoint, provided it is at least a quarter of |ab| from both ends, within |ab|/2 of

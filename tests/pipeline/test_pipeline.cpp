@@ -341,12 +341,15 @@ TEST(Pipeline, GulfMeshesValidForEveryMethod) {
 // worst is 0.201). Below it before: crossings of edges inside one part left stray boundary
 // vertices (0.014, gulf_cvt_gp_part_ring_has_a_2_cm_segment), and snapping a separator's end
 // to a coast vertex could swing its first edge to within metres of an islet (0.132 at k = 16,
-// 0.029 at k = 256: gulf_snap_swings_a_separator_onto_an_islet).
+// 0.029 at k = 256: gulf_snap_swings_a_separator_onto_an_islet). At k = 256 it was 0.105
+// while separators were sampled at 2 km into inlets whose own segments are 200 m long
+// (gulf_k256_separator_sampled_coarser_than_its_inlet): their ends now start at the coast's
+// spacing.
 TEST(Pipeline, GulfCvtGpWorstQuadAtLeast02) {
   Context ctx;
   ctx.threads = 2;
   const Region region = test::gulf_region();
-  for (const int k : {16, 64}) {
+  for (const int k : {16, 64, 256}) {
     const PipelineResult r = mesh_partitioned(region, test::gulf_options("cvt-gp", k, 2000), ctx);
     expect_valid(r, "k " + std::to_string(k));
     EXPECT_GE(assess_quality(r.mesh, &r.prepared).sj_min, 0.2) << "k " << k;

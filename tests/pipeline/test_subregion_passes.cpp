@@ -3,6 +3,7 @@
 // each rule refuses a snap and one where it allows it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../support/tessellations.hpp"
@@ -183,6 +184,37 @@ TEST(SubregionSamples, CurveGetsTwiceTheCeilingOfHalfItsLengthOverH) {
                 {{5, 1}, {5, 2}, {5, 3}});
   EXPECT_EQ(out.node_on_separator[cn[0][2]], 1);
   EXPECT_EQ(out.node_tag[cn[0][2]], 0);
+}
+
+// A curve (5, 0) → (5, 4) whose bottom end lies on a region segment 0.2 long (h = 2): its
+// samples start at that spacing and grow by 0.3 of the distance — n = ∫ ds / (0.2 + 0.3 s)
+// over [0, 4] = ln(7) / 0.3 = 6.49, so 8 segments, the first 0.184 long — where the
+// uniform rule gives 2 (and does, without the boundary links).
+TEST(SubregionSamples, AnEndAmongShortRegionSegmentsStartsAtTheirSpacing) {
+  const Tessellation t = tessellation_of({{{{0, 0}, {4.9, 0}, {5, 0}, {5, 4}, {0, 4}}},
+                                          {{{5, 0}, {5.1, 0}, {10, 0}, {10, 4}, {5, 4}}}});
+  const Region region = region_of({{{0, 0}, {4.9, 0}, {5.1, 0}, {10, 0}, {10, 4}, {0, 4}}});
+  const SeparatorCurves c = separator_curves(t, partition_of({0, 1}));
+  const BoundaryLinks l = boundary_links(region, t);
+  const std::vector<std::int64_t> no_snap(t.n_vertices(), -1);
+  {
+    Subregions out;
+    const auto vn = place_nodes(t, region, c, l, no_snap, out);
+    EXPECT_EQ(sample_curves(t, c, no_snap, vn, 2.0, out)[0].size(), 3u);
+  }
+  Subregions out;
+  const auto vn = place_nodes(t, region, c, l, no_snap, out);
+  const auto cn = sample_curves(t, c, no_snap, vn, 2.0, out, nullptr, &l);
+  ASSERT_EQ(cn.size(), 1u);
+  ASSERT_EQ(cn[0].size(), 9u);
+  std::vector<Point> pts;
+  for (const auto id : cn[0]) pts.push_back(out.node[id]);
+  if (pts.front().y > pts.back().y) std::reverse(pts.begin(), pts.end());
+  EXPECT_NEAR(pts[1].y, 0.184, 0.01);
+  for (std::size_t j = 1; j + 1 < pts.size(); ++j) {
+    EXPECT_EQ(pts[j].x, 5.0);
+    EXPECT_GT(pts[j + 1].y - pts[j].y, pts[j].y - pts[j - 1].y) << "segment " << j;
+  }
 }
 
 // ---- ends at the boundary ----------------------------------------------------------------

@@ -183,6 +183,17 @@ TEST(SubregionsRegression, GulfCvtCollapseMovesAnEdgeAcrossAnIsland) {
   EXPECT_EQ(invalid_parts(plan.subregions), 0);
 }
 
+// `--method cvt` on the Gulf at h = 2 km, 256 cells, with separator ends sampled at the
+// coast's spacing: turning a curve's end onto the coast's normal moved its fine samples
+// past a 300 m island (clear of each of them by h/2), which changed sides: part 299 had a
+// hole outside every outer ring (exit 3). A turn is now refused when a boundary node lies
+// between the turned samples and the old ones.
+TEST(SubregionsRegression, GulfCvtTurnedEndCarriesAnIslandAcross) {
+  const PipelineResult plan = plan_gulf("cvt", 256);
+  EXPECT_GT(plan.subregions.orthogonalised_ends, 0);
+  EXPECT_EQ(invalid_parts(plan.subregions), 0);
+}
+
 // `--method madd` on the Gulf, 16 parts: around an island vertex the triangles went part
 // 15, 15, 14, 15 — part 14's one long triangle touched the island at that vertex, so part
 // 15's outer ring touched its own hole there. Pinched parts are now repaired (a cell moved).
