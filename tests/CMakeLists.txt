@@ -74,11 +74,25 @@ set_tests_properties(ModelGrids.IndependentReaderAgreesWithTheMsh PROPERTIES TIM
 # of its curves a 4.5-degree needle; the junction now moves onto the coast), and so did 1455;
 # seed 768 exited 3 at k = 16 and 64 (a curve's first chord 0.11 m from a coast vertex at
 # h = 452, a needle: the end now moves onto that vertex); seed 1437 left an end 6 m off the
-# input at k = 64 (no room on the input: it now moves onto a coast vertex at 10.6 degrees).
+# input at k = 64 (no room on the input: it now moves onto a coast vertex at 10.6 degrees);
+# seed 1687 left a parity split 16.7 m off the input at k = 64 (the input zigzags across the
+# prepared chord, so no point of its middle half was clear: the clear point nearest the
+# middle is taken now); seed 1658 exited 3 at k = 64 (part 63 touched the coast along 3.7 cm
+# between two separator ends: the second end now moves onto the coast vertex too).
 add_test(NAME Sweep.FixedFindingsStayFixed
-         COMMAND env SEEDS=82\ 109\ 768\ 917\ 960\ 1437\ 1455 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
+         COMMAND env SEEDS=82\ 109\ 768\ 917\ 960\ 1437\ 1455\ 1658\ 1687 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)
+# Issue 21, item 4, on the generated skerry coast (1 000 islands) at h = 45: the partitioned
+# mesh's worst quad within 0.05 of the sequential mesh's (0.391) at k = 16 and 64. It was
+# 0.113 and 0.058 while separator ends whose first chord left the coast at under 15 degrees
+# were never turned onto its normal (skerry_separator_runs_along_the_coast: a 3-degree
+# needle 90 m long between a separator and a coast segment).
+add_test(NAME WorstQuad.SkerryCoastWithin005OfSequential
+         COMMAND env REGIONS=skerry45 KS=16\ 64 MAX_DROP=0.05 BIN=$<TARGET_FILE:paraquad>
+                 bash bench/worst_quad.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(WorstQuad.SkerryCoastWithin005OfSequential PROPERTIES TIMEOUT 600)
 add_test(NAME ModelGrids.OpenMarkerSegmentsAgreeWithTheMsh
          COMMAND ${PARAQUAD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/model_grids.py
                  $<TARGET_FILE:paraquad> ${CMAKE_CURRENT_BINARY_DIR}/model_grids_open

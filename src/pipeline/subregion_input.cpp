@@ -116,6 +116,23 @@ Point InputRings::point_at(std::int64_t r, double s) const {
   return f == 0.0 ? p0 : p0 + f * (input_.points[input_.next_in_ring(r, i)] - p0);
 }
 
+std::optional<Point> InputRings::split_anywhere(std::int64_t r, Point a, Point b, double tolerance,
+                                                double& balance) const {
+  const double sa = locate(r, a, tolerance), sb = locate(r, b, tolerance);
+  balance = 0.0;
+  if (sa < 0 || sb < 0) return std::nullopt;
+  const double l = distance(a, b);
+  std::optional<Point> best;
+  for (int k = 1; k < 16; ++k) {
+    double s = 0.0;
+    const Point x = at_fraction(r, sa, sb, k / 16.0, s);
+    const double nearer = std::min(distance(x, a), distance(x, b)) / l;
+    if (!(nearer > balance) || !clear_split(a, x, b)) continue;
+    best = x, balance = nearer;
+  }
+  return best;
+}
+
 bool InputRings::clear_split(Point a, Point p, Point b) const {
   constexpr double kShort = 1e-7;
   return !prepared_index_.crosses(a + kShort * (p - a), p, -1) &&

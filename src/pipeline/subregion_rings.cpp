@@ -156,17 +156,33 @@ bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
                      [](const auto& x, const auto& y) { return x.first < y.first; });
     const BoundaryIndex own(sub);
     constexpr double kShort = 1e-7;
+    auto clear_of_own = [&](Point a, Point on, Point b) {
+      return !own.crosses(a + kShort * (on - a), on, -1) &&
+             !own.crosses(on, b + kShort * (on - b), -1);
+    };
+    bool found = false;
     for (const auto& [len, i] : by_length) {
       const auto ri = ring_of(i);
       const Point a = sub.points[i], b = sub.points[sub.next_in_ring(ri, i)];
       const auto on = rings->between(seg_ring[i], a, b, tolerance);
-      if (!on || own.crosses(a + kShort * (*on - a), *on, -1) ||
-          own.crosses(*on, b + kShort * (*on - b), -1))
-        continue;
-      best = i, r = ri, mid = *on;
+      if (!on || !clear_of_own(a, *on, b)) continue;
+      best = i, r = ri, mid = *on, found = true;
       ++out.boundary_points_added;
       break;
     }
+    // None in the middle half: the clear point of the input nearest the middle of any
+    // segment, before a midpoint off the input (sweep seed 1687, -k 64: 16.7 m off).
+    double best_balance = 0.0;
+    for (std::size_t n = 0; !found && n < by_length.size(); ++n) {
+      const auto i = by_length[n].second;
+      const auto ri = ring_of(i);
+      const Point a = sub.points[i], b = sub.points[sub.next_in_ring(ri, i)];
+      double balance = 0.0;
+      const auto on = rings->split_anywhere(seg_ring[i], a, b, tolerance, balance);
+      if (!on || !(balance > best_balance) || !clear_of_own(a, *on, b)) continue;
+      best = i, r = ri, mid = *on, best_balance = balance;
+    }
+    if (!found && best_balance > 0) ++out.boundary_points_added;
   }
   const auto tag = out.node_tag[node_ids[best]];
   const auto id = add_node(out, mid, tag > 0 ? tag : 1, false);

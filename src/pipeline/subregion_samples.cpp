@@ -484,8 +484,11 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
       const std::size_t m = nodes.size();
       auto at = [&](std::size_t j) { return end == 0 ? nodes[j] : nodes[m - 1 - j]; };
       const Point first = out.node[at(1)] - e;
-      // Only separators that leave the boundary inward, not along it.
-      if (dot(first, normal) < 0.25 * norm(first)) continue;
+      // Every separator that leaves the boundary inward, however shallow: one left along
+      // the coast makes the part between them a needle (skerry coast at h = 45, k 64: a
+      // first chord at 3 degrees to a 90 m segment, SJ 0.058; turning was refused under
+      // 14.5 degrees before).
+      if (!(dot(first, normal) > 0)) continue;
       // Clear of every node but this curve's own samples and its end.
       const auto c64 = static_cast<std::int64_t>(c);
       std::vector<std::pair<std::int64_t, Point>> moved;

@@ -1,6 +1,8 @@
 // Subregion pass: snapping separator ends onto nearby region vertices, under SnapPolicy
 // (pipeline/subregions_detail.hpp).
 #include <algorithm>
+#include <cmath>
+#include <unordered_map>
 
 #include "pipeline/subregions_detail.hpp"
 
@@ -103,11 +105,50 @@ bool SnapRules::grazes(std::int64_t v, std::int64_t w) const {
 std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
                                           const SeparatorCurves& curves, const BoundaryLinks& links,
                                           double h, const SnapPolicy& policy, std::int64_t& snapped,
-                                          const SizeFunction* field) {
+                                          const SizeFunction* field, const Partition* partition) {
   const std::int64_t nv = t.n_vertices();
   std::vector<std::int64_t> snap_to(nv, -1);
   std::vector<std::uint8_t> taken(nv, 0);
   const SnapRules rules(t, region, curves, links, snap_to, h, policy, field);
+  // Per part, its boundary edges; per boundary edge, its part (with the partition).
+  std::vector<std::int64_t> part_boundary_edges;
+  std::unordered_map<std::uint64_t, std::int32_t> boundary_edge_part;
+  if (partition) {
+    part_boundary_edges.assign(partition->k, 0);
+    for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+      const auto [c0, c1] = t.edge_cells[e];
+      if ((c0 < 0) == (c1 < 0)) continue;
+      const auto p = partition->part[c0 < 0 ? c1 : c0];
+      ++part_boundary_edges[p];
+      boundary_edge_part.emplace(edge_key(t.edge_vertices[e][0], t.edge_vertices[e][1]), p);
+    }
+  }
+  auto edge_part = [&](std::int64_t v, std::int64_t w) -> std::int32_t {
+    const auto it = w >= 0 ? boundary_edge_part.find(edge_key(v, w)) : boundary_edge_part.end();
+    return it == boundary_edge_part.end() ? -1 : it->second;
+  };
+  // The far ends (through their snaps) of the curves from boundary vertex u.
+  auto far_ends = [&](std::int64_t u, std::vector<std::int64_t>& ends) {
+    for (const auto e : curves.sep_at[u]) {
+      const auto& cv = curves.curve_vertices[curves.edge_curve[e]];
+      const auto x = cv.front() == u ? cv.back() : cv.front();
+      ends.push_back(snap_to[x] >= 0 ? snap_to[x] : x);
+    }
+  };
+  // The boundary edge v–w is all the boundary its part has left (after the snaps so far),
+  // and no curve from v shares its far end with one already ending at w (the part between
+  // two such curves would have two nodes).
+  auto lone_boundary_edge = [&](std::int64_t v, std::int64_t w) {
+    const auto p = partition ? edge_part(v, w) : -1;
+    if (p < 0 || part_boundary_edges[p] != 1) return false;
+    std::vector<std::int64_t> from_v, at_w;
+    far_ends(v, from_v);
+    for (const auto u : {w, links.prev[w], links.next[w]})
+      if (u >= 0 && u != v && (u == w || snap_to[u] == w)) far_ends(u, at_w);
+    for (const auto x : from_v)
+      if (std::find(at_w.begin(), at_w.end(), x) != at_w.end()) return false;
+    return true;
+  };
   for (std::int64_t v = 0; v < nv; ++v) {
     if (!t.vertex_on_boundary[v] || links.vertex_region_point[v] >= 0 || curves.sep_at[v].empty())
       continue;
@@ -116,8 +157,10 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
     double best_d = radius;
     bool best_grazed = false;
     for (const auto w : {links.prev[v], links.next[v]}) {
-      if (!rules.free(w, taken)) continue;
-      const double d = distance(t.vertices[v], t.vertices[w]);
+      const double d = w >= 0 ? distance(t.vertices[v], t.vertices[w]) : INFINITY;
+      if (!rules.free(w, taken) &&
+          !(w >= 0 && links.vertex_region_point[w] >= 0 && d < radius && lone_boundary_edge(v, w)))
+        continue;
       const bool grazed = d >= radius && rules.grazes(v, w);
       if (!(grazed || d < best_d) || (best_grazed && !grazed)) continue;
       if (rules.first_edges_clear(v, w) && !rules.collapses(v, w) && rules.keeps_clear(v, w))
@@ -127,6 +170,12 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
       snap_to[v] = best;
       taken[best] = 1;
       ++snapped;
+      if (partition) {
+        // The edge v–best goes to the part on v's other side.
+        const auto other = best == links.prev[v] ? links.next[v] : links.prev[v];
+        const auto lost = edge_part(v, best), gained = edge_part(v, other);
+        if (lost >= 0 && gained >= 0) --part_boundary_edges[lost], ++part_boundary_edges[gained];
+      }
     }
   }
   // Junctions next to the boundary: a break inside the region whose curve to the boundary

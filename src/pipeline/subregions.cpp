@@ -16,8 +16,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   const SeparatorCurves curves = separator_curves(t, partition);
   out.n_curves = static_cast<std::int64_t>(curves.curve_vertices.size());
   const BoundaryLinks links = boundary_links(region, t);
-  std::vector<std::int64_t> snap_to =
-      snap_curve_ends(t, region, curves, links, h, SnapPolicy{}, out.snapped_endpoints, field);
+  std::vector<std::int64_t> snap_to = snap_curve_ends(t, region, curves, links, h, SnapPolicy{},
+                                                      out.snapped_endpoints, field, &partition);
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
   auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field, &links);
   const auto turned =

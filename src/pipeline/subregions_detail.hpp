@@ -147,10 +147,16 @@ class SnapRules {
 /// directly or through its snap, at a region vertex w within the snap radius moves onto w
 /// (that curve vanishes: both its ends are w), when no other curve of it would end at w
 /// too and first_edges_clear and keeps_clear allow w. Adds the snaps to `snapped`.
+/// With the partition, a crossing may also move onto a region vertex w within the snap
+/// radius that already holds an end, when the boundary edge between them is the only
+/// boundary its part has: that part then touches the boundary at w alone, where it
+/// touched it along a sliver (sweep seed 1658, -k 64: 3.7 cm between two curves' ends,
+/// part 63 could not be closed).
 std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& region,
                                           const SeparatorCurves& curves, const BoundaryLinks& links,
                                           double h, const SnapPolicy& policy, std::int64_t& snapped,
-                                          const SizeFunction* field = nullptr);
+                                          const SizeFunction* field = nullptr,
+                                          const Partition* partition = nullptr);
 
 /// Appends a node to `out` (coordinates, tag, on a separator or not); returns its id.
 std::int64_t add_node(Subregions& out, Point p, std::int32_t tag, bool on_separator);
@@ -237,6 +243,13 @@ class InputRings {
   /// midpoint, provided it is at least a quarter of |ab| from both ends, within |ab|/2 of
   /// the midpoint and clear_split; none otherwise.
   std::optional<Point> between(std::int64_t r, Point a, Point b, double tolerance) const;
+  /// The last resort of a parity split of (a, b) (both on ring r within `tolerance`): of the
+  /// points of ring r between them at fractions 1/16 … 15/16 of its arc length, the
+  /// clear_split one farthest from its nearer end (`balance`: that distance over |ab|), or
+  /// none (a prepared chord the input zigzags across can leave only a point near b clear:
+  /// sweep seed 1687, -k 64).
+  std::optional<Point> split_anywhere(std::int64_t r, Point a, Point b, double tolerance,
+                                      double& balance) const;
 
  private:
   const Region& input_;

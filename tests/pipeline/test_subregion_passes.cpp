@@ -284,6 +284,33 @@ TEST(SubregionEnds, NoPullWithinHalfHOfAnotherNode) {
   EXPECT_NEAR(s.out.node[cn[11]].x, 6.0, 1e-12);
 }
 
+// A curve (2, 0) → (10, 1.5) leaving the bottom side at 10.6 degrees, h = 1: 10 segments of
+// L/10 (L = √66.25). The part below it is a needle; its bottom end is turned onto the
+// normal (0, 1) like any other, so the needle's corner opens to 90 degrees (it was left
+// alone while a first chord under 14.5 degrees to the boundary counted as running along it:
+// skerry_separator_runs_along_the_coast).
+TEST(SubregionEnds, AShallowEndIsTurnedOntoTheNormalToo) {
+  const Tessellation t = tessellation_of(
+      {{{{0, 0}, {2, 0}, {10, 1.5}, {10, 10}, {0, 10}}}, {{{2, 0}, {10, 0}, {10, 1.5}}}});
+  const Region region = region_of({{{0, 0}, {10, 0}, {10, 10}, {0, 10}}});
+  const SeparatorCurves c = separator_curves(t, partition_of({0, 1}));
+  const BoundaryLinks l = boundary_links(region, t);
+  const std::vector<std::int64_t> no_snap(t.n_vertices(), -1);
+  Subregions out;
+  const auto vn = place_nodes(t, region, c, l, no_snap, out);
+  const auto cn = sample_curves(t, c, no_snap, vn, 1.0, out);
+  ASSERT_EQ(cn.size(), 1u);
+  ASSERT_EQ(cn[0].size(), 11u);
+  const auto turned = orthogonalise_curve_ends(t, c, l, no_snap, cn, 1.0, out);
+  EXPECT_EQ(turned, (std::vector<std::uint8_t>{1}));
+  EXPECT_EQ(out.orthogonalised_ends, 2);
+  const double step = std::sqrt(66.25) / 10;
+  const bool from_bottom = out.node[cn[0].front()].x == 2.0;
+  const auto first = from_bottom ? cn[0][1] : cn[0][9];
+  EXPECT_NEAR(out.node[first].x, 2.0, 1e-12);
+  EXPECT_NEAR(out.node[first].y, step, 1e-12);
+}
+
 // ---- chord repair ------------------------------------------------------------------------
 
 // A curve (5, 0) → (7, 1) → (5, 4), h = 3: two segments, the sample on the second leg; the
@@ -464,9 +491,10 @@ struct SnapCase {
   }
   std::int64_t at(Point p) const { return vertex_at(t, p); }
   // The snaps of snap_curve_ends under `policy`, and their count.
-  std::pair<std::vector<std::int64_t>, std::int64_t> snaps(const SnapPolicy& policy = {}) const {
+  std::pair<std::vector<std::int64_t>, std::int64_t> snaps(const SnapPolicy& policy = {},
+                                                           const Partition* partition = {}) const {
     std::int64_t n = 0;
-    auto s = snap_curve_ends(t, region, curves, links, h, policy, n);
+    auto s = snap_curve_ends(t, region, curves, links, h, policy, n, nullptr, partition);
     return {s, n};
   }
   SnapRules rules(const SnapPolicy& policy = {}) const {
@@ -549,6 +577,41 @@ TEST(SubregionSnap, AVertexTakesOneSnappedEnd) {
   EXPECT_EQ(n, 1);
   EXPECT_EQ(snap[c.at({4.6, 0})], c.at({5, 0}));  // the first end, in vertex order
   EXPECT_EQ(snap[c.at({5.4, 0})], -1);
+}
+
+// A part (1) that touches the boundary only along (4.6, 0) – (5, 0) – (5.4, 0): once the
+// end at (4.6, 0) has moved onto the region vertex (5, 0), the part touches it along 0.4
+// only, a sliver between two ends; with the partition, the end at (5.4, 0) moves onto (5, 0)
+// too, and part 1 touches the boundary at that vertex alone (sweep seed 1658, -k 64: two
+// ends 3.7 cm apart, part 63 could not be closed). Without it, or when the two curves would
+// share their far end, it stays.
+TEST(SubregionSnap, APartLeftASliverOfCoastGivesItUp) {
+  const std::vector<Point> rect5{{0, 0}, {5, 0}, {10, 0}, {10, 4}, {0, 4}};
+  const std::vector<test::CellRings> cells{{{{0, 0}, {4.6, 0}, {4, 2}, {0, 2}}},
+                                           {{{4.6, 0}, {5, 0}, {5.4, 0}, {6, 2}, {4, 2}}},
+                                           {{{5.4, 0}, {10, 0}, {10, 2}, {6, 2}}},
+                                           {{{0, 2}, {4, 2}, {6, 2}, {10, 2}, {10, 4}, {0, 4}}}};
+  const SnapCase c(cells, {rect5}, {0, 1, 2, 3});
+  EXPECT_EQ(c.snaps().second, 1);  // AVertexTakesOneSnappedEnd
+  const Partition partition = partition_of({0, 1, 2, 3});
+  const auto [snap, n] = c.snaps({}, &partition);
+  EXPECT_EQ(n, 2);
+  EXPECT_EQ(snap[c.at({4.6, 0})], c.at({5, 0}));
+  EXPECT_EQ(snap[c.at({5.4, 0})], c.at({5, 0}));
+  // Every part's ring is simple and positive; part 1's is a triangle of curves at (5, 0).
+  const Subregions sub = build_subregions(c.region, c.t, partition, SnapCase::h);
+  for (std::size_t p = 0; p < sub.part_region.size(); ++p)
+    EXPECT_GT(region_area(sub.part_region[p]), 0.0) << "part " << p;
+  const auto& ring1 = sub.part_region[1].points;
+  EXPECT_EQ(std::count(ring1.begin(), ring1.end(), Point{5, 0}), 1);
+  EXPECT_EQ(std::count_if(ring1.begin(), ring1.end(), [](Point q) { return q.y == 0.0; }), 1);
+  // The same part but its two curves meeting at one junction (one cell): it stays.
+  const SnapCase one_junction({{{{0, 0}, {4.6, 0}, {5, 1}, {5, 4}, {0, 4}}},
+                               {{{4.6, 0}, {5, 0}, {5.4, 0}, {5, 1}}},
+                               {{{5.4, 0}, {10, 0}, {10, 4}, {5, 4}, {5, 1}}}},
+                              {rect5}, {0, 1, 2});
+  const Partition three = partition_of({0, 1, 2});
+  EXPECT_EQ(one_junction.snaps({}, &three).second, 1);
 }
 
 // First edges clear: the first edge from (0, 0) instead of (0.5, 0) would cut an islet.

@@ -49,6 +49,17 @@ int main(int argc, char** argv) {
            {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
     }
   }
+  // The prepared boundary the tessellation was built on.
+  const Region& prepared = plan.tessellated.n_rings() > 0 ? plan.tessellated : plan.prepared;
+  for (std::int64_t k = 0; k < prepared.n_rings(); ++k) {
+    nlohmann::json coords = nlohmann::json::array();
+    for (auto i = prepared.ring_start[k]; i < prepared.ring_start[k + 1]; ++i)
+      coords.push_back({prepared.points[i].x, prepared.points[i].y});
+    coords.push_back(coords.front());
+    features.push_back({{"type", "Feature"},
+                        {"properties", {{"prepared_ring", k}}},
+                        {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
+  }
   // The tessellation's cells (outer rings), with their part and area.
   const Tessellation& t = plan.partition.tessellation;
   for (std::int64_t c = 0; c < t.n_cells(); ++c) {
