@@ -55,4 +55,20 @@ struct Box {
   double height() const { return ymax - ymin; }
 };
 
+/// The smallest distance tolerance that means anything for points placed by arithmetic
+/// within `box`: 4 ulps of its largest coordinate (2^-50 of it). A point computed on a
+/// segment lies within about an ulp of it, never exactly on it in general; a tolerance
+/// relative to the box's size alone falls below that for a small region far from the origin
+/// (fuzz_geometry: 3.7e-9 off a 2-unit region at 2^24, whose 10^-9 of the diagonal is 2.8e-9).
+inline double rounding_tolerance(const Box& box) {
+  return 0x1p-50 *
+         std::max({std::abs(box.xmin), std::abs(box.xmax), std::abs(box.ymin), std::abs(box.ymax)});
+}
+
+/// Within this of an input boundary whose bounding box is `box`, a point is on it (SPEC §2
+/// "Fidelity"): 10^-9 of the box's diagonal, at least rounding_tolerance(box).
+inline double on_boundary_tolerance(const Box& box) {
+  return std::max(1e-9 * std::hypot(box.width(), box.height()), rounding_tolerance(box));
+}
+
 }  // namespace paraquad

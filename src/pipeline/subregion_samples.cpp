@@ -242,15 +242,62 @@ double arc_length_of(const Polyline& line, Point p, std::size_t& from) {
   return at;
 }
 
-/// Even-odd test: q strictly inside the closed polygon `poly` (as far as doubles tell).
-bool inside_polygon(const std::vector<Point>& poly, Point q) {
+/// q strictly inside the closed polygon `poly` by the even-odd rule (a ray to +x, half-open
+/// on y), with exact orientation predicates; a q on an edge is not inside. The polygon need
+/// not be simple (a turned chain may cross the chain it replaces).
+bool strictly_inside(const std::vector<Point>& poly, Point q) {
+  const K::Point_2 kq(q.x, q.y);
   bool in = false;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Point a = poly[i], b = poly[j];
-    if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x)) in = !in;
+    const Point a = poly[j], b = poly[i];
+    const auto o = CGAL::orientation(K::Point_2(a.x, a.y), K::Point_2(b.x, b.y), kq);
+    if (o == CGAL::COLLINEAR && std::min(a.x, b.x) <= q.x && q.x <= std::max(a.x, b.x) &&
+        std::min(a.y, b.y) <= q.y && q.y <= std::max(a.y, b.y))
+      return false;  // on the edge
+    const bool up = a.y <= q.y && q.y < b.y, down = b.y <= q.y && q.y < a.y;
+    if ((up && o == CGAL::LEFT_TURN) || (down && o == CGAL::RIGHT_TURN)) in = !in;
   }
   return in;
 }
+
+/// The boundary nodes of a Subregions (node_tag > 0) where they are when it is built, for
+/// one question: does a polygon hold one? A turned end, or a chord standing for a piece of
+/// its polyline, whose polygon holds a boundary node would put that node's island (or
+/// coast) on the other side of the separator without crossing its boundary.
+class BoundaryNodeIndex {
+ public:
+  explicit BoundaryNodeIndex(const Subregions& out) : node_(out.node) {
+    std::vector<std::pair<BPoint, std::size_t>> values;
+    for (std::size_t id = 0; id < out.node.size(); ++id)
+      if (out.node_tag[id] > 0) values.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
+    tree_ = Tree(values.begin(), values.end());  // packed (STR) build
+  }
+
+  /// True when a boundary node other than `skip_a` and `skip_b` lies strictly inside `poly`
+  /// (strictly_inside: one on its boundary, such as a corner, is not; the inexact test
+  /// this replaced counted a curve's far end, a corner of the polygon its turned end
+  /// sweeps, as inside about half the time, and refused the turn: 7 ends of the skerry
+  /// coast at h = 45, k 64).
+  bool holds_node(const std::vector<Point>& poly, std::int64_t skip_a,
+                  std::int64_t skip_b = -1) const {
+    Box box;
+    for (const Point p : poly) box.add(p);
+    hits_.clear();
+    tree_.query(bgi::intersects(BBox(BPoint(box.xmin, box.ymin), BPoint(box.xmax, box.ymax))),
+                std::back_inserter(hits_));
+    for (const auto& [bp, id] : hits_) {
+      const auto i = static_cast<std::int64_t>(id);
+      if (i != skip_a && i != skip_b && strictly_inside(poly, node_[i])) return true;
+    }
+    return false;
+  }
+
+ private:
+  using Tree = bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>>;
+  const std::vector<Point>& node_;
+  Tree tree_;
+  mutable std::vector<std::pair<BPoint, std::size_t>> hits_;
+};
 
 /// Per curve, per pair of segments: flags (in `flagged`, as flag_crossing_chords) every
 /// chord whose shortcut — the polygon between the chord and the polyline piece it stands
@@ -258,14 +305,12 @@ bool inside_polygon(const std::vector<Point>& poly, Point q) {
 /// that node's island (or coast) on its other side without crossing its boundary (Gulf of
 /// Mexico, --method cvt -k 256, with samples graded at fine ends: part 299's hole outside
 /// every outer ring). Returns true when it flagged any.
-bool flag_shortcuts(
-    const std::vector<Polyline>& lines, const std::vector<std::vector<double>>& s,
-    const std::vector<std::vector<std::int64_t>>& curve_nodes, const std::vector<Point>& node,
-    const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>>& boundary_nodes,
-    std::vector<std::vector<std::uint8_t>>& flagged) {
+bool flag_shortcuts(const std::vector<Polyline>& lines, const std::vector<std::vector<double>>& s,
+                    const std::vector<std::vector<std::int64_t>>& curve_nodes,
+                    const std::vector<Point>& node, const BoundaryNodeIndex& boundary_nodes,
+                    std::vector<std::vector<std::uint8_t>>& flagged) {
   bool any = false;
   std::vector<Point> poly;
-  std::vector<std::pair<BPoint, std::size_t>> hits;
   for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
     const auto& nodes = curve_nodes[c];
     const auto& line = lines[c];
@@ -277,22 +322,11 @@ bool flag_shortcuts(
         if (line.along[k] > s0 && line.along[k] < s1) poly.push_back(line.pts[k]);
       if (poly.size() < 2) continue;  // the chord is on one polyline segment
       poly.push_back(node[nodes[j + 1]]);
-      double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-      for (const Point p : poly)
-        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
-        y1 = std::max(y1, p.y);
-      hits.clear();
-      boundary_nodes.query(bgi::intersects(BBox(BPoint(x0, y0), BPoint(x1, y1))),
-                           std::back_inserter(hits));
-      for (const auto& [bp, id] : hits) {
-        const auto i = static_cast<std::int64_t>(id);
-        if (i == nodes[j] || i == nodes[j + 1] || !inside_polygon(poly, node[i])) continue;
-        auto& f = flagged[c];
-        if (f.empty()) f.assign(nodes.size() / 2, 0);
-        f[j / 2] = 1;
-        any = true;
-        break;
-      }
+      if (!boundary_nodes.holds_node(poly, nodes[j], nodes[j + 1])) continue;
+      auto& f = flagged[c];
+      if (f.empty()) f.assign(nodes.size() / 2, 0);
+      f[j / 2] = 1;
+      any = true;
     }
   }
   return any;
@@ -446,24 +480,7 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
   for (std::size_t c = 0; c < curve_nodes.size(); ++c)
     for (const auto id : curve_nodes[c]) node_curve[id] = static_cast<std::int64_t>(c);
   const NodeGrid grid(out.node, h);
-  std::vector<std::pair<BPoint, std::size_t>> bn;
-  for (std::size_t id = 0; id < out.node.size(); ++id)
-    if (out.node_tag[id] > 0) bn.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
-  const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>> boundary_nodes(bn);
-  // True when a boundary node lies strictly inside `poly` (but its own corners).
-  auto holds_boundary_node = [&](const std::vector<Point>& poly, std::int64_t corner) {
-    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-    for (const Point p : poly)
-      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
-      y1 = std::max(y1, p.y);
-    std::vector<std::pair<BPoint, std::size_t>> hits;
-    boundary_nodes.query(bgi::intersects(BBox(BPoint(x0, y0), BPoint(x1, y1))),
-                         std::back_inserter(hits));
-    for (const auto& [bp, id] : hits)
-      if (static_cast<std::int64_t>(id) != corner && inside_polygon(poly, out.node[id]))
-        return true;
-    return false;
-  };
+  const BoundaryNodeIndex boundary_nodes(out);
   for (std::size_t c = 0; c < curve_nodes.size(); ++c) {
     const auto& nodes = curve_nodes[c];
     if (nodes.size() < 3) continue;
@@ -514,7 +531,7 @@ std::vector<std::uint8_t> orthogonalise_curve_ends(
       for (const auto& [id, p] : moved) swept.push_back(p);
       swept.push_back(out.node[at(moved.size() + 1)]);
       for (std::size_t j = moved.size(); j >= 1; --j) swept.push_back(out.node[at(j)]);
-      if (holds_boundary_node(swept, at(0))) continue;
+      if (boundary_nodes.holds_node(swept, at(0))) continue;
       for (const auto& [id, p] : moved) out.node[id] = p;
       if (!moved.empty()) ++out.orthogonalised_ends, turned[c] = 1;
     }
@@ -538,10 +555,7 @@ std::int64_t repair_crossing_chords(const Tessellation& t, const SeparatorCurves
   for (std::size_t c = 0; c < curve_nodes.size(); ++c)
     lines.push_back(curve_polyline(t, curves.curve_vertices[c], snap_to));
   // The boundary nodes (they do not move here), for the shortcut test.
-  std::vector<std::pair<BPoint, std::size_t>> bn;
-  for (std::size_t id = 0; id < out.node.size(); ++id)
-    if (out.node_tag[id] > 0) bn.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
-  const bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>> boundary_nodes(bn);
+  const BoundaryNodeIndex boundary_nodes(out);
   // A curve's samples' arc lengths: its own once it was refined, else their projections
   // onto its polyline.
   auto arc_lengths = [&](std::size_t c) {

@@ -127,13 +127,15 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
     const auto it = w >= 0 ? boundary_edge_part.find(edge_key(v, w)) : boundary_edge_part.end();
     return it == boundary_edge_part.end() ? -1 : it->second;
   };
-  // The far ends (through their snaps) of the curves from boundary vertex u.
+  // The other end of curve vertices cv from v, through its snap (as it stands).
+  auto far_end = [&](const std::vector<std::int64_t>& cv, std::int64_t v) {
+    const auto w = cv.front() == v ? cv.back() : cv.front();
+    return snap_to[w] >= 0 ? snap_to[w] : w;
+  };
+  // The far ends of the curves from boundary vertex u.
   auto far_ends = [&](std::int64_t u, std::vector<std::int64_t>& ends) {
-    for (const auto e : curves.sep_at[u]) {
-      const auto& cv = curves.curve_vertices[curves.edge_curve[e]];
-      const auto x = cv.front() == u ? cv.back() : cv.front();
-      ends.push_back(snap_to[x] >= 0 ? snap_to[x] : x);
-    }
+    for (const auto e : curves.sep_at[u])
+      ends.push_back(far_end(curves.curve_vertices[curves.edge_curve[e]], u));
   };
   // The boundary edge v–w is all the boundary its part has left (after the snaps so far),
   // and no curve from v shares its far end with one already ending at w (the part between
@@ -184,11 +186,6 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
   // leave it nearly along the coast, and the part between them and the short curve is a
   // needle its mesher cannot close (sweep seed 960, -k 64 part 17: a junction 4.7 m off
   // the coast at h = 88, an angle of 4.5 degrees).
-  // The other end of curve vertices cv from v, through its snap.
-  auto far_end = [&](const std::vector<std::int64_t>& cv, std::int64_t v) {
-    const auto w = cv.front() == v ? cv.back() : cv.front();
-    return snap_to[w] >= 0 ? snap_to[w] : w;
-  };
   for (std::int64_t v = 0; v < nv; ++v) {
     if (t.vertex_on_boundary[v] || !curves.is_break[v] || curves.sep_at[v].size() < 2) continue;
     const double radius = policy.snap_radius.of(rules.h_at(v));

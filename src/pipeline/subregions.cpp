@@ -23,7 +23,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   const auto turned =
       orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out, field);
   // Ends on the input ring, and parity splits preferring segments whose midpoint lies on
-  // it: within a billionth of its diagonal.
+  // it: within on_boundary_tolerance (a billionth of its diagonal, at least 4 ulps).
   std::optional<BoundaryIndex> input_index;
   std::optional<InputRings> input_rings;
   double on_input_tolerance = 0.0;
@@ -32,7 +32,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     input_index.emplace(*input);
     if (input->n_rings() == region.n_rings()) input_rings.emplace(*input, region);
     const Box b = region_bounds(*input);
-    on_input_tolerance = 1e-9 * std::hypot(b.width(), b.height());
+    on_input_tolerance = on_boundary_tolerance(b);
     // An end nearer than a hundredth of that stays where it is (rings kept as given: the
     // same bytes as before ends were moved).
     if (input_rings)

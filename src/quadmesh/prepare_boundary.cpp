@@ -410,7 +410,7 @@ Region prepare(const Region& region, const Sizing& sizing, const MeshOptions& op
     // its midpoint; the longest of all when none does.
     if (!input_index) input_index.emplace(region);
     const Box bounds = region_bounds(region);
-    const double on = 1e-9 * std::hypot(bounds.width(), bounds.height());
+    const double on = on_boundary_tolerance(bounds);
     std::int64_t best = -1, best_ring = -1;
     double best_len = -1;
     for (const bool on_input : {true, false}) {

@@ -111,7 +111,18 @@ double magnitude(Point a, Point b) {
   return std::max({std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)});
 }
 
-void check_precision(const Region& region, const std::vector<std::int64_t>& ring) {
+/// What a user can do about a feature (a segment's length, a gap) of size `feature` that is
+/// below the precision at its coordinates: moving the region nearer the origin helps only
+/// when the region is far from it for its size (its coordinates would then be about its
+/// `extent`); otherwise the feature itself must grow (`otherwise`, e.g. "remove the vertex").
+std::string precision_advice(double feature, double extent, const std::string& otherwise) {
+  if (feature >= kSegmentPrecision * extent)
+    return fmt::format("move the region nearer the origin (it is {:.3g} across), or {}", extent,
+                       otherwise);
+  return otherwise;
+}
+
+void check_precision(const Region& region, const std::vector<std::int64_t>& ring, double extent) {
   for (std::int64_t r = 0; r < region.n_rings(); ++r)
     for (auto i = region.ring_start[r]; i < region.ring_start[r + 1]; ++i) {
       const Point a = region.points[i], b = region.points[region.next_in_ring(r, i)];
@@ -119,9 +130,9 @@ void check_precision(const Region& region, const std::vector<std::int64_t>& ring
       if (length < kSegmentPrecision * magnitude(a, b))
         fail(region, ring[i], i,
              fmt::format("the segment from here is {:.3g} long at coordinates of {:.3g}: "
-                         "below the precision meshing needs (2^-36 of the coordinates); "
-                         "move the region nearer the origin, or remove the vertex",
-                         length, magnitude(a, b)));
+                         "below the precision meshing needs (2^-36 of the coordinates); {}",
+                         length, magnitude(a, b),
+                         precision_advice(length, extent, "remove the vertex")));
     }
 }
 
@@ -155,7 +166,7 @@ void check_spikes(const Region& region, Problem& problem) {
 }
 
 /// Every pair of segments whose boxes meet, tested exactly (touching counts).
-void check_crossings(const Region& region, const std::vector<std::int64_t>& ring,
+void check_crossings(const Region& region, const std::vector<std::int64_t>& ring, double extent,
                      Problem& problem) {
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::int64_t,
                                                         CGAL::Box_intersection_d::ID_EXPLICIT>;
@@ -185,13 +196,17 @@ void check_crossings(const Region& region, const std::vector<std::int64_t>& ring
                                    point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
       const double scale = std::max(magnitude(a, b), magnitude(c, d));
       if (gap < kSegmentPrecision * scale)
-        problem.offer(ri, i,
-                      fmt::format("the segment from here comes within {:.3g} of {} (segment from "
-                                  "vertex {}) at coordinates of {:.3g}: below the precision "
-                                  "meshing needs (2^-36 of the coordinates); move the region "
-                                  "nearer the origin",
-                                  gap, ri == rj ? std::string("its own ring") : ring_label(region, rj),
-                                  region.vertex_source[j], scale));
+        problem.offer(
+            ri, i,
+            fmt::format("the segment from here comes within {:.3g} of {} (segment from "
+                        "vertex {}) at coordinates of {:.3g}: below the precision "
+                        "meshing needs (2^-36 of the coordinates); {}",
+                        gap, ri == rj ? std::string("its own ring") : ring_label(region, rj),
+                        region.vertex_source[j], scale,
+                        precision_advice(gap, extent,
+                                         fmt::format("widen the gap to at least {:.3g}, "
+                                                     "or join the two",
+                                                     kSegmentPrecision * scale))));
       return;
     }
     // Name the vertex that touches the other segment, if one does.
@@ -351,10 +366,12 @@ ValidationSummary validate_region(Region& region, const Context& ctx) {
   check_ring_sizes(region);
   check_collinear_rings(region);
   const auto ring = ring_of_points(region);
-  check_precision(region, ring);
+  const Box bounds = region_bounds(region);
+  const double extent = std::max(bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin);
+  check_precision(region, ring, extent);
   Problem problem;
   check_spikes(region, problem);
-  check_crossings(region, ring, problem);
+  check_crossings(region, ring, extent, problem);
   if (problem) fail(region, problem.ring, problem.vertex, problem.message);
   // A simple ring that is not collinear has a non-zero area; the rounded shoelace sum can
   // still cancel for a sliver of a few ulps.

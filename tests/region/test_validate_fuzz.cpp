@@ -107,7 +107,18 @@ TEST(ValidateFuzzFindings, SegmentBelowTheCoordinatesPrecisionIsRefused) {
                                             {o, o + 1}}));
   EXPECT_EQ(far.rfind("fuzz: ring 0: vertex 1 (", 0), 0u) << far;
   EXPECT_NE(far.find("below the precision meshing needs"), std::string::npos) << far;
+  // Far from the origin for its size: moving it there is the advice.
+  EXPECT_NE(far.find("move the region nearer the origin (it is 1 across), or remove the vertex"),
+            std::string::npos)
+      << far;
   EXPECT_EQ(refusal(one_ring({{0, 0}, {1, 0}, {1, 1e-6}, {1, 1}, {0, 1}})), "accepted");
+  // Too short even at the origin (fuzz_geometry ded1addec's gap, 8e-14 at 0.38): moving the
+  // region would not help, so the message does not say it would.
+  const std::string near = refusal(one_ring({{0, 0}, {1, 0}, {1, 1e-12}, {1, 1}, {0, 1}}));
+  EXPECT_NE(near.find("below the precision meshing needs (2^-36 of the coordinates); remove "
+                      "the vertex"),
+            std::string::npos)
+      << near;
   // 2^-36 of 2^24 is 2^-12 = 2.4e-4: just above it is accepted.
   EXPECT_EQ(refusal(one_ring({{o, o}, {o + 1, o}, {o + 1, o + 3e-4}, {o + 1, o + 1}, {o, o + 1}})),
             "accepted");
@@ -124,9 +135,19 @@ TEST(ValidateFuzzFindings, RingsNearerThanTheCoordinatesPrecisionAreRefused) {
   const std::string why = refusal(far);
   EXPECT_NE(why.find("comes within"), std::string::npos) << why;
   EXPECT_NE(why.find("below the precision meshing needs"), std::string::npos) << why;
+  EXPECT_NE(why.find("move the region nearer the origin (it is 4 across)"), std::string::npos)
+      << why;
   Region near = one_ring({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
   add_ring(near, true, {{1, gap}, {1, 1}, {2, 1}, {2, gap}});
   EXPECT_EQ(refusal(near), "accepted");
+  // A gap too narrow even at the origin: widen it (to 2^-36 of the coordinates) or join.
+  Region narrow = one_ring({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  add_ring(narrow, true, {{1, 1e-13}, {1, 1}, {2, 1}, {2, 1e-13}});
+  const std::string narrow_why = refusal(narrow);
+  EXPECT_NE(narrow_why.find("meshing needs (2^-36 of the coordinates); widen the gap to at "
+                            "least 5.82e-11, or join the two"),
+            std::string::npos)
+      << narrow_why;
 }
 
 }  // namespace
