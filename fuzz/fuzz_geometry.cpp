@@ -10,7 +10,7 @@
 // `paraquad mesh --max-quads` does, prepare_boundary refuses (InputError, naming the
 // narrowest place) a region whose estimate with its narrow places exceeds 4 max_quads():
 // two islands 1.9e-11 apart at h = 0.07 need 2.6e9 quads, which the mesher was left to
-// refine towards for minutes (nine timeouts of session 20's run, all refused by the CLI).
+// refine towards for minutes (16 timeouts of session 20's first run, all refused by the CLI).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

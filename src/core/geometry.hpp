@@ -65,10 +65,11 @@ inline double rounding_tolerance(const Box& box) {
          std::max({std::abs(box.xmin), std::abs(box.xmax), std::abs(box.ymin), std::abs(box.ymax)});
 }
 
-/// Within this of an input boundary whose bounding box is `box`, a point is on it (SPEC §2
-/// "Fidelity"): 10^-9 of the box's diagonal, at least rounding_tolerance(box).
-inline double on_boundary_tolerance(const Box& box) {
-  return std::max(1e-9 * std::hypot(box.width(), box.height()), rounding_tolerance(box));
+/// Within this of a boundary whose bounding box is `box`, a point is on it: `relative` of
+/// the box's diagonal (SPEC §2: 10^-9 for fidelity to the input, 10^-7 for the validity
+/// check against a region), at least rounding_tolerance(box).
+inline double on_boundary_tolerance(const Box& box, double relative = 1e-9) {
+  return std::max(relative * std::hypot(box.width(), box.height()), rounding_tolerance(box));
 }
 
 }  // namespace paraquad

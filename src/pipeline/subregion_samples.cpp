@@ -282,10 +282,10 @@ class BoundaryNodeIndex {
                   std::int64_t skip_b = -1) const {
     Box box;
     for (const Point p : poly) box.add(p);
-    hits_.clear();
+    std::vector<std::pair<BPoint, std::size_t>> hits;
     tree_.query(bgi::intersects(BBox(BPoint(box.xmin, box.ymin), BPoint(box.xmax, box.ymax))),
-                std::back_inserter(hits_));
-    for (const auto& [bp, id] : hits_) {
+                std::back_inserter(hits));
+    for (const auto& [bp, id] : hits) {
       const auto i = static_cast<std::int64_t>(id);
       if (i != skip_a && i != skip_b && strictly_inside(poly, node_[i])) return true;
     }
@@ -296,7 +296,6 @@ class BoundaryNodeIndex {
   using Tree = bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>>;
   const std::vector<Point>& node_;
   Tree tree_;
-  mutable std::vector<std::pair<BPoint, std::size_t>> hits_;
 };
 
 /// Per curve, per pair of segments: flags (in `flagged`, as flag_crossing_chords) every

@@ -178,8 +178,7 @@ Fidelity measure_fidelity(const Region& input, const Region& boundary, const Siz
   }
   Fidelity f;
   const Box bounds = region_bounds(input);
-  f.tolerance = std::max(options.on_boundary_rel * std::hypot(bounds.width(), bounds.height()),
-                         rounding_tolerance(bounds));
+  f.tolerance = on_boundary_tolerance(bounds, options.on_boundary_rel);
   const double delta = options.sample_fraction * sizing.h;
   f.sample_spacing = delta;
   const SegmentTree input_tree(input), mesh_tree(boundary);

@@ -378,10 +378,9 @@ MeshQuality assess_quality(const QuadMesh& mesh, const Region* region, double ar
     if (out.n_boundary_loops != region->n_rings())
       problem(fmt::format("{} boundary loops for {} region rings", out.n_boundary_loops,
                           region->n_rings()));
-    const Box box = region_bounds(shifted);
-    // The floor: the rounding of the points where they were placed, before the shift.
-    const double tol = std::max(1e-7 * std::hypot(box.width(), box.height()),
-                                rounding_tolerance(region_bounds(*region)));
+    // Of the region as given: the rounding floor is that of the points where they were
+    // placed, before the shift.
+    const double tol = on_boundary_tolerance(region_bounds(*region), 1e-7);
     BoundaryDistance distance_to(shifted);
     for (std::size_t v = 0; v < xy.size(); ++v)
       if (on_boundary[v] && !distance_to.within(xy[v], tol)) ++out.boundary_vertices_off_region;
