@@ -196,6 +196,11 @@ int run_mesh(const Options& options, Session& session) {
     po.mesh = mesh_options;
     po.partition.method = options.method;
     po.partition.k = options.k;
+    po.seamless = options.seamless;
+    if (options.seamless && graded.field)
+      session.ctx.log(
+          "--seamless lays separators along one lattice at one size: with a graded size field "
+          "it is not applied");
     po.partition.imbalance = options.imbalance;
     po.partition.angle_weight = options.angle_weight;
     po.partition.cvt.cells = options.cells;
@@ -312,6 +317,10 @@ int run_mesh(const Options& options, Session& session) {
                       {"relax_iterations", r.relax_iterations_done},
                       {"optimized_vertices", r.optimized_vertices},
                       {"optimize_rounds", r.optimize_rounds_done}};
+    if (r.lattice) {
+      pipeline_block["lattice_separator_curves"] = r.subregions.lattice_curves;
+      pipeline_block["lattice_junctions"] = r.subregions.lattice_junctions;
+    }
     auto per_rank = nlohmann::json::array();
     for (const auto& t : ranks)
       per_rank.push_back({{"rank", t.rank},

@@ -179,6 +179,12 @@ const std::vector<OptionSpec>& option_table() {
                     "Resample every boundary ring at spacing h, even where its segments lie "
                     "within [h/2, 2h].",
                     "off", {"mesh"}, "resample"));
+    t.push_back(row(&Options::seamless, "--seamless", "",
+                    "Partitioned meshing: every part lays the whole region's lattice and the "
+                    "separators through open water run along its lines, so that the parts' "
+                    "meshes join there without a seam of irregular vertices (uniform size "
+                    "only; experimental).",
+                    "off", {"mesh"}, "seamless"));
     t.push_back(row(&Options::feature_angle, "--feature-angle", "DEG",
                     "When resampling, keep every boundary vertex that turns by more than this.",
                     "20", {"mesh"}, "feature_angle"));

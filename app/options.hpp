@@ -56,6 +56,7 @@ struct Options {
   std::string msh_version = "4.1";
   bool binary = false;
   bool split = false;
+  bool seamless = false;  ///< mesh: separators along the parts' shared lattice (issue 25)
 };
 
 /// One row of the table.

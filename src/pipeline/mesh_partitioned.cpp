@@ -140,6 +140,23 @@ Point optimize_star(std::span<const StarQuad> star, double& best) {
   return at;
 }
 
+namespace {
+
+/// Per point of part p's region: 1 when both its segments are separator segments.
+std::vector<std::uint8_t> separator_vertices(const Subregions& sub, std::int32_t p) {
+  const Region& r = sub.part_region[p];
+  const auto& on_boundary = sub.part_segment_on_boundary[p];
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(r.n_points()), 0);
+  for (std::int64_t q = 0; q < r.n_rings(); ++q)
+    for (auto i = r.ring_start[q]; i < r.ring_start[q + 1]; ++i) {
+      const auto prev = i == r.ring_start[q] ? r.ring_start[q + 1] - 1 : i - 1;
+      out[i] = !on_boundary[prev] && !on_boundary[i] ? 1 : 0;
+    }
+  return out;
+}
+
+}  // namespace
+
 PipelineResult plan_partitioned(const Region& region, const PipelineOptions& options,
                                 const Context& ctx) {
   PipelineResult out;
@@ -154,12 +171,14 @@ PipelineResult plan_partitioned(const Region& region, const PipelineOptions& opt
   out.cpu_seconds_prepare = process_cpu_seconds() - cpu0;
 
   out.partition = partition_region(out.prepared, out.sizing, options.partition, ctx);
+  if (options.seamless && !out.sizing.field)
+    out.lattice = lattice_frame_of(out.prepared, out.sizing.h);
 
   t0 = std::chrono::steady_clock::now();
   cpu0 = process_cpu_seconds();
-  out.subregions =
-      build_subregions(out.prepared, out.partition.tessellation, out.partition.partition,
-                       out.sizing.h, &region, out.sizing.field.get());
+  out.subregions = build_subregions(out.prepared, out.partition.tessellation,
+                                    out.partition.partition, out.sizing.h, &region,
+                                    out.sizing.field.get(), out.lattice ? &*out.lattice : nullptr);
   // Separator ends moved onto the input ring are points of the prepared boundary too.
   if (out.subregions.boundary_points_added > 0) {
     out.tessellated = out.prepared;
@@ -194,6 +213,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
   // Parts are meshed two or more at a time: trimming the heap between their steps costs
   // page faults on every core and saves little of the whole process's peak.
   mesh_options.trim_heap_points = std::max(mesh_options.trim_heap_points, kPartTrimHeapPoints);
+  mesh_options.lattice_frame = out.lattice;
   // More threads than cores would only oversubscribe (and make TBB warn).
   const int workers = std::clamp(ctx.threads, 1, tbb::info::default_concurrency());
   tbb::task_arena arena(workers);
@@ -214,7 +234,9 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
       Context part_ctx;
       part_ctx.threads = 1;
       part_ctx.seed = ctx.seed;
-      meshes[p] = mesh_prepared_region(sub, out.sizing, mesh_options, part_ctx, rep.stats);
+      MeshOptions part_options = mesh_options;
+      if (out.lattice) part_options.rowless_vertices = separator_vertices(out.subregions, p);
+      meshes[p] = mesh_prepared_region(sub, out.sizing, part_options, part_ctx, rep.stats);
       rep.n_quads = meshes[p].n_quads();
     } catch (const std::exception& e) {
       rep.error = e.what();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ struct PipelineOptions {
   /// lifts the quads the floor kept from falling further, not only the ones below it.
   double optimize_below = 0.7;
   int optimize_rounds = 50;  ///< ... in at most this many rounds (0: off)
+  /// Seamless parts (issue 25): every part lays the whole region's lattice
+  /// (lattice_frame_of the prepared region), and separators through open water run along
+  /// its lines (uniform sizing only).
+  bool seamless = false;
 };
 
 struct PartMeshReport {
@@ -51,6 +56,8 @@ struct PipelineResult {
   /// the same as `prepared`.
   Region tessellated;
   Sizing sizing;          ///< settled by boundary preparation; what every later stage reads
+  /// The lattice every part lays (PipelineOptions::seamless), or none.
+  std::optional<LatticeFrame> lattice;
   QuadEstimate estimate;  ///< boundary preparation's estimate of the quads needed
   RegionPartition partition;
   Subregions subregions;

@@ -32,43 +32,6 @@ Point point_along(const Polyline& line, double s) {
   return pts[seg - 1] + f * (pts[seg] - pts[seg - 1]);
 }
 
-/// Node grid of cell h for the clearance test of orthogonalise_curve_ends.
-class NodeGrid {
- public:
-  NodeGrid(const std::vector<Point>& nodes, double h) : h_(h) {
-    for (std::size_t id = 0; id < nodes.size(); ++id) {
-      const auto [ix, iy] = cell_of(nodes[id]);
-      grid_[key_of(ix, iy)].push_back(static_cast<std::int64_t>(id));
-    }
-  }
-  /// True when accept(id) holds for every node id in the 3 × 3 cells around p (stops at the
-  /// first refusal).
-  template <class Accept>
-  bool all_near(Point p, Accept&& accept) const {
-    const auto [ix, iy] = cell_of(p);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        auto it = grid_.find(key_of(ix + dx, iy + dy));
-        if (it == grid_.end()) continue;
-        for (const auto id : it->second)
-          if (!accept(id)) return false;
-      }
-    return true;
-  }
-
- private:
-  std::pair<std::int64_t, std::int64_t> cell_of(Point p) const {
-    const auto ix = static_cast<std::int64_t>(std::floor(p.x / h_)) + (1 << 30);
-    const auto iy = static_cast<std::int64_t>(std::floor(p.y / h_)) + (1 << 30);
-    return {ix, iy};
-  }
-  static std::uint64_t key_of(std::int64_t ix, std::int64_t iy) {
-    return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy);
-  }
-  double h_;
-  std::unordered_map<std::uint64_t, std::vector<std::int64_t>> grid_;
-};
-
 /// A chord between two nodes: of curve `curve` (its `index`-th segment), or of the boundary
 /// (curve -1).
 struct Chord {
@@ -195,32 +158,6 @@ void refine_params(CurveParams& cp, const std::vector<std::uint8_t>& flagged,
   cp.level = std::move(lv2);
 }
 
-/// Removes the nodes that no vertex or curve uses any more; the others keep their order.
-void drop_unused_nodes(Subregions& out, std::vector<std::int64_t>& vertex_node,
-                       std::vector<std::vector<std::int64_t>>& curve_nodes) {
-  std::vector<std::int64_t> new_id(out.node.size(), -1);
-  for (const auto id : vertex_node)
-    if (id >= 0) new_id[id] = 0;
-  for (const auto& nodes : curve_nodes)
-    for (const auto id : nodes) new_id[id] = 0;
-  std::int64_t next = 0;
-  for (std::size_t id = 0; id < out.node.size(); ++id)
-    if (new_id[id] >= 0) {
-      new_id[id] = next;
-      out.node[next] = out.node[id];
-      out.node_tag[next] = out.node_tag[id];
-      out.node_on_separator[next] = out.node_on_separator[id];
-      ++next;
-    }
-  out.node.resize(next);
-  out.node_tag.resize(next);
-  out.node_on_separator.resize(next);
-  for (auto& id : vertex_node)
-    if (id >= 0) id = new_id[id];
-  for (auto& nodes : curve_nodes)
-    for (auto& id : nodes) id = new_id[id];
-}
-
 /// The arc length along `line` of the point nearest to p, searched from segment `from`
 /// on (samples are in order along their polyline); `from` is left at that segment.
 double arc_length_of(const Polyline& line, Point p, std::size_t& from) {
@@ -260,43 +197,30 @@ bool strictly_inside(const std::vector<Point>& poly, Point q) {
   return in;
 }
 
-/// The boundary nodes of a Subregions (node_tag > 0) where they are when it is built, for
-/// one question: does a polygon hold one? A turned end, or a chord standing for a piece of
-/// its polyline, whose polygon holds a boundary node would put that node's island (or
-/// coast) on the other side of the separator without crossing its boundary.
-class BoundaryNodeIndex {
- public:
-  explicit BoundaryNodeIndex(const Subregions& out) : node_(out.node) {
-    std::vector<std::pair<BPoint, std::size_t>> values;
-    for (std::size_t id = 0; id < out.node.size(); ++id)
-      if (out.node_tag[id] > 0) values.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
-    tree_ = Tree(values.begin(), values.end());  // packed (STR) build
-  }
+}  // namespace
 
-  /// True when a boundary node other than `skip_a` and `skip_b` lies strictly inside `poly`
-  /// (strictly_inside: one on its boundary, such as a corner, is not; the inexact test
-  /// this replaced counted a curve's far end, a corner of the polygon its turned end
-  /// sweeps, as inside about half the time, and refused the turn: 7 ends of the skerry
-  /// coast at h = 45, k 64).
-  bool holds_node(const std::vector<Point>& poly, std::int64_t skip_a,
-                  std::int64_t skip_b = -1) const {
-    Box box;
-    for (const Point p : poly) box.add(p);
-    std::vector<std::pair<BPoint, std::size_t>> hits;
-    tree_.query(bgi::intersects(BBox(BPoint(box.xmin, box.ymin), BPoint(box.xmax, box.ymax))),
-                std::back_inserter(hits));
-    for (const auto& [bp, id] : hits) {
-      const auto i = static_cast<std::int64_t>(id);
-      if (i != skip_a && i != skip_b && strictly_inside(poly, node_[i])) return true;
-    }
-    return false;
-  }
+BoundaryNodeIndex::BoundaryNodeIndex(const Subregions& out) : node_(out.node) {
+  std::vector<std::pair<BPoint, std::size_t>> values;
+  for (std::size_t id = 0; id < out.node.size(); ++id)
+    if (out.node_tag[id] > 0) values.emplace_back(BPoint(out.node[id].x, out.node[id].y), id);
+  tree_ = Tree(values.begin(), values.end());  // packed (STR) build
+}
 
- private:
-  using Tree = bgi::rtree<std::pair<BPoint, std::size_t>, bgi::rstar<16>>;
-  const std::vector<Point>& node_;
-  Tree tree_;
-};
+bool BoundaryNodeIndex::holds_node(const std::vector<Point>& poly, std::int64_t skip_a,
+                                   std::int64_t skip_b) const {
+  Box box;
+  for (const Point p : poly) box.add(p);
+  std::vector<std::pair<BPoint, std::size_t>> hits;
+  tree_.query(bgi::intersects(BBox(BPoint(box.xmin, box.ymin), BPoint(box.xmax, box.ymax))),
+              std::back_inserter(hits));
+  for (const auto& [bp, id] : hits) {
+    const auto i = static_cast<std::int64_t>(id);
+    if (i != skip_a && i != skip_b && strictly_inside(poly, node_[i])) return true;
+  }
+  return false;
+}
+
+namespace {
 
 /// Per curve, per pair of segments: flags (in `flagged`, as flag_crossing_chords) every
 /// chord whose shortcut — the polygon between the chord and the polyline piece it stands
@@ -332,6 +256,31 @@ bool flag_shortcuts(const std::vector<Polyline>& lines, const std::vector<std::v
 }
 
 }  // namespace
+
+void drop_unused_nodes(Subregions& out, std::vector<std::int64_t>& vertex_node,
+                       std::vector<std::vector<std::int64_t>>& curve_nodes) {
+  std::vector<std::int64_t> new_id(out.node.size(), -1);
+  for (const auto id : vertex_node)
+    if (id >= 0) new_id[id] = 0;
+  for (const auto& nodes : curve_nodes)
+    for (const auto id : nodes) new_id[id] = 0;
+  std::int64_t next = 0;
+  for (std::size_t id = 0; id < out.node.size(); ++id)
+    if (new_id[id] >= 0) {
+      new_id[id] = next;
+      out.node[next] = out.node[id];
+      out.node_tag[next] = out.node_tag[id];
+      out.node_on_separator[next] = out.node_on_separator[id];
+      ++next;
+    }
+  out.node.resize(next);
+  out.node_tag.resize(next);
+  out.node_on_separator.resize(next);
+  for (auto& id : vertex_node)
+    if (id >= 0) id = new_id[id];
+  for (auto& nodes : curve_nodes)
+    for (auto& id : nodes) id = new_id[id];
+}
 
 Polyline curve_polyline(const Tessellation& t, const std::vector<std::int64_t>& vertices,
                         const std::vector<std::int64_t>& snap_to) {

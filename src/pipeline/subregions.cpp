@@ -10,7 +10,8 @@
 namespace paraquad {
 
 Subregions build_subregions(const Region& region, const Tessellation& t, const Partition& partition,
-                            double h, const Region* input, const SizeFunction* field) {
+                            double h, const Region* input, const SizeFunction* field,
+                            const LatticeFrame* lattice) {
   using namespace subregions_detail;
   Subregions out;
   const SeparatorCurves curves = separator_curves(t, partition);
@@ -20,8 +21,14 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
                                                       out.snapped_endpoints, field, &partition);
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
   auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field, &links);
-  const auto turned =
-      orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out, field);
+  auto turned = orthogonalise_curve_ends(t, curves, links, snap_to, curve_nodes, h, out, field);
+  if (lattice && !field && lattice->h == h) {
+    // Laid curves are off their polyline, as turned ends are: the chord repair puts a curve
+    // with a crossing chord back on it.
+    const auto laid =
+        align_curves_to_lattice(region, vertex_node, curve_nodes, *lattice, LatticePolicy{}, out);
+    for (std::size_t c = 0; c < laid.size(); ++c) turned[c] |= laid[c];
+  }
   // Ends on the input ring, and parity splits preferring segments whose midpoint lies on
   // it: within on_boundary_tolerance (a billionth of its diagonal, at least 4 ulps).
   std::optional<BoundaryIndex> input_index;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "partition/partition.hpp"
+#include "quadmesh/lattice_frame.hpp"
 #include "region/region.hpp"
 #include "tessellation/tessellation.hpp"
 
@@ -44,6 +45,8 @@ struct Subregions {
   /// diagonal) from the input ring (moving them would have come too near another node or
   /// made a crossing)
   std::int64_t ends_off_input = 0;
+  /// separator curves laid along the parts' shared lattice, and junctions moved onto it
+  std::int64_t lattice_curves = 0, lattice_junctions = 0;
 };
 
 /// The region's boundary as the subregions hold it: `prepared` itself when no boundary
@@ -68,6 +71,8 @@ Region boundary_as_meshed(const Region& prepared, const Subregions& sub, bool al
 ///    with a graded `field`, 2·⌈n/2⌉ segments of equal spacing count n = ∫ ds / h(s), and
 ///    the snapping and end rules take their fractions of the field's h at each end;
 ///  - ends at the boundary: turned to leave it at right angles where there is room;
+///  - with a `lattice` (the one the parts lay; uniform sizing only), curves through open
+///    water laid along its lines at its spacing (align_curves_to_lattice);
 ///  - ends on the input: a separator end on a resampled chord, off the `input` ring (when
 ///    given), moves onto the input ring between the chord's ends (then the prepared
 ///    region is boundary_as_meshed);
@@ -83,6 +88,7 @@ Region boundary_as_meshed(const Region& prepared, const Subregions& sub, bool al
 /// Throws InternalError when the part geometry is inconsistent.
 Subregions build_subregions(const Region& region, const Tessellation& tessellation,
                             const Partition& partition, double h, const Region* input = nullptr,
-                            const SizeFunction* field = nullptr);
+                            const SizeFunction* field = nullptr,
+                            const LatticeFrame* lattice = nullptr);
 
 }  // namespace paraquad

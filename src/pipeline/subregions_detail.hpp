@@ -6,6 +6,7 @@
 // Internal to the pipeline (and its tests): not a public header.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <unordered_map>
@@ -14,6 +15,7 @@
 #include "partition/partition.hpp"
 #include "pipeline/subregions.hpp"
 #include "quadmesh/boundary_index.hpp"
+#include "quadmesh/lattice_frame.hpp"
 #include "region/region.hpp"
 #include "tessellation/tessellation.hpp"
 
@@ -158,6 +160,72 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
                                           const SizeFunction* field = nullptr,
                                           const Partition* partition = nullptr);
 
+/// The boundary nodes of a Subregions (node_tag > 0) where they are when it is built, for
+/// one question: does a polygon hold one? A turned end, a separator laid on the lattice, or
+/// a chord standing for a piece of its polyline, whose polygon holds a boundary node would
+/// put that node's island (or coast) on the other side of the separator without crossing
+/// its boundary.
+class BoundaryNodeIndex {
+ public:
+  explicit BoundaryNodeIndex(const Subregions& out);
+  /// True when a boundary node other than `skip_a` and `skip_b` lies strictly inside `poly`
+  /// (by the even-odd rule with exact predicates; `poly` need not be simple; one on its
+  /// boundary, such as a corner, is not: the inexact test this replaced counted a curve's
+  /// far end, a corner of the polygon its turned end sweeps, as inside about half the time,
+  /// and refused the turn: 7 ends of the skerry coast at h = 45, k 64).
+  bool holds_node(const std::vector<Point>& poly, std::int64_t skip_a,
+                  std::int64_t skip_b = -1) const;
+
+ private:
+  using BPoint = boost::geometry::model::point<double, 2, boost::geometry::cs::cartesian>;
+  using Tree = boost::geometry::index::rtree<std::pair<BPoint, std::size_t>,
+                                             boost::geometry::index::rstar<16>>;
+  const std::vector<Point>& node_;
+  Tree tree_;
+};
+
+/// Nodes in a grid of cell h, for clearance tests within h of a point.
+class NodeGrid {
+ public:
+  NodeGrid(const std::vector<Point>& nodes, double h) : h_(h) {
+    for (std::size_t id = 0; id < nodes.size(); ++id) {
+      const auto [ix, iy] = cell_of(nodes[id]);
+      grid_[key_of(ix, iy)].push_back(static_cast<std::int64_t>(id));
+    }
+  }
+  /// True when accept(id) holds for every node id in the 3 × 3 cells around p (stops at the
+  /// first refusal).
+  template <class Accept>
+  bool all_near(Point p, Accept&& accept) const {
+    const auto [ix, iy] = cell_of(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = grid_.find(key_of(ix + dx, iy + dy));
+        if (it == grid_.end()) continue;
+        for (const auto id : it->second)
+          if (!accept(id)) return false;
+      }
+    return true;
+  }
+
+ private:
+  std::pair<std::int64_t, std::int64_t> cell_of(Point p) const {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x / h_)) + (1 << 30);
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y / h_)) + (1 << 30);
+    return {ix, iy};
+  }
+  static std::uint64_t key_of(std::int64_t ix, std::int64_t iy) {
+    return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy);
+  }
+  double h_;
+  std::unordered_map<std::uint64_t, std::vector<std::int64_t>> grid_;
+};
+
+/// Removes the nodes that no vertex or curve uses any more; the others keep their order
+/// (vertex_node and curve_nodes renumbered).
+void drop_unused_nodes(Subregions& out, std::vector<std::int64_t>& vertex_node,
+                       std::vector<std::vector<std::int64_t>>& curve_nodes);
+
 /// Appends a node to `out` (coordinates, tag, on a separator or not); returns its id.
 std::int64_t add_node(Subregions& out, Point p, std::int32_t tag, bool on_separator);
 
@@ -301,6 +369,43 @@ std::int64_t snap_needle_ends(const Tessellation& t, const SeparatorCurves& curv
                               std::vector<std::int64_t>& vertex_node,
                               std::vector<std::vector<std::int64_t>>& curve_nodes,
                               const std::vector<std::int64_t>& ends_left_off, Subregions& out);
+
+/// How separators are laid along a lattice (align_curves_to_lattice); lengths are
+/// fractions of the lattice's spacing h.
+struct LatticePolicy {
+  /// A curve node is deep when no region segment comes nearer than this: the boundary's
+  /// rows of the front (2 at h) and a row of room end there.
+  double deep = 3.0;
+  /// No node of a laid path nearer to the boundary than this.
+  double min_depth = 1.5;
+  /// The chord from a curve's kept part to its first lattice node: at least and at most.
+  double min_chord = 0.5, max_chord = 1.6;
+  /// No node of a laid path (or moved junction) nearer than this to a node that stays.
+  double min_clearance = 0.5;
+};
+
+/// Separators along the lattice the parts share (issue 25). Each curve whose deep nodes
+/// (LatticePolicy::deep) are one run of three or more is laid, through that run, on a
+/// 4-connected path of `frame`'s nodes (one node per lattice step, nearest to its samples;
+/// laid.node is bitwise LatticeFrame::node): a junction inside the region moves onto its
+/// nearest node of even colour (i + j) not taken by another junction (within 1.6 h) when
+/// every curve there is laid from it; else the path starts near the curve's first or second
+/// deep node from that end (a node within 1.5 h of it), reached from the end by a straight
+/// run of equal chords (as many as the shallow nodes, or one fewer, each 0.5 h to 1.6 h),
+/// the choices making the curve's segment count even (every curve stays even). Where two
+/// paths would meet in a corner node, the later turns through the corner's other node when
+/// it is free. A curve is left as it was when no such choice exists, or its path would
+/// share a node with another curve, come nearer than min_depth to the boundary or nearer
+/// than min_clearance to a node that stays or to another laid curve's; then the junctions
+/// on it stay too (iterated until nothing changes). Replaced nodes are dropped
+/// (drop_unused_nodes); out.lattice_curves and out.lattice_junctions count what moved.
+/// The straight runs cross no region segment, and no boundary node lies between a curve as
+/// it was and as it is laid. Returns per curve 1 when it was laid (off its polyline: the
+/// chord repair samples it on its polyline again when a chord of it crosses).
+std::vector<std::uint8_t> align_curves_to_lattice(
+    const Region& region, std::vector<std::int64_t>& vertex_node,
+    std::vector<std::vector<std::int64_t>>& curve_nodes, const LatticeFrame& frame,
+    const LatticePolicy& policy, Subregions& out);
 
 /// Chords between consecutive samples are tested against the boundary between nodes and
 /// against each other, exactly; a curve with a crossing chord first loses its right-angle

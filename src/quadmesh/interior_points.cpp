@@ -1,6 +1,7 @@
 // Mesher step 2: interior points by an advancing front of rows, then a lattice core.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <stdexcept>
 
@@ -188,20 +189,6 @@ double SizeField::scan(Point p, double cap, bool first_below) const {
 
 namespace {
 
-/// The dominant boundary direction modulo 90°, weighted by length: the lattice is laid
-/// along it so that straight boundaries meet it square.
-double dominant_direction(const Region& boundary) {
-  double c = 0, s = 0;
-  for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
-    for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
-      const Point d = boundary.points[boundary.next_in_ring(r, i)] - boundary.points[i];
-      const double phi = std::atan2(d.y, d.x), l = length(d);
-      c += l * std::cos(4 * phi);
-      s += l * std::sin(4 * phi);
-    }
-  return 0.25 * std::atan2(s, c);
-}
-
 /// A candidate of one row: where it is, the boundary vertex it was offset from and the
 /// row spacing there (h, or the user's graded field at that vertex).
 struct Candidate {
@@ -274,7 +261,9 @@ void row_candidates(const Region& b, std::int64_t r, int k, double h, const Size
 
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index, const SizeField& size,
-                                         LatticeOut* lattice, bool graded_rows) {
+                                         LatticeOut* lattice, bool graded_rows,
+                                         const LatticeFrame* frame,
+                                         const std::vector<std::uint8_t>* rowless) {
   // Rows and lattice only where the size field is h; the graded zone is refined later.
   auto coarse = [&](Point q) { return !size.below(q, h); };
   const double spacing = 0.7 * h;  // no two points closer than this
@@ -309,12 +298,41 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   // (builtin:key 2 to 20: 2 rows SJ mean 0.943, 4 rows 0.946, 6 rows 0.948 but median
   // edge / h 0.90).
   const int n_rows_front = graded ? 2 * rows : rows;
+  // With a given lattice, the vertices whose two segments are both lattice edges (each
+  // joining two neighbouring nodes): a separator laid along the lattice's lines, which the
+  // lattice meets as it is; rows offset from it would only stand in for its nodes.
+  std::vector<std::uint8_t> on_lattice_line;
+  std::vector<std::array<std::int64_t, 2>> ij;  // the node each boundary point is, if any
+  std::vector<std::uint8_t> is_node;
+  if (frame) {
+    const auto n = static_cast<std::size_t>(boundary.n_points());
+    ij.resize(n);
+    is_node.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      is_node[i] = frame->is_node(boundary.points[i], ij[i][0], ij[i][1]) ? 1 : 0;
+    auto lattice_edge = [&](std::int64_t a, std::int64_t b) {
+      return is_node[a] && is_node[b] &&
+             std::abs(ij[a][0] - ij[b][0]) + std::abs(ij[a][1] - ij[b][1]) == 1;
+    };
+    on_lattice_line.assign(n, 0);
+    for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
+      for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
+        const auto prev = i == boundary.ring_start[r] ? boundary.ring_start[r + 1] - 1 : i - 1;
+        on_lattice_line[i] =
+            lattice_edge(prev, i) && lattice_edge(i, boundary.next_in_ring(r, i)) ? 1 : 0;
+      }
+  }
+  if (rowless && rowless->size() == static_cast<std::size_t>(boundary.n_points())) {
+    if (on_lattice_line.empty()) on_lattice_line.assign(rowless->size(), 0);
+    for (std::size_t i = 0; i < rowless->size(); ++i) on_lattice_line[i] |= (*rowless)[i];
+  }
   for (int k = 1; k <= n_rows_front; ++k) {
     std::int64_t accepted = 0;
     for (std::int64_t r = 0; r < boundary.n_rings(); ++r) {
       candidates.clear();
       row_candidates(boundary, r, k, h, graded, candidates);
       for (const auto& c : candidates) {
+        if (!on_lattice_line.empty() && on_lattice_line[c.origin]) continue;
         if (graded) {
           const double t = std::min(c.t, graded->target(c.q));
           if (placed.any_within(c.q, 0.7 * t)) continue;
@@ -336,38 +354,51 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
 
   // The core: a square lattice along the dominant boundary direction, clipped to the
   // domain by scanlines (even-odd over every ring).
-  const double theta = dominant_direction(boundary);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  auto to_frame = [&](Point p) { return Point{ct * p.x + st * p.y, -st * p.x + ct * p.y}; };
-  auto from_frame = [&](Point u) { return Point{ct * u.x - st * u.y, st * u.x + ct * u.y}; };
+  const LatticeFrame f = frame ? *frame : lattice_frame_of(boundary, h);
   Box box;
   std::vector<Point> uv(boundary.points.size());
-  for (std::size_t i = 0; i < uv.size(); ++i) box.add(uv[i] = to_frame(boundary.points[i]));
+  for (std::size_t i = 0; i < uv.size(); ++i) {
+    // A boundary point that is a node of the given lattice at its node's frame coordinates
+    // exactly: a separator along a lattice line is then exactly on the scanline (to_frame
+    // of the node may be an ulp off it, and a segment along the line would count as a
+    // crossing and flip the rest of that line outside).
+    uv[i] = !is_node.empty() && is_node[i] ? Point{f.u0 + static_cast<double>(ij[i][0]) * h,
+                                                   f.v0 + static_cast<double>(ij[i][1]) * h}
+                                           : f.to_frame(boundary.points[i]);
+    box.add(uv[i]);
+  }
   if (lattice) lattice->index.assign(interior.size(), kNotLattice);
   if (box.empty()) return interior;
-  const double v0 = box.ymin + 0.5 * h, u0 = box.xmin + 0.5 * h;
-  if (lattice) lattice->frame = {ct, st, u0, v0, h};
-  const auto n_rows = static_cast<std::int64_t>(std::floor((box.ymax - v0) / h)) + 1;
+  const double u0 = f.u0, v0 = f.v0;
+  if (lattice) lattice->frame = f;
+  // Lattice rows j_first … j_first + n_rows − 1 cross the box (the region's own frame starts
+  // half a cell inside it: j_first = 0).
+  const std::int64_t j_first =
+      frame ? static_cast<std::int64_t>(std::ceil((box.ymin - v0) / h)) : 0;
+  const auto n_rows = static_cast<std::int64_t>(std::floor((box.ymax - v0) / h)) + 1 - j_first;
   std::vector<std::vector<double>> crossings(std::max<std::int64_t>(n_rows, 0));
   for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
     for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
       const Point a = uv[i], c = uv[boundary.next_in_ring(r, i)];
       const double lo = std::min(a.y, c.y), hi = std::max(a.y, c.y);
       auto j0 = static_cast<std::int64_t>(std::ceil((lo - v0) / h));
-      for (auto j = std::max<std::int64_t>(j0, 0); j < n_rows && v0 + j * h < hi; ++j) {
+      // A vertex exactly on a lattice line (a node of the given lattice): (lo − v0) / h may
+      // round above its row, which would lose the crossing there (the test below decides).
+      if (frame) --j0;
+      for (auto j = std::max<std::int64_t>(j0, j_first); j < j_first + n_rows && v0 + j * h < hi;
+           ++j) {
         const double v = v0 + j * h;
         if (v < lo) continue;  // half-open [lo, hi): a vertex on the line counts once
-        crossings[j].push_back(a.x + (v - a.y) * (c.x - a.x) / (c.y - a.y));
+        crossings[j - j_first].push_back(a.x + (v - a.y) * (c.x - a.x) / (c.y - a.y));
       }
     }
-  for (std::int64_t j = 0; j < n_rows; ++j) {
-    auto& xs = crossings[j];
+  for (std::int64_t j = j_first; j < j_first + n_rows; ++j) {
+    auto& xs = crossings[j - j_first];
     std::sort(xs.begin(), xs.end());
-    const double v = v0 + j * h;
     for (std::size_t t = 0; t + 1 < xs.size(); t += 2) {
       const auto i0 = static_cast<std::int64_t>(std::ceil((xs[t] - u0) / h));
       for (auto i = i0; u0 + i * h < xs[t + 1]; ++i) {
-        const Point q = from_frame({u0 + i * h, v});
+        const Point q = f.node(i, j);
         if (placed.any_within(q, 0.75 * h)) continue;
         if (!coarse(q)) continue;
         if (near_boundary.any_within(q, 2.0 * h) && !index.clear_of(q, 0.5 * h)) continue;

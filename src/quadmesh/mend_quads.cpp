@@ -159,6 +159,7 @@ MendFigures mend_quads(QuadMesh& mesh, const std::vector<std::int64_t>& seeds, i
     return patches_around(mesh, around, seeds, rings);
   }();
   MeshOptions sub = options;
+  sub.rowless_vertices.clear();      // flags of the whole region's points, not a patch's
   sub.mend_patches = false;          // the patch's own rounds refine it; no patch of a patch
   sub.trim_heap_points = INT64_MAX;  // small meshes: nothing worth giving back
   struct Replacement {

@@ -281,10 +281,14 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const Sizing& sizing
   bool mend_spots = false;  // set once the interior points are known
   // Step 2, the interior points: a function of the prepared boundary, h and the size field only,
   // so a later round can make them again instead of holding them beside the mesh.
+  // A shared lattice at another spacing than h would not be the mesher's lattice.
+  const LatticeFrame* shared_frame =
+      options.lattice_frame && options.lattice_frame->h == h ? &*options.lattice_frame : nullptr;
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
     if (switches.force_fallback) return std::vector<Point>{};
     auto pts = detail::place_interior_points(prepared, h, options.boundary_rows, *index, *size,
-                                             lattice_out, options.graded_rows);
+                                             lattice_out, options.graded_rows, shared_frame,
+                                             &options.rowless_vertices);
     const auto graded = detail::refine_points(prepared, pts, *size, *index);
     pts.insert(pts.end(), graded.begin(), graded.end());
     return pts;

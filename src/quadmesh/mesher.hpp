@@ -33,8 +33,11 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "core/context.hpp"
+#include "quadmesh/lattice_frame.hpp"
 #include "quadmesh/quad_mesh.hpp"
 #include "region/region.hpp"
 #include "region/sizing.hpp"
@@ -73,6 +76,14 @@ struct MeshOptions {
   /// With a graded field, rows of the front follow it into the graded zone; a region whose
   /// rounds fail with them is meshed again without (off: only that second way).
   bool graded_rows = true;
+  /// The lattice of the core (step 2): a partition's, the whole region's lattice_frame_of
+  /// shared by every part so that their cores are one lattice and their separators can run
+  /// along its lines (its spacing must be the sizing's h); none: the region's own.
+  std::optional<LatticeFrame> lattice_frame;
+  /// Per point of the region meshed: 1 where no row of the front is offset from it (a
+  /// part's separator vertices, which the shared lattice meets: PipelineOptions::seamless);
+  /// read only when it has a flag per point (patches of step 7 get none).
+  std::vector<std::uint8_t> rowless_vertices;
   /// Workers for prepare_boundary's quad estimate over a graded field (the only part of
   /// preparation that runs in parallel; the result does not depend on it).
   int estimate_threads = 1;

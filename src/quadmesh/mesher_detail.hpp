@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "quadmesh/boundary_index.hpp"
+#include "quadmesh/lattice_frame.hpp"
 #include "quadmesh/mesher.hpp"
 #include "quadmesh/quality.hpp"
 
@@ -224,12 +225,9 @@ class SizeField {
   std::vector<float> cell_l_min_;               // per cell: a lower bound of its vertices' spacing
 };
 
-/// The square lattice of step 2: lattice point (i, j) is at u = u0 + i·h, v = v0 + j·h in
-/// the frame turned by the dominant boundary direction (x = cos·u − sin·v, y = sin·u + cos·v).
-struct LatticeFrame {
-  double cos = 1, sin = 0, u0 = 0, v0 = 0, h = 0;
-  Point to_frame(Point p) const { return {cos * p.x + sin * p.y, -sin * p.x + cos * p.y}; }
-};
+/// The square lattice of step 2 (quadmesh/lattice_frame.hpp): the region's own
+/// (lattice_frame_of), or the one MeshOptions::lattice_frame gives.
+using ::paraquad::LatticeFrame;
 
 /// Lattice indices (i, j) of each interior point; kNotLattice for a row or graded point.
 using LatticeIndex = std::array<std::int32_t, 2>;
@@ -243,10 +241,16 @@ struct LatticeOut {
   std::vector<LatticeIndex> index;
 };
 /// `graded_rows`: with a user's field, rows follow it into the graded zone (else they stay
-/// where the size is h, as without one).
+/// where the size is h, as without one). `frame`: the lattice to lay (a partition's, shared
+/// by its parts; its spacing must be h), and then no row is offset from a boundary vertex
+/// whose two segments both join neighbouring nodes of that lattice (a separator along the
+/// lattice's lines: the lattice itself meets it); null: the region's own lattice_frame_of.
+/// `rowless` (a flag per boundary point, or null): no row is offset from a flagged vertex.
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index, const SizeField& size,
-                                         LatticeOut* lattice = nullptr, bool graded_rows = true);
+                                         LatticeOut* lattice = nullptr, bool graded_rows = true,
+                                         const LatticeFrame* frame = nullptr,
+                                         const std::vector<std::uint8_t>* rowless = nullptr);
 
 /// A box of lattice nodes [i0, i0 + ni) × [j0, j0 + nj), for arrays with an entry per node.
 struct LatticeBox {

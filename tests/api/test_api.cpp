@@ -74,6 +74,24 @@ TEST(Api, SameBytesAsTheCommandLine) {
   for (std::int64_t i = 0; i < 4 * mesh.n_quads(); ++i) ASSERT_EQ(back.quads()[i], mesh.quads()[i]);
 }
 
+// --seamless through the library (MeshOptions::arguments): the command line's bytes.
+TEST(Api, SeamlessThroughArgumentsGivesTheCommandLinesMesh) {
+  TempDir dir;
+  const auto cli = dir / "cli.msh";
+  ASSERT_EQ(
+      run(std::string(PARAQUAD_BINARY) + " mesh builtin:key:2000 -k 8 --seamless -o " + quoted(cli))
+          .status,
+      0);
+  paraquad::MeshOptions o;
+  o.k = 8;
+  o.arguments = {"--seamless"};
+  const auto mesh = paraquad::mesh(paraquad::read_region("builtin:key:2000"), o);
+  const auto written = dir / "lib.msh";
+  mesh.write(written.string());
+  EXPECT_EQ(slurp(written), slurp(cli));
+  EXPECT_NE(mesh.report_json().find("lattice_separator_curves"), std::string::npos);
+}
+
 TEST(Api, BadRegionsAndOptionsThrowTheCommandLinesMessages) {
   try {
     (void)paraquad::region_from_rings({{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}, "bow");

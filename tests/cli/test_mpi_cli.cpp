@@ -208,3 +208,36 @@ TEST(MpiCli, BadInputIsOneMessageAndExitTwo) {
 
 }  // namespace
 }  // namespace paraquad::test
+
+namespace paraquad::test {
+namespace {
+
+// --seamless (issue 25): the same bytes for one process with 1 or 2 threads and for 2 and 3
+// processes; the report counts the separators laid along the lattice.
+TEST(MpiCli, SeamlessSameBytesForThreadsAndProcesses) {
+  TempDir dir;
+  const std::string key = " mesh builtin:key:1500 -k 16 --cells 800 --cvt-iterations 40 --seamless";
+  const auto single = dir / "single.msh", report = dir / "single.json";
+  ASSERT_EQ(run(kBinary + key + " --threads 1 -o " + quoted(single) + " --report " + quoted(report))
+                .status,
+            0);
+  const std::string want = slurp(single);
+  ASSERT_GT(want.size(), 1000u);
+  const auto rep = nlohmann::json::parse(slurp(report));
+  EXPECT_TRUE(rep["mesh"]["valid"].get<bool>());
+  EXPECT_GT(rep["pipeline"]["lattice_separator_curves"].get<std::int64_t>(), 0);
+  EXPECT_EQ(rep["params"]["seamless"], true);
+  const auto two_threads = dir / "t2.msh";
+  ASSERT_EQ(run(kBinary + key + " --threads 2 -o " + quoted(two_threads)).status, 0);
+  EXPECT_TRUE(slurp(two_threads) == want) << "2 threads";
+  for (int p : {2, 3}) {
+    const auto out = dir / ("p" + std::to_string(p) + ".msh");
+    const auto r =
+        run(kMpirun + std::to_string(p) + " " + kBinary + key + " --threads 1 -o " + quoted(out));
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_TRUE(slurp(out) == want) << p << " processes";
+  }
+}
+
+}  // namespace
+}  // namespace paraquad::test

@@ -82,6 +82,16 @@ def test_same_bytes_and_quads_as_the_command_line(tmp_path):
     assert np.array_equal(one.points, m.points) and np.array_equal(one.quads, m.quads)
 
 
+def test_seamless_keyword_gives_the_command_lines_mesh(tmp_path):
+    cli = tmp_path / "cli.msh"
+    subprocess.run([BINARY, "mesh", "builtin:key:2000", "-k", "8", "--seamless", "-o", str(cli)],
+                   check=True, capture_output=True)
+    lib = tmp_path / "lib.msh"
+    m = paraquad.mesh("builtin:key:2000", k=8, seamless=True, output=lib)
+    assert lib.read_bytes() == cli.read_bytes()
+    assert m.report["pipeline"]["lattice_separator_curves"] > 0
+
+
 def test_to_meshio_written_and_read_back(tmp_path):
     m = paraquad.mesh(PLATE, size=5, k=2)
     path = tmp_path / "plate.vtu"
