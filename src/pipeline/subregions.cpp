@@ -17,7 +17,13 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   const SeparatorCurves curves = separator_curves(t, partition);
   out.n_curves = static_cast<std::int64_t>(curves.curve_vertices.size());
   const BoundaryLinks links = boundary_links(region, t);
-  std::vector<std::int64_t> snap_to = snap_curve_ends(t, region, curves, links, h, SnapPolicy{},
+  SnapPolicy snap_policy;
+  // Seamless: an end within h/2 of a region vertex (the nearest one, at spacing h) moves onto
+  // it, so that the coast's segments either side keep their spacing and its rows run on to
+  // the separator (builtin:pipe, k 64: boundary singular vertices 79 → 44, SJ min 0.51 →
+  // 0.59; builtin:key 92 → 78).
+  if (lattice && !field) snap_policy.snap_radius = {1.0, 2.0};
+  std::vector<std::int64_t> snap_to = snap_curve_ends(t, region, curves, links, h, snap_policy,
                                                       out.snapped_endpoints, field, &partition);
   std::vector<std::int64_t> vertex_node = place_nodes(t, region, curves, links, snap_to, out);
   auto curve_nodes = sample_curves(t, curves, snap_to, vertex_node, h, out, field, &links);

@@ -156,7 +156,8 @@ TEST(Seamless, SquareInSixteenPartsHasNoSeamInItsCore) {
 }
 
 // builtin:key at k = 64 (its default size): without --seamless 3 145 interior singular
-// vertices against 1 106 sequential (×2.84); with it ×1.31 when written (target ×1.2).
+// vertices against 1 106 sequential (×2.84); with it 1 423 (×1.29) when written (the issue's
+// target is ×1.2: this bound is what is achieved, so that a regression fails).
 TEST(Seamless, KeyAtK64HasFewerSingularVerticesAndAsGoodAWorstQuad) {
   Region region = make_builtin("builtin:key");
   validate_region(region, Context{});
