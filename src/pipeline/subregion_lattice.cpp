@@ -4,8 +4,6 @@
 // core lattice in a seam of irregular vertices; laid along the lines of the one lattice
 // every part lays (MeshOptions::lattice_frame), at its spacing, both parts' cores are that
 // lattice up to the separator and the merged mesh has no seam there.
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
 #include <algorithm>
 #include <array>
 #include <boost/geometry.hpp>
@@ -14,7 +12,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <map>
-#include <unordered_map>
 #include <vector>
 
 #include "pipeline/subregions_detail.hpp"
@@ -141,7 +138,6 @@ std::vector<std::size_t> crossing_laid_curves(const std::vector<Chord>& chords) 
   namespace bgi = boost::geometry::index;
   using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
   using BBox = bg::model::box<BPoint>;
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   std::vector<std::pair<BBox, std::size_t>> boxes;
   boxes.reserve(chords.size());
   for (std::size_t i = 0; i < chords.size(); ++i) {
@@ -152,7 +148,6 @@ std::vector<std::size_t> crossing_laid_curves(const std::vector<Chord>& chords) 
   }
   const bgi::rtree<std::pair<BBox, std::size_t>, bgi::rstar<16>> tree(boxes);
   auto same = [](Point p, Point q) { return p.x == q.x && p.y == q.y; };
-  auto kp = [](Point p) { return K::Point_2(p.x, p.y); };
   std::vector<std::size_t> out;
   std::vector<std::pair<BBox, std::size_t>> hits;
   for (std::size_t i = 0; i < chords.size(); ++i) {
@@ -170,10 +165,9 @@ std::vector<std::size_t> crossing_laid_curves(const std::vector<Chord>& chords) 
         cross = true;  // the same chord twice
       } else if (sa || sb) {
         const Point p = sa ? g.a : g.b, q = sa ? g.b : g.a;
-        const Point r = same(o.a, p) ? o.b : o.a;
-        cross = CGAL::orientation(kp(p), kp(q), kp(r)) == CGAL::COLLINEAR && dot(q - p, r - p) > 0;
+        cross = overlap_at_shared_end(p, q, same(o.a, p) ? o.b : o.a);
       } else {
-        cross = CGAL::do_intersect(K::Segment_2(kp(g.a), kp(g.b)), K::Segment_2(kp(o.a), kp(o.b)));
+        cross = segments_meet(g.a, g.b, o.a, o.b);
       }
       if (cross) {
         out.push_back(g.curve);

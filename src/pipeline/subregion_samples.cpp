@@ -66,16 +66,14 @@ std::vector<Chord> boundary_chords(const Tessellation& t, const BoundaryLinks& l
 /// True when chords g and o cross (exactly); chords sharing one node cross only when they
 /// overlap, chords sharing both never.
 bool chords_cross(const std::vector<Point>& node, const Chord& g, const Chord& o) {
-  auto kp = [&](std::int64_t id) { return K::Point_2(node[id].x, node[id].y); };
   const int shared = (g.a == o.a || g.a == o.b) + (g.b == o.a || g.b == o.b);
   if (shared == 2) return false;
   if (shared == 1) {
     const auto p = (g.a == o.a || g.a == o.b) ? g.a : g.b;
     const auto q = g.a == p ? g.b : g.a, r = o.a == p ? o.b : o.a;
-    return CGAL::orientation(kp(p), kp(q), kp(r)) == CGAL::COLLINEAR &&
-           dot(node[q] - node[p], node[r] - node[p]) > 0;
+    return overlap_at_shared_end(node[p], node[q], node[r]);
   }
-  return CGAL::do_intersect(K::Segment_2(kp(g.a), kp(g.b)), K::Segment_2(kp(o.a), kp(o.b)));
+  return segments_meet(node[g.a], node[g.b], node[o.a], node[o.b]);
 }
 
 /// Per curve, per pair of segments: 1 when a chord of the pair crosses the boundary or
@@ -198,6 +196,17 @@ bool strictly_inside(const std::vector<Point>& poly, Point q) {
 }
 
 }  // namespace
+
+bool overlap_at_shared_end(Point p, Point q, Point r) {
+  return CGAL::orientation(K::Point_2(p.x, p.y), K::Point_2(q.x, q.y), K::Point_2(r.x, r.y)) ==
+             CGAL::COLLINEAR &&
+         dot(q - p, r - p) > 0;
+}
+
+bool segments_meet(Point a, Point b, Point c, Point d) {
+  return CGAL::do_intersect(K::Segment_2(K::Point_2(a.x, a.y), K::Point_2(b.x, b.y)),
+                            K::Segment_2(K::Point_2(c.x, c.y), K::Point_2(d.x, d.y)));
+}
 
 BoundaryNodeIndex::BoundaryNodeIndex(const Subregions& out) : node_(out.node) {
   std::vector<std::pair<BPoint, std::size_t>> values;

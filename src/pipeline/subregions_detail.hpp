@@ -160,6 +160,12 @@ std::vector<std::int64_t> snap_curve_ends(const Tessellation& t, const Region& r
                                           const SizeFunction* field = nullptr,
                                           const Partition* partition = nullptr);
 
+/// Chords (p, q) and (p, r) that share the end p meet beyond it only where they overlap:
+/// r on the line pq, on q's side of p (exact orientation).
+bool overlap_at_shared_end(Point p, Point q, Point r);
+/// True when segments (a, b) and (c, d) cross or touch (exact predicates).
+bool segments_meet(Point a, Point b, Point c, Point d);
+
 /// The boundary nodes of a Subregions (node_tag > 0) where they are when it is built, for
 /// one question: does a polygon hold one? A turned end, a separator laid on the lattice, or
 /// a chord standing for a piece of its polyline, whose polygon holds a boundary node would

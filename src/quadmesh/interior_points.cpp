@@ -298,11 +298,9 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   // (builtin:key 2 to 20: 2 rows SJ mean 0.943, 4 rows 0.946, 6 rows 0.948 but median
   // edge / h 0.90).
   const int n_rows_front = graded ? 2 * rows : rows;
-  // With a given lattice, the vertices whose two segments are both lattice edges (each
-  // joining two neighbouring nodes): a separator laid along the lattice's lines, which the
-  // lattice meets as it is; rows offset from it would only stand in for its nodes.
-  std::vector<std::uint8_t> on_lattice_line;
-  std::vector<std::array<std::int64_t, 2>> ij;  // the node each boundary point is, if any
+  // With a given lattice, the node each boundary point is, if any (its frame coordinates
+  // are taken exactly below).
+  std::vector<std::array<std::int64_t, 2>> ij;
   std::vector<std::uint8_t> is_node;
   if (frame) {
     const auto n = static_cast<std::size_t>(boundary.n_points());
@@ -310,29 +308,18 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
     is_node.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i)
       is_node[i] = frame->is_node(boundary.points[i], ij[i][0], ij[i][1]) ? 1 : 0;
-    auto lattice_edge = [&](std::int64_t a, std::int64_t b) {
-      return is_node[a] && is_node[b] &&
-             std::abs(ij[a][0] - ij[b][0]) + std::abs(ij[a][1] - ij[b][1]) == 1;
-    };
-    on_lattice_line.assign(n, 0);
-    for (std::int64_t r = 0; r < boundary.n_rings(); ++r)
-      for (auto i = boundary.ring_start[r]; i < boundary.ring_start[r + 1]; ++i) {
-        const auto prev = i == boundary.ring_start[r] ? boundary.ring_start[r + 1] - 1 : i - 1;
-        on_lattice_line[i] =
-            lattice_edge(prev, i) && lattice_edge(i, boundary.next_in_ring(r, i)) ? 1 : 0;
-      }
   }
-  if (rowless && rowless->size() == static_cast<std::size_t>(boundary.n_points())) {
-    if (on_lattice_line.empty()) on_lattice_line.assign(rowless->size(), 0);
-    for (std::size_t i = 0; i < rowless->size(); ++i) on_lattice_line[i] |= (*rowless)[i];
-  }
+  // Vertices no row is offset from (a part's separators, which the shared lattice meets).
+  const std::vector<std::uint8_t>* no_rows =
+      rowless && rowless->size() == static_cast<std::size_t>(boundary.n_points()) ? rowless
+                                                                                  : nullptr;
   for (int k = 1; k <= n_rows_front; ++k) {
     std::int64_t accepted = 0;
     for (std::int64_t r = 0; r < boundary.n_rings(); ++r) {
       candidates.clear();
       row_candidates(boundary, r, k, h, graded, candidates);
       for (const auto& c : candidates) {
-        if (!on_lattice_line.empty() && on_lattice_line[c.origin]) continue;
+        if (no_rows && (*no_rows)[c.origin]) continue;
         if (graded) {
           const double t = std::min(c.t, graded->target(c.q));
           if (placed.any_within(c.q, 0.7 * t)) continue;

@@ -242,9 +242,7 @@ struct LatticeOut {
 };
 /// `graded_rows`: with a user's field, rows follow it into the graded zone (else they stay
 /// where the size is h, as without one). `frame`: the lattice to lay (a partition's, shared
-/// by its parts; its spacing must be h), and then no row is offset from a boundary vertex
-/// whose two segments both join neighbouring nodes of that lattice (a separator along the
-/// lattice's lines: the lattice itself meets it); null: the region's own lattice_frame_of.
+/// by its parts; its spacing must be h); null: the region's own lattice_frame_of.
 /// `rowless` (a flag per boundary point, or null): no row is offset from a flagged vertex.
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index, const SizeField& size,
