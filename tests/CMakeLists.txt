@@ -83,6 +83,13 @@ add_test(NAME Sweep.FixedFindingsStayFixed
          COMMAND env SEEDS=82\ 109\ 768\ 917\ 960\ 1437\ 1455\ 1658\ 1687 BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sweep.FixedFindingsStayFixed PROPERTIES TIMEOUT 600)
+# With --seamless, seed 28 exited 3 at k = 64 (session 22: a curve laid odd between two
+# coastal parts, one of which had lost its only region segment to a snap, so no parity
+# split could even it; the subregions are now built again with every curve even).
+add_test(NAME Sweep.SeamlessSeed28OddPartWithoutRegionSegment
+         COMMAND env SEEDS=28 METHODS=64 MESH_ARGS=--seamless BIN=$<TARGET_FILE:paraquad> bash bench/sweep.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Sweep.SeamlessSeed28OddPartWithoutRegionSegment PROPERTIES TIMEOUT 300)
 # Issue 21, item 4, on the generated skerry coast (1 000 islands) at h = 45: the partitioned
 # mesh's worst quad within 0.05 of the sequential mesh's (0.391) at k = 16 and 64. It was
 # 0.113 and 0.058 while separator ends whose first chord left the coast at under 15 degrees

@@ -214,6 +214,7 @@ void mesh_parts(PipelineResult& out, const std::vector<std::int32_t>& parts,
   // page faults on every core and saves little of the whole process's peak.
   mesh_options.trim_heap_points = std::max(mesh_options.trim_heap_points, kPartTrimHeapPoints);
   mesh_options.lattice_frame = out.lattice;
+  mesh_options.lattice_phase_from_sides = false;  // a part's own lattice: the half cell
   // More threads than cores would only oversubscribe (and make TBB warn).
   const int workers = std::clamp(ctx.threads, 1, tbb::info::default_concurrency());
   tbb::task_arena arena(workers);

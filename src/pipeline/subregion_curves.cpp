@@ -61,6 +61,24 @@ SeparatorCurves separator_curves(const Tessellation& t, const Partition& partiti
   return out;
 }
 
+std::vector<std::uint8_t> curves_between_coastal_parts(const Tessellation& t,
+                                                       const Partition& partition,
+                                                       const SeparatorCurves& curves) {
+  std::vector<std::uint8_t> coastal(static_cast<std::size_t>(partition.k), 0);
+  for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+    const auto a = t.edge_cells[e][0], b = t.edge_cells[e][1];
+    if ((a < 0) != (b < 0)) coastal[partition.part[a < 0 ? b : a]] = 1;
+  }
+  std::vector<std::uint8_t> out(curves.curve_vertices.size(), 1);
+  for (std::int64_t e = 0; e < t.n_edges(); ++e) {
+    const auto c = curves.edge_curve[e];
+    if (c < 0) continue;
+    for (const auto cell : t.edge_cells[e])
+      if (!coastal[partition.part[cell]]) out[c] = 0;
+  }
+  return out;
+}
+
 BoundaryLinks boundary_links(const Region& region, const Tessellation& t) {
   const std::int64_t nv = t.n_vertices();
   BoundaryLinks out;

@@ -199,7 +199,7 @@ void straight_run(std::vector<Point>& pts, std::int64_t keep, const LatticeFrame
 std::vector<std::uint8_t> align_curves_to_lattice(
     const Region& region, std::vector<std::int64_t>& vertex_node,
     std::vector<std::vector<std::int64_t>>& curve_nodes, const LatticeFrame& frame,
-    const LatticePolicy& policy, Subregions& out) {
+    const LatticePolicy& policy, const std::vector<std::uint8_t>& odd_allowed, Subregions& out) {
   const double h = frame.h;
   const auto n_curves = curve_nodes.size();
   if (!(h > 0) || n_curves == 0) return std::vector<std::uint8_t>(n_curves, 0);
@@ -269,7 +269,8 @@ std::vector<std::uint8_t> align_curves_to_lattice(
       if (free != near.end()) moved.emplace(id, free->second);
     }
     bool changed = false;
-    // Each curve's path: its ends onto the lattice, the parity of the whole even.
+    // Each curve's path: its ends onto the lattice, the parity of the whole even (or free
+    // between two coastal parts).
     for (std::size_t c = 0; c < n_curves && !changed; ++c) {
       if (!eligible[c]) continue;
       const auto& nodes = curve_nodes[c];
@@ -312,7 +313,7 @@ std::vector<std::uint8_t> align_curves_to_lattice(
       for (const auto& e0 : options[0])
         for (const auto& e1 : options[1]) {
           const std::int64_t kept = (e0.keep + 1) + (e1.keep + 1);
-          if ((kept + manhattan(e0.node, e1.node)) % 2 != 0) continue;
+          if (!odd_allowed[c] && (kept + manhattan(e0.node, e1.node)) % 2 != 0) continue;
           if (manhattan(e0.node, e1.node) < 2) continue;
           if (e0.keep + e1.keep + 2 > m) continue;  // the kept parts overlap
           if (e0.cost + e1.cost < best_cost)

@@ -132,8 +132,8 @@ bool split_for_parity(Subregions& out, std::int32_t p, std::size_t first_point,
     if (best >= 0) break;
   }
   if (best < 0)
-    throw InternalError("subregions: part " + std::to_string(p) +
-                        " has an odd boundary without a region segment");
+    throw OddPartWithoutRegionSegment("subregions: part " + std::to_string(p) +
+                                      " has an odd boundary without a region segment");
   auto ring_of = [&](std::int64_t i) {
     std::int64_t r = 0;
     while (sub.ring_start[r + 1] <= i) ++r;

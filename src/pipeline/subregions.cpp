@@ -13,8 +13,29 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
                             double h, const Region* input, const SizeFunction* field,
                             const LatticeFrame* lattice) {
   using namespace subregions_detail;
-  Subregions out;
   const SeparatorCurves curves = separator_curves(t, partition);
+  // Laid curves between two coastal parts may be odd (align_curves_to_lattice); a part that
+  // then has no region segment to split for parity (its only contact with the coast snapped
+  // away: random coast seed 28, -k 64) sends the whole pass back to even curves.
+  if (lattice && !field && lattice->h == h) {
+    try {
+      return build_subregions_with(region, t, partition, curves, h, input, field, lattice,
+                                   curves_between_coastal_parts(t, partition, curves));
+    } catch (const OddPartWithoutRegionSegment&) {
+    }
+  }
+  return build_subregions_with(region, t, partition, curves, h, input, field, lattice,
+                               std::vector<std::uint8_t>(curves.curve_vertices.size(), 0));
+}
+
+namespace subregions_detail {
+
+Subregions build_subregions_with(const Region& region, const Tessellation& t,
+                                 const Partition& partition, const SeparatorCurves& curves,
+                                 double h, const Region* input, const SizeFunction* field,
+                                 const LatticeFrame* lattice,
+                                 const std::vector<std::uint8_t>& odd_allowed) {
+  Subregions out;
   out.n_curves = static_cast<std::int64_t>(curves.curve_vertices.size());
   const BoundaryLinks links = boundary_links(region, t);
   SnapPolicy snap_policy;
@@ -31,8 +52,8 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   if (lattice && !field && lattice->h == h) {
     // Laid curves are off their polyline, as turned ends are: the chord repair puts a curve
     // with a crossing chord back on it.
-    const auto laid =
-        align_curves_to_lattice(region, vertex_node, curve_nodes, *lattice, LatticePolicy{}, out);
+    const auto laid = align_curves_to_lattice(region, vertex_node, curve_nodes, *lattice,
+                                              LatticePolicy{}, odd_allowed, out);
     for (std::size_t c = 0; c < laid.size(); ++c) turned[c] |= laid[c];
   }
   // Ends on the input ring, and parity splits preferring segments whose midpoint lies on
@@ -61,5 +82,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
                    input_rings ? &*input_rings : nullptr);
   return out;
 }
+
+}  // namespace subregions_detail
 
 }  // namespace paraquad

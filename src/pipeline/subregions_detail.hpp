@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/error.hpp"
 #include "partition/partition.hpp"
 #include "pipeline/subregions.hpp"
 #include "quadmesh/boundary_index.hpp"
@@ -22,6 +23,13 @@
 namespace paraquad::subregions_detail {
 
 /// The maximal chains of separator edges (edges between cells of two different parts).
+/// split_for_parity's failure: a part with an odd number of boundary segments and none on
+/// the region boundary to split (build_subregions then samples every curve even).
+class OddPartWithoutRegionSegment : public InternalError {
+ public:
+  using InternalError::InternalError;
+};
+
 struct SeparatorCurves {
   std::vector<std::vector<std::int64_t>> sep_at;  ///< per vertex: its separator edges
   /// per vertex: 1 where a curve may end — on the region boundary, where the number of
@@ -398,7 +406,9 @@ struct LatticePolicy {
 /// every curve there is laid from it; else the path starts near the curve's first or second
 /// deep node from that end (a node within 1.5 h of it), reached from the end by a straight
 /// run of equal chords (as many as the shallow nodes, or one fewer, each 0.5 h to 1.6 h),
-/// the choices making the curve's segment count even (every curve stays even). Where two
+/// the choices making the curve's segment count even, unless `odd_allowed[c]` (given per
+/// curve; both its parts have a region segment, where the parity split evens each part: a
+/// straight run at h then fits where an even count would squeeze or stretch it). Where two
 /// paths would meet in a corner node, the later turns through the corner's other node when
 /// it is free. A curve is left as it was when no such choice exists, or its path would
 /// share a node with another curve, come nearer than min_depth to the boundary or nearer
@@ -411,7 +421,22 @@ struct LatticePolicy {
 std::vector<std::uint8_t> align_curves_to_lattice(
     const Region& region, std::vector<std::int64_t>& vertex_node,
     std::vector<std::vector<std::int64_t>>& curve_nodes, const LatticeFrame& frame,
-    const LatticePolicy& policy, Subregions& out);
+    const LatticePolicy& policy, const std::vector<std::uint8_t>& odd_allowed, Subregions& out);
+
+/// build_subregions for given `curves` of the partition, with `odd_allowed` per curve
+/// (align_curves_to_lattice's; ignored without a lattice). Throws OddPartWithoutRegionSegment
+/// when a part comes out odd with no region segment to split.
+Subregions build_subregions_with(const Region& region, const Tessellation& t,
+                                 const Partition& partition, const SeparatorCurves& curves,
+                                 double h, const Region* input, const SizeFunction* field,
+                                 const LatticeFrame* lattice,
+                                 const std::vector<std::uint8_t>& odd_allowed);
+
+/// Per curve of `curves`, 1 when both parts either side of it have a cell edge on the region
+/// boundary (then build_part_rings can even either part by a parity split), else 0.
+std::vector<std::uint8_t> curves_between_coastal_parts(const Tessellation& t,
+                                                       const Partition& partition,
+                                                       const SeparatorCurves& curves);
 
 /// Chords between consecutive samples are tested against the boundary between nodes and
 /// against each other, exactly; a curve with a crossing chord first loses its right-angle

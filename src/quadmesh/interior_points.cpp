@@ -263,7 +263,8 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
                                          const BoundaryIndex& index, const SizeField& size,
                                          LatticeOut* lattice, bool graded_rows,
                                          const LatticeFrame* frame,
-                                         const std::vector<std::uint8_t>* rowless) {
+                                         const std::vector<std::uint8_t>* rowless,
+                                         bool phase_from_sides) {
   // Rows and lattice only where the size field is h; the graded zone is refined later.
   auto coarse = [&](Point q) { return !size.below(q, h); };
   const double spacing = 0.7 * h;  // no two points closer than this
@@ -341,7 +342,7 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
 
   // The core: a square lattice along the dominant boundary direction, clipped to the
   // domain by scanlines (even-odd over every ring).
-  const LatticeFrame f = frame ? *frame : lattice_frame_of(boundary, h);
+  const LatticeFrame f = frame ? *frame : lattice_frame_of(boundary, h, phase_from_sides);
   Box box;
   std::vector<Point> uv(boundary.points.size());
   for (std::size_t i = 0; i < uv.size(); ++i) {
@@ -359,7 +360,7 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
   const double u0 = f.u0, v0 = f.v0;
   if (lattice) lattice->frame = f;
   // Lattice rows j_first … j_first + n_rows − 1 cross the box (the region's own frame starts
-  // half a cell inside it: j_first = 0).
+  // inside it, less than a cell from its corner: j_first = 0).
   const std::int64_t j_first =
       frame ? static_cast<std::int64_t>(std::ceil((box.ymin - v0) / h)) : 0;
   const auto n_rows = static_cast<std::int64_t>(std::floor((box.ymax - v0) / h)) + 1 - j_first;
@@ -369,9 +370,10 @@ std::vector<Point> place_interior_points(const Region& boundary, double h, int r
       const Point a = uv[i], c = uv[boundary.next_in_ring(r, i)];
       const double lo = std::min(a.y, c.y), hi = std::max(a.y, c.y);
       auto j0 = static_cast<std::int64_t>(std::ceil((lo - v0) / h));
-      // A vertex exactly on a lattice line (a node of the given lattice): (lo − v0) / h may
-      // round above its row, which would lose the crossing there (the test below decides).
-      if (frame) --j0;
+      // A vertex exactly on a lattice line (a node of the given lattice, or a straight side
+      // the region's own lattice is in phase with): (lo − v0) / h may round above its row,
+      // which would lose the crossing there (the test below decides).
+      --j0;
       for (auto j = std::max<std::int64_t>(j0, j_first); j < j_first + n_rows && v0 + j * h < hi;
            ++j) {
         const double v = v0 + j * h;

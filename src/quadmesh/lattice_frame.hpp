@@ -45,8 +45,11 @@ struct LatticeFrame {
 double dominant_direction(const Region& boundary);
 
 /// The lattice frame the mesher lays in `boundary` (a prepared region) at spacing h: turned
-/// by dominant_direction, its first node half a cell inside the corner of the boundary's
-/// box in that frame. An empty region gives the unturned frame at the origin.
-LatticeFrame lattice_frame_of(const Region& boundary, double h);
+/// by dominant_direction; along each axis in phase with the boundary's straight sides
+/// parallel to the frame where those agree (their vertices, weighted by length: a square or
+/// a plate meshes as one grid), otherwise its first node half a cell inside the corner of
+/// the boundary's box in that frame (always, when `phase_from_sides` is false). An empty
+/// region gives the unturned frame at the origin.
+LatticeFrame lattice_frame_of(const Region& boundary, double h, bool phase_from_sides = true);
 
 }  // namespace paraquad

@@ -286,9 +286,9 @@ QuadMesh mesh_prepared_region_steps(const Region& prepared, const Sizing& sizing
       options.lattice_frame && options.lattice_frame->h == h ? &*options.lattice_frame : nullptr;
   auto make_interior = [&](detail::LatticeOut* lattice_out) {
     if (switches.force_fallback) return std::vector<Point>{};
-    auto pts = detail::place_interior_points(prepared, h, options.boundary_rows, *index, *size,
-                                             lattice_out, options.graded_rows, shared_frame,
-                                             &options.rowless_vertices);
+    auto pts = detail::place_interior_points(
+        prepared, h, options.boundary_rows, *index, *size, lattice_out, options.graded_rows,
+        shared_frame, &options.rowless_vertices, options.lattice_phase_from_sides);
     const auto graded = detail::refine_points(prepared, pts, *size, *index);
     pts.insert(pts.end(), graded.begin(), graded.end());
     return pts;

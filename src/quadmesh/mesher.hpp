@@ -80,6 +80,11 @@ struct MeshOptions {
   /// shared by every part so that their cores are one lattice and their separators can run
   /// along its lines (its spacing must be the sizing's h); none: the region's own.
   std::optional<LatticeFrame> lattice_frame;
+  /// The region's own lattice (no lattice_frame) in phase with its straight sides parallel
+  /// to it where they agree (lattice_frame_of): a rectangle or an L meshes as one grid. The
+  /// pipeline's parts keep the half cell (their sides are separators sampled at their own
+  /// spacing: builtin:pipe:4000 at k 256, SJ min 0.594 → 0.549 with the phase).
+  bool lattice_phase_from_sides = true;
   /// Per point of the region meshed: 1 where no row of the front is offset from it (a
   /// part's separator vertices, which the shared lattice meets: PipelineOptions::seamless);
   /// read only when it has a flag per point (patches of step 7 get none).

@@ -244,11 +244,14 @@ struct LatticeOut {
 /// where the size is h, as without one). `frame`: the lattice to lay (a partition's, shared
 /// by its parts; its spacing must be h); null: the region's own lattice_frame_of.
 /// `rowless` (a flag per boundary point, or null): no row is offset from a flagged vertex.
+/// `phase_from_sides`: the region's own lattice in phase with its straight sides
+/// (lattice_frame_of).
 std::vector<Point> place_interior_points(const Region& boundary, double h, int rows,
                                          const BoundaryIndex& index, const SizeField& size,
                                          LatticeOut* lattice = nullptr, bool graded_rows = true,
                                          const LatticeFrame* frame = nullptr,
-                                         const std::vector<std::uint8_t>* rowless = nullptr);
+                                         const std::vector<std::uint8_t>* rowless = nullptr,
+                                         bool phase_from_sides = true);
 
 /// A box of lattice nodes [i0, i0 + ni) × [j0, j0 + nj), for arrays with an entry per node.
 struct LatticeBox {

@@ -1,12 +1,13 @@
 // Seamless partitions (issue 25, PipelineOptions::seamless): separators through open water
 // laid along the lattice every part lays, so that the parts' meshes join there without a
 // seam of irregular vertices.
-//  - every deep separator node is bitwise a node of the shared lattice, and every curve's
-//    segment count stays even;
+//  - every deep separator node is bitwise a node of the shared lattice, and every part's
+//    rings have an even segment count;
 //  - a part whose boundary runs along the lattice is meshed as the lattice itself (the
 //    scanline regression: a vertex exactly on a lattice line rounded above its row and
 //    emptied the rest of it);
-//  - no interior singular vertex far from the boundary of a square cut into 16 parts;
+//  - a square cut into 4 parts meshes as its sequential grid (no singular vertex), and in 16
+//    parts has no interior singular vertex far from the boundary;
 //  - the key at k = 64: far fewer singular vertices than without, the worst quad as good;
 //  - the Gulf of Mexico at 2 km, k = 256, valid. Its first run failed (two parts' rings
 //    needed repair: 32 nodes of one curve at one point): the chord repair had sampled a
@@ -72,7 +73,7 @@ std::pair<std::int64_t, std::int64_t> interior_singular(const QuadMesh& mesh, do
   return {all, far_ones};
 }
 
-TEST(Seamless, DeepSeparatorNodesAreLatticeNodesAndCurvesStayEven) {
+TEST(Seamless, DeepSeparatorNodesAreLatticeNodesAndPartsStayEven) {
   Region region = make_builtin("builtin:key:2000");
   validate_region(region, Context{});
   Context ctx;
@@ -95,7 +96,8 @@ TEST(Seamless, DeepSeparatorNodesAreLatticeNodesAndCurvesStayEven) {
   }
   ASSERT_GT(deep, 1000);
   EXPECT_GE(on_lattice, deep * 99 / 100) << deep << " deep separator nodes";
-  // Every part's rings have an even number of segments (each curve stayed even).
+  // Every part's rings have an even number of segments (a curve is odd only between two
+  // parts with a region segment, which the parity split evens).
   for (std::size_t p = 0; p < sub.part_region.size(); ++p)
     EXPECT_EQ(sub.part_region[p].n_points() % 2, 0) << "part " << p;
 }
@@ -135,9 +137,33 @@ TEST(Seamless, PartOnTheLatticeIsMeshedAsTheLattice) {
   EXPECT_GT(assess_quality(mesh, &prepared.region).sj_min, 0.999);
 }
 
-// The issue's square cut into 16 parts: no interior singular vertex farther than 5 h from
-// the boundary (without --seamless every separator leaves a seam of them). The ends at the
-// boundary are not seamless yet: the figures there are in bench/RESULTS.md § 11.
+// The issue's square (100 × 100, 50 segments a side, h = 2) cut into 4 parts meshes as the
+// sequential mesh does, as its 50 × 50 grid: 2 500 square quads, no singular vertex. Before
+// the lattice followed the square's sides (quadmesh/lattice_frame.hpp) and curves between
+// two coastal parts could be odd, each separator end ran to the side in 4 chords of 2.5
+// (every curve was kept even: 25 steps do not fit) and each part was evened by a parity
+// split: 2 626 quads, 23 interior singular vertices (38 before the phase).
+TEST(Seamless, SquareInFourPartsIsTheSequentialGrid) {
+  const Region region = square(100, 50);
+  Context ctx;
+  ctx.threads = 2;
+  const PipelineResult r = mesh_partitioned(region, seamless_options(4), ctx);
+  const MeshQuality q = assess_quality(r.mesh, &r.prepared);
+  ASSERT_TRUE(q.valid) << (q.problems.empty() ? "" : q.problems.front());
+  EXPECT_EQ(r.subregions.lattice_curves, r.subregions.n_curves);
+  EXPECT_EQ(r.subregions.parity_splits, 0);
+  EXPECT_EQ(r.mesh.n_quads(), 2500);
+  EXPECT_EQ(q.singularities, 0);
+  EXPECT_EQ(q.singularities_boundary, 0);
+  EXPECT_GT(q.sj_min, 0.999);
+}
+
+// The same square cut into 16 parts: no interior singular vertex farther than 5 h from the
+// boundary (without --seamless every separator leaves a seam of them), and at most 12 in
+// all (the command line on the same square as GeoJSON: 8; 74 before curves between coastal
+// parts could be odd; the issue asks for none: those left are at separator ends on the
+// sides, where a curve meets a side a lattice step off the line it runs along, and at the
+// parity splits that leaves).
 TEST(Seamless, SquareInSixteenPartsHasNoSeamInItsCore) {
   const Region region = square(100, 50);
   Context ctx;
@@ -151,13 +177,15 @@ TEST(Seamless, SquareInSixteenPartsHasNoSeamInItsCore) {
   const auto [all_with, far_with] = interior_singular(with.mesh, 5 * h);
   const auto [all_without, far_without] = interior_singular(without.mesh, 5 * h);
   EXPECT_EQ(far_with, 0) << all_with << " interior singular vertices";
+  EXPECT_LE(q.singularities, 12) << all_with << " interior vertices not of 4 quads";
   EXPECT_GT(far_without, 20);
   EXPECT_LT(all_with, all_without);
 }
 
-// builtin:key at k = 64 (its default size): without --seamless 3 145 interior singular
-// vertices against 1 106 sequential (×2.84); with it 1 423 (×1.29) when written (the issue's
-// target is ×1.2: this bound is what is achieved, so that a regression fails).
+// builtin:key at k = 64 (its default size): without --seamless 3 102 interior singular
+// vertices against 1 110 sequential (×2.79); with it 1 357 (×1.22) when written, 1 423 (×1.29)
+// before curves between coastal parts could be odd (the issue's target is ×1.2: this bound
+// is what is achieved, so that a regression fails).
 TEST(Seamless, KeyAtK64HasFewerSingularVerticesAndAsGoodAWorstQuad) {
   Region region = make_builtin("builtin:key");
   validate_region(region, Context{});
@@ -169,7 +197,7 @@ TEST(Seamless, KeyAtK64HasFewerSingularVerticesAndAsGoodAWorstQuad) {
   const PipelineResult r = mesh_partitioned(region, seamless_options(64), ctx);
   const MeshQuality q = assess_quality(r.mesh, &r.prepared);
   ASSERT_TRUE(q.valid) << (q.problems.empty() ? "" : q.problems.front());
-  EXPECT_LE(static_cast<double>(q.singularities), 1.4 * static_cast<double>(s.singularities))
+  EXPECT_LE(static_cast<double>(q.singularities), 1.25 * static_cast<double>(s.singularities))
       << q.singularities << " against " << s.singularities << " sequential";
   EXPECT_GE(q.sj_min, s.sj_min - 0.05);
   EXPECT_GE(q.sj_mean, s.sj_mean - 0.01);

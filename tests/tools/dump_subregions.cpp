@@ -2,11 +2,12 @@
 // partitioned mesh's bad corners with the parts over it. A development tool (it asserts
 // nothing; the pipeline's tests do).
 //
-// Usage: dump_subregions INPUT SIZE K OUT.geojson [METHOD]
+// Usage: dump_subregions INPUT SIZE K OUT.geojson [METHOD [seamless]]
 //   INPUT a region file or built-in shape, SIZE the target h, K the number of parts,
-//   METHOD the partition method (default cvt-gp). Writes one GeoJSON feature per part ring
-//   (a LineString, properties: part, ring, hole), one per tessellation cell (its outer ring;
-//   properties: cell, cell_part, area) and one MultiPoint of the separator nodes.
+//   METHOD the partition method (default cvt-gp), seamless: PipelineOptions::seamless. Writes one
+//   GeoJSON feature per part ring (a LineString, properties: part, ring, hole), one per
+//   tessellation cell (its outer ring; properties: cell, cell_part, area) and one MultiPoint of the
+//   separator nodes.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   options.mesh.size = std::atof(argv[2]);
   options.partition.k = std::atoi(argv[3]);
   if (argc > 5) options.partition.method = argv[5];
+  options.seamless = argc > 6 && std::string(argv[6]) == "seamless";
   const PipelineResult plan = plan_partitioned(region, options, ctx);
   const Subregions& sub = plan.subregions;
   nlohmann::json features = nlohmann::json::array();
