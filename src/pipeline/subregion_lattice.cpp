@@ -194,6 +194,225 @@ void straight_run(std::vector<Point>& pts, std::int64_t keep, const LatticeFrame
     pts.push_back(e + (static_cast<double>(k) / static_cast<double>(keep + 1)) * (a - e));
 }
 
+/// Per curve: its nodes' depth (clear of the boundary by `depth`), the run of deep nodes
+/// [first_deep, last_deep] when they are one run of three or more (then `eligible`), and
+/// the junctions inside the region with the curves ending there (curve, end 0 or 1).
+struct DeepRuns {
+  std::vector<std::int64_t> first_deep, last_deep;
+  std::vector<std::uint8_t> eligible;
+  std::map<std::int64_t, std::vector<std::pair<std::size_t, int>>> junction_curves;
+};
+
+DeepRuns deep_runs(const std::vector<std::vector<std::int64_t>>& curve_nodes, const Subregions& out,
+                   const BoundaryIndex& boundary, double depth) {
+  const auto n_curves = curve_nodes.size();
+  DeepRuns d;
+  d.first_deep.assign(n_curves, -1);
+  d.last_deep.assign(n_curves, -1);
+  d.eligible.assign(n_curves, 0);
+  for (std::size_t c = 0; c < n_curves; ++c) {
+    const auto& nodes = curve_nodes[c];
+    if (nodes.size() < 2 || nodes.front() == nodes.back()) continue;  // vanished or closed
+    for (int end = 0; end < 2; ++end) {
+      const auto id = end == 0 ? nodes.front() : nodes.back();
+      if (out.node_tag[id] == 0) d.junction_curves[id].emplace_back(c, end);
+    }
+    std::int64_t a = -1, b = -1;
+    bool one_run = true;
+    for (std::size_t j = 0; j < nodes.size(); ++j) {
+      if (!boundary.clear_of(out.node[nodes[j]], depth)) continue;
+      if (a < 0)
+        a = static_cast<std::int64_t>(j);
+      else if (b != static_cast<std::int64_t>(j) - 1)
+        one_run = false;
+      b = static_cast<std::int64_t>(j);
+    }
+    if (a < 0 || !one_run || b - a < 2) continue;
+    d.first_deep[c] = a, d.last_deep[c] = b;
+    d.eligible[c] = 1;
+  }
+  return d;
+}
+
+/// The junctions that move onto the lattice: each one not `pinned` whose curves are all
+/// eligible and deep from it, onto its nearest node of colour 0 within 1.6 h that no
+/// junction before it took (two junctions a step apart, where four parts meet, each get
+/// their own); else it stays.
+std::map<std::int64_t, Node> junction_nodes(
+    const DeepRuns& d, const std::vector<std::uint8_t>& eligible,
+    const std::map<std::int64_t, std::uint8_t>& pinned,
+    const std::vector<std::vector<std::int64_t>>& curve_nodes, const Subregions& out,
+    const LatticeFrame& frame) {
+  const double h = frame.h;
+  std::map<std::int64_t, Node> moved;
+  for (const auto& [id, list] : d.junction_curves) {
+    if (pinned.count(id)) continue;
+    bool all = true;
+    for (const auto& [c, end] : list) {
+      const auto last = static_cast<std::int64_t>(curve_nodes[c].size()) - 1;
+      all = all && eligible[c] && (end == 0 ? d.first_deep[c] == 0 : d.last_deep[c] == last);
+    }
+    if (!all) continue;
+    Node centre;
+    frame.nearest(out.node[id], centre[0], centre[1]);
+    std::vector<std::pair<double, Node>> near;
+    for (std::int64_t di = -2; di <= 2; ++di)
+      for (std::int64_t dj = -2; dj <= 2; ++dj) {
+        const Node n{centre[0] + di, centre[1] + dj};
+        const double dist = distance(frame.node(n[0], n[1]), out.node[id]);
+        if (colour(n) == 0 && dist <= 1.6 * h) near.emplace_back(dist, n);
+      }
+    std::sort(near.begin(), near.end());
+    const auto free = std::find_if(near.begin(), near.end(), [&](const auto& dn) {
+      return std::none_of(moved.begin(), moved.end(),
+                          [&](const auto& kv) { return kv.second == dn.second; });
+    });
+    if (free != near.end()) moved.emplace(id, free->second);
+  }
+  return moved;
+}
+
+/// The ways to leave each end of curve `nodes` (its deep run [first_deep, last_deep]) onto
+/// the lattice: from a moved junction itself, or from the first or second deep node from
+/// that end, the nodes before it kept (or all but the last of them) and joined to a lattice
+/// node within 1.5 h of it by a straight run of equal chords, each at least min_chord and
+/// at most max_chord h; the cost: the chords' departure from h plus half the node's offset,
+/// in h.
+std::array<std::vector<EndChoice>, 2> end_choices(const std::vector<std::int64_t>& nodes,
+                                                  std::int64_t first_deep, std::int64_t last_deep,
+                                                  const std::map<std::int64_t, Node>& moved,
+                                                  const Subregions& out, const LatticeFrame& frame,
+                                                  const LatticePolicy& policy) {
+  const double h = frame.h;
+  const auto m = static_cast<std::int64_t>(nodes.size()) - 1;
+  std::array<std::vector<EndChoice>, 2> options;
+  for (int end = 0; end < 2; ++end) {
+    const auto id = end == 0 ? nodes.front() : nodes.back();
+    auto at = [&](std::int64_t j) { return end == 0 ? nodes[j] : nodes[m - j]; };
+    if (const auto it = moved.find(id); it != moved.end()) {
+      options[end].push_back({-1, it->second, 0.0});
+      continue;
+    }
+    const std::int64_t deep = end == 0 ? first_deep : m - last_deep;
+    for (std::int64_t s = std::max<std::int64_t>(deep, 1);
+         s <= std::max<std::int64_t>(deep, 1) + 1 && s < m; ++s) {
+      Node centre;
+      frame.nearest(out.node[at(s)], centre[0], centre[1]);
+      for (std::int64_t keep = s - 1; keep >= std::max<std::int64_t>(0, s - 2); --keep)
+        for (std::int64_t di = -2; di <= 2; ++di)
+          for (std::int64_t dj = -2; dj <= 2; ++dj) {
+            const Node n{centre[0] + di, centre[1] + dj};
+            const Point q = frame.node(n[0], n[1]);
+            const double off = distance(q, out.node[at(s)]);
+            if (off > 1.5 * h) continue;
+            const double chord = distance(out.node[at(0)], q) / static_cast<double>(keep + 1);
+            if (chord < policy.min_chord * h || chord > policy.max_chord * h) continue;
+            options[end].push_back({keep, n, std::abs(chord - h) / h + 0.5 * off / h});
+          }
+    }
+  }
+  return options;
+}
+
+/// The cheapest pair of end choices for a curve of m segments whose paths are at least two
+/// steps long and whose kept parts do not overlap, its segment count even unless
+/// `odd_allowed`; false when there is none.
+bool cheapest_ends(const std::array<std::vector<EndChoice>, 2>& options, std::int64_t m,
+                   bool odd_allowed, EndChoice& best0, EndChoice& best1) {
+  bool found = false;
+  double best_cost = INFINITY;
+  for (const auto& e0 : options[0])
+    for (const auto& e1 : options[1]) {
+      const std::int64_t kept = (e0.keep + 1) + (e1.keep + 1);
+      if (!odd_allowed && (kept + manhattan(e0.node, e1.node)) % 2 != 0) continue;
+      if (manhattan(e0.node, e1.node) < 2) continue;
+      if (e0.keep + e1.keep + 2 > m) continue;  // the kept parts overlap
+      if (e0.cost + e1.cost < best_cost)
+        best_cost = e0.cost + e1.cost, best0 = e0, best1 = e1, found = true;
+    }
+  return found;
+}
+
+/// Where two paths meet in a corner node (two curves leaving a junction close together),
+/// the later one turns through the corner's other node when nothing uses that one.
+void turn_shared_corners(std::vector<std::vector<Node>>& paths,
+                         const std::vector<std::uint8_t>& eligible,
+                         const std::map<std::int64_t, Node>& moved) {
+  std::map<Node, int> used;
+  for (const auto& [id, n] : moved) ++used[n];
+  for (std::size_t c = 0; c < paths.size(); ++c)
+    if (eligible[c])
+      for (const Node& n : paths[c]) ++used[n];
+  for (std::size_t c = 0; c < paths.size(); ++c) {
+    if (!eligible[c]) continue;
+    auto& path = paths[c];
+    for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+      if (used[path[k]] < 2) continue;
+      const Node& a = path[k - 1];
+      const Node& b = path[k + 1];
+      if (std::abs(a[0] - b[0]) != 1 || std::abs(a[1] - b[1]) != 1) continue;
+      const Node other{a[0] + b[0] - path[k][0], a[1] + b[1] - path[k][1]};
+      if (const auto it = used.find(other); it != used.end() && it->second > 0) continue;
+      --used[path[k]];
+      path[k] = other;
+      ++used[other];
+    }
+  }
+}
+
+/// Per curve, 1 when its path shares a lattice node with an earlier curve's (a moved
+/// junction on its own curves excepted) or holds a node a junction moves onto.
+std::vector<std::uint8_t> shared_node_conflicts(const std::vector<std::vector<Node>>& paths,
+                                                const std::vector<std::array<EndChoice, 2>>& ends,
+                                                const std::vector<std::uint8_t>& eligible,
+                                                const std::map<std::int64_t, Node>& moved) {
+  std::map<Node, std::size_t> owner;
+  std::vector<std::uint8_t> conflict(paths.size(), 0);
+  for (std::size_t c = 0; c < paths.size(); ++c) {
+    if (!eligible[c]) continue;
+    for (std::size_t k = 0; k < paths[c].size(); ++k) {
+      const bool junction =
+          (k == 0 && ends[c][0].keep < 0) || (k + 1 == paths[c].size() && ends[c][1].keep < 0);
+      if (junction) continue;
+      const auto [it, fresh] = owner.emplace(paths[c][k], c);
+      if (!fresh) conflict[c] = 1;  // the later of the two
+    }
+  }
+  for (const auto& [id, n] : moved)
+    if (const auto it = owner.find(n); it != owner.end()) conflict[it->second] = 1;
+  return conflict;
+}
+
+/// Lays the curves: moved junctions onto their nodes, each eligible curve's inner nodes
+/// replaced by new nodes at its `laid` points (the unused ones dropped); counts them in
+/// `out`. Returns per curve 1 when it was laid.
+std::vector<std::uint8_t> lay_curves(const std::map<std::int64_t, Node>& moved,
+                                     const std::vector<std::uint8_t>& eligible,
+                                     const std::vector<std::vector<Point>>& laid,
+                                     const LatticeFrame& frame,
+                                     std::vector<std::int64_t>& vertex_node,
+                                     std::vector<std::vector<std::int64_t>>& curve_nodes,
+                                     Subregions& out) {
+  const auto n_curves = curve_nodes.size();
+  for (const auto& [id, n] : moved) out.node[id] = frame.node(n[0], n[1]);
+  std::vector<std::uint8_t> is_laid(n_curves, 0);
+  for (std::size_t c = 0; c < n_curves; ++c) {
+    if (!eligible[c]) continue;
+    auto& nodes = curve_nodes[c];
+    std::vector<std::int64_t> now{nodes.front()};
+    for (std::size_t k = 1; k + 1 < laid[c].size(); ++k)
+      now.push_back(add_node(out, laid[c][k], 0, true));
+    now.push_back(nodes.back());
+    nodes = std::move(now);
+    is_laid[c] = 1;
+  }
+  const auto n_laid = std::count(is_laid.begin(), is_laid.end(), 1);
+  out.lattice_curves += n_laid;
+  out.lattice_junctions += static_cast<std::int64_t>(moved.size());
+  if (n_laid > 0) drop_unused_nodes(out, vertex_node, curve_nodes);
+  return is_laid;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> align_curves_to_lattice(
@@ -204,33 +423,10 @@ std::vector<std::uint8_t> align_curves_to_lattice(
   const auto n_curves = curve_nodes.size();
   if (!(h > 0) || n_curves == 0) return std::vector<std::uint8_t>(n_curves, 0);
   const BoundaryIndex boundary(region);
-  // Per curve: its nodes' depth (clear of the boundary by policy.deep·h), the run of deep
-  // nodes [first_deep, last_deep] when they are one run, and whether the curve may be laid.
-  std::vector<std::int64_t> first_deep(n_curves, -1), last_deep(n_curves, -1);
-  std::vector<std::uint8_t> eligible(n_curves, 0);
-  // Junctions inside the region: node id → the curves ending there (curve, end 0 or 1).
-  std::map<std::int64_t, std::vector<std::pair<std::size_t, int>>> junction_curves;
-  for (std::size_t c = 0; c < n_curves; ++c) {
-    const auto& nodes = curve_nodes[c];
-    if (nodes.size() < 2 || nodes.front() == nodes.back()) continue;  // vanished or closed
-    for (int end = 0; end < 2; ++end) {
-      const auto id = end == 0 ? nodes.front() : nodes.back();
-      if (out.node_tag[id] == 0) junction_curves[id].emplace_back(c, end);
-    }
-    std::int64_t a = -1, b = -1;
-    bool one_run = true;
-    for (std::size_t j = 0; j < nodes.size(); ++j) {
-      if (!boundary.clear_of(out.node[nodes[j]], policy.deep * h)) continue;
-      if (a < 0)
-        a = static_cast<std::int64_t>(j);
-      else if (b != static_cast<std::int64_t>(j) - 1)
-        one_run = false;
-      b = static_cast<std::int64_t>(j);
-    }
-    if (a < 0 || !one_run || b - a < 2) continue;
-    first_deep[c] = a, last_deep[c] = b;
-    eligible[c] = 1;
-  }
+  DeepRuns runs = deep_runs(curve_nodes, out, boundary, policy.deep * h);
+  const auto& first_deep = runs.first_deep;
+  const auto& last_deep = runs.last_deep;
+  auto& eligible = runs.eligible;
   // A junction moves onto the lattice (its nearest node of colour 0, so that every curve
   // between two moved junctions has an even number of lattice steps) only when every curve
   // there is laid from it; `pinned` junctions stay where they are.
@@ -241,33 +437,7 @@ std::vector<std::uint8_t> align_curves_to_lattice(
   const BoundaryNodeIndex boundary_nodes(out);
   std::vector<std::array<EndChoice, 2>> ends(n_curves);
   for (;;) {
-    moved.clear();
-    for (const auto& [id, list] : junction_curves) {
-      if (pinned.count(id)) continue;
-      bool all = true;
-      for (const auto& [c, end] : list) {
-        const auto last = static_cast<std::int64_t>(curve_nodes[c].size()) - 1;
-        all = all && eligible[c] && (end == 0 ? first_deep[c] == 0 : last_deep[c] == last);
-      }
-      if (!all) continue;
-      // Its nearest node of colour 0 that no junction before it took (two junctions a step
-      // apart, where four parts meet, each get their own), within 1.6 h; else it stays.
-      Node centre;
-      frame.nearest(out.node[id], centre[0], centre[1]);
-      std::vector<std::pair<double, Node>> near;
-      for (std::int64_t di = -2; di <= 2; ++di)
-        for (std::int64_t dj = -2; dj <= 2; ++dj) {
-          const Node n{centre[0] + di, centre[1] + dj};
-          const double d = distance(frame.node(n[0], n[1]), out.node[id]);
-          if (colour(n) == 0 && d <= 1.6 * h) near.emplace_back(d, n);
-        }
-      std::sort(near.begin(), near.end());
-      const auto free = std::find_if(near.begin(), near.end(), [&](const auto& dn) {
-        return std::none_of(moved.begin(), moved.end(),
-                            [&](const auto& kv) { return kv.second == dn.second; });
-      });
-      if (free != near.end()) moved.emplace(id, free->second);
-    }
+    moved = junction_nodes(runs, eligible, pinned, curve_nodes, out, frame);
     bool changed = false;
     // Each curve's path: its ends onto the lattice, the parity of the whole even (or free
     // between two coastal parts).
@@ -275,50 +445,10 @@ std::vector<std::uint8_t> align_curves_to_lattice(
       if (!eligible[c]) continue;
       const auto& nodes = curve_nodes[c];
       const auto m = static_cast<std::int64_t>(nodes.size()) - 1;
-      std::array<std::vector<EndChoice>, 2> options;
-      for (int end = 0; end < 2; ++end) {
-        const auto id = end == 0 ? nodes.front() : nodes.back();
-        auto at = [&](std::int64_t j) { return end == 0 ? nodes[j] : nodes[m - j]; };
-        if (const auto it = moved.find(id); it != moved.end()) {
-          options[end].push_back({-1, it->second, 0.0});
-          continue;
-        }
-        // The first deep node from this end (not the end itself) becomes a lattice node;
-        // the nodes before it stay, or all but the last of them.
-        // (Or the next one: more choices of parity.)
-        const std::int64_t deep = end == 0 ? first_deep[c] : m - last_deep[c];
-        for (std::int64_t s = std::max<std::int64_t>(deep, 1);
-             s <= std::max<std::int64_t>(deep, 1) + 1 && s < m; ++s) {
-          // Its lattice node: one of those within 1.5 h of it, the chord to it from the last
-          // kept node as near h as may be, the node near the curve.
-          Node centre;
-          frame.nearest(out.node[at(s)], centre[0], centre[1]);
-          for (std::int64_t keep = s - 1; keep >= std::max<std::int64_t>(0, s - 2); --keep)
-            for (std::int64_t di = -2; di <= 2; ++di)
-              for (std::int64_t dj = -2; dj <= 2; ++dj) {
-                const Node n{centre[0] + di, centre[1] + dj};
-                const Point q = frame.node(n[0], n[1]);
-                const double off = distance(q, out.node[at(s)]);
-                if (off > 1.5 * h) continue;
-                // The straight run from the end: keep + 1 equal chords.
-                const double chord = distance(out.node[at(0)], q) / static_cast<double>(keep + 1);
-                if (chord < policy.min_chord * h || chord > policy.max_chord * h) continue;
-                options[end].push_back({keep, n, std::abs(chord - h) / h + 0.5 * off / h});
-              }
-        }
-      }
-      bool found = false;
+      const auto options =
+          end_choices(nodes, first_deep[c], last_deep[c], moved, out, frame, policy);
       EndChoice best0, best1;
-      double best_cost = INFINITY;
-      for (const auto& e0 : options[0])
-        for (const auto& e1 : options[1]) {
-          const std::int64_t kept = (e0.keep + 1) + (e1.keep + 1);
-          if (!odd_allowed[c] && (kept + manhattan(e0.node, e1.node)) % 2 != 0) continue;
-          if (manhattan(e0.node, e1.node) < 2) continue;
-          if (e0.keep + e1.keep + 2 > m) continue;  // the kept parts overlap
-          if (e0.cost + e1.cost < best_cost)
-            best_cost = e0.cost + e1.cost, best0 = e0, best1 = e1, found = true;
-        }
+      const bool found = cheapest_ends(options, m, odd_allowed[c] != 0, best0, best1);
       if (!found) {
         eligible[c] = 0;
         changed = true;
@@ -335,42 +465,8 @@ std::vector<std::uint8_t> align_curves_to_lattice(
     if (changed) continue;
     // Conflicts: a lattice node on two curves (but a moved junction on its own curves), a
     // path node too near the boundary or within min_clearance·h of a node that stays.
-    std::map<Node, std::size_t> owner;
-    std::vector<std::uint8_t> conflict(n_curves, 0);
-    // Where two paths meet in a corner node (two curves leaving a junction close together),
-    // the later one turns through the corner's other node when nothing uses that one.
-    std::map<Node, int> used;
-    for (const auto& [id, n] : moved) ++used[n];
-    for (std::size_t c = 0; c < n_curves; ++c)
-      if (eligible[c])
-        for (const Node& n : paths[c]) ++used[n];
-    for (std::size_t c = 0; c < n_curves; ++c) {
-      if (!eligible[c]) continue;
-      auto& path = paths[c];
-      for (std::size_t k = 1; k + 1 < path.size(); ++k) {
-        if (used[path[k]] < 2) continue;
-        const Node& a = path[k - 1];
-        const Node& b = path[k + 1];
-        if (std::abs(a[0] - b[0]) != 1 || std::abs(a[1] - b[1]) != 1) continue;
-        const Node other{a[0] + b[0] - path[k][0], a[1] + b[1] - path[k][1]};
-        if (const auto it = used.find(other); it != used.end() && it->second > 0) continue;
-        --used[path[k]];
-        path[k] = other;
-        ++used[other];
-      }
-    }
-    for (std::size_t c = 0; c < n_curves; ++c) {
-      if (!eligible[c]) continue;
-      for (std::size_t k = 0; k < paths[c].size(); ++k) {
-        const bool junction =
-            (k == 0 && ends[c][0].keep < 0) || (k + 1 == paths[c].size() && ends[c][1].keep < 0);
-        if (junction) continue;
-        const auto [it, fresh] = owner.emplace(paths[c][k], c);
-        if (!fresh) conflict[c] = 1;  // the later of the two
-      }
-    }
-    for (const auto& [id, n] : moved)
-      if (const auto it = owner.find(n); it != owner.end()) conflict[it->second] = 1;
+    turn_shared_corners(paths, eligible, moved);
+    std::vector<std::uint8_t> conflict = shared_node_conflicts(paths, ends, eligible, moved);
     // The nodes that stay (moved junctions where they go): every node but the inner ones of
     // the laid curves.
     std::vector<std::uint8_t> replaced(out.node.size(), 0);
@@ -497,24 +593,7 @@ std::vector<std::uint8_t> align_curves_to_lattice(
       if (conflict[c]) eligible[c] = 0, changed = true;
     if (!changed) break;
   }
-  // Lay them: moved junctions onto their nodes, each curve's inner nodes by its points.
-  for (const auto& [id, n] : moved) out.node[id] = frame.node(n[0], n[1]);
-  std::vector<std::uint8_t> is_laid(n_curves, 0);
-  for (std::size_t c = 0; c < n_curves; ++c) {
-    if (!eligible[c]) continue;
-    auto& nodes = curve_nodes[c];
-    std::vector<std::int64_t> now{nodes.front()};
-    for (std::size_t k = 1; k + 1 < laid[c].size(); ++k)
-      now.push_back(add_node(out, laid[c][k], 0, true));
-    now.push_back(nodes.back());
-    nodes = std::move(now);
-    is_laid[c] = 1;
-  }
-  const auto n_laid = std::count(is_laid.begin(), is_laid.end(), 1);
-  out.lattice_curves += n_laid;
-  out.lattice_junctions += static_cast<std::int64_t>(moved.size());
-  if (n_laid > 0) drop_unused_nodes(out, vertex_node, curve_nodes);
-  return is_laid;
+  return lay_curves(moved, eligible, laid, frame, vertex_node, curve_nodes, out);
 }
 
 }  // namespace paraquad::subregions_detail
