@@ -320,6 +320,8 @@ int run_mesh(const Options& options, Session& session) {
     if (r.lattice) {
       pipeline_block["lattice_separator_curves"] = r.subregions.lattice_curves;
       pipeline_block["lattice_junctions"] = r.subregions.lattice_junctions;
+      pipeline_block["lattice_odd_separator_curves"] = r.subregions.lattice_odd_curves;
+      pipeline_block["lattice_even_fallback"] = r.subregions.lattice_even_fallback;
     }
     auto per_rank = nlohmann::json::array();
     for (const auto& t : ranks)

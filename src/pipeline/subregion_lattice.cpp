@@ -405,6 +405,7 @@ std::vector<std::uint8_t> lay_curves(const std::map<std::int64_t, Node>& moved,
     now.push_back(nodes.back());
     nodes = std::move(now);
     is_laid[c] = 1;
+    if ((laid[c].size() - 1) % 2 != 0) ++out.lattice_odd_curves;
   }
   const auto n_laid = std::count(is_laid.begin(), is_laid.end(), 1);
   out.lattice_curves += n_laid;

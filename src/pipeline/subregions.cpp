@@ -24,8 +24,11 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
     } catch (const OddPartWithoutRegionSegment&) {
     }
   }
-  return build_subregions_with(region, t, partition, curves, h, input, field, lattice,
-                               std::vector<std::uint8_t>(curves.curve_vertices.size(), 0));
+  Subregions even =
+      build_subregions_with(region, t, partition, curves, h, input, field, lattice,
+                            std::vector<std::uint8_t>(curves.curve_vertices.size(), 0));
+  even.lattice_even_fallback = lattice && !field && lattice->h == h ? 1 : 0;
+  return even;
 }
 
 namespace subregions_detail {

@@ -47,6 +47,11 @@ struct Subregions {
   std::int64_t ends_off_input = 0;
   /// separator curves laid along the parts' shared lattice, and junctions moved onto it
   std::int64_t lattice_curves = 0, lattice_junctions = 0;
+  /// of the laid curves, those with an odd segment count (between two coastal parts)
+  std::int64_t lattice_odd_curves = 0;
+  /// 1 when a part came out odd with no region segment to split, and the subregions were
+  /// built again with every curve even
+  std::int64_t lattice_even_fallback = 0;
 };
 
 /// The region's boundary as the subregions hold it: `prepared` itself when no boundary

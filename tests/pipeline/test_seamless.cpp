@@ -152,6 +152,10 @@ TEST(Seamless, SquareInFourPartsIsTheSequentialGrid) {
   ASSERT_TRUE(q.valid) << (q.problems.empty() ? "" : q.problems.front());
   EXPECT_EQ(r.subregions.lattice_curves, r.subregions.n_curves);
   EXPECT_EQ(r.subregions.parity_splits, 0);
+  // The separators run on x = 48 and y = 50, meeting in two junctions a step apart: two
+  // curves of 25 steps (odd), the others even.
+  EXPECT_EQ(r.subregions.lattice_odd_curves, 2);
+  EXPECT_EQ(r.subregions.lattice_even_fallback, 0);
   EXPECT_EQ(r.mesh.n_quads(), 2500);
   EXPECT_EQ(q.singularities, 0);
   EXPECT_EQ(q.singularities_boundary, 0);
