@@ -14,10 +14,11 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
                             const LatticeFrame* lattice) {
   using namespace subregions_detail;
   const SeparatorCurves curves = separator_curves(t, partition);
+  const bool laying = lattice && !field && lattice->h == h;  // align_curves_to_lattice runs
   // Laid curves between two coastal parts may be odd (align_curves_to_lattice); a part that
   // then has no region segment to split for parity (its only contact with the coast snapped
   // away: random coast seed 28, -k 64) sends the whole pass back to even curves.
-  if (lattice && !field && lattice->h == h) {
+  if (laying) {
     try {
       return build_subregions_with(region, t, partition, curves, h, input, field, lattice,
                                    curves_between_coastal_parts(t, partition, curves));
@@ -27,7 +28,7 @@ Subregions build_subregions(const Region& region, const Tessellation& t, const P
   Subregions even =
       build_subregions_with(region, t, partition, curves, h, input, field, lattice,
                             std::vector<std::uint8_t>(curves.curve_vertices.size(), 0));
-  even.lattice_even_fallback = lattice && !field && lattice->h == h ? 1 : 0;
+  even.lattice_even_fallback = laying ? 1 : 0;
   return even;
 }
 

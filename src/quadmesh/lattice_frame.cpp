@@ -69,20 +69,20 @@ LatticeFrame lattice_frame_of(const Region& boundary, double h, bool phase_from_
   std::vector<double> us, vs, weights;
   double total_length = 0;
   const double tolerance = 0.01;  // sin 0.57°
-  auto parallel = [&](Point d) {
-    const double l = std::hypot(d.x, d.y);
+  auto parallel = [&](Point d, double l) {
     return l > 0 && std::min(std::abs(d.x), std::abs(d.y)) <= tolerance * l;
   };
   for (std::int64_t r = 0; r < boundary.n_rings(); ++r) {
     const auto s = boundary.ring_start[r], e = boundary.ring_start[r + 1];
     for (auto i = s; i < e; ++i) {
       const Point a = uv[i == s ? e - 1 : i - 1], p = uv[i], b = uv[boundary.next_in_ring(r, i)];
-      total_length += std::hypot(b.x - p.x, b.y - p.y);
-      if (!parallel(p - a) || !parallel(b - p)) continue;
+      const double before = std::hypot(p.x - a.x, p.y - a.y);
+      const double after = std::hypot(b.x - p.x, b.y - p.y);
+      total_length += after;
+      if (!parallel(p - a, before) || !parallel(b - p, after)) continue;
       us.push_back(p.x - box.xmin);
       vs.push_back(p.y - box.ymin);
-      weights.push_back(0.5 *
-                        (std::hypot(p.x - a.x, p.y - a.y) + std::hypot(b.x - p.x, b.y - p.y)));
+      weights.push_back(0.5 * (before + after));
     }
   }
   f.u0 = box.xmin + agreed_phase(us, weights, total_length, h);
